@@ -1,0 +1,390 @@
+//! Lagrangian equations of motion of the body with two prescribed wings (MODEL.md §5, (9)).
+//!
+//! Generalised coordinates q = [X_b, Z_b, θ_b, φ_r, θ_r]. Pitching θ_r moves no mass and
+//! no force point (the wing pitches about its quarter-chord line), so its column of every
+//! Jacobian is zero and τ_θ = 0; the code therefore carries the four coordinates
+//! [X_b, Z_b, θ_b, φ_r] and reports τ_θ = 0.
+//! Everything is computed for the left wing and doubled: the right wing is its mirror image.
+
+use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+use crate::aero::{ElementConstants, ElementFrame};
+use crate::kinematics::WingPose;
+use crate::params::{Params, MAX_SEGMENTS};
+
+/// Body state x = [X_b, Z_b, θ_b, Ẋ_b, Ż_b, θ̇_b] in G: m, m, rad, m/s, m/s, rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct BodyState {
+    /// Forward position X_b, m.
+    pub x: f64,
+    /// Height Z_b, m.
+    pub z: f64,
+    /// Body pitch θ_b, rad, positive nose-up.
+    pub pitch: f64,
+    /// Forward velocity Ẋ_b, m/s.
+    pub vx: f64,
+    /// Vertical velocity Ż_b, m/s.
+    pub vz: f64,
+    /// Pitch rate θ̇_b, rad/s.
+    pub pitch_rate: f64,
+}
+
+impl BodyState {
+    /// The state as an array [X, Z, θ, Ẋ, Ż, θ̇].
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.x, self.z, self.pitch, self.vx, self.vz, self.pitch_rate]
+    }
+    /// The state from an array [X, Z, θ, Ẋ, Ż, θ̇].
+    pub fn from_array(a: [f64; 6]) -> Self {
+        Self {
+            x: a[0],
+            z: a[1],
+            pitch: a[2],
+            vx: a[3],
+            vz: a[4],
+            pitch_rate: a[5],
+        }
+    }
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+    }
+}
+
+/// Load on one blade element of the left wing at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SegmentLoad {
+    /// Aerodynamic force in G, N (one segment of one wing).
+    pub force: Vector3<f64>,
+    /// Effective angle of attack, rad.
+    pub alpha: f64,
+    /// Quarter-chord point relative to the body centre of mass, in G, m.
+    pub position: Vector3<f64>,
+}
+
+/// The terms of (9) at one instant, for the coordinates [X_b, Z_b, θ_b, φ_r].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Terms {
+    /// Mass matrix D(q), kg / kg m / kg m².
+    pub mass: Matrix4<f64>,
+    /// Velocity-product terms plus gravity, C(q, q̇)q̇ + g(q), N / N m.
+    pub bias: Vector4<f64>,
+    /// Generalised aerodynamic (and body parasite drag) forces, N / N m.
+    pub aero: Vector4<f64>,
+    /// Generalised velocities [Ẋ, Ż, θ̇, φ̇].
+    pub velocity: Vector4<f64>,
+    /// Generalised aerodynamic force on the fold angle σ (both handwings), N m.
+    pub fold_moment: f64,
+    /// Fold rate σ̇, rad/s.
+    pub fold_rate: f64,
+}
+
+/// Accelerations, torques and powers of free flight at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeFlight {
+    /// Body accelerations [Ẍ, Z̈, θ̈], m/s², m/s², rad/s².
+    pub body_accel: Vector3<f64>,
+    /// Flapping joint torque τ_φ of both wings together, N m.
+    pub flap_torque: f64,
+    /// Instantaneous wing power P_tot = τ_w·q̇_w, W.
+    pub power: f64,
+    /// Power of the aerodynamic generalised forces f_aero·q̇, W.
+    pub aero_power: f64,
+    /// Power the fold hinges would need, −M_σ σ̇ (both wings), W.
+    pub fold_power: f64,
+    /// Total aerodynamic force on both wings in G, [X, Z], N.
+    pub aero_force: Vector2<f64>,
+}
+
+/// Loads of the clamped-body mode (body held by the balance) at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClampedLoads {
+    /// Aerodynamic force on both wings in G, [X, Z], N.
+    pub aero_force: Vector2<f64>,
+    /// Force the robot exerts on the balance in G, [X, Z], N: aerodynamic plus wing
+    /// inertia, with the robot's static weight tared out.
+    pub balance_force: Vector2<f64>,
+    /// Nose-up moment the robot exerts on the balance about the body centre of mass,
+    /// N m (aerodynamic, wing inertia and the moment of the moving wing weight).
+    pub balance_pitch_moment: f64,
+    /// Flapping joint torque τ_φ of both wings, N m.
+    pub flap_torque: f64,
+    /// Instantaneous wing power P_tot, W.
+    pub power: f64,
+    /// Power the fold hinges would need, W.
+    pub fold_power: f64,
+}
+
+/// The wing–body model with its derived constants, ready to evaluate (9).
+#[derive(Debug, Clone)]
+pub struct WingBody {
+    params: Params,
+    element: ElementConstants,
+    stations: [f64; MAX_SEGMENTS],
+    wrist: f64,
+    armwing: usize,
+}
+
+/// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
+#[inline]
+fn rotate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z)
+}
+
+/// R'(θ) v, the derivative of the rotation with respect to θ applied to v.
+#[inline]
+fn rotate_rate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(-s * v.x - c * v.z, 0.0, c * v.x - s * v.z)
+}
+
+/// Span direction (0, cos a, −sin a) in B and its derivative (0, −sin a, −cos a).
+#[inline]
+fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let (s, c) = angle.sin_cos();
+    (Vector3::new(0.0, c, -s), Vector3::new(0.0, -s, -c))
+}
+
+impl WingBody {
+    /// Builds the model from validated parameters.
+    pub fn new(params: Params) -> Self {
+        let mut stations = [0.0; MAX_SEGMENTS];
+        for (i, r) in stations.iter_mut().enumerate().take(params.segments) {
+            *r = params.station(i);
+        }
+        Self {
+            element: ElementConstants::new(&params),
+            stations,
+            wrist: 0.5 * params.semispan(),
+            armwing: params.armwing_segments(),
+            params,
+        }
+    }
+
+    /// The parameters this model was built from.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
+    /// if `segments` is given, the load on each blade element of the left wing.
+    pub fn terms(
+        &self,
+        body: &BodyState,
+        pose: &WingPose,
+        mut segments: Option<&mut [SegmentLoad]>,
+    ) -> Terms {
+        let p = &self.params;
+        let n = p.segments;
+        let (sb, cb) = body.pitch.sin_cos();
+        let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
+        let (span_arm, dspan_arm) = span_direction(pose.flap);
+        let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
+        let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
+        let w = body.pitch_rate;
+        let flap_rate = pose.flap_rate;
+
+        let mut mass = Matrix4::zeros();
+        mass[(0, 0)] = p.body_mass();
+        mass[(1, 1)] = p.body_mass();
+        mass[(2, 2)] = p.body_pitch_inertia;
+        let mut bias = Vector4::new(0.0, p.body_mass() * p.gravity, 0.0, 0.0);
+        let mut aero = Vector4::zeros();
+        let mut fold_moment = 0.0;
+
+        // Segment pitch θ_i = θ_r + i δ: sines and cosines by the angle-addition recurrence.
+        let step = if n > 1 {
+            pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
+        } else {
+            0.0
+        };
+        let (sin_step, cos_step) = step.sin_cos();
+        let (mut sin_t, mut cos_t) = pose.pitch.sin_cos();
+
+        // Both wings: twice the left wing's X, Z, θ and φ parts.
+        let mw = 2.0 * p.point_mass();
+        let g = p.gravity;
+        for i in 0..n {
+            let r = self.stations[i];
+            let hand = i >= self.armwing;
+            // Position in B and its partial derivatives with respect to φ and σ.
+            let (span, pos_b, dpos_dflap, dpos_dfold) = if hand {
+                let out = r - self.wrist;
+                (
+                    span_hand,
+                    shoulder + span_arm * self.wrist + span_hand * out,
+                    dspan_arm * self.wrist + dspan_hand * out,
+                    dspan_hand * out,
+                )
+            } else {
+                (
+                    span_arm,
+                    shoulder + span_arm * r,
+                    dspan_arm * r,
+                    Vector3::zeros(),
+                )
+            };
+            // Jacobian columns in G.
+            let col_pitch = rotate_rate(sb, cb, &pos_b);
+            let col_flap = rotate(sb, cb, &dpos_dflap);
+            let col_fold = rotate(sb, cb, &dpos_dfold);
+            let velocity = body_velocity
+                + col_pitch * w
+                + col_flap * flap_rate
+                + col_fold * pose.fold_rate;
+
+            // Element frame: ĉ0 = x̂_B, n̂0 = x̂ × ŝ, pitched by θ_i about ŝ.
+            let normal0 = Vector3::new(0.0, -span.z, span.y);
+            let chord_b = Vector3::new(cos_t, 0.0, 0.0) + normal0 * sin_t;
+            let normal_b = normal0 * cos_t - Vector3::new(sin_t, 0.0, 0.0);
+            let frame = ElementFrame {
+                span: rotate(sb, cb, &span),
+                chord: rotate(sb, cb, &chord_b),
+                normal: rotate(sb, cb, &normal_b),
+            };
+            let load = self.element.force(&velocity, &frame);
+            let f = load.force;
+            aero[0] += 2.0 * f.x;
+            aero[1] += 2.0 * f.z;
+            aero[2] += 2.0 * f.dot(&col_pitch);
+            aero[3] += 2.0 * f.dot(&col_flap);
+            fold_moment += 2.0 * f.dot(&col_fold);
+            if let Some(out) = segments.as_deref_mut() {
+                out[i] = SegmentLoad {
+                    force: f,
+                    alpha: load.alpha(),
+                    position: rotate(sb, cb, &pos_b),
+                };
+            }
+
+            if !hand {
+                // Armwing point mass: J = [x̂, ẑ, R'r, R ∂r/∂φ]; J̇q̇ from R'' = −R (xz) and ŝ'' = −ŝ.
+                let cols = [
+                    Vector3::new(1.0, 0.0, 0.0),
+                    Vector3::new(0.0, 0.0, 1.0),
+                    col_pitch,
+                    col_flap,
+                ];
+                for a in 0..4 {
+                    for b in a..4 {
+                        let d = mw * cols[a].dot(&cols[b]);
+                        mass[(a, b)] += d;
+                        if a != b {
+                            mass[(b, a)] += d;
+                        }
+                    }
+                }
+                let pos_g_xz = rotate(sb, cb, &pos_b);
+                let accel_bias = Vector3::new(-pos_g_xz.x, 0.0, -pos_g_xz.z) * (w * w)
+                    + rotate_rate(sb, cb, &dpos_dflap) * (2.0 * w * flap_rate)
+                    - rotate(sb, cb, &(span_arm * r)) * (flap_rate * flap_rate);
+                for a in 0..4 {
+                    bias[a] += mw * (cols[a].dot(&accel_bias) + g * cols[a].z);
+                }
+            }
+            // Next segment's pitch.
+            let s_next = sin_t * cos_step + cos_t * sin_step;
+            cos_t = cos_t * cos_step - sin_t * sin_step;
+            sin_t = s_next;
+        }
+        if p.body_drag_area > 0.0 {
+            let speed = body_velocity.norm();
+            let k = 0.5 * p.air_density * p.body_drag_area * speed;
+            aero[0] -= k * body.vx;
+            aero[1] -= k * body.vz;
+        }
+        Terms {
+            mass,
+            bias,
+            aero,
+            velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
+            fold_moment,
+            fold_rate: pose.fold_rate,
+        }
+    }
+
+    /// Free flight: solves (9) for the body accelerations and the joint torque.
+    pub fn free_flight(&self, body: &BodyState, pose: &WingPose) -> FreeFlight {
+        let t = self.terms(body, pose, None);
+        Self::solve_free(&t, pose.flap_accel)
+    }
+
+    /// Free-flight solution from precomputed terms and the prescribed φ̈.
+    pub fn solve_free(t: &Terms, flap_accel: f64) -> FreeFlight {
+        let d = &t.mass;
+        let d_bb = d.fixed_view::<3, 3>(0, 0).into_owned();
+        let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();
+        let rhs: Vector3<f64> = t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
+        let body_accel = solve3(&d_bb, &rhs);
+        let flap_torque =
+            d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
+        let power = flap_torque * t.velocity[3];
+        FreeFlight {
+            body_accel,
+            flap_torque,
+            power,
+            aero_power: t.aero.dot(&t.velocity),
+            fold_power: -t.fold_moment * t.fold_rate,
+            aero_force: Vector2::new(t.aero[0], t.aero[1]),
+        }
+    }
+
+    /// Clamped body: the body moves at the fixed velocity in `body` (a wind tunnel at
+    /// speed `body.vx`, mount pitch `body.pitch`) with no acceleration; returns the
+    /// balance loads, the joint torque and the power.
+    pub fn clamped(&self, body: &BodyState, pose: &WingPose) -> ClampedLoads {
+        let t = self.terms(body, pose, None);
+        Self::solve_clamped(&self.params, &t, pose.flap_accel)
+    }
+
+    /// Clamped-body solution from precomputed terms and the prescribed φ̈.
+    pub fn solve_clamped(params: &Params, t: &Terms, flap_accel: f64) -> ClampedLoads {
+        let d = &t.mass;
+        // Constraint force the balance applies: Q_b = D_bw φ̈ + (Cq̇ + g)_b − f_aero,b.
+        // The robot pushes on the balance with −Q_b; tare the static weight m g.
+        let on_balance = |k: usize| t.aero[k] - t.bias[k] - d[(k, 3)] * flap_accel;
+        let flap_torque = d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
+        ClampedLoads {
+            aero_force: Vector2::new(t.aero[0], t.aero[1]),
+            balance_force: Vector2::new(on_balance(0), on_balance(1) + params.weight()),
+            balance_pitch_moment: on_balance(2),
+            flap_torque,
+            power: flap_torque * t.velocity[3],
+            fold_power: -t.fold_moment * t.fold_rate,
+        }
+    }
+
+    /// Linear momentum [p_X, p_Z] of body and wings, kg m/s: the X and Z rows of D q̇.
+    pub fn linear_momentum(&self, body: &BodyState, pose: &WingPose) -> Vector2<f64> {
+        let t = self.terms(body, pose, None);
+        let m = t.mass * t.velocity;
+        Vector2::new(m[0], m[1])
+    }
+
+    /// Kinetic plus potential energy ½q̇ᵀDq̇ + Σ m g z of body and wings, J.
+    pub fn energy(&self, body: &BodyState, pose: &WingPose) -> f64 {
+        let p = &self.params;
+        let t = self.terms(body, pose, None);
+        let kinetic = 0.5 * t.velocity.dot(&(t.mass * t.velocity));
+        let (sb, cb) = body.pitch.sin_cos();
+        let (span_arm, _) = span_direction(pose.flap);
+        let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
+        let wing_height: f64 = (0..self.armwing)
+            .map(|i| rotate(sb, cb, &(shoulder + span_arm * self.stations[i])).z)
+            .sum();
+        let potential =
+            p.gravity * (p.total_mass * body.z + 2.0 * p.point_mass() * wing_height);
+        kinetic + potential
+    }
+}
+
+/// Solves the symmetric positive-definite 3×3 system A x = b (Cholesky, LU as fallback).
+fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    match a.cholesky() {
+        Some(ch) => ch.solve(b),
+        None => a
+            .lu()
+            .solve(b)
+            .unwrap_or_else(|| Vector3::repeat(f64::NAN)),
+    }
+}

@@ -1,0 +1,148 @@
+//! Time integration of the free body: classical fixed-step fourth-order Runge–Kutta.
+//!
+//! Why RK4 with a fixed step: the right-hand side is smooth (the blade-element force is a
+//! polynomial in the velocities divided by |w⊥|) and periodic, so a fixed step resolves it
+//! uniformly; a fixed number of steps per wingbeat makes the discrete wingbeat map a smooth
+//! function of the frequency, which the trim's Newton solves and finite-difference
+//! Jacobians need (an adaptive step would switch step counts and make it non-smooth); and
+//! the FMU must land exactly on every communication point with sub-steps no larger than
+//! its step parameter. The error is O(h⁴): with the default 240 steps per wingbeat the
+//! trimmed f_min moves by ≈1e-9 relative when the step is halved (see the trim tests).
+
+use std::f64::consts::TAU;
+
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::{BodyState, WingBody};
+use crate::kinematics::{WingCommand, WingPose};
+
+/// Integrated state of a free-flight simulation: the body, the wingbeat phase ψ and the
+/// running integrals of P⁺ = max(P_tot, 0) and of the fold-hinge power.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct FlightState {
+    /// Body state [X, Z, θ, Ẋ, Ż, θ̇].
+    pub body: BodyState,
+    /// Wingbeat phase ψ, rad (ψ̇ = 2πf).
+    pub phase: f64,
+    /// ∫ P⁺ dt since the start, J.
+    pub positive_work: f64,
+}
+
+/// Number of integrated scalars in a [`FlightState`].
+pub const STATE_LEN: usize = 8;
+
+impl FlightState {
+    /// The state as an array [X, Z, θ, Ẋ, Ż, θ̇, ψ, ∫P⁺dt].
+    pub fn to_array(&self) -> [f64; STATE_LEN] {
+        let b = self.body.to_array();
+        [b[0], b[1], b[2], b[3], b[4], b[5], self.phase, self.positive_work]
+    }
+    /// The state from an array [X, Z, θ, Ẋ, Ż, θ̇, ψ, ∫P⁺dt].
+    pub fn from_array(a: [f64; STATE_LEN]) -> Self {
+        Self {
+            body: BodyState::from_array([a[0], a[1], a[2], a[3], a[4], a[5]]),
+            phase: a[6],
+            positive_work: a[7],
+        }
+    }
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+    }
+}
+
+impl WingBody {
+    /// Time derivative of the flight state under command `cmd` (its frequency sets ψ̇).
+    pub fn derivative(&self, cmd: &WingCommand, state: &FlightState) -> [f64; STATE_LEN] {
+        let phase_rate = TAU * cmd.frequency_hz;
+        let pose = WingPose::at_phase(self.params(), cmd, state.phase, phase_rate);
+        let ff = self.free_flight(&state.body, &pose);
+        let b = &state.body;
+        [
+            b.vx,
+            b.vz,
+            b.pitch_rate,
+            ff.body_accel[0],
+            ff.body_accel[1],
+            ff.body_accel[2],
+            phase_rate,
+            ff.power.max(0.0),
+        ]
+    }
+
+    /// One classical RK4 step of length `h` (s).
+    pub fn rk4_step(&self, cmd: &WingCommand, state: &FlightState, h: f64) -> FlightState {
+        let y0 = state.to_array();
+        let add = |k: &[f64; STATE_LEN], a: f64| {
+            let mut y = y0;
+            for (yi, ki) in y.iter_mut().zip(k) {
+                *yi += a * ki;
+            }
+            FlightState::from_array(y)
+        };
+        let k1 = self.derivative(cmd, state);
+        let k2 = self.derivative(cmd, &add(&k1, 0.5 * h));
+        let k3 = self.derivative(cmd, &add(&k2, 0.5 * h));
+        let k4 = self.derivative(cmd, &add(&k3, h));
+        let mut y = y0;
+        for i in 0..STATE_LEN {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        FlightState::from_array(y)
+    }
+
+    /// Integrates `steps` equal RK4 steps of length `h` (s).
+    pub fn integrate_steps(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        h: f64,
+        steps: usize,
+    ) -> FlightState {
+        let mut s = *state;
+        for _ in 0..steps {
+            s = self.rk4_step(cmd, &s, h);
+        }
+        s
+    }
+
+    /// Advances by `duration` (s) in the fewest equal RK4 sub-steps no longer than
+    /// `max_step` (s), landing exactly on the end time. This is what the FMU's DoStep runs.
+    pub fn advance(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        duration: f64,
+        max_step: f64,
+    ) -> FlightState {
+        let steps = substeps(duration, max_step);
+        if steps == 0 {
+            return *state;
+        }
+        self.integrate_steps(cmd, state, duration / steps as f64, steps)
+    }
+}
+
+/// The fewest equal sub-steps no longer than `max_step` that cover `duration` (0 for none).
+pub fn substeps(duration: f64, max_step: f64) -> usize {
+    if duration <= 0.0 {
+        return 0;
+    }
+    // A relative tolerance keeps 1e-3/1e-4 from becoming 11 steps through rounding.
+    let ratio = duration / max_step;
+    let n = (ratio * (1.0 - 1e-12)).ceil();
+    n.max(1.0) as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn substeps_land_on_the_end() {
+        assert_eq!(substeps(1e-3, 1e-4), 10);
+        assert_eq!(substeps(1e-3, 3e-4), 4);
+        assert_eq!(substeps(0.0, 1e-4), 0);
+        assert_eq!(substeps(1e-5, 1e-4), 1);
+    }
+}

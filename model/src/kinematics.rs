@@ -1,0 +1,200 @@
+//! Prescribed wing kinematics (MODEL.md §3, the paper's (1)–(4)): root flapping,
+//! root pitching, linear twist and handwing fold as functions of the wingbeat phase ψ.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+use crate::params::Params;
+
+/// The commanded wing motion: what the trim solves for and what a controller sets.
+/// Angles in rad, frequency in Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WingCommand {
+    /// Flapping frequency f, Hz (ψ̇ = 2πf).
+    pub frequency_hz: f64,
+    /// Pitch phase Θ_p in θ_r = −Θ_r sin(ψ + Θ_p) + Θ_o, rad.
+    pub pitch_phase: f64,
+    /// Pitch offset Θ_o, rad.
+    pub pitch_offset: f64,
+    /// Twist ratio ξ = tip/root pitch (1 = flat wing), dimensionless.
+    pub twist_ratio: f64,
+    /// Fold amplitude Σ, rad: σ = ½Σ(1 − sin ψ).
+    pub fold_amplitude: f64,
+}
+
+impl WingCommand {
+    /// Largest flapping frequency the model accepts, Hz.
+    pub const MAX_FREQUENCY_HZ: f64 = 100.0;
+
+    /// Checks that every field is finite and in range (f ≥ 0, ξ ≥ 0, 0 ≤ Σ ≤ π).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let f = self.frequency_hz;
+        if !(f.is_finite() && (0.0..=Self::MAX_FREQUENCY_HZ).contains(&f)) {
+            return Err(ModelError::invalid(
+                "frequency_hz",
+                f,
+                "a finite frequency from 0 to 100 Hz",
+            ));
+        }
+        if !self.pitch_phase.is_finite() {
+            return Err(ModelError::invalid(
+                "pitch_phase",
+                self.pitch_phase,
+                "a finite angle",
+            ));
+        }
+        if !(self.pitch_offset.is_finite()
+            && self.pitch_offset.abs() <= std::f64::consts::FRAC_PI_2)
+        {
+            return Err(ModelError::invalid(
+                "pitch_offset",
+                self.pitch_offset,
+                "a finite angle within ±π/2 rad (±90°)",
+            ));
+        }
+        validate_twist(self.twist_ratio)?;
+        validate_fold(self.fold_amplitude)?;
+        Ok(())
+    }
+}
+
+/// Checks a twist ratio ξ: finite and ≥ 0.
+pub fn validate_twist(twist_ratio: f64) -> Result<(), ModelError> {
+    if !(twist_ratio.is_finite() && twist_ratio >= 0.0) {
+        return Err(ModelError::invalid(
+            "twist_ratio",
+            twist_ratio,
+            "a finite ratio ≥ 0 (1 = untwisted)",
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a fold amplitude Σ: finite and within 0…π rad (0…180°).
+pub fn validate_fold(fold_amplitude: f64) -> Result<(), ModelError> {
+    if !(fold_amplitude.is_finite() && (0.0..=std::f64::consts::PI).contains(&fold_amplitude)) {
+        return Err(ModelError::invalid(
+            "fold_amplitude",
+            fold_amplitude,
+            "an angle from 0 to π rad (0 to 180°)",
+        ));
+    }
+    Ok(())
+}
+
+/// The wing's configuration and rates at one instant (left wing; the right one mirrors it).
+/// Angles in rad, rates in rad/s, accelerations in rad/s².
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct WingPose {
+    /// Root flapping angle φ_r, rad (positive = wing down).
+    pub flap: f64,
+    /// φ̇_r, rad/s.
+    pub flap_rate: f64,
+    /// φ̈_r, rad/s².
+    pub flap_accel: f64,
+    /// Root pitch angle θ_r, rad (positive = leading edge up).
+    pub pitch: f64,
+    /// θ̇_r, rad/s.
+    pub pitch_rate: f64,
+    /// Fold angle σ of the handwing relative to the armwing, rad.
+    pub fold: f64,
+    /// σ̇, rad/s.
+    pub fold_rate: f64,
+    /// Twist ratio ξ (tip/root pitch).
+    pub twist_ratio: f64,
+}
+
+impl WingPose {
+    /// The pose at wingbeat phase `phase` (ψ, rad) moving at `phase_rate` (ψ̇, rad/s),
+    /// with ψ̈ = 0, from the prescribed kinematics (1)–(4).
+    pub fn at_phase(params: &Params, cmd: &WingCommand, phase: f64, phase_rate: f64) -> Self {
+        let (sin_psi, cos_psi) = phase.sin_cos();
+        let (sin_p, cos_p) = (phase + cmd.pitch_phase).sin_cos();
+        let flap_amp = params.flap_amplitude;
+        let pitch_amp = params.pitch_amplitude;
+        let half_fold = 0.5 * cmd.fold_amplitude;
+        Self {
+            flap: -flap_amp * cos_psi,
+            flap_rate: flap_amp * sin_psi * phase_rate,
+            flap_accel: flap_amp * cos_psi * phase_rate * phase_rate,
+            pitch: -pitch_amp * sin_p + cmd.pitch_offset,
+            pitch_rate: -pitch_amp * cos_p * phase_rate,
+            fold: half_fold - half_fold * sin_psi,
+            fold_rate: -half_fold * cos_psi * phase_rate,
+            twist_ratio: cmd.twist_ratio,
+        }
+    }
+
+    /// Pitch factor of segment `i` (0-based) in the linear twist (3):
+    /// θ_i = θ_r (i/(N−1)(ξ − 1) + 1).
+    pub fn twist_factor(&self, i: usize, segments: usize) -> f64 {
+        (i as f64) / ((segments - 1) as f64) * (self.twist_ratio - 1.0) + 1.0
+    }
+
+    /// Pitch θ_i of segment `i` (0-based), rad.
+    pub fn segment_pitch(&self, i: usize, segments: usize) -> f64 {
+        self.pitch * self.twist_factor(i, segments)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn cmd(fold_deg: f64) -> WingCommand {
+        WingCommand {
+            frequency_hz: 5.0,
+            pitch_phase: 0.3,
+            pitch_offset: 0.1,
+            twist_ratio: 2.0,
+            fold_amplitude: fold_deg.to_radians(),
+        }
+    }
+
+    #[test]
+    fn fold_is_half_at_top_and_full_at_mid_upstroke() {
+        let p = Params::default();
+        let c = cmd(60.0);
+        let top = WingPose::at_phase(&p, &c, 0.0, 2.0 * PI * 5.0);
+        assert!((top.fold - 0.5 * c.fold_amplitude).abs() < 1e-15);
+        let mid_down = WingPose::at_phase(&p, &c, 0.5 * PI, 2.0 * PI * 5.0);
+        assert!(mid_down.fold.abs() < 1e-15);
+        let mid_up = WingPose::at_phase(&p, &c, 1.5 * PI, 2.0 * PI * 5.0);
+        assert!((mid_up.fold - c.fold_amplitude).abs() < 1e-15);
+    }
+
+    #[test]
+    fn top_of_stroke_is_wing_up_and_downstroke_moves_down() {
+        let p = Params::default();
+        let top = WingPose::at_phase(&p, &cmd(0.0), 0.0, 10.0);
+        assert!((top.flap + p.flap_amplitude).abs() < 1e-15);
+        let mid = WingPose::at_phase(&p, &cmd(0.0), 0.5 * PI, 10.0);
+        assert!(mid.flap_rate > 0.0, "downstroke: φ grows (wing moves ventrally)");
+    }
+
+    #[test]
+    fn twist_scales_the_whole_root_pitch() {
+        let p = Params::default();
+        let pose = WingPose::at_phase(&p, &cmd(0.0), 1.0, 10.0);
+        assert!((pose.segment_pitch(0, 10) - pose.pitch).abs() < 1e-15);
+        assert!((pose.segment_pitch(9, 10) - 2.0 * pose.pitch).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rates_are_derivatives_of_angles() {
+        let p = Params::default();
+        let c = cmd(45.0);
+        let rate = 2.0 * PI * c.frequency_hz;
+        let h = 1e-6;
+        for &psi in &[0.1, 1.0, 2.5, 4.0] {
+            let a = WingPose::at_phase(&p, &c, psi - h * rate, rate);
+            let b = WingPose::at_phase(&p, &c, psi + h * rate, rate);
+            let m = WingPose::at_phase(&p, &c, psi, rate);
+            assert!(((b.flap - a.flap) / (2.0 * h) - m.flap_rate).abs() < 1e-5);
+            assert!(((b.flap_rate - a.flap_rate) / (2.0 * h) - m.flap_accel).abs() < 1e-3);
+            assert!(((b.pitch - a.pitch) / (2.0 * h) - m.pitch_rate).abs() < 1e-5);
+            assert!(((b.fold - a.fold) / (2.0 * h) - m.fold_rate).abs() < 1e-5);
+        }
+    }
+}

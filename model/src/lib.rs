@@ -1,0 +1,31 @@
+//! # batwing-model
+//!
+//! The wing–body model of a bat-scale flapping-wing robot with wing twist and fold, as
+//! stated in the project's MODEL.md: prescribed flapping, pitching, linear twist and
+//! handwing fold ([`kinematics`]); quasi-steady blade elements ([`aero`]); the Lagrangian
+//! equations of motion of the free body ([`dynamics`]) integrated by RK4 ([`integrate`]);
+//! periodic steady flight by multiple shooting and the minimum-frequency trim ([`trim`]);
+//! power and cost of transport ([`power`]); one wingbeat's time series ([`cycle`]); the
+//! clamped-body wind-tunnel mode ([`clamped`]); and sweeps over twist and fold ([`sweep`]).
+//!
+//! SI units throughout: m, s, kg, rad, N, W.
+
+pub mod aero;
+//pub mod clamped;
+//pub mod cycle;
+pub mod dynamics;
+pub mod error;
+//pub mod findings;
+pub mod integrate;
+pub mod kinematics;
+pub mod params;
+//pub mod power;
+//pub mod sweep;
+pub mod trim;
+
+pub use dynamics::{BodyState, WingBody};
+pub use error::ModelError;
+pub use integrate::FlightState;
+pub use kinematics::{WingCommand, WingPose};
+pub use params::Params;
+pub use trim::{trim, TrimCase, TrimResult};

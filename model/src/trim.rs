@@ -1,0 +1,695 @@
+//! Steady periodic flight (MODEL.md §6, the paper's (10)) and the minimum-frequency trim.
+//!
+//! **Periodic orbit at fixed pitch phase.** For a given Θ_p the six conditions of (10) fix
+//! the six unknowns Ẋ(0), Ż(0), θ_b(0), θ̇_b(0), Θ_o and f. They are solved by multiple
+//! shooting: the wingbeat is cut into M intervals; the unknowns are the reduced body
+//! state r_j = (θ_b, Ẋ, Ż, θ̇_b) at every node plus Θ_o and f (X and Z do not enter the
+//! dynamics, so only their increments matter); the equations are continuity
+//! Φ_j(r_j) = r_{j+1} (with r_M = r_0, which is periodicity) and the mean velocities
+//! ΣΔX_j / T = U_x, ΣΔZ_j / T = U_z. Damped Newton with a forward-difference Jacobian of
+//! each interval map; the unstable body-pitch mode only grows over T/M, not over T.
+//!
+//! **Minimum frequency.** The periodic orbits form a one-parameter family, parametrised
+//! here by Θ_p. Along it f(Θ_p) is smooth and the minimum is where df/dΘ_p = 0; the
+//! implicit-function theorem gives df/dΘ_p from the same Jacobian (one more column), and
+//! a safeguarded secant iteration on df/dΘ_p = 0 (warm-started Newton solves with a
+//! first-order predictor) finds it. The family has several branches far apart in Θ_p,
+//! so the trim runs from a documented set of starts ([`default_starts`]) plus any warm
+//! starts, keeps the lowest converged f and reports the branch, the residual, how many
+//! starts converged and why it stopped.
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::{BodyState, WingBody};
+use crate::error::ModelError;
+use crate::integrate::FlightState;
+use crate::kinematics::{validate_fold, validate_twist, WingCommand};
+use crate::params::Params;
+
+/// One flight condition to trim: commanded mean velocities, twist and fold.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrimCase {
+    /// Mean forward speed U_x, m/s (> 0).
+    pub speed: f64,
+    /// Mean climb rate U_z, m/s (0 for level flight).
+    pub climb_rate: f64,
+    /// Twist ratio ξ.
+    pub twist_ratio: f64,
+    /// Fold amplitude Σ, rad.
+    pub fold_amplitude: f64,
+}
+
+impl TrimCase {
+    /// Level flight at `speed` (m/s) with twist ratio `twist_ratio` and fold `fold_amplitude` (rad).
+    pub fn level(speed: f64, twist_ratio: f64, fold_amplitude: f64) -> Self {
+        Self {
+            speed,
+            climb_rate: 0.0,
+            twist_ratio,
+            fold_amplitude,
+        }
+    }
+
+    /// Checks the case: speed finite and > 0 (at most 40 m/s), climb finite, ξ and Σ in range.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if !(self.speed.is_finite() && self.speed > 0.0 && self.speed <= 40.0) {
+            return Err(ModelError::invalid(
+                "speed",
+                self.speed,
+                "a finite forward speed > 0 and ≤ 40 m/s",
+            ));
+        }
+        if !(self.climb_rate.is_finite() && self.climb_rate.abs() <= self.speed) {
+            return Err(ModelError::invalid(
+                "climb_rate",
+                self.climb_rate,
+                "finite and no larger in size than the speed",
+            ));
+        }
+        validate_twist(self.twist_ratio)?;
+        validate_fold(self.fold_amplitude)
+    }
+}
+
+/// A starting guess for the trim.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrimStart {
+    /// Pitch phase Θ_p, rad.
+    pub pitch_phase: f64,
+    /// Pitch offset Θ_o, rad.
+    pub pitch_offset: f64,
+    /// Flapping frequency f, Hz.
+    pub frequency_hz: f64,
+    /// Initial body pitch θ_b(0), rad.
+    pub body_pitch: f64,
+}
+
+/// A periodic orbit: the command and the body state at every shooting node.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Orbit {
+    /// The wing command (f, Θ_p, Θ_o, ξ, Σ) of the orbit.
+    pub command: WingCommand,
+    /// Reduced body state (θ_b, Ẋ, Ż, θ̇_b) at the M shooting nodes, node 0 at ψ = 0.
+    pub nodes: Vec<[f64; 4]>,
+    /// Largest absolute residual of the periodicity, continuity and mean-velocity
+    /// equations (rad, m/s, rad/s).
+    pub residual: f64,
+    /// df/dΘ_p along the family at this orbit, Hz/rad.
+    pub frequency_slope: f64,
+}
+
+impl Orbit {
+    /// Body state at ψ = 0 with X = Z = 0.
+    pub fn initial_body(&self) -> BodyState {
+        let r = self.nodes[0];
+        BodyState {
+            x: 0.0,
+            z: 0.0,
+            pitch: r[0],
+            vx: r[1],
+            vz: r[2],
+            pitch_rate: r[3],
+        }
+    }
+    /// Flight state at ψ = 0 with X = Z = 0 and no work done yet.
+    pub fn initial_state(&self) -> FlightState {
+        FlightState {
+            body: self.initial_body(),
+            phase: 0.0,
+            positive_work: 0.0,
+        }
+    }
+}
+
+/// Why the trim stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// df/dΘ_p = 0 was met: the step in Θ_p fell below tolerance at a converged orbit.
+    MinimumFound,
+    /// The best branch's minimisation ran out of iterations; the best orbit so far is kept.
+    IterationLimit,
+    /// No start gave a converged periodic orbit.
+    NoStartConverged,
+}
+
+impl StopReason {
+    /// A short human-readable description.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            StopReason::MinimumFound => "minimum frequency found (df/dΘp = 0 at a converged orbit)",
+            StopReason::IterationLimit => "iteration limit of the frequency minimisation",
+            StopReason::NoStartConverged => "no start converged to a periodic orbit",
+        }
+    }
+}
+
+/// The result of a trim: the minimum-frequency periodic orbit and how it was found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrimResult {
+    /// The case that was trimmed.
+    pub case: TrimCase,
+    /// True when a periodic orbit with residual ≤ tolerance was found at df/dΘ_p = 0.
+    pub converged: bool,
+    /// The best orbit found (None when no start converged).
+    pub orbit: Option<Orbit>,
+    /// Number of starts tried.
+    pub starts: usize,
+    /// Number of starts whose first periodic solve converged.
+    pub starts_converged: usize,
+    /// Number of distinct local minima (branches) found.
+    pub branches: usize,
+    /// Why the search stopped.
+    pub stop_reason: StopReason,
+}
+
+impl TrimResult {
+    /// The trimmed command, when an orbit was found.
+    pub fn command(&self) -> Option<WingCommand> {
+        self.orbit.as_ref().map(|o| o.command)
+    }
+}
+
+/// Tuning of the trim's solvers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrimOptions {
+    /// Residual (max norm) at which a periodic solve counts as converged.
+    pub tolerance: f64,
+    /// Newton iterations allowed for a cold periodic solve.
+    pub max_newton: usize,
+    /// Secant iterations allowed in the minimisation over Θ_p.
+    pub max_secant: usize,
+    /// Stop when the step in Θ_p is smaller than this, rad.
+    pub phase_tolerance: f64,
+    /// Starting guesses; warm starts are added in front by [`trim_with`].
+    pub starts: Vec<TrimStart>,
+    /// Run the starts in parallel with rayon.
+    pub parallel: bool,
+}
+
+impl Default for TrimOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-11,
+            max_newton: 40,
+            max_secant: 30,
+            phase_tolerance: 1e-7,
+            starts: default_starts(),
+            parallel: true,
+        }
+    }
+}
+
+/// The documented start set: Θ_p at every 60° from 0 to 300°, Θ_o = 10°, f = 6 Hz,
+/// θ_b(0) = 0. Six pitch phases cover the branches, which lie far apart in Θ_p.
+pub fn default_starts() -> Vec<TrimStart> {
+    (0..6)
+        .map(|k| TrimStart {
+            pitch_phase: (60.0 * k as f64).to_radians(),
+            pitch_offset: 10f64.to_radians(),
+            frequency_hz: 6.0,
+            body_pitch: 0.0,
+        })
+        .collect()
+}
+
+/// Lowest and highest flapping frequencies the solver may visit, Hz.
+const FREQUENCY_RANGE: (f64, f64) = (0.3, 60.0);
+
+/// The multiple-shooting problem of one trim case.
+struct Shooting<'a> {
+    model: &'a WingBody,
+    case: TrimCase,
+    intervals: usize,
+    steps_per_interval: usize,
+}
+
+/// Unknowns of the periodic solve: nodes (4 each), then Θ_o, then f.
+fn unknowns(orbit_nodes: &[[f64; 4]], offset: f64, frequency: f64) -> DVector<f64> {
+    let m = orbit_nodes.len();
+    let mut y = DVector::zeros(4 * m + 2);
+    for (j, r) in orbit_nodes.iter().enumerate() {
+        for k in 0..4 {
+            y[4 * j + k] = r[k];
+        }
+    }
+    y[4 * m] = offset;
+    y[4 * m + 1] = frequency;
+    y
+}
+
+impl<'a> Shooting<'a> {
+    fn new(model: &'a WingBody, case: TrimCase) -> Self {
+        let p = model.params();
+        Self {
+            model,
+            case,
+            intervals: p.shooting_intervals,
+            steps_per_interval: p.steps_per_wingbeat / p.shooting_intervals,
+        }
+    }
+
+    fn command(&self, phase: f64, offset: f64, frequency: f64) -> WingCommand {
+        WingCommand {
+            frequency_hz: frequency,
+            pitch_phase: phase,
+            pitch_offset: offset,
+            twist_ratio: self.case.twist_ratio,
+            fold_amplitude: self.case.fold_amplitude,
+        }
+    }
+
+    /// Integrates interval `j` from reduced state `r`: returns the end state (θ, Ẋ, Ż, θ̇)
+    /// and the increments ΔX, ΔZ.
+    fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
+        let steps = self.steps_per_interval;
+        let h = 1.0 / (cmd.frequency_hz * (steps * self.intervals) as f64);
+        let start = FlightState {
+            body: BodyState {
+                x: 0.0,
+                z: 0.0,
+                pitch: r[0],
+                vx: r[1],
+                vz: r[2],
+                pitch_rate: r[3],
+            },
+            phase: TAU * j as f64 / self.intervals as f64,
+            positive_work: 0.0,
+        };
+        let end = self.model.integrate_steps(cmd, &start, h, steps).body;
+        [end.pitch, end.vx, end.vz, end.pitch_rate, end.x, end.z]
+    }
+
+    fn node(y: &DVector<f64>, j: usize) -> [f64; 4] {
+        [y[4 * j], y[4 * j + 1], y[4 * j + 2], y[4 * j + 3]]
+    }
+
+    /// Residual of the periodic problem at unknowns `y` and pitch phase `phase`.
+    fn residual(&self, y: &DVector<f64>, phase: f64) -> DVector<f64> {
+        let m = self.intervals;
+        let (offset, f) = (y[4 * m], y[4 * m + 1]);
+        let cmd = self.command(phase, offset, f);
+        let mut res = DVector::zeros(4 * m + 2);
+        let (mut dx, mut dz) = (0.0, 0.0);
+        for j in 0..m {
+            let out = self.interval(j, &Self::node(y, j), &cmd);
+            let next = Self::node(y, (j + 1) % m);
+            for k in 0..4 {
+                res[4 * j + k] = out[k] - next[k];
+            }
+            dx += out[4];
+            dz += out[5];
+        }
+        res[4 * m] = dx * f - self.case.speed;
+        res[4 * m + 1] = dz * f - self.case.climb_rate;
+        res
+    }
+
+    /// Residual and its Jacobian with respect to y (square) and to Θ_p (one column).
+    fn linearise(
+        &self,
+        y: &DVector<f64>,
+        phase: f64,
+        with_phase: bool,
+    ) -> (DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        let m = self.intervals;
+        let n = 4 * m + 2;
+        let (offset, f) = (y[4 * m], y[4 * m + 1]);
+        let cmd = self.command(phase, offset, f);
+        let mut res = DVector::zeros(n);
+        let mut jac = DMatrix::zeros(n, n);
+        let mut dphase = DVector::zeros(n);
+        let (mut dx, mut dz) = (0.0, 0.0);
+        // Per-interval columns: 4 node states, Θ_o, f, Θ_p.
+        let eps = 1e-7;
+        for j in 0..m {
+            let r = Self::node(y, j);
+            let base = self.interval(j, &r, &cmd);
+            let next = (j + 1) % m;
+            for k in 0..4 {
+                res[4 * j + k] = base[k] - y[4 * next + k];
+                jac[(4 * j + k, 4 * next + k)] -= 1.0;
+            }
+            dx += base[4];
+            dz += base[5];
+            let mut column = |delta: [f64; 7]| -> [f64; 6] {
+                let mut rr = r;
+                for k in 0..4 {
+                    rr[k] += delta[k];
+                }
+                let c = self.command(phase + delta[6], offset + delta[4], f + delta[5]);
+                let out = self.interval(j, &rr, &c);
+                let scale = delta.iter().fold(0.0f64, |a, d| a.max(d.abs()));
+                let mut d = [0.0; 6];
+                for k in 0..6 {
+                    d[k] = (out[k] - base[k]) / scale;
+                }
+                d
+            };
+            let write = |jac: &mut DMatrix<f64>, col: usize, d: &[f64; 6]| {
+                for k in 0..4 {
+                    jac[(4 * j + k, col)] += d[k];
+                }
+                jac[(4 * m, col)] += d[4] * f;
+                jac[(4 * m + 1, col)] += d[5] * f;
+            };
+            for k in 0..4 {
+                let h = eps * (1.0 + r[k].abs());
+                let mut delta = [0.0; 7];
+                delta[k] = h;
+                let d = column(delta);
+                write(&mut jac, 4 * j + k, &d);
+            }
+            let mut delta = [0.0; 7];
+            delta[4] = eps;
+            let d = column(delta);
+            write(&mut jac, 4 * m, &d);
+            let mut delta = [0.0; 7];
+            delta[5] = eps * f;
+            let d = column(delta);
+            write(&mut jac, 4 * m + 1, &d);
+            if !with_phase {
+                continue;
+            }
+            let mut delta = [0.0; 7];
+            delta[6] = eps;
+            let d = column(delta);
+            for k in 0..4 {
+                dphase[4 * j + k] += d[k];
+            }
+            dphase[4 * m] += d[4] * f;
+            dphase[4 * m + 1] += d[5] * f;
+        }
+        res[4 * m] = dx * f - self.case.speed;
+        res[4 * m + 1] = dz * f - self.case.climb_rate;
+        // ∂(ΣΔX f)/∂f has the extra term ΣΔX.
+        jac[(4 * m, 4 * m + 1)] += dx;
+        jac[(4 * m + 1, 4 * m + 1)] += dz;
+        (res, jac, dphase)
+    }
+
+    fn admissible(&self, y: &DVector<f64>) -> bool {
+        let m = self.intervals;
+        let f = y[4 * m + 1];
+        y.iter().all(|v| v.is_finite())
+            && (FREQUENCY_RANGE.0..=FREQUENCY_RANGE.1).contains(&f)
+            && y[4 * m].abs() < 80f64.to_radians()
+            && (0..m).all(|j| y[4 * j].abs() < PI && y[4 * j + 3].abs() < 1e3)
+    }
+
+    /// Damped Newton on the periodic problem at fixed Θ_p. With `chord` (the factorised
+    /// Jacobian of a nearby orbit) it first runs chord iterations, which cost one residual
+    /// each, and refreshes the Jacobian only when they stop contracting. Returns the
+    /// converged unknowns with a fresh Jacobian, the residual, df/dΘ_p and dy/dΘ_p; None
+    /// if it did not converge.
+    fn solve(
+        &self,
+        mut y: DVector<f64>,
+        phase: f64,
+        tolerance: f64,
+        max_iter: usize,
+        chord: Option<&Lu>,
+    ) -> Option<Solved> {
+        let mut fresh: Option<Lu> = None;
+        let mut use_chord = chord.is_some();
+        let mut res = self.residual(&y, phase);
+        let mut norm = res.amax();
+        let initial = norm;
+        for iter in 0..max_iter {
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm <= tolerance {
+                return self.finish(y, phase, tolerance);
+            }
+            // Fail fast on a cold start that is going nowhere.
+            if iter >= 10 && norm > 1e-3 * initial {
+                return None;
+            }
+            let lu: &Lu = if use_chord {
+                chord.unwrap()
+            } else {
+                if fresh.is_none() {
+                    let (_, jac, _) = self.linearise(&y, phase, false);
+                    fresh = Some(jac.lu());
+                }
+                fresh.as_ref().unwrap()
+            };
+            let step = lu.solve(&(-&res))?;
+            // Backtracking on the max-norm of the residual.
+            let mut lambda = 1.0;
+            let mut accepted = None;
+            while lambda >= 1.0 / 256.0 {
+                let trial = &y + &step * lambda;
+                if self.admissible(&trial) {
+                    let r = self.residual(&trial, phase);
+                    let rn = r.amax();
+                    if rn.is_finite() && rn < (1.0 - 0.25 * lambda) * norm {
+                        accepted = Some((trial, r, rn, lambda));
+                        break;
+                    }
+                }
+                if use_chord {
+                    break; // a chord step that does not help: refresh instead of damping
+                }
+                lambda *= 0.5;
+            }
+            match accepted {
+                Some((trial, r, rn, lambda)) => {
+                    let contraction = rn / norm;
+                    y = trial;
+                    res = r;
+                    norm = rn;
+                    // Refresh the Jacobian when the convergence is slow or damped.
+                    if contraction > 0.2 || lambda < 1.0 {
+                        use_chord = false;
+                        fresh = None;
+                    }
+                }
+                None if use_chord => {
+                    use_chord = false;
+                    fresh = None;
+                }
+                None => return None,
+            }
+        }
+        if norm <= tolerance {
+            return self.finish(y, phase, tolerance);
+        }
+        None
+    }
+
+    /// A fresh linearisation at a converged orbit: residual, Jacobian and df/dΘ_p.
+    fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Solved> {
+        let m = self.intervals;
+        let (res, jac, dphase) = self.linearise(&y, phase, true);
+        let residual = res.amax();
+        if !(residual <= tolerance * 10.0) {
+            return None;
+        }
+        let lu = jac.lu();
+        let sensitivity = lu.solve(&(-dphase))?;
+        Some(Solved {
+            frequency_slope: sensitivity[4 * m + 1],
+            residual,
+            y,
+            sensitivity,
+            lu,
+        })
+    }
+
+    fn orbit(&self, s: &Solved, phase: f64) -> Orbit {
+        let m = self.intervals;
+        Orbit {
+            command: self.command(wrap_phase(phase), s.y[4 * m], s.y[4 * m + 1]),
+            nodes: (0..m).map(|j| Self::node(&s.y, j)).collect(),
+            residual: s.residual,
+            frequency_slope: s.frequency_slope,
+        }
+    }
+
+    /// Safeguarded secant iteration on df/dΘ_p = 0 from a converged orbit.
+    fn minimise(&self, first: Solved, phase: f64, opts: &TrimOptions) -> (Orbit, bool) {
+        let mut a = (phase, first);
+        let warm_iter = 12;
+        let mut step = -a.1.frequency_slope.signum() * 0.15;
+        let mut b: Option<(f64, Solved)> = None;
+        for _ in 0..opts.max_secant {
+            // Propose the next phase.
+            let next_phase = match &b {
+                Some((pb, sb)) => {
+                    let (pa, sa) = (&a.0, &a.1);
+                    let curvature = (sb.frequency_slope - sa.frequency_slope) / (pb - pa);
+                    let raw = if curvature > 0.0 {
+                        -sb.frequency_slope / curvature
+                    } else {
+                        -sb.frequency_slope.signum() * 2.0 * (pb - pa).abs().max(0.05)
+                    };
+                    pb + raw.clamp(-0.5, 0.5)
+                }
+                None => a.0 + step,
+            };
+            let (base_phase, base) = match &b {
+                Some((pb, sb)) => (*pb, sb),
+                None => (a.0, &a.1),
+            };
+            let dp = next_phase - base_phase;
+            if dp.abs() < opts.phase_tolerance {
+                return (self.orbit(base, base_phase), true);
+            }
+            // First-order predictor along the family.
+            let guess = &base.y + &base.sensitivity * dp;
+            match self.solve(guess, next_phase, opts.tolerance, warm_iter, Some(&base.lu)) {
+                Some(s) => {
+                    tracing::trace!(phase = next_phase, f = s.y[4 * self.intervals + 1], slope = s.frequency_slope, "secant");
+                    if let Some(prev) = b.take() {
+                        a = prev;
+                    }
+                    b = Some((next_phase, s));
+                }
+                None => {
+                    tracing::trace!(phase = next_phase, "secant step failed");
+                    // Could not follow the family that far: shrink the step.
+                    step *= 0.3;
+                    if b.is_none() && step.abs() < opts.phase_tolerance {
+                        return (self.orbit(&a.1, a.0), false);
+                    }
+                    if let Some((pb, sb)) = b.take() {
+                        // Restart the secant from the last good orbit with a small step.
+                        a = (pb, sb);
+                    }
+                    step = step.abs().min(0.05) * -a.1.frequency_slope.signum();
+                }
+            }
+        }
+        let (p, s) = b.unwrap_or(a);
+        (self.orbit(&s, p), false)
+    }
+}
+
+type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
+
+struct Solved {
+    lu: Lu,
+    y: DVector<f64>,
+    residual: f64,
+    frequency_slope: f64,
+    sensitivity: DVector<f64>,
+}
+
+/// Wraps a phase into (−π, π].
+pub fn wrap_phase(phase: f64) -> f64 {
+    let mut p = phase.rem_euclid(TAU);
+    if p > PI {
+        p -= TAU;
+    }
+    p
+}
+
+/// Finds the periodic orbit at fixed pitch phase Θ_p = `start.pitch_phase` from a
+/// start guess (the nodes all begin at θ_b(0) and Ẋ = U), without minimising f.
+pub fn periodic_orbit(
+    model: &WingBody,
+    case: &TrimCase,
+    start: &TrimStart,
+    opts: &TrimOptions,
+) -> Result<Option<Orbit>, ModelError> {
+    case.validate()?;
+    let sh = Shooting::new(model, *case);
+    let y0 = initial_unknowns(&sh, start);
+    Ok(sh
+        .solve(y0, start.pitch_phase, opts.tolerance, opts.max_newton, None)
+        .map(|s| sh.orbit(&s, start.pitch_phase)))
+}
+
+fn initial_unknowns(sh: &Shooting<'_>, start: &TrimStart) -> DVector<f64> {
+    let node = [start.body_pitch, sh.case.speed, sh.case.climb_rate, 0.0];
+    unknowns(
+        &vec![node; sh.intervals],
+        start.pitch_offset,
+        start.frequency_hz,
+    )
+}
+
+/// Trims `case` with the default parameters' model and options.
+pub fn trim(params: &Params, case: &TrimCase) -> Result<TrimResult, ModelError> {
+    params.validate()?;
+    trim_with(&WingBody::new(params.clone()), case, &TrimOptions::default(), &[])
+}
+
+/// Trims `case`: multi-start periodic solves, then the minimum of f over Θ_p on every
+/// converged branch; keeps the lowest f. `warm` orbits (from neighbouring cases of a
+/// sweep) are tried first, with their node states as the start.
+pub fn trim_with(
+    model: &WingBody,
+    case: &TrimCase,
+    opts: &TrimOptions,
+    warm: &[Orbit],
+) -> Result<TrimResult, ModelError> {
+    case.validate()?;
+    let sh = Shooting::new(model, *case);
+    let mut guesses: Vec<(f64, DVector<f64>)> = Vec::new();
+    for o in warm {
+        if o.nodes.len() == sh.intervals {
+            guesses.push((
+                o.command.pitch_phase,
+                unknowns(&o.nodes, o.command.pitch_offset, o.command.frequency_hz),
+            ));
+        }
+    }
+    for s in &opts.starts {
+        guesses.push((s.pitch_phase, initial_unknowns(&sh, s)));
+    }
+    let run = |(phase, y0): &(f64, DVector<f64>)| -> Option<(Orbit, bool)> {
+        let first = sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton, None)?;
+        Some(sh.minimise(first, *phase, opts))
+    };
+    let outcomes: Vec<Option<(Orbit, bool)>> = if opts.parallel {
+        guesses.par_iter().map(run).collect()
+    } else {
+        guesses.iter().map(run).collect()
+    };
+    let starts = guesses.len();
+    let found: Vec<(Orbit, bool)> = outcomes.into_iter().flatten().collect();
+    let starts_converged = found.len();
+    // Distinct branches: minima apart in Θ_p (mod 2π) or in f.
+    let mut branches: Vec<&(Orbit, bool)> = Vec::new();
+    for o in &found {
+        let same = branches.iter().any(|b| {
+            wrap_phase(b.0.command.pitch_phase - o.0.command.pitch_phase).abs() < 1e-3
+                && (b.0.command.frequency_hz - o.0.command.frequency_hz).abs()
+                    < 1e-6 * o.0.command.frequency_hz
+        });
+        if !same {
+            branches.push(o);
+        }
+    }
+    let best = found
+        .iter()
+        .filter(|(o, _)| o.residual <= opts.tolerance * 100.0)
+        .min_by(|a, b| {
+            // Prefer minima that met df/dΘp = 0, then the lowest frequency.
+            (!a.1)
+                .cmp(&!b.1)
+                .then(a.0.command.frequency_hz.total_cmp(&b.0.command.frequency_hz))
+        })
+        .cloned();
+    let (orbit, converged, stop_reason) = match best {
+        Some((o, true)) => (Some(o), true, StopReason::MinimumFound),
+        Some((o, false)) => (Some(o), false, StopReason::IterationLimit),
+        None => (None, false, StopReason::NoStartConverged),
+    };
+    Ok(TrimResult {
+        case: *case,
+        converged,
+        orbit,
+        starts,
+        starts_converged,
+        branches: branches.len(),
+        stop_reason,
+    })
+}

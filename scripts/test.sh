@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The whole test suite: installs what is missing, builds, then runs every test of the workspace.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+export BATWING_PYTHON="$PWD/.venv/bin/python"
+cargo build --release --workspace --bins
+cargo test --release --workspace --no-fail-fast
