@@ -11,7 +11,7 @@
 //! SI units throughout: m, s, kg, rad, N, W.
 
 pub mod aero;
-//pub mod clamped;
+pub mod clamped;
 //pub mod cycle;
 pub mod dynamics;
 pub mod error;

@@ -336,7 +336,7 @@ impl<'a> Shooting<'a> {
             }
             dx += base[4];
             dz += base[5];
-            let mut column = |delta: [f64; 7]| -> [f64; 6] {
+            let column = |delta: [f64; 7]| -> [f64; 6] {
                 let mut rr = r;
                 for k in 0..4 {
                     rr[k] += delta[k];
