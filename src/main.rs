@@ -1,7 +1,54 @@
 //! `batwing`: the command line of the BatWing tool set. Thin: it parses arguments and
-//! calls into the crates.
+//! calls into the crates; degrees appear only here, at the edge.
 
-fn main() {
-    eprintln!("batwing: the command line is being assembled");
-    std::process::exit(1);
+mod commands;
+mod common;
+mod plots;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Simulation and test tooling for bat-scale flapping-wing robots with wing twist and fold.
+#[derive(Debug, Parser)]
+#[command(name = "batwing", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Trim one flight condition: the minimum-frequency periodic flight.
+    Trim(commands::trim::TrimArgs),
+    /// Trim a grid of speeds × twists × folds in parallel; CSV and COT maps.
+    Sweep(commands::sweep::SweepArgs),
+    /// One trimmed wingbeat's time series as CSV and plots.
+    Cycle(commands::cycle::CycleArgs),
+    /// The paper's study: maps, time-series plots and a findings report.
+    Paper(commands::paper::PaperArgs),
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Trim(a) => a.run(),
+        Command::Sweep(a) => a.run(),
+        Command::Cycle(a) => a.run(),
+        Command::Paper(a) => a.run(),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("batwing: error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
 }

@@ -12,7 +12,7 @@ fn main() { tracing_subscriber::fmt().with_env_filter(tracing_subscriber::EnvFil
     for s in &opts.starts {
         let t = Instant::now();
         let o = periodic_orbit(&model, &case, s, &opts).unwrap();
-        println!("start {:.0}: {:?} {:?}", s.pitch_phase.to_degrees(), o.map(|o| (o.command.frequency_hz, o.command.pitch_offset.to_degrees(), o.frequency_slope, o.residual)), t.elapsed());
+        println!("start {:.0}: {:?} {:?}", s.pitch_phase.to_degrees(), o.map(|o| (o.command.frequency_hz, o.command.pitch_offset.to_degrees(), o.frequency_tangent, o.residual)), t.elapsed());
     }
     let t = Instant::now();
     let r = trim_with(&model, &case, &opts, &[]).unwrap();

@@ -12,7 +12,7 @@ fn main() {
         for f in [4.0, 8.0, 14.0] {
         let s = TrimStart { pitch_phase: ph.to_radians(), pitch_offset: f64::to_radians(off), frequency_hz: f, body_pitch: 0.0 };
         if let Some(o) = periodic_orbit(&model, &case, &s, &opts).unwrap() {
-            println!("ph {ph:5.0} off0 {off:4.0} f0 {f:4.0} -> f {:8.4} off {:7.3} slope {:9.4} th0 {:7.3}", o.command.frequency_hz, o.command.pitch_offset.to_degrees(), o.frequency_slope, o.nodes[0][0].to_degrees());
+            println!("ph {ph:5.0} off0 {off:4.0} f0 {f:4.0} -> f {:8.4} off {:7.3} slope {:9.4} th0 {:7.3}", o.command.frequency_hz, o.command.pitch_offset.to_degrees(), o.frequency_tangent, o.nodes[0][0].to_degrees());
         }
       }}
     }

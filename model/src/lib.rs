@@ -12,15 +12,15 @@
 
 pub mod aero;
 pub mod clamped;
-//pub mod cycle;
+pub mod cycle;
 pub mod dynamics;
 pub mod error;
-//pub mod findings;
+pub mod findings;
 pub mod integrate;
 pub mod kinematics;
 pub mod params;
-//pub mod power;
-//pub mod sweep;
+pub mod power;
+pub mod sweep;
 pub mod trim;
 
 pub use dynamics::{BodyState, WingBody};

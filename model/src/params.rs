@@ -71,7 +71,7 @@ impl Default for Params {
             drag_coefficient_0: 1.135,
             drag_coefficient_2: 1.05,
             body_drag_area: 0.0,
-            steps_per_wingbeat: 240,
+            steps_per_wingbeat: 120,
             shooting_intervals: 4,
         }
     }

@@ -98,8 +98,8 @@ pub struct Orbit {
     /// Largest absolute residual of the periodicity, continuity and mean-velocity
     /// equations (rad, m/s, rad/s).
     pub residual: f64,
-    /// df/dΘ_p along the family at this orbit, Hz/rad.
-    pub frequency_slope: f64,
+    /// f-component of the unit tangent of the family at this orbit (0 at the minimum of f).
+    pub frequency_tangent: f64,
 }
 
 impl Orbit {
@@ -196,7 +196,7 @@ impl Default for TrimOptions {
         Self {
             tolerance: 1e-11,
             max_newton: 40,
-            max_secant: 30,
+            max_secant: 80,
             phase_tolerance: 1e-7,
             starts: default_starts(),
             parallel: true,
@@ -204,14 +204,16 @@ impl Default for TrimOptions {
     }
 }
 
-/// The documented start set: Θ_p at every 60° from 0 to 300°, Θ_o = 10°, f = 6 Hz,
-/// θ_b(0) = 0. Six pitch phases cover the branches, which lie far apart in Θ_p.
+/// The documented start set: six pitch phases Θ_p ∈ {0°, 40°, 90°, 180°, 270°, 315°}
+/// with Θ_o = 10° and θ_b(0) = 0, at f = 14 Hz (8 Hz at 40° and 315°, where the slow
+/// branches of the fast-flight cases lie). The branches lie far apart in Θ_p.
 pub fn default_starts() -> Vec<TrimStart> {
-    (0..6)
-        .map(|k| TrimStart {
-            pitch_phase: (60.0 * k as f64).to_radians(),
+    [(0.0, 14.0), (40.0, 8.0), (90.0, 14.0), (180.0, 14.0), (270.0, 14.0), (315.0, 8.0)]
+        .iter()
+        .map(|&(phase_deg, frequency_hz): &(f64, f64)| TrimStart {
+            pitch_phase: phase_deg.to_radians(),
             pitch_offset: 10f64.to_radians(),
-            frequency_hz: 6.0,
+            frequency_hz,
             body_pitch: 0.0,
         })
         .collect()
@@ -412,10 +414,9 @@ impl<'a> Shooting<'a> {
         phase: f64,
         tolerance: f64,
         max_iter: usize,
-        chord: Option<&Lu>,
-    ) -> Option<Solved> {
+    ) -> Option<Point> {
         let mut fresh: Option<Lu> = None;
-        let mut use_chord = chord.is_some();
+        let mut use_chord = false;
         let mut res = self.residual(&y, phase);
         let mut norm = res.amax();
         let initial = norm;
@@ -430,15 +431,11 @@ impl<'a> Shooting<'a> {
             if iter >= 10 && norm > 1e-3 * initial {
                 return None;
             }
-            let lu: &Lu = if use_chord {
-                chord.unwrap()
-            } else {
-                if fresh.is_none() {
-                    let (_, jac, _) = self.linearise(&y, phase, false);
-                    fresh = Some(jac.lu());
-                }
-                fresh.as_ref().unwrap()
-            };
+            if fresh.is_none() {
+                let (_, jac, _) = self.linearise(&y, phase, false);
+                fresh = Some(jac.lu());
+            }
+            let lu = fresh.as_ref().unwrap();
             let step = lu.solve(&(-&res))?;
             // Backtracking on the max-norm of the residual.
             let mut lambda = 1.0;
@@ -464,10 +461,12 @@ impl<'a> Shooting<'a> {
                     y = trial;
                     res = r;
                     norm = rn;
-                    // Refresh the Jacobian when the convergence is slow or damped.
+                    // Keep the Jacobian while it contracts fast (chord steps), else refresh.
                     if contraction > 0.2 || lambda < 1.0 {
                         use_chord = false;
                         fresh = None;
+                    } else {
+                        use_chord = true;
                     }
                 }
                 None if use_chord => {
@@ -483,102 +482,250 @@ impl<'a> Shooting<'a> {
         None
     }
 
-    /// A fresh linearisation at a converged orbit: residual, Jacobian and df/dΘ_p.
-    fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Solved> {
-        let m = self.intervals;
+    /// A fresh linearisation at a converged orbit: the point on the family with its Jacobian.
+    fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Point> {
         let (res, jac, dphase) = self.linearise(&y, phase, true);
         let residual = res.amax();
         if !(residual <= tolerance * 10.0) {
             return None;
         }
-        let lu = jac.lu();
-        let sensitivity = lu.solve(&(-dphase))?;
-        Some(Solved {
-            frequency_slope: sensitivity[4 * m + 1],
-            residual,
+        Some(Point {
             y,
-            sensitivity,
-            lu,
+            phase,
+            residual,
+            jac,
+            dphase,
         })
     }
 
-    fn orbit(&self, s: &Solved, phase: f64) -> Orbit {
+    fn orbit(&self, p: &Point, tangent_f: f64) -> Orbit {
         let m = self.intervals;
         Orbit {
-            command: self.command(wrap_phase(phase), s.y[4 * m], s.y[4 * m + 1]),
-            nodes: (0..m).map(|j| Self::node(&s.y, j)).collect(),
-            residual: s.residual,
-            frequency_slope: s.frequency_slope,
+            command: self.command(wrap_phase(p.phase), p.y[4 * m], p.y[4 * m + 1]),
+            nodes: (0..m).map(|j| Self::node(&p.y, j)).collect(),
+            residual: p.residual,
+            frequency_tangent: tangent_f,
         }
     }
 
-    /// Safeguarded secant iteration on df/dΘ_p = 0 from a converged orbit.
-    fn minimise(&self, first: Solved, phase: f64, opts: &TrimOptions) -> (Orbit, bool) {
-        let mut a = (phase, first);
-        let warm_iter = 12;
-        let mut step = -a.1.frequency_slope.signum() * 0.15;
-        let mut b: Option<(f64, Solved)> = None;
-        for _ in 0..opts.max_secant {
-            // Propose the next phase.
-            let next_phase = match &b {
-                Some((pb, sb)) => {
-                    let (pa, sa) = (&a.0, &a.1);
-                    let curvature = (sb.frequency_slope - sa.frequency_slope) / (pb - pa);
-                    let raw = if curvature > 0.0 {
-                        -sb.frequency_slope / curvature
-                    } else {
-                        -sb.frequency_slope.signum() * 2.0 * (pb - pa).abs().max(0.05)
-                    };
-                    pb + raw.clamp(-0.5, 0.5)
-                }
-                None => a.0 + step,
-            };
-            let (base_phase, base) = match &b {
-                Some((pb, sb)) => (*pb, sb),
-                None => (a.0, &a.1),
-            };
-            let dp = next_phase - base_phase;
-            if dp.abs() < opts.phase_tolerance {
-                return (self.orbit(base, base_phase), true);
+    /// Corrector of the pseudo-arclength continuation: Newton (chord iterations with the
+    /// factorised matrix `chord` of a nearby point, refreshed when they stop contracting) on
+    /// F(y, Θ_p) = 0 together with tᵀ(z − z_pred) = 0.
+    fn correct(
+        &self,
+        z_pred: &DVector<f64>,
+        t: &DVector<f64>,
+        chord: &Lu,
+        tolerance: f64,
+    ) -> Option<Point> {
+        let n = z_pred.len() - 1;
+        let mut z = z_pred.clone();
+        let mut fresh: Option<Lu> = None;
+        let mut previous = f64::INFINITY;
+        let mut refreshes = 0;
+        for _ in 0..16 {
+            let y = z.rows(0, n).into_owned();
+            if !self.admissible(&y) {
+                return None;
             }
-            // First-order predictor along the family.
-            let guess = &base.y + &base.sensitivity * dp;
-            match self.solve(guess, next_phase, opts.tolerance, warm_iter, Some(&base.lu)) {
-                Some(s) => {
-                    tracing::trace!(phase = next_phase, f = s.y[4 * self.intervals + 1], slope = s.frequency_slope, "secant");
-                    if let Some(prev) = b.take() {
-                        a = prev;
+            let f = self.residual(&y, z[n]);
+            let norm = f.amax();
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm <= tolerance {
+                return self.finish(y, z[n], tolerance);
+            }
+            if norm > 0.3 * previous {
+                if refreshes >= 4 || norm > 10.0 * previous {
+                    return None;
+                }
+                refreshes += 1;
+                let (_, jac, dphase) = self.linearise(&y, z[n], true);
+                fresh = Some(bordered(&jac, &dphase, t).lu());
+            }
+            previous = norm;
+            let mut g = DVector::zeros(n + 1);
+            g.rows_mut(0, n).copy_from(&f);
+            g[n] = arclength_row(t).dot(&(&z - z_pred));
+            let lu = fresh.as_ref().unwrap_or(chord);
+            let dz = lu.solve(&(-g))?;
+            z += dz;
+        }
+        None
+    }
+
+    /// Pseudo-arclength continuation of the family from `start` in the direction of
+    /// falling f, with a turning-point locator (Illinois regula falsi on the f-component of
+    /// the unit tangent) once f starts to rise. Returns the minimum-f orbit and whether the
+    /// locator converged.
+    fn minimise(&self, start: Point, opts: &TrimOptions) -> (Orbit, bool) {
+        let n = start.y.len();
+        let mut e_phase = DVector::zeros(n + 1);
+        e_phase[n] = 1.0;
+        let Some(mut t) = start.tangent(&e_phase) else {
+            return (self.orbit(&start, f64::NAN), false);
+        };
+        if t[n - 1] > 0.0 {
+            t = -t;
+        }
+        let mut p = start;
+        let mut ds = 0.1;
+        for _ in 0..opts.max_secant {
+            if t[n - 1].abs() < 1e-12 {
+                let tf = t[n - 1];
+                return (self.orbit(&p, tf), true);
+            }
+            let chord = bordered(&p.jac, &p.dphase, &t).lu();
+            let z_pred = p.z() + &t * ds;
+            match self.correct(&z_pred, &t, &chord, opts.tolerance) {
+                Some(q) => {
+                    let Some(tq) = q.tangent(&t) else {
+                        return (self.orbit(&q, f64::NAN), false);
+                    };
+                    tracing::trace!(phase = q.phase, f = q.frequency(), tangent_f = tq[n - 1], ds, "continuation");
+                    if tq[n - 1] >= 0.0 {
+                        return self.locate(p, t, q, tq, opts);
                     }
-                    b = Some((next_phase, s));
+                    p = q;
+                    t = tq;
+                    ds = (ds * 1.5).min(0.6);
                 }
                 None => {
-                    tracing::trace!(phase = next_phase, "secant step failed");
-                    // Could not follow the family that far: shrink the step.
-                    step *= 0.3;
-                    if b.is_none() && step.abs() < opts.phase_tolerance {
-                        return (self.orbit(&a.1, a.0), false);
+                    ds *= 0.4;
+                    if ds < 1e-7 {
+                        break;
                     }
-                    if let Some((pb, sb)) = b.take() {
-                        // Restart the secant from the last good orbit with a small step.
-                        a = (pb, sb);
-                    }
-                    step = step.abs().min(0.05) * -a.1.frequency_slope.signum();
                 }
             }
         }
-        let (p, s) = b.unwrap_or(a);
-        (self.orbit(&s, p), false)
+        let tf = t[n - 1];
+        (self.orbit(&p, tf), false)
     }
+
+    /// Locates the zero of the tangent's f-component between `p` (negative, tangent `t`)
+    /// and `q` (non-negative, tangent `tq`): regula falsi (Illinois) in the local
+    /// arclength, each trial predicted and corrected from the bracket end `lo` along its
+    /// own tangent, so the strongly curved family near its turning point is followed.
+    fn locate(
+        &self,
+        p: Point,
+        t: DVector<f64>,
+        q: Point,
+        tq: DVector<f64>,
+        opts: &TrimOptions,
+    ) -> (Orbit, bool) {
+        let n = p.y.len();
+        let mut lo = (p, t);
+        let mut hi = (q, tq);
+        let mut stale = 0i8;
+        for _ in 0..opts.max_secant {
+            let (g_lo, g_hi) = (lo.1[n - 1], hi.1[n - 1]);
+            let gap = arclength_distance(&lo.0, &hi.0);
+            if gap < opts.phase_tolerance || g_lo.abs() < 1e-10 {
+                break;
+            }
+            let weight_hi = if stale >= 2 { 0.5 } else { 1.0 };
+            let s = gap * (-g_lo) / (weight_hi * g_hi - g_lo);
+            let chord = bordered(&lo.0.jac, &lo.0.dphase, &lo.1).lu();
+            let z_pred = lo.0.z() + &lo.1 * s;
+            let Some(r) = self.correct(&z_pred, &lo.1, &chord, opts.tolerance) else {
+                break;
+            };
+            let Some(tr) = r.tangent(&lo.1) else { break };
+            let g = tr[n - 1];
+            tracing::trace!(phase = r.phase, f = r.frequency(), tangent_f = g, s, "locate");
+            if g < 0.0 {
+                lo = (r, tr);
+                stale = if stale < 0 { 0 } else { stale + 1 };
+            } else {
+                hi = (r, tr);
+                stale = if stale > 0 { 0 } else { stale - 1 };
+                if stale <= -2 {
+                    stale = 2;
+                }
+            }
+        }
+        let (g_lo, g_hi) = (lo.1[n - 1], hi.1[n - 1]);
+        let converged = arclength_distance(&lo.0, &hi.0) < 1e-6 || g_lo.abs() < 1e-8;
+        // The lower-frequency end of the final bracket.
+        if lo.0.frequency() <= hi.0.frequency() {
+            (self.orbit(&lo.0, g_lo), converged)
+        } else {
+            (self.orbit(&hi.0, g_hi), converged)
+        }
+    }
+}
+
+/// Distance of two points on the family in the weighted (f, Θ_p) plane.
+fn arclength_distance(a: &Point, b: &Point) -> f64 {
+    let df = FREQUENCY_WEIGHT * (a.frequency() - b.frequency());
+    let dp = a.phase - b.phase;
+    (df * df + dp * dp).sqrt()
 }
 
 type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
 
-struct Solved {
-    lu: Lu,
+/// Weight of f (per Hz) against Θ_p (per rad) in the arclength of the continuation.
+const FREQUENCY_WEIGHT: f64 = 0.1;
+
+/// The arclength row of the continuation: the tangent projected on the (f, Θ_p) plane
+/// with the weighted metric, so that the step is measured where the family is regular
+/// (the node states vary much faster along it and would swamp a plain Euclidean metric).
+fn arclength_row(t: &DVector<f64>) -> DVector<f64> {
+    let n = t.len() - 1;
+    let mut c = DVector::zeros(n + 1);
+    c[n - 1] = FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1];
+    c[n] = t[n];
+    c
+}
+
+/// The bordered matrix [J_y  J_p; cᵀ] of the continuation, c the arclength row of `t`.
+fn bordered(jac: &DMatrix<f64>, dphase: &DVector<f64>, t: &DVector<f64>) -> DMatrix<f64> {
+    let n = jac.nrows();
+    let c = arclength_row(t);
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m.view_mut((0, 0), (n, n)).copy_from(jac);
+    m.view_mut((0, n), (n, 1)).copy_from(dphase);
+    m.view_mut((n, 0), (1, n + 1)).copy_from(&c.transpose());
+    m
+}
+
+/// A converged periodic orbit on the family, z = (y, Θ_p), with its Jacobian.
+struct Point {
     y: DVector<f64>,
+    phase: f64,
     residual: f64,
-    frequency_slope: f64,
-    sensitivity: DVector<f64>,
+    jac: DMatrix<f64>,
+    dphase: DVector<f64>,
+}
+
+impl Point {
+    fn z(&self) -> DVector<f64> {
+        let n = self.y.len();
+        let mut z = DVector::zeros(n + 1);
+        z.rows_mut(0, n).copy_from(&self.y);
+        z[n] = self.phase;
+        z
+    }
+
+    fn frequency(&self) -> f64 {
+        self.y[self.y.len() - 1]
+    }
+
+    /// Unit tangent of the family here, oriented along `orient`.
+    fn tangent(&self, orient: &DVector<f64>) -> Option<DVector<f64>> {
+        let n = self.y.len();
+        let m = bordered(&self.jac, &self.dphase, orient);
+        let mut rhs = DVector::zeros(n + 1);
+        rhs[n] = 1.0;
+        let t = m.lu().solve(&rhs)?;
+        let norm = (t[n] * t[n] + FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1] * t[n - 1]).sqrt();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
+        }
+        Some(t / norm)
+    }
 }
 
 /// Wraps a phase into (−π, π].
@@ -602,8 +749,14 @@ pub fn periodic_orbit(
     let sh = Shooting::new(model, *case);
     let y0 = initial_unknowns(&sh, start);
     Ok(sh
-        .solve(y0, start.pitch_phase, opts.tolerance, opts.max_newton, None)
-        .map(|s| sh.orbit(&s, start.pitch_phase)))
+        .solve(y0, start.pitch_phase, opts.tolerance, opts.max_newton)
+        .map(|p| {
+            let n = p.y.len();
+            let mut e = DVector::zeros(n + 1);
+            e[n] = 1.0;
+            let tf = p.tangent(&e).map_or(f64::NAN, |t| t[n - 1]);
+            sh.orbit(&p, tf)
+        }))
 }
 
 fn initial_unknowns(sh: &Shooting<'_>, start: &TrimStart) -> DVector<f64> {
@@ -645,8 +798,8 @@ pub fn trim_with(
         guesses.push((s.pitch_phase, initial_unknowns(&sh, s)));
     }
     let run = |(phase, y0): &(f64, DVector<f64>)| -> Option<(Orbit, bool)> {
-        let first = sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton, None)?;
-        Some(sh.minimise(first, *phase, opts))
+        let first = sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton)?;
+        Some(sh.minimise(first, opts))
     };
     let outcomes: Vec<Option<(Orbit, bool)>> = if opts.parallel {
         guesses.par_iter().map(run).collect()

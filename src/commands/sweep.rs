@@ -1,0 +1,106 @@
+//! `batwing sweep`: a grid of cases in parallel, a CSV and one COT map per speed.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use batwing_model::sweep::{sweep, CaseResult, SweepGrid};
+use batwing_model::trim::TrimOptions;
+use batwing_model::WingBody;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::common::{level_case, parse_range, ModelArgs, TrimRecord};
+use crate::plots;
+
+/// Arguments of `batwing sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Forward speeds, m/s: a list "2,5,8" or a range "start:stop:step".
+    #[arg(long, default_value = "2,5,8")]
+    speeds: String,
+    /// Twist ratios ξ: a list or "start:stop:step".
+    #[arg(long, default_value = "1:3:0.5")]
+    twist: String,
+    /// Fold amplitudes Σ in degrees: a list or "start:stop:step".
+    #[arg(long, default_value = "0:90:15")]
+    fold: String,
+    /// Output folder for sweep.csv and the COT maps.
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    #[command(flatten)]
+    model: ModelArgs,
+}
+
+/// Parses and checks the grid given in degrees at the command line.
+pub fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
+    let speeds = parse_range(speeds).context("--speeds")?;
+    let twists = parse_range(twist).context("--twist")?;
+    let folds_deg = parse_range(fold).context("--fold")?;
+    for &u in &speeds {
+        for &xi in &twists {
+            for &s in &folds_deg {
+                level_case(u, xi, s)?;
+            }
+        }
+    }
+    Ok(SweepGrid {
+        speeds,
+        twists,
+        folds: folds_deg.iter().map(|d| d.to_radians()).collect(),
+    })
+}
+
+/// Runs a sweep with a progress bar.
+pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> {
+    let bar = ProgressBar::new(grid.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix("trim");
+    let results = sweep(model, grid, &TrimOptions::default(), &|_| bar.inc(1))?;
+    bar.finish();
+    Ok(results)
+}
+
+/// Writes sweep.csv (one row per case, the trim fields).
+pub fn write_csv(path: &Path, results: &[CaseResult]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    for r in results {
+        w.serialize(TrimRecord::new(r))?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Writes sweep.csv and one COT map per speed into `out`; returns the map paths.
+pub fn write_outputs(out: &Path, grid: &SweepGrid, results: &[CaseResult]) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    write_csv(&out.join("sweep.csv"), results)?;
+    let mut maps = Vec::new();
+    for &u in &grid.speeds {
+        let path = out.join(format!("cot_map_{u}ms.png"));
+        plots::cot_map(&path, u, grid, results)?;
+        maps.push(path);
+    }
+    Ok(maps)
+}
+
+impl SweepArgs {
+    /// Runs the sweep and writes its outputs; exit code 2 when some case did not converge.
+    pub fn run(self) -> Result<ExitCode> {
+        let grid = grid(&self.speeds, &self.twist, &self.fold)?;
+        let model = WingBody::new(self.model.params()?);
+        let results = run_sweep(&model, &grid)?;
+        write_outputs(&self.out, &grid, &results)?;
+        let failed = results.iter().filter(|r| !r.trim.converged).count();
+        println!("{} cases, {} converged; wrote {}", results.len(), results.len() - failed, self.out.display());
+        if failed > 0 {
+            eprintln!("batwing: {failed} cases did not converge (converged = false in sweep.csv)");
+            return Ok(ExitCode::from(2));
+        }
+        Ok(ExitCode::SUCCESS)
+    }
+}
