@@ -1,0 +1,162 @@
+//! Physics checks of the wing–body model: conservation, work–energy, symmetry, signs.
+
+use std::f64::consts::{PI, TAU};
+
+use batwing_model::dynamics::{BodyState, SegmentLoad, WingBody};
+use batwing_model::integrate::FlightState;
+use batwing_model::kinematics::{WingCommand, WingPose};
+use batwing_model::params::MAX_SEGMENTS;
+use batwing_model::Params;
+
+fn command(fold_deg: f64, twist: f64) -> WingCommand {
+    WingCommand {
+        frequency_hz: 7.0,
+        pitch_phase: 0.4,
+        pitch_offset: 0.15,
+        twist_ratio: twist,
+        fold_amplitude: fold_deg.to_radians(),
+    }
+}
+
+fn start() -> FlightState {
+    FlightState {
+        body: BodyState { x: 0.0, z: 0.0, pitch: 0.2, vx: 4.0, vz: 0.3, pitch_rate: 1.0 },
+        phase: 0.0,
+        positive_work: 0.0,
+    }
+}
+
+fn pose(model: &WingBody, cmd: &WingCommand, s: &FlightState) -> WingPose {
+    WingPose::at_phase(model.params(), cmd, s.phase, TAU * cmd.frequency_hz)
+}
+
+#[test]
+fn momentum_is_conserved_without_air_and_gravity() {
+    let mut p = Params::default();
+    p.air_density = 1e-300;
+    p.gravity = 1e-300;
+    p.shoulder_x = 0.01;
+    p.shoulder_z = 0.005;
+    let model = WingBody::new(p);
+    let cmd = command(45.0, 2.0);
+    let mut s = start();
+    let p0 = model.linear_momentum(&s.body, &pose(&model, &cmd, &s));
+    let h = 1.0 / (7.0 * 2000.0);
+    for _ in 0..2000 {
+        s = model.rk4_step(&cmd, &s, h);
+        let pm = model.linear_momentum(&s.body, &pose(&model, &cmd, &s));
+        assert!((pm - p0).norm() <= 1e-12 * p0.norm(), "momentum drifted: {p0} → {pm}");
+    }
+    // The body did move: the wings shook it.
+    assert!((s.body.vz - 0.3).abs() > 1e-6 || (s.body.pitch_rate - 1.0).abs() > 1e-6);
+}
+
+#[test]
+fn work_of_joint_and_air_equals_energy_change() {
+    let mut p = Params::default();
+    p.shoulder_x = 0.01;
+    p.shoulder_z = -0.004;
+    let model = WingBody::new(p);
+    let cmd = command(60.0, 2.5);
+    let s0 = start();
+    let e0 = model.energy(&s0.body, &pose(&model, &cmd, &s0));
+    // Integrate the power of τ_w and of the aerodynamic forces alongside the state
+    // (same RK4 stages), over one wingbeat.
+    let steps = 4000;
+    let h = 1.0 / (cmd.frequency_hz * steps as f64);
+    let power = |s: &FlightState| {
+        let ff = model.free_flight(&s.body, &pose(&model, &cmd, s));
+        ff.power + ff.aero_power
+    };
+    let mut s = s0;
+    let mut work = 0.0;
+    for _ in 0..steps {
+        // RK4 on the augmented system [state, work].
+        let k1 = model.derivative(&cmd, &s);
+        let w1 = power(&s);
+        let add = |k: &[f64; 8], a: f64| {
+            let mut y = s.to_array();
+            for i in 0..8 {
+                y[i] += a * k[i];
+            }
+            FlightState::from_array(y)
+        };
+        let s2 = add(&k1, 0.5 * h);
+        let k2 = model.derivative(&cmd, &s2);
+        let w2 = power(&s2);
+        let s3 = add(&k2, 0.5 * h);
+        let k3 = model.derivative(&cmd, &s3);
+        let w3 = power(&s3);
+        let s4 = add(&k3, h);
+        let w4 = power(&s4);
+        work += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4);
+        s = model.rk4_step(&cmd, &s, h);
+    }
+    let e1 = model.energy(&s.body, &pose(&model, &cmd, &s));
+    let rel = ((e1 - e0) - work).abs() / work.abs().max((e1 - e0).abs());
+    assert!(rel <= 1e-9, "ΔE = {}, W = {work}, relative error {rel:e}", e1 - e0);
+}
+
+#[test]
+fn both_wings_give_twice_the_left_wing() {
+    // The right wing mirrors the left: the body's X and Z forces are twice the sum of the
+    // left wing's segment forces.
+    let model = WingBody::new(Params::default());
+    let cmd = command(30.0, 2.0);
+    let s = start();
+    let pz = pose(&model, &cmd, &s);
+    let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+    let t = model.terms(&s.body, &pz, Some(&mut segs[..]));
+    let n = model.params().segments;
+    let fx: f64 = segs[..n].iter().map(|l| l.force.x).sum();
+    let fz: f64 = segs[..n].iter().map(|l| l.force.z).sum();
+    assert!((t.aero[0] - 2.0 * fx).abs() < 1e-12 && (t.aero[1] - 2.0 * fz).abs() < 1e-12);
+}
+
+#[test]
+fn symmetric_flight_keeps_the_body_in_its_plane() {
+    // Left/right symmetry means only X, Z and pitch respond: the model carries no Y state,
+    // and the generalised forces are exactly twice the left wing's — a wingbeat with the
+    // pitch phase shifted by 2π gives the same motion (a periodicity check on ψ).
+    let model = WingBody::new(Params::default());
+    let cmd = command(45.0, 1.0);
+    let mut shifted = cmd;
+    shifted.pitch_phase += TAU;
+    let a = model.integrate_steps(&cmd, &start(), 1e-4, 500);
+    let b = model.integrate_steps(&shifted, &start(), 1e-4, 500);
+    for (x, y) in a.to_array().iter().zip(b.to_array()) {
+        assert!((x - y).abs() <= 1e-9 * (1.0 + x.abs()));
+    }
+}
+
+#[test]
+fn fold_signs() {
+    let p = Params::default();
+    let c = command(80.0, 1.0);
+    let top = WingPose::at_phase(&p, &c, 0.0, 1.0);
+    assert!((top.fold - 40f64.to_radians()).abs() < 1e-14, "σ = ½Σ at the top of the stroke");
+    let up = WingPose::at_phase(&p, &c, 1.5 * PI, 1.0);
+    assert!((up.fold - 80f64.to_radians()).abs() < 1e-14, "σ = Σ at mid-upstroke");
+    // Positive fold moves the handwing tip ventrally (down) with the wing level.
+    let model = WingBody::new(p.clone());
+    let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+    let level = WingPose { fold: 0.5, twist_ratio: 1.0, ..WingPose::default() };
+    model.terms(&BodyState::default(), &level, Some(&mut segs[..]));
+    assert!(segs[p.segments - 1].position.z < 0.0, "handwing tip below the wrist for σ > 0");
+    assert!(segs[0].position.z.abs() < 1e-15, "armwing level at φ = 0");
+}
+
+#[test]
+fn downstroke_makes_lift_in_still_air() {
+    // Hovering body, flat wing at zero pitch: mid-downstroke relative wind comes from
+    // below, so the lift on the wing points up and drag opposes the motion (up as well).
+    let model = WingBody::new(Params::default());
+    let cmd = WingCommand { frequency_hz: 8.0, pitch_phase: 0.0, pitch_offset: 0.0, twist_ratio: 1.0, fold_amplitude: 0.0 };
+    let mut p = model.params().clone();
+    p.pitch_amplitude = 0.0;
+    let model = WingBody::new(p);
+    let pose = WingPose::at_phase(model.params(), &cmd, 0.5 * PI, TAU * 8.0);
+    let ff = model.free_flight(&BodyState::default(), &pose);
+    assert!(ff.aero_force[1] > 0.0, "downstroke force is upward: {}", ff.aero_force[1]);
+    assert!(ff.power > 0.0, "the joint does work against the air: {}", ff.power);
+}
