@@ -1,0 +1,465 @@
+//! The simulation an FMU instance runs, free of FMI types: its settings ([`Config`]), its
+//! evolving state ([`Sim`]), the co-simulation step and the model-exchange derivatives, the
+//! output evaluation and the wingbeat averages. Everything physical is `batwing-model`'s.
+
+use std::f64::consts::TAU;
+
+use batwing_model::clamped::Mount;
+use batwing_model::dynamics::SegmentLoad;
+use batwing_model::integrate::{substeps, STATE_LEN};
+use batwing_model::params::MAX_SEGMENTS;
+use batwing_model::trim::{trim, TrimCase};
+use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand, WingPose};
+use serde::{Deserialize, Serialize};
+
+use crate::error::FmuError;
+
+/// How the body moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BodyMode {
+    /// Free longitudinal flight: X, Z, θ_b follow (9).
+    Free = 0,
+    /// Clamped on a balance in a wind tunnel: the body moves at the wind speed, level at the
+    /// mount pitch, and never accelerates.
+    Clamped = 1,
+}
+
+/// Everything a host may set before initialisation: the model parameters, the initial body
+/// state, the numerics, the body mode and the trim request. SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    /// Morphology, aerodynamic constants and trim numerics.
+    pub params: Params,
+    /// Initial body state in free flight (m, rad, m/s, rad/s).
+    pub initial_body: BodyState,
+    /// Initial wingbeat phase ψ(0), rad.
+    pub initial_phase: f64,
+    /// Largest internal RK4 sub-step, s.
+    pub step_size: f64,
+    /// Free flight or clamped body.
+    pub body_mode: BodyMode,
+    /// Wind speed (m/s) and mount pitch (rad) of the clamped mode.
+    pub mount: Mount,
+    /// At initialisation, trim and start on the periodic orbit.
+    pub start_on_trim: bool,
+    /// Trim: forward speed, m/s.
+    pub trim_speed: f64,
+    /// Trim: twist ratio ξ.
+    pub trim_twist: f64,
+    /// Trim: fold amplitude Σ, rad.
+    pub trim_fold: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            params: Params::default(),
+            initial_body: BodyState {
+                vx: 5.0,
+                ..BodyState::default()
+            },
+            initial_phase: 0.0,
+            step_size: 1e-3,
+            body_mode: BodyMode::Free,
+            mount: Mount {
+                wind_speed: 5.0,
+                pitch: 0.0,
+            },
+            start_on_trim: false,
+            trim_speed: 5.0,
+            trim_twist: 1.0,
+            trim_fold: 45f64.to_radians(),
+        }
+    }
+}
+
+/// The inputs' start values (the wing command before any trim): f = 8 Hz, Θ_p = 0,
+/// Θ_o = 0.1 rad, flat wing, no fold.
+pub fn default_command() -> WingCommand {
+    WingCommand {
+        frequency_hz: 8.0,
+        pitch_phase: 0.0,
+        pitch_offset: 0.1,
+        twist_ratio: 1.0,
+        fold_amplitude: 0.0,
+    }
+}
+
+impl Config {
+    /// Checks the parameters, the initial state, the step and the mount.
+    pub fn validate(&self) -> Result<(), FmuError> {
+        self.params.validate()?;
+        self.mount.validate()?;
+        if !self.initial_body.is_finite() || !self.initial_phase.is_finite() {
+            return Err(FmuError::OutOfRange {
+                name: "initial body state".into(),
+                value: f64::NAN,
+                allowed: "finite values".into(),
+            });
+        }
+        if !(self.step_size.is_finite() && self.step_size > 0.0 && self.step_size <= 0.1) {
+            return Err(FmuError::OutOfRange {
+                name: "step_size".into(),
+                value: self.step_size,
+                allowed: "a finite step > 0 and ≤ 0.1 s".into(),
+            });
+        }
+        if self.start_on_trim {
+            TrimCase::level(self.trim_speed, self.trim_twist, self.trim_fold).validate()?;
+        }
+        Ok(())
+    }
+
+    /// The state the simulation starts from when no trim is asked for.
+    pub fn initial_state(&self) -> FlightState {
+        let body = match self.body_mode {
+            BodyMode::Free => self.initial_body,
+            BodyMode::Clamped => self.mount.body(),
+        };
+        FlightState {
+            body,
+            phase: self.initial_phase,
+            positive_work: 0.0,
+        }
+    }
+}
+
+/// Mean positive power and cost of transport over the last complete wingbeat, found from the
+/// crossings of ψ through multiples of 2π.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Wingbeat {
+    /// (time s, X m, ∫P⁺dt J) at the start of the current wingbeat, once one has started.
+    pub start: Option<(f64, f64, f64)>,
+    /// Completed wingbeats so far.
+    pub completed: u64,
+    /// P̄ = ΔW/ΔT over the last complete wingbeat, W (0 before the first).
+    pub mean_positive_power: f64,
+    /// COT = P̄/(m g U) with U = ΔX/ΔT over the last complete wingbeat (0 before the first,
+    /// or when U ≤ 0).
+    pub cost_of_transport: f64,
+    /// Mean forward speed U over the last complete wingbeat, m/s.
+    pub mean_speed: f64,
+    /// Duration of the last complete wingbeat, s.
+    pub period: f64,
+}
+
+impl Wingbeat {
+    /// A tracker that counts a wingbeat as started when ψ(0) is a multiple of 2π.
+    pub fn new(time: f64, state: &FlightState) -> Self {
+        let start = (state.phase.rem_euclid(TAU) == 0.0)
+            .then_some((time, state.body.x, state.positive_work));
+        Self {
+            start,
+            ..Self::default()
+        }
+    }
+
+    /// Records the move from (t0, s0) to (t1, s1): at every multiple of 2π that ψ crosses in
+    /// (ψ0, ψ1], interpolates t, X and ∫P⁺dt linearly (ψ is linear in t within a sub-step)
+    /// and closes a wingbeat.
+    pub fn observe(&mut self, t0: f64, s0: &FlightState, t1: f64, s1: &FlightState, weight: f64) {
+        let (p0, p1) = (s0.phase, s1.phase);
+        if !(p1 > p0) {
+            return;
+        }
+        let mut k = (p0 / TAU).floor() + 1.0;
+        while TAU * k <= p1 {
+            let a = (TAU * k - p0) / (p1 - p0);
+            let t = t0 + a * (t1 - t0);
+            let x = s0.body.x + a * (s1.body.x - s0.body.x);
+            let w = s0.positive_work + a * (s1.positive_work - s0.positive_work);
+            if let Some((ts, xs, ws)) = self.start {
+                let dt = t - ts;
+                if dt > 0.0 {
+                    self.completed += 1;
+                    self.period = dt;
+                    self.mean_positive_power = (w - ws) / dt;
+                    self.mean_speed = (x - xs) / dt;
+                    self.cost_of_transport = if self.mean_speed > 0.0 {
+                        self.mean_positive_power / (weight * self.mean_speed)
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            self.start = Some((t, x, w));
+            k += 1.0;
+        }
+    }
+}
+
+/// The instantaneous outputs derived from the state and the command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    /// Total aerodynamic Z force of both wings / weight.
+    pub lift: f64,
+    /// Total aerodynamic X force of both wings / weight.
+    pub thrust: f64,
+    /// Z force of the segment at 1/4 semispan (one segment, one wing) / weight.
+    pub lift_quarter: f64,
+    /// X force of the segment at 1/4 semispan / weight.
+    pub thrust_quarter: f64,
+    /// eAoA of the segment at 1/4 semispan, rad.
+    pub aoa_quarter: f64,
+    /// Z force of the segment at 3/4 semispan / weight.
+    pub lift_three_quarter: f64,
+    /// X force of the segment at 3/4 semispan / weight.
+    pub thrust_three_quarter: f64,
+    /// eAoA of the segment at 3/4 semispan, rad.
+    pub aoa_three_quarter: f64,
+    /// Root flapping angle φ_r, rad.
+    pub flap: f64,
+    /// Root pitch angle θ_r, rad.
+    pub pitch: f64,
+    /// Fold angle σ, rad.
+    pub fold: f64,
+    /// Flapping joint torque of both wings τ_φ, N m.
+    pub flap_torque: f64,
+    /// Instantaneous wing power P_tot, W.
+    pub power: f64,
+    /// Fold-hinge power, W.
+    pub fold_power: f64,
+    /// Body accelerations [Ẍ, Z̈, θ̈] (zero when clamped), m/s², rad/s².
+    pub body_accel: [f64; 3],
+}
+
+/// A running simulation: the model, the time, the integrated state, the inputs, the
+/// wingbeat averages and a cache of the outputs.
+#[derive(Debug, Clone)]
+pub struct Sim {
+    /// The model built from the configuration's parameters.
+    pub model: WingBody,
+    /// Body mode and mount, copied from the configuration.
+    pub body_mode: BodyMode,
+    /// Mount of the clamped mode.
+    pub mount: Mount,
+    /// Largest internal step, s.
+    pub step_size: f64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
+    pub state: FlightState,
+    /// The inputs.
+    pub command: WingCommand,
+    /// Wingbeat averages.
+    pub wingbeat: Wingbeat,
+    /// Time and state at the last completed step (model exchange's wingbeat tracking).
+    pub last_step: (f64, FlightState),
+    /// End time of the last successful communication step, s.
+    pub last_successful_time: f64,
+    cache: Option<Outputs>,
+}
+
+/// Which segment sits at a fraction of the semispan: floor(fraction·N), 0-based.
+pub fn segment_at(fraction: f64, segments: usize) -> usize {
+    ((fraction * segments as f64).floor() as usize).min(segments - 1)
+}
+
+impl Sim {
+    /// A simulation at time `time` from the configuration, with the inputs `command`; runs
+    /// the trim when the configuration asks for it (then the trimmed command replaces the
+    /// inputs and the body starts on the orbit at ψ = 0, X = Z = 0).
+    pub fn start(config: &Config, command: WingCommand, time: f64) -> Result<Self, FmuError> {
+        config.validate()?;
+        let model = WingBody::new(config.params.clone());
+        let mut command = command;
+        let mut state = config.initial_state();
+        if config.start_on_trim {
+            let case = TrimCase::level(config.trim_speed, config.trim_twist, config.trim_fold);
+            let result = trim(&config.params, &case)?;
+            let orbit = result.orbit.ok_or_else(|| {
+                FmuError::Trim(format!(
+                    "no periodic orbit at {} m/s, ξ = {}, Σ = {} rad: {}",
+                    case.speed,
+                    case.twist_ratio,
+                    case.fold_amplitude,
+                    result.stop_reason.describe()
+                ))
+            })?;
+            command = orbit.command;
+            if config.body_mode == BodyMode::Free {
+                state = orbit.initial_state();
+            } else {
+                state.phase = 0.0;
+            }
+        }
+        command.validate()?;
+        Ok(Self::from_parts(config, model, time, state, command))
+    }
+
+    /// A simulation from given parts, without validation or trim (the inputs and the state
+    /// are taken as they are).
+    pub fn from_parts(
+        config: &Config,
+        model: WingBody,
+        time: f64,
+        state: FlightState,
+        command: WingCommand,
+    ) -> Self {
+        Self {
+            model,
+            body_mode: config.body_mode,
+            mount: config.mount,
+            step_size: config.step_size,
+            time,
+            wingbeat: Wingbeat::new(time, &state),
+            last_step: (time, state),
+            last_successful_time: time,
+            state,
+            command,
+            cache: None,
+        }
+    }
+
+    /// Forgets the cached outputs (after any change of state, time or input).
+    pub fn invalidate(&mut self) {
+        self.cache = None;
+    }
+
+    /// Derivative of [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt] at `state`.
+    pub fn derivative_at(&self, state: &FlightState) -> [f64; STATE_LEN] {
+        match self.body_mode {
+            BodyMode::Free => self.model.derivative(&self.command, state),
+            BodyMode::Clamped => {
+                let rate = TAU * self.command.frequency_hz;
+                let pose = WingPose::at_phase(self.model.params(), &self.command, state.phase, rate);
+                let loads = self.model.clamped(&self.mount.body(), &pose);
+                [self.mount.wind_speed, 0.0, 0.0, 0.0, 0.0, 0.0, rate, loads.power.max(0.0)]
+            }
+        }
+    }
+
+    /// One sub-step of length `h` (s): the model's own `advance` in free flight, classical
+    /// RK4 on ψ and ∫P⁺dt with the body held in clamped mode.
+    fn substep(&self, state: &FlightState, h: f64) -> FlightState {
+        match self.body_mode {
+            BodyMode::Free => self.model.advance(&self.command, state, h, h),
+            BodyMode::Clamped => {
+                let y0 = state.to_array();
+                let at = |k: &[f64; STATE_LEN], a: f64| {
+                    let mut y = y0;
+                    for (yi, ki) in y.iter_mut().zip(k) {
+                        *yi += a * ki;
+                    }
+                    FlightState::from_array(y)
+                };
+                let k1 = self.derivative_at(state);
+                let k2 = self.derivative_at(&at(&k1, 0.5 * h));
+                let k3 = self.derivative_at(&at(&k2, 0.5 * h));
+                let k4 = self.derivative_at(&at(&k3, h));
+                let mut y = y0;
+                for i in 0..STATE_LEN {
+                    y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+                }
+                let mut s = FlightState::from_array(y);
+                // The mount holds the body: only X moves, at exactly the wind speed.
+                s.body = BodyState {
+                    x: state.body.x + self.mount.wind_speed * h,
+                    ..self.mount.body()
+                };
+                s
+            }
+        }
+    }
+
+    /// Co-simulation step of length `h` (s): the fewest equal sub-steps no longer than the
+    /// step size, landing exactly on t + h (the same sub-steps as `WingBody::advance(h,
+    /// step_size)`, bit for bit). On a non-finite state keeps the last finite sub-step and
+    /// returns [`FmuError::Diverged`].
+    pub fn do_step(&mut self, h: f64) -> Result<(), FmuError> {
+        let n = substeps(h, self.step_size);
+        let t0 = self.time;
+        let weight = self.model.params().weight();
+        if n > 0 {
+            let hs = h / n as f64;
+            let mut s = self.state;
+            let mut t = t0;
+            for i in 1..=n {
+                let next = self.substep(&s, hs);
+                let t_next = if i == n { t0 + h } else { t0 + hs * i as f64 };
+                if !next.is_finite() {
+                    self.state = s;
+                    self.time = t;
+                    self.last_successful_time = t;
+                    self.invalidate();
+                    return Err(FmuError::Diverged { time: t });
+                }
+                self.wingbeat.observe(t, &s, t_next, &next, weight);
+                s = next;
+                t = t_next;
+            }
+            self.state = s;
+        }
+        self.time = t0 + h;
+        self.last_step = (self.time, self.state);
+        self.last_successful_time = self.time;
+        self.invalidate();
+        Ok(())
+    }
+
+    /// Model exchange: the host accepted the current (time, state) as a completed step;
+    /// updates the wingbeat averages from the previous completed step.
+    pub fn completed_integrator_step(&mut self) {
+        let (t0, s0) = self.last_step;
+        let weight = self.model.params().weight();
+        self.wingbeat.observe(t0, &s0, self.time, &self.state, weight);
+        self.last_step = (self.time, self.state);
+    }
+
+    /// The outputs at the current time (cached until the state, time or inputs change).
+    pub fn outputs(&mut self) -> Outputs {
+        if let Some(o) = self.cache {
+            return o;
+        }
+        let o = self.evaluate();
+        self.cache = Some(o);
+        o
+    }
+
+    fn evaluate(&self) -> Outputs {
+        let params = self.model.params();
+        let n = params.segments;
+        let rate = TAU * self.command.frequency_hz;
+        let pose = WingPose::at_phase(params, &self.command, self.state.phase, rate);
+        let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+        let weight = params.weight();
+        let (q, tq) = (segment_at(0.25, n), segment_at(0.75, n));
+        let mut out = Outputs {
+            flap: pose.flap,
+            pitch: pose.pitch,
+            fold: pose.fold,
+            ..Outputs::default()
+        };
+        let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
+            BodyMode::Free => {
+                let terms = self.model.terms(&self.state.body, &pose, Some(&mut segs[..n]));
+                let ff = WingBody::solve_free(&terms, pose.flap_accel);
+                (
+                    ff.aero_force,
+                    ff.flap_torque,
+                    ff.power,
+                    ff.fold_power,
+                    [ff.body_accel[0], ff.body_accel[1], ff.body_accel[2]],
+                )
+            }
+            BodyMode::Clamped => {
+                let terms = self.model.terms(&self.mount.body(), &pose, Some(&mut segs[..n]));
+                let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
+                (cl.aero_force, cl.flap_torque, cl.power, cl.fold_power, [0.0; 3])
+            }
+        };
+        out.lift = aero_force[1] / weight;
+        out.thrust = aero_force[0] / weight;
+        out.lift_quarter = segs[q].force.z / weight;
+        out.thrust_quarter = segs[q].force.x / weight;
+        out.aoa_quarter = segs[q].alpha;
+        out.lift_three_quarter = segs[tq].force.z / weight;
+        out.thrust_three_quarter = segs[tq].force.x / weight;
+        out.aoa_three_quarter = segs[tq].alpha;
+        out.flap_torque = flap_torque;
+        out.power = power;
+        out.fold_power = fold_power;
+        out.body_accel = accel;
+        out
+    }
+}

@@ -1,0 +1,413 @@
+//! The one table of variables. It drives `fmi2Get*`/`fmi2Set*`, the modelDescription.xml
+//! writer ([`crate::xml`]), the documentation page ([`crate::doc`]) and the README table.
+//! A variable's value reference is its position in [`variables`]; its ModelVariables index
+//! is that plus one.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::sync::LazyLock;
+
+use batwing_model::integrate::STATE_LEN;
+use batwing_model::WingCommand;
+
+use crate::sim::{BodyMode, Config, Sim};
+
+/// FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+}
+
+impl VarType {
+    /// The XML element name.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+        }
+    }
+}
+
+/// FMI 2.0 causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set before initialisation, fixed afterwards.
+    Parameter,
+    /// Set by the host at any communication point.
+    Input,
+    /// Computed by the FMU.
+    Output,
+    /// Computed, not for connection (states' derivatives, internal states).
+    Local,
+}
+
+/// FMI 2.0 variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Changes only before initialisation.
+    Fixed,
+    /// Changes continuously in time.
+    Continuous,
+}
+
+/// FMI 2.0 `initial`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// The start value is the initial value.
+    Exact,
+    /// Computed at initialisation.
+    Calculated,
+}
+
+impl Causality {
+    /// The XML attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+impl Variability {
+    /// The XML attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+impl Initial {
+    /// The XML attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// How a variable's value is read and written.
+#[derive(Clone, Copy)]
+pub enum Access {
+    /// A field of the [`Config`], settable before initialisation.
+    Param {
+        /// Reads the field (SI).
+        get: fn(&Config) -> f64,
+        /// Writes the field (SI), after the range check.
+        set: fn(&mut Config, f64),
+    },
+    /// A field of the wing command, settable at any communication point.
+    Input {
+        /// Reads the field (SI).
+        get: fn(&WingCommand) -> f64,
+        /// Writes the field (SI).
+        set: fn(&mut WingCommand, f64),
+    },
+    /// Component `i` of the continuous state [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
+    State(usize),
+    /// A value computed from the running simulation.
+    Computed(fn(&mut Sim) -> f64),
+}
+
+/// One FMI variable.
+#[derive(Clone, Copy)]
+pub struct Variable {
+    /// Name (flat naming convention).
+    pub name: &'static str,
+    /// Value reference (= position in the table).
+    pub vr: u32,
+    /// Base type.
+    pub ty: VarType,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// `initial`, where the standard allows one to be given.
+    pub initial: Option<Initial>,
+    /// SI unit, as declared in UnitDefinitions.
+    pub unit: Option<&'static str>,
+    /// Display unit (deg, deg/s).
+    pub display_unit: Option<&'static str>,
+    /// Smallest allowed value (inclusive), SI.
+    pub min: Option<f64>,
+    /// Largest allowed value (inclusive), SI.
+    pub max: Option<f64>,
+    /// What it is.
+    pub description: &'static str,
+    /// Name of the state this variable is the time derivative of.
+    pub derivative_of: Option<&'static str>,
+    /// Reader and writer.
+    pub access: Access,
+}
+
+impl Variable {
+    /// The start value of the XML: the default configuration's or default inputs' value.
+    pub fn start(&self) -> Option<f64> {
+        match self.access {
+            Access::Param { get, .. } => Some(get(&Config::default())),
+            Access::Input { get, .. } => Some(get(&crate::sim::default_command())),
+            _ => None,
+        }
+    }
+
+    /// Checks a value against the type and min/max; returns the allowed range in words when
+    /// it is refused.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        let range = || match (self.min, self.max) {
+            (Some(a), Some(b)) => format!("finite, from {a} to {b}"),
+            (Some(a), None) => format!("finite, ≥ {a}"),
+            (None, Some(b)) => format!("finite, ≤ {b}"),
+            (None, None) => "finite".to_string(),
+        };
+        if !value.is_finite() {
+            return Err(range());
+        }
+        if self.min.is_some_and(|m| value < m) || self.max.is_some_and(|m| value > m) {
+            return Err(range());
+        }
+        Ok(())
+    }
+
+    /// 1-based index in ModelVariables.
+    pub fn index(&self) -> usize {
+        self.vr as usize + 1
+    }
+}
+
+struct B {
+    v: Variable,
+}
+
+impl B {
+    fn new(name: &'static str, causality: Causality, description: &'static str, access: Access) -> Self {
+        let (variability, initial) = match causality {
+            Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
+            Causality::Input => (Variability::Continuous, None),
+            _ => (Variability::Continuous, Some(Initial::Calculated)),
+        };
+        B {
+            v: Variable {
+                name,
+                vr: 0,
+                ty: VarType::Real,
+                causality,
+                variability,
+                initial,
+                unit: None,
+                display_unit: None,
+                min: None,
+                max: None,
+                description,
+                derivative_of: None,
+                access,
+            },
+        }
+    }
+    fn unit(mut self, u: &'static str) -> Self {
+        self.v.unit = Some(u);
+        if u == "rad" {
+            self.v.display_unit = Some("deg");
+        } else if u == "rad/s" {
+            self.v.display_unit = Some("deg/s");
+        }
+        self
+    }
+    fn min(mut self, m: f64) -> Self {
+        self.v.min = Some(m);
+        self
+    }
+    fn max(mut self, m: f64) -> Self {
+        self.v.max = Some(m);
+        self
+    }
+    fn ty(mut self, t: VarType) -> Self {
+        self.v.ty = t;
+        self
+    }
+    fn der(mut self, of: &'static str) -> Self {
+        self.v.derivative_of = Some(of);
+        self
+    }
+}
+
+fn param(name: &'static str, d: &'static str, get: fn(&Config) -> f64, set: fn(&mut Config, f64)) -> B {
+    B::new(name, Causality::Parameter, d, Access::Param { get, set })
+}
+fn input(
+    name: &'static str,
+    d: &'static str,
+    get: fn(&WingCommand) -> f64,
+    set: fn(&mut WingCommand, f64),
+) -> B {
+    B::new(name, Causality::Input, d, Access::Input { get, set })
+}
+fn state(name: &'static str, causality: Causality, d: &'static str, i: usize) -> B {
+    B::new(name, causality, d, Access::State(i))
+}
+fn output(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> B {
+    B::new(name, Causality::Output, d, Access::Computed(f))
+}
+fn local(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> B {
+    B::new(name, Causality::Local, d, Access::Computed(f))
+}
+
+/// Names of the continuous states in state-vector order, [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
+pub const STATE_NAMES: [&str; STATE_LEN] =
+    ["x", "z", "pitch", "vx", "vz", "pitch_rate", "phase", "positive_work"];
+
+/// Names of the state derivatives in state order.
+pub const DERIVATIVE_NAMES: [&str; STATE_LEN] =
+    ["vx", "vz", "pitch_rate", "ax", "az", "pitch_accel", "phase_rate", "positive_power"];
+
+fn build() -> Vec<Variable> {
+    use Causality::{Local, Output};
+    let i = VarType::Integer;
+    let rows: Vec<B> = vec![
+        // Inputs: the wing command.
+        input("frequency", "Flapping frequency f; the wingbeat phase integrates ψ' = 2πf", |c| c.frequency_hz, |c, v| c.frequency_hz = v)
+            .unit("Hz").min(0.0).max(WingCommand::MAX_FREQUENCY_HZ),
+        input("pitch_phase", "Pitch phase Θp in θr = −Θr sin(ψ + Θp) + Θo", |c| c.pitch_phase, |c, v| c.pitch_phase = v)
+            .unit("rad").min(-TAU).max(TAU),
+        input("pitch_offset", "Pitch offset Θo of the root pitch", |c| c.pitch_offset, |c, v| c.pitch_offset = v)
+            .unit("rad").min(-FRAC_PI_2).max(FRAC_PI_2),
+        input("twist_ratio", "Twist ratio ξ = tip/root pitch (1 = flat wing)", |c| c.twist_ratio, |c, v| c.twist_ratio = v)
+            .min(0.0).max(10.0),
+        input("fold_amplitude", "Fold amplitude Σ: σ = ½Σ(1 − sin ψ)", |c| c.fold_amplitude, |c, v| c.fold_amplitude = v)
+            .unit("rad").min(0.0).max(PI),
+        // Body state (states and outputs).
+        state("x", Output, "Body forward position X_b (global frame G)", 0).unit("m"),
+        state("z", Output, "Body height Z_b (up)", 1).unit("m"),
+        state("pitch", Output, "Body pitch θ_b, nose-up positive", 2).unit("rad"),
+        state("vx", Output, "Body forward velocity dX_b/dt", 3).unit("m/s").der("x"),
+        state("vz", Output, "Body vertical velocity dZ_b/dt", 4).unit("m/s").der("z"),
+        state("pitch_rate", Output, "Body pitch rate dθ_b/dt", 5).unit("rad/s").der("pitch"),
+        // Loads, kinematics and power.
+        output("lift", "Total aerodynamic Z force of both wings / weight m g", |s| s.outputs().lift),
+        output("thrust", "Total aerodynamic X force of both wings / weight m g", |s| s.outputs().thrust),
+        output("lift_quarter", "Z force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_quarter),
+        output("thrust_quarter", "X force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_quarter),
+        output("aoa_quarter", "Effective angle of attack of the segment at 1/4 semispan", |s| s.outputs().aoa_quarter).unit("rad"),
+        output("lift_three_quarter", "Z force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_three_quarter),
+        output("thrust_three_quarter", "X force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_three_quarter),
+        output("aoa_three_quarter", "Effective angle of attack of the segment at 3/4 semispan", |s| s.outputs().aoa_three_quarter).unit("rad"),
+        output("flap_angle", "Root flapping angle φr = −Φr cos ψ (positive = wing down)", |s| s.outputs().flap).unit("rad"),
+        output("pitch_angle", "Root pitch angle θr (positive = leading edge up)", |s| s.outputs().pitch).unit("rad"),
+        output("fold_angle", "Handwing fold angle σ relative to the armwing", |s| s.outputs().fold).unit("rad"),
+        output("joint_torque", "Flapping joint torque τφ of both wings", |s| s.outputs().flap_torque).unit("N.m"),
+        output("power", "Instantaneous wing power P_tot = τ·q'", |s| s.outputs().power).unit("W"),
+        output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.wingbeat.mean_positive_power).unit("W"),
+        output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.wingbeat.cost_of_transport),
+        output("fold_power", "Power the fold hinges would need (not part of P_tot)", |s| s.outputs().fold_power).unit("W"),
+        // Internal states and the derivatives.
+        state("phase", Local, "Wingbeat phase ψ (integrated, ψ' = 2πf)", 6).unit("rad"),
+        state("positive_work", Local, "Running integral of P+ = max(P_tot, 0)", 7).unit("J"),
+        local("ax", "Body forward acceleration", |s| s.outputs().body_accel[0]).unit("m/s2").der("vx"),
+        local("az", "Body vertical acceleration", |s| s.outputs().body_accel[1]).unit("m/s2").der("vz"),
+        local("pitch_accel", "Body pitch acceleration", |s| s.outputs().body_accel[2]).unit("rad/s2").der("pitch_rate"),
+        local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.command.frequency_hz).unit("rad/s").der("phase"),
+        local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work"),
+        // Parameters: morphology and aerodynamics (MODEL.md §2, Table I).
+        param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(0.0),
+        param("wing_mass", "Mass of both wings m_w, carried by the armwing", |c| c.params.wing_mass, |c, v| c.params.wing_mass = v).unit("kg").min(0.0),
+        param("body_pitch_inertia", "Body pitch inertia I_b about the body centre of mass", |c| c.params.body_pitch_inertia, |c, v| c.params.body_pitch_inertia = v).unit("kg.m2").min(0.0),
+        param("span", "Wing span b, tip to tip", |c| c.params.span, |c, v| c.params.span = v).unit("m").min(0.0),
+        param("aspect_ratio", "Aspect ratio AR (chord c = b/AR)", |c| c.params.aspect_ratio, |c, v| c.params.aspect_ratio = v).min(0.0),
+        param("segments", "Blade elements per wing N (even, 2…64)", |c| c.params.segments as f64, |c, v| c.params.segments = v as usize).ty(i).min(2.0).max(64.0),
+        param("flap_amplitude", "Root flapping amplitude Φr", |c| c.params.flap_amplitude, |c, v| c.params.flap_amplitude = v).unit("rad").min(0.0).max(FRAC_PI_2),
+        param("pitch_amplitude", "Root pitching amplitude Θr", |c| c.params.pitch_amplitude, |c, v| c.params.pitch_amplitude = v).unit("rad").min(0.0).max(FRAC_PI_2),
+        param("shoulder_x", "Shoulder (wing root) position in the body frame, x towards the head", |c| c.params.shoulder_x, |c, v| c.params.shoulder_x = v).unit("m"),
+        param("shoulder_z", "Shoulder position in the body frame, z dorsal", |c| c.params.shoulder_z, |c, v| c.params.shoulder_z = v).unit("m"),
+        param("air_density", "Air density ρ", |c| c.params.air_density, |c, v| c.params.air_density = v).unit("kg/m3").min(0.0),
+        param("gravity", "Gravitational acceleration g (along −Z)", |c| c.params.gravity, |c, v| c.params.gravity = v).unit("m/s2").min(0.0),
+        param("lift_coefficient", "k_l in C_l = k_l sin 2α", |c| c.params.lift_coefficient, |c, v| c.params.lift_coefficient = v).min(0.0),
+        param("drag_coefficient_0", "d0 in C_d = d0 − d2 cos 2α", |c| c.params.drag_coefficient_0, |c, v| c.params.drag_coefficient_0 = v).min(0.0),
+        param("drag_coefficient_2", "d2 in C_d = d0 − d2 cos 2α", |c| c.params.drag_coefficient_2, |c, v| c.params.drag_coefficient_2 = v).min(0.0),
+        param("body_drag_area", "Body parasite drag area C_D S", |c| c.params.body_drag_area, |c, v| c.params.body_drag_area = v).unit("m2").min(0.0),
+        param("steps_per_wingbeat", "RK4 steps per wingbeat used by the trim", |c| c.params.steps_per_wingbeat as f64, |c, v| c.params.steps_per_wingbeat = v as usize).ty(i).min(8.0).max(1.0e6),
+        param("shooting_intervals", "Multiple-shooting intervals per wingbeat in the trim (divides steps_per_wingbeat)", |c| c.params.shooting_intervals as f64, |c, v| c.params.shooting_intervals = v as usize).ty(i).min(2.0).max(64.0),
+        // Initial body state (free flight, start_on_trim false).
+        param("x0", "Initial X_b", |c| c.initial_body.x, |c, v| c.initial_body.x = v).unit("m"),
+        param("z0", "Initial Z_b", |c| c.initial_body.z, |c, v| c.initial_body.z = v).unit("m"),
+        param("pitch0", "Initial body pitch θ_b", |c| c.initial_body.pitch, |c, v| c.initial_body.pitch = v).unit("rad"),
+        param("vx0", "Initial forward velocity", |c| c.initial_body.vx, |c, v| c.initial_body.vx = v).unit("m/s"),
+        param("vz0", "Initial vertical velocity", |c| c.initial_body.vz, |c, v| c.initial_body.vz = v).unit("m/s"),
+        param("pitch_rate0", "Initial body pitch rate", |c| c.initial_body.pitch_rate, |c, v| c.initial_body.pitch_rate = v).unit("rad/s"),
+        param("phase0", "Initial wingbeat phase ψ (0 = top of the stroke)", |c| c.initial_phase, |c, v| c.initial_phase = v).unit("rad"),
+        // Numerics and body mode.
+        param("step_size", "Largest internal RK4 sub-step of a co-simulation step", |c| c.step_size, |c, v| c.step_size = v).unit("s").min(1e-7).max(0.1),
+        param("body_mode", "Body mode: 0 = free flight, 1 = clamped on a balance in a wind tunnel", |c| c.body_mode as i32 as f64, |c, v| c.body_mode = if v == 1.0 { BodyMode::Clamped } else { BodyMode::Free }).ty(i).min(0.0).max(1.0),
+        param("wind_speed", "Clamped mode: wind speed U (the body moves at U through still air)", |c| c.mount.wind_speed, |c, v| c.mount.wind_speed = v).unit("m/s").min(0.0).max(40.0),
+        param("mount_pitch", "Clamped mode: body pitch on the mount", |c| c.mount.pitch, |c, v| c.mount.pitch = v).unit("rad").min(-FRAC_PI_2).max(FRAC_PI_2),
+        // Start on the trimmed periodic orbit.
+        param("start_on_trim", "At initialisation, trim level flight (minimum frequency) and start on the periodic orbit; the trimmed f, Θp, Θo, ξ, Σ replace the inputs", |c| c.start_on_trim as i32 as f64, |c, v| c.start_on_trim = v != 0.0).ty(VarType::Boolean),
+        param("trim_speed", "Trim: mean forward speed U_x", |c| c.trim_speed, |c, v| c.trim_speed = v).unit("m/s").min(0.0).max(40.0),
+        param("trim_twist", "Trim: twist ratio ξ", |c| c.trim_twist, |c, v| c.trim_twist = v).min(0.0).max(10.0),
+        param("trim_fold", "Trim: fold amplitude Σ", |c| c.trim_fold, |c, v| c.trim_fold = v).unit("rad").min(0.0).max(PI),
+    ];
+    rows.into_iter()
+        .enumerate()
+        .map(|(k, b)| Variable { vr: k as u32, ..b.v })
+        .collect()
+}
+
+static TABLE: LazyLock<Vec<Variable>> = LazyLock::new(build);
+
+/// Every variable, in value-reference order.
+pub fn variables() -> &'static [Variable] {
+    &TABLE
+}
+
+/// The variable with value reference `vr`.
+pub fn by_vr(vr: u32) -> Option<&'static Variable> {
+    variables().get(vr as usize)
+}
+
+/// The variable named `name`.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.name == name)
+}
+
+/// Value references of the state derivatives, in state order.
+pub fn derivative_vrs() -> [u32; STATE_LEN] {
+    DERIVATIVE_NAMES.map(|n| by_name(n).expect("derivative in table").vr)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_derivatives_resolve() {
+        let vars = variables();
+        for (k, v) in vars.iter().enumerate() {
+            assert_eq!(v.vr as usize, k);
+            assert_eq!(vars.iter().filter(|w| w.name == v.name).count(), 1, "{}", v.name);
+            if let Some(of) = v.derivative_of {
+                assert!(by_name(of).is_some(), "{of}");
+            }
+        }
+        for (k, n) in STATE_NAMES.iter().enumerate() {
+            let v = by_name(n).unwrap();
+            assert!(matches!(v.access, Access::State(j) if j == k), "{n}");
+            let d = by_name(DERIVATIVE_NAMES[k]).unwrap();
+            assert_eq!(d.derivative_of, Some(*n));
+        }
+    }
+
+    #[test]
+    fn start_values_are_in_range() {
+        for v in variables() {
+            if let Some(s) = v.start() {
+                v.check(s).unwrap_or_else(|e| panic!("{} start {s}: {e}", v.name));
+            }
+        }
+    }
+}
