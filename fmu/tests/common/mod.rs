@@ -1,0 +1,57 @@
+//! Shared by the FMU tests: finds (or builds) the cdylib of this very build and packs a
+//! BatWing.fmu from it, so that a clean CI run needs no earlier step.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// target/<profile>: the test executable lives in target/<profile>/deps/.
+pub fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("current exe");
+    exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf()
+}
+
+/// The built shared library, built with cargo into the same target dir if missing.
+pub fn library() -> PathBuf {
+    let dir = profile_dir();
+    let lib = dir.join(batwing_fmu::package::library_file_name());
+    if !lib.is_file() {
+        let target = dir.parent().expect("target dir");
+        let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+        cmd.args(["build", "-p", "batwing-fmu", "--lib"]).env("CARGO_TARGET_DIR", target);
+        if dir.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("run cargo build");
+        assert!(status.success(), "cargo build -p batwing-fmu failed");
+    }
+    assert!(lib.is_file(), "{} missing", lib.display());
+    lib
+}
+
+/// A freshly packed BatWing.fmu (one per test process).
+pub fn fmu() -> PathBuf {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let out = profile_dir()
+            .parent()
+            .unwrap()
+            .join("fmu-test")
+            .join(format!("BatWing-{}.fmu", std::process::id()));
+        batwing_fmu::package::pack(&library(), &out).expect("pack the FMU")
+    })
+    .clone()
+}
+
+/// Value reference by name, from the variable table.
+pub fn vr(name: &str) -> u32 {
+    batwing_fmu::variables::by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+}
+
+/// The Python with FMPy: $BATWING_PYTHON, else the workspace's .venv.
+pub fn python() -> PathBuf {
+    std::env::var_os("BATWING_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python"))
+}
