@@ -1,0 +1,2 @@
+//! Placeholder replaced by the latency benchmark in the next commit.
+fn main() {}

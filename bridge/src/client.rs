@@ -1,0 +1,302 @@
+//! The commanding side of a rig: publishers for every command key, a telemetry and status
+//! subscription with drop and gap counters, and the rig's liveliness. Used by the bridge,
+//! the tests and the benchmark.
+
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use batwing_protocol::{
+    decode, encode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
+    MotorCommand, RigStatus, ServoCommand, Telemetry, MAX_MESSAGE_LEN,
+};
+use zenoh::pubsub::Publisher;
+use zenoh::sample::SampleKind;
+use zenoh::{Session, Wait};
+
+use crate::error::BridgeError;
+use crate::safety::ServoWave;
+use crate::session::{publisher, RigKeys, COMMAND_QOS, ESTOP_QOS};
+
+/// Counters of the telemetry link as the client sees it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct LinkStats {
+    /// Telemetry samples decoded.
+    pub received: u64,
+    /// Missing telemetry sequence numbers.
+    pub gaps: u64,
+    /// First and last telemetry sequence number seen.
+    pub first_seq: Option<u64>,
+    /// Last telemetry sequence number seen.
+    pub last_seq: Option<u64>,
+    /// Payloads dropped (telemetry and status), by reason.
+    pub dropped_empty: u32,
+    /// Wrong schema version.
+    pub dropped_wrong_version: u32,
+    /// Did not decode.
+    pub dropped_malformed: u32,
+    /// Bytes left over.
+    pub dropped_trailing: u32,
+    /// Samples lost because the local consumer fell behind (queue full).
+    pub local_overflow: u64,
+}
+
+#[derive(Default)]
+struct Shared {
+    stats: Mutex<(LinkStats, DropCounters)>,
+    status: Mutex<Option<RigStatus>>,
+    status_changed: Condvar,
+    rig_alive: Mutex<bool>,
+    rig_alive_changed: Condvar,
+}
+
+/// A connection to rig `<id>` over a Zenoh session.
+pub struct RigClient {
+    session: Session,
+    keys: RigKeys,
+    motor: Publisher<'static>,
+    servo: Publisher<'static>,
+    arm: Publisher<'static>,
+    estop: Publisher<'static>,
+    heartbeat: Publisher<'static>,
+    /// One sequence counter per key (the rig counts gaps per key).
+    seq: [AtomicU32; 5],
+    shared: Arc<Shared>,
+    telemetry: Mutex<Option<Receiver<(Instant, Telemetry)>>>,
+    _subs: Vec<zenoh::pubsub::Subscriber<()>>,
+    _token: zenoh::liveliness::LivelinessToken,
+    closed: AtomicBool,
+}
+
+/// Capacity of the local telemetry queue, samples (about a minute at 1 kHz).
+pub const TELEMETRY_QUEUE: usize = 65_536;
+
+impl RigClient {
+    /// Declares publishers, subscribers and the bridge's liveliness token on `session`.
+    pub fn new(session: Session, keys: RigKeys) -> Result<Self, BridgeError> {
+        let shared = Arc::new(Shared::default());
+        let (tx, rx) = sync_channel::<(Instant, Telemetry)>(TELEMETRY_QUEUE);
+        let z = |e: zenoh::Error| BridgeError::Zenoh(e.to_string());
+        let sh = shared.clone();
+        let tsub = session
+            .declare_subscriber(keys.key(keys::TELEMETRY))
+            .callback(move |sample| {
+                let at = Instant::now();
+                let bytes = sample.payload().to_bytes();
+                let mut g = sh.stats.lock().unwrap();
+                match decode::<Telemetry>(&bytes) {
+                    Ok(t) => {
+                        let (s, _) = &mut *g;
+                        s.received += 1;
+                        if let Some(last) = s.last_seq {
+                            if t.seq > last + 1 {
+                                s.gaps += t.seq - last - 1;
+                            }
+                        }
+                        s.first_seq.get_or_insert(t.seq);
+                        s.last_seq = Some(t.seq);
+                        if tx.try_send((at, t)).is_err() {
+                            s.local_overflow += 1;
+                        }
+                    }
+                    Err(e) => {
+                        g.1.count(&e);
+                        tracing::warn!(reason = %e, "telemetry payload dropped");
+                    }
+                }
+            })
+            .wait()
+            .map_err(z)?;
+        let sh = shared.clone();
+        let ssub = session
+            .declare_subscriber(keys.key(keys::STATUS))
+            .callback(move |sample| match decode::<RigStatus>(&sample.payload().to_bytes()) {
+                Ok(s) => {
+                    *sh.status.lock().unwrap() = Some(s);
+                    sh.status_changed.notify_all();
+                }
+                Err(e) => {
+                    sh.stats.lock().unwrap().1.count(&e);
+                    tracing::warn!(reason = %e, "status payload dropped");
+                }
+            })
+            .wait()
+            .map_err(z)?;
+        let sh = shared.clone();
+        let lsub = session
+            .liveliness()
+            .declare_subscriber(keys.alive_rig())
+            .history(true)
+            .callback(move |sample| {
+                *sh.rig_alive.lock().unwrap() = sample.kind() == SampleKind::Put;
+                sh.rig_alive_changed.notify_all();
+            })
+            .wait()
+            .map_err(z)?;
+        let token = session
+            .liveliness()
+            .declare_token(keys.alive_bridge(&session.zid().to_string()))
+            .wait()
+            .map_err(z)?;
+        Ok(Self {
+            motor: publisher::<MotorCommand>(&session, keys.key(keys::MOTOR), COMMAND_QOS)?,
+            servo: publisher::<ServoCommand>(&session, keys.key(keys::SERVO), COMMAND_QOS)?,
+            arm: publisher::<ArmCommand>(&session, keys.key(keys::ARM), COMMAND_QOS)?,
+            estop: publisher::<EStop>(&session, keys.key(keys::ESTOP), ESTOP_QOS)?,
+            heartbeat: publisher::<Heartbeat>(&session, keys.key(keys::HEARTBEAT), COMMAND_QOS)?,
+            session,
+            keys,
+            seq: Default::default(),
+            shared,
+            telemetry: Mutex::new(Some(rx)),
+            _subs: vec![tsub, ssub, lsub],
+            _token: token,
+            closed: AtomicBool::new(false),
+        })
+    }
+
+    /// The rig's keys.
+    pub fn keys(&self) -> &RigKeys {
+        &self.keys
+    }
+
+    /// The session.
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    /// Takes the telemetry queue (receive instant, sample); only once.
+    pub fn take_telemetry(&self) -> Option<Receiver<(Instant, Telemetry)>> {
+        self.telemetry.lock().unwrap().take()
+    }
+
+    /// Link counters.
+    pub fn stats(&self) -> LinkStats {
+        let g = self.shared.stats.lock().unwrap();
+        let mut s = g.0;
+        s.dropped_empty = g.1.empty;
+        s.dropped_wrong_version = g.1.wrong_version;
+        s.dropped_malformed = g.1.malformed;
+        s.dropped_trailing = g.1.trailing;
+        s
+    }
+
+    /// The latest status.
+    pub fn status(&self) -> Option<RigStatus> {
+        *self.shared.status.lock().unwrap()
+    }
+
+    /// Waits until a status satisfies `pred` (checked on the latest and every new one).
+    pub fn wait_status(
+        &self,
+        timeout: Duration,
+        mut pred: impl FnMut(&RigStatus) -> bool,
+    ) -> Option<RigStatus> {
+        let deadline = Instant::now() + timeout;
+        let mut g = self.shared.status.lock().unwrap();
+        loop {
+            if let Some(s) = g.as_ref() {
+                if pred(s) {
+                    return Some(*s);
+                }
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return None;
+            }
+            g = self.shared.status_changed.wait_timeout(g, left).unwrap().0;
+        }
+    }
+
+    /// True while the rig's liveliness token is present.
+    pub fn rig_alive(&self) -> bool {
+        *self.shared.rig_alive.lock().unwrap()
+    }
+
+    /// Waits for the rig's liveliness token.
+    pub fn wait_for_rig(&self, timeout: Duration) -> Result<(), BridgeError> {
+        let deadline = Instant::now() + timeout;
+        let mut g = self.shared.rig_alive.lock().unwrap();
+        while !*g {
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Err(BridgeError::RigNotFound(self.keys.id.clone()));
+            }
+            g = self.shared.rig_alive_changed.wait_timeout(g, left).unwrap().0;
+        }
+        Ok(())
+    }
+
+    fn next_seq(&self, kind: CommandKind) -> u32 {
+        self.seq[kind as usize].fetch_add(1, Ordering::Relaxed)
+    }
+
+    fn send<M: Message>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
+        let mut buf = [0u8; MAX_MESSAGE_LEN];
+        let bytes = encode(msg, &mut buf).map_err(|e| BridgeError::Zenoh(e.to_string()))?;
+        publisher
+            .put(bytes.to_vec())
+            .wait()
+            .map_err(|e| BridgeError::Zenoh(format!("sending {}: {e}", M::TYPE_NAME)))
+    }
+
+    /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.
+    pub fn motor(&self, target_hz: f32, ramp_hz_per_s: f32, stop: bool) -> Result<u32, BridgeError> {
+        let seq = self.next_seq(CommandKind::Motor);
+        self.send(
+            &self.motor,
+            &MotorCommand {
+                seq,
+                target_hz,
+                ramp_hz_per_s,
+                stop,
+            },
+        )?;
+        Ok(seq)
+    }
+
+    /// Sends a servo command (angles in rad); returns its sequence number.
+    pub fn servo(&self, w: ServoWave) -> Result<u32, BridgeError> {
+        let seq = self.next_seq(CommandKind::Servo);
+        self.send(
+            &self.servo,
+            &ServoCommand {
+                seq,
+                amplitude: w.amplitude,
+                phase: w.phase,
+                offset: w.offset,
+                twist_ratio: w.twist_ratio,
+            },
+        )?;
+        Ok(seq)
+    }
+
+    /// Arms (`true`) or disarms the rig; returns the sequence number.
+    pub fn arm(&self, arm: bool) -> Result<u32, BridgeError> {
+        let seq = self.next_seq(CommandKind::Arm);
+        self.send(&self.arm, &ArmCommand { seq, arm })?;
+        Ok(seq)
+    }
+
+    /// E-stop or reset; returns the sequence number.
+    pub fn estop(&self, action: EStopAction) -> Result<u32, BridgeError> {
+        let seq = self.next_seq(CommandKind::EStop);
+        self.send(&self.estop, &EStop { seq, action })?;
+        Ok(seq)
+    }
+
+    /// Sends a heartbeat with `sender_time_ns` (ns); returns its sequence number.
+    pub fn heartbeat(&self, sender_time_ns: u64) -> Result<u32, BridgeError> {
+        let seq = self.next_seq(CommandKind::Heartbeat);
+        self.send(&self.heartbeat, &Heartbeat { seq, sender_time_ns })?;
+        Ok(seq)
+    }
+
+    /// Closes the session.
+    pub fn close(&self) {
+        if !self.closed.swap(true, Ordering::Relaxed) {
+            let _ = self.session.close().wait();
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! Errors of the bridge crate.
+
+/// What can go wrong in the bridge, the rig or the tail.
+#[derive(Debug, thiserror::Error)]
+pub enum BridgeError {
+    /// A Zenoh operation failed (the message says which).
+    #[error("zenoh: {0}")]
+    Zenoh(String),
+    /// A rig id that is not a single key chunk.
+    #[error("rig id {0:?} must be a non-empty key chunk without '/', '*', '$', '?', '#'")]
+    BadId(String),
+    /// An option out of range.
+    #[error("invalid option {name} = {value}: {allowed}")]
+    InvalidOption {
+        /// Option name.
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The model refused the request or found no trim.
+    #[error("model: {0}")]
+    Model(#[from] batwing_model::ModelError),
+    /// No trimmed orbit for the plan step.
+    #[error("no trimmed orbit for speed {speed} m/s, twist {twist}, fold {fold_deg}°")]
+    NoTrim {
+        /// Speed, m/s.
+        speed: f64,
+        /// Twist ratio.
+        twist: f64,
+        /// Fold amplitude, degrees.
+        fold_deg: f64,
+    },
+    /// A plan file could not be read.
+    #[error("plan {path}: {message}")]
+    Plan {
+        /// File path.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// No rig answered in time.
+    #[error("no rig {0} found (no liveliness token within the timeout)")]
+    RigNotFound(String),
+    /// The rig refused a command the bridge needs.
+    #[error("rig refused: {0}")]
+    Refused(String),
+    /// The rig went away.
+    #[error("rig {0} lost (liveliness token gone)")]
+    RigLost(String),
+    /// I/O.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}

@@ -1,0 +1,163 @@
+//! The tail: decodes everything published under a rig's keys and prints it, as text or
+//! as one JSON object per sample.
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::channel;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use batwing_protocol::{
+    decode, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus,
+    ServoCommand, Telemetry, KEY_ROOT,
+};
+use zenoh::Wait;
+
+use crate::error::BridgeError;
+use crate::session::{Role, ZenohArgs};
+
+/// One decoded sample of any type.
+#[derive(Debug, Clone, serde::Serialize)]
+#[serde(tag = "type", content = "message", rename_all = "snake_case")]
+pub enum AnyMessage {
+    /// Telemetry.
+    Telemetry(Telemetry),
+    /// Status.
+    Status(RigStatus),
+    /// Motor command.
+    Motor(MotorCommand),
+    /// Servo command.
+    Servo(ServoCommand),
+    /// Arm command.
+    Arm(ArmCommand),
+    /// E-stop.
+    Estop(EStop),
+    /// Heartbeat.
+    Heartbeat(Heartbeat),
+}
+
+/// Decodes a payload by the last chunks of its key; None for keys that are not ours.
+pub fn decode_by_key(key: &str, bytes: &[u8]) -> Option<Result<AnyMessage, DecodeError>> {
+    let rest = key.strip_prefix(KEY_ROOT)?.strip_prefix('/')?;
+    let (_, suffix) = rest.split_once('/')?;
+    Some(match suffix {
+        keys::TELEMETRY => decode(bytes).map(AnyMessage::Telemetry),
+        keys::STATUS => decode(bytes).map(AnyMessage::Status),
+        keys::MOTOR => decode(bytes).map(AnyMessage::Motor),
+        keys::SERVO => decode(bytes).map(AnyMessage::Servo),
+        keys::ARM => decode(bytes).map(AnyMessage::Arm),
+        keys::ESTOP => decode(bytes).map(AnyMessage::Estop),
+        keys::HEARTBEAT => decode(bytes).map(AnyMessage::Heartbeat),
+        _ => return None,
+    })
+}
+
+/// Options of a tail.
+#[derive(Debug, Clone)]
+pub struct TailOptions {
+    /// Rig id, or `*` for every rig.
+    pub id: String,
+    /// One JSON object per sample on stdout.
+    pub json: bool,
+    /// Stop after this many telemetry samples.
+    pub count: Option<u64>,
+    /// Stop after this long.
+    pub duration: Option<Duration>,
+}
+
+/// Runs the tail until `stop`, the count or the duration.
+pub fn run_tail(zenoh: &ZenohArgs, opts: &TailOptions, stop: Arc<AtomicBool>) -> Result<(), BridgeError> {
+    if opts.id != "*" {
+        crate::session::RigKeys::new(&opts.id)?;
+    }
+    let session = zenoh.open(Role::Connect)?;
+    let (tx, rx) = channel::<(String, String, Vec<u8>)>();
+    let selector = format!("{KEY_ROOT}/{}/**", opts.id);
+    let _sub = session
+        .declare_subscriber(selector.clone())
+        .callback(move |s| {
+            let _ = tx.send((
+                s.key_expr().to_string(),
+                s.encoding().to_string(),
+                s.payload().to_bytes().into_owned(),
+            ));
+        })
+        .wait()
+        .map_err(|e| BridgeError::Zenoh(format!("subscribing {selector}: {e}")))?;
+    let start = Instant::now();
+    let mut telemetry = 0u64;
+    let mut last_line = Instant::now() - Duration::from_secs(1);
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    while !stop.load(Ordering::Relaxed) && !opts.duration.is_some_and(|d| start.elapsed() >= d) {
+        let Ok((key, encoding, bytes)) = rx.recv_timeout(Duration::from_millis(50)) else {
+            continue;
+        };
+        let Some(decoded) = decode_by_key(&key, &bytes) else {
+            continue;
+        };
+        match decoded {
+            Err(e) => {
+                tracing::warn!(%key, %encoding, reason = %e, "payload dropped");
+                if opts.json {
+                    let _ = writeln!(out, "{}", serde_json::json!({"key": key, "type": "dropped", "reason": e.to_string()}));
+                }
+            }
+            Ok(msg) => {
+                let is_tel = matches!(msg, AnyMessage::Telemetry(_));
+                if is_tel {
+                    telemetry += 1;
+                }
+                if opts.json {
+                    let mut v = serde_json::to_value(&msg).unwrap_or_default();
+                    v["key"] = key.into();
+                    let _ = writeln!(out, "{v}");
+                } else if !is_tel || last_line.elapsed() >= Duration::from_millis(100) {
+                    if is_tel {
+                        last_line = Instant::now();
+                    }
+                    let _ = writeln!(out, "{key}: {}", text(&msg));
+                }
+                if opts.count.is_some_and(|c| telemetry >= c) {
+                    break;
+                }
+            }
+        }
+    }
+    let _ = out.flush();
+    let _ = session.close().wait();
+    Ok(())
+}
+
+fn text(m: &AnyMessage) -> String {
+    match m {
+        AnyMessage::Telemetry(t) => format!(
+            "#{} t {:.3} s crank {:6.1}° {:6.2} Hz flap {:+6.1}° servo {:+5.1}° I {:+5.2} A V {:5.2} Fx {:+.4} Fz {:+.4} N My {:+.5} N m flags {:#06x}",
+            t.seq,
+            t.rig_time_ns as f64 * 1e-9,
+            t.crank_angle.to_degrees(),
+            t.crank_rate / std::f32::consts::TAU,
+            t.flap_angle.to_degrees(),
+            t.servo_angle.to_degrees(),
+            t.motor_current,
+            t.bus_voltage,
+            t.balance[0],
+            t.balance[2],
+            t.balance[4],
+            t.flags
+        ),
+        AnyMessage::Status(s) => format!(
+            "{:?} accepted {} rejected {} dropped {} gaps {} watchdog trips {}{}",
+            s.state,
+            s.accepted,
+            s.rejected,
+            s.dropped.total(),
+            s.sequence_gaps,
+            s.watchdog_trips,
+            s.last_rejection
+                .map(|r| format!(" | last refused {:?} #{}: {}", r.kind, r.seq, r.reason))
+                .unwrap_or_default()
+        ),
+        other => format!("{other:?}"),
+    }
+}
