@@ -141,30 +141,37 @@ pub struct Wingbeat {
     pub mean_speed: f64,
     /// Duration of the last complete wingbeat, s.
     pub period: f64,
+    /// The multiple k of 2π that ψ crosses next.
+    pub next: f64,
 }
+
+/// Phase tolerance of a wingbeat boundary, rad: ψ integrated over a wingbeat lands within
+/// rounding of 2πk, on either side.
+pub const PHASE_TOLERANCE: f64 = 1e-9;
 
 impl Wingbeat {
     /// A tracker that counts a wingbeat as started when ψ(0) is a multiple of 2π.
     pub fn new(time: f64, state: &FlightState) -> Self {
-        let start = (state.phase.rem_euclid(TAU) == 0.0)
-            .then_some((time, state.body.x, state.positive_work));
+        let k = (state.phase / TAU).round();
+        let on_boundary = (state.phase - TAU * k).abs() <= PHASE_TOLERANCE;
+        let next = if on_boundary { k + 1.0 } else { (state.phase / TAU).floor() + 1.0 };
         Self {
-            start,
+            start: on_boundary.then_some((time, state.body.x, state.positive_work)),
+            next,
             ..Self::default()
         }
     }
 
-    /// Records the move from (t0, s0) to (t1, s1): at every multiple of 2π that ψ crosses in
-    /// (ψ0, ψ1], interpolates t, X and ∫P⁺dt linearly (ψ is linear in t within a sub-step)
-    /// and closes a wingbeat.
+    /// Records the move from (t0, s0) to (t1, s1): at every multiple of 2π that ψ reaches
+    /// (within [`PHASE_TOLERANCE`]) in the move, interpolates t, X and ∫P⁺dt linearly (ψ is
+    /// linear in t within a sub-step) and closes a wingbeat.
     pub fn observe(&mut self, t0: f64, s0: &FlightState, t1: f64, s1: &FlightState, weight: f64) {
         let (p0, p1) = (s0.phase, s1.phase);
         if !(p1 > p0) {
             return;
         }
-        let mut k = (p0 / TAU).floor() + 1.0;
-        while TAU * k <= p1 {
-            let a = (TAU * k - p0) / (p1 - p0);
+        while p1 >= TAU * self.next - PHASE_TOLERANCE {
+            let a = ((TAU * self.next - p0) / (p1 - p0)).clamp(0.0, 1.0);
             let t = t0 + a * (t1 - t0);
             let x = s0.body.x + a * (s1.body.x - s0.body.x);
             let w = s0.positive_work + a * (s1.positive_work - s0.positive_work);
@@ -183,7 +190,7 @@ impl Wingbeat {
                 }
             }
             self.start = Some((t, x, w));
-            k += 1.0;
+            self.next += 1.0;
         }
     }
 }
@@ -461,5 +468,44 @@ impl Sim {
         out.fold_power = fold_power;
         out.body_accel = accel;
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(phase: f64, x: f64, w: f64) -> FlightState {
+        FlightState {
+            body: BodyState { x, ..BodyState::default() },
+            phase,
+            positive_work: w,
+        }
+    }
+
+    #[test]
+    fn a_wingbeat_ending_a_rounding_error_short_of_two_pi_counts() {
+        let mut b = Wingbeat::new(0.0, &at(0.0, 0.0, 0.0));
+        assert!(b.start.is_some());
+        // The last sub-step ends at 2π − 1e-15: the wingbeat is complete there.
+        b.observe(0.0, &at(0.0, 0.0, 0.0), 0.1, &at(TAU - 1e-15, 0.5, 0.2), 1.0);
+        assert_eq!(b.completed, 1);
+        assert!((b.mean_positive_power - 2.0).abs() < 1e-9);
+        assert!((b.mean_speed - 5.0).abs() < 1e-9);
+        // The next sub-step does not count it again.
+        b.observe(0.1, &at(TAU - 1e-15, 0.5, 0.2), 0.11, &at(TAU + 0.5, 0.55, 0.22), 1.0);
+        assert_eq!(b.completed, 1);
+        b.observe(0.11, &at(TAU + 0.5, 0.55, 0.22), 0.2, &at(2.0 * TAU + 1e-15, 1.0, 0.4), 1.0);
+        assert_eq!(b.completed, 2);
+        assert!((b.cost_of_transport - b.mean_positive_power / b.mean_speed).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_start_off_the_boundary_waits_for_the_first_crossing() {
+        let mut b = Wingbeat::new(0.0, &at(1.0, 0.0, 0.0));
+        assert!(b.start.is_none());
+        b.observe(0.0, &at(1.0, 0.0, 0.0), 0.1, &at(TAU + 0.1, 0.5, 0.2), 1.0);
+        assert_eq!(b.completed, 0);
+        assert!(b.start.is_some());
     }
 }

@@ -39,3 +39,17 @@ fn indices_and_units_are_consistent() {
     assert!(!xml.contains("<Derivatives/>") && !xml.contains("<InitialUnknowns/>"));
     assert_eq!(xml.matches("<ScalarVariable ").count(), variables().len());
 }
+
+#[test]
+fn readme_section_has_the_current_variable_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README-section.md");
+    let text = std::fs::read_to_string(&path).expect("fmu/README-section.md");
+    let marker = "### Variables\n\n";
+    let head = &text[..text.find(marker).expect("a ### Variables heading") + marker.len()];
+    let want = format!("{head}{}", batwing_fmu::doc::markdown_table());
+    if std::env::var_os("BATWING_BLESS").is_some() {
+        std::fs::write(&path, &want).unwrap();
+    }
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text == want, "fmu/README-section.md's variable table is stale; regenerate with BATWING_BLESS=1");
+}

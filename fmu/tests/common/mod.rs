@@ -15,8 +15,16 @@ pub fn profile_dir() -> PathBuf {
 /// The built shared library, built with cargo into the same target dir if missing.
 pub fn library() -> PathBuf {
     let dir = profile_dir();
-    let lib = dir.join(batwing_fmu::package::library_file_name());
-    if !lib.is_file() {
+    let name = batwing_fmu::package::library_file_name();
+    // `cargo test` builds the cdylib into deps/ without copying it up; `cargo build` copies
+    // it up. Take the newer of the two, so that the test loads this build's code.
+    let newest = |dir: &Path| {
+        [dir.join("deps").join(&name), dir.join(&name)]
+            .into_iter()
+            .filter(|p| p.is_file())
+            .max_by_key(|p| p.metadata().and_then(|m| m.modified()).ok())
+    };
+    if newest(&dir).is_none() {
         let target = dir.parent().expect("target dir");
         let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
         cmd.args(["build", "-p", "batwing-fmu", "--lib"]).env("CARGO_TARGET_DIR", target);
@@ -26,8 +34,7 @@ pub fn library() -> PathBuf {
         let status = cmd.status().expect("run cargo build");
         assert!(status.success(), "cargo build -p batwing-fmu failed");
     }
-    assert!(lib.is_file(), "{} missing", lib.display());
-    lib
+    newest(&dir).expect("the built FMU library")
 }
 
 /// A freshly packed BatWing.fmu (one per test process).
