@@ -27,6 +27,12 @@ enum Command {
     Cycle(commands::cycle::CycleArgs),
     /// The paper's study: maps, time-series plots and a findings report.
     Paper(commands::paper::PaperArgs),
+    /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
+    Rig(batwing_bridge::cli::RigArgs),
+    /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.
+    Bridge(batwing_bridge::cli::BridgeArgs),
+    /// Live telemetry and status of a rig (`--json`: one object per sample).
+    Tail(batwing_bridge::cli::TailArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +49,9 @@ fn main() -> ExitCode {
         Command::Sweep(a) => a.run(),
         Command::Cycle(a) => a.run(),
         Command::Paper(a) => a.run(),
+        Command::Rig(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Bridge(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Tail(a) => a.run().map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,
