@@ -124,6 +124,17 @@ pub struct WingBody {
     stations: [f64; MAX_SEGMENTS],
     wrist: f64,
     armwing: usize,
+    /// Moments Σm, Σm r, Σm r² of the armwing point masses of both wings (kg, kg m, kg m²).
+    mass_moments: (f64, f64, f64),
+}
+
+/// The rotated directions of one wing part (armwing or handwing) in G.
+struct WingPart {
+    span: Vector3<f64>,
+    dspan: Vector3<f64>,
+    span_rate: Vector3<f64>,
+    dspan_rate: Vector3<f64>,
+    normal0: Vector3<f64>,
 }
 
 /// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
@@ -152,11 +163,19 @@ impl WingBody {
         for (i, r) in stations.iter_mut().enumerate().take(params.segments) {
             *r = params.station(i);
         }
+        let mw = 2.0 * params.point_mass();
+        let arm = &stations[..params.armwing_segments()];
+        let mass_moments = (
+            mw * arm.len() as f64,
+            mw * arm.iter().sum::<f64>(),
+            mw * arm.iter().map(|r| r * r).sum::<f64>(),
+        );
         Self {
             element: ElementConstants::new(&params),
             stations,
             wrist: 0.5 * params.semispan(),
             armwing: params.armwing_segments(),
+            mass_moments,
             params,
         }
     }
@@ -168,6 +187,12 @@ impl WingBody {
 
     /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
     /// if `segments` is given, the load on each blade element of the left wing.
+    ///
+    /// Every Jacobian column is linear in the spanwise station r along a wing part
+    /// (armwing or handwing), so the rotated directions are formed once per part and the
+    /// armwing point masses enter through their moments Σm, Σm r, Σm r²: no per-point
+    /// matrix products and no trigonometry per segment (the segment pitch angles follow
+    /// from the angle-addition recurrence).
     pub fn terms(
         &self,
         body: &BodyState,
@@ -177,21 +202,31 @@ impl WingBody {
         let p = &self.params;
         let n = p.segments;
         let (sb, cb) = body.pitch.sin_cos();
-        let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
-        let (span_arm, dspan_arm) = span_direction(pose.flap);
-        let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
-        let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
+        let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
+        let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
+        // Directions in G: R x̂, the shoulder and its R' image, and per wing part the span
+        // ŝ, its φ-derivative ŝ', the zero-pitch normal n̂0 = x̂ × ŝ, and their R' images.
+        let chord0 = Vector3::new(cb, 0.0, sb);
+        let shoulder_g = rotate(sb, cb, &shoulder);
+        let shoulder_rate = rotate_rate(sb, cb, &shoulder);
+        let part = |angle: f64| {
+            let (span, dspan) = span_direction(angle);
+            let normal0 = Vector3::new(0.0, -span.z, span.y);
+            WingPart {
+                span: rotate(sb, cb, &span),
+                dspan: rotate(sb, cb, &dspan),
+                span_rate: rotate_rate(sb, cb, &span),
+                dspan_rate: rotate_rate(sb, cb, &dspan),
+                normal0: rotate(sb, cb, &normal0),
+            }
+        };
+        let arm = part(pose.flap);
+        let hand = part(pose.flap + pose.fold);
 
-        let mut mass = Matrix4::zeros();
-        mass[(0, 0)] = p.body_mass();
-        mass[(1, 1)] = p.body_mass();
-        mass[(2, 2)] = p.body_pitch_inertia;
-        let mut bias = Vector4::new(0.0, p.body_mass() * p.gravity, 0.0, 0.0);
         let mut aero = Vector4::zeros();
         let mut fold_moment = 0.0;
-
         // Segment pitch θ_i = θ_r + i δ: sines and cosines by the angle-addition recurrence.
         let step = if n > 1 {
             pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
@@ -200,50 +235,38 @@ impl WingBody {
         };
         let (sin_step, cos_step) = step.sin_cos();
         let (mut sin_t, mut cos_t) = pose.pitch.sin_cos();
-
-        // Both wings: twice the left wing's X, Z, θ and φ parts.
-        let mw = 2.0 * p.point_mass();
-        let g = p.gravity;
         for i in 0..n {
             let r = self.stations[i];
-            let hand = i >= self.armwing;
-            // Position in B and its partial derivatives with respect to φ and σ.
-            let (span, pos_b, dpos_dflap, dpos_dfold) = if hand {
+            let is_hand = i >= self.armwing;
+            // Position (relative to the body CoM) and Jacobian columns θ_b, φ, σ in G.
+            let (wing, position, col_pitch, col_flap, col_fold) = if is_hand {
                 let out = r - self.wrist;
                 (
-                    span_hand,
-                    shoulder + span_arm * self.wrist + span_hand * out,
-                    dspan_arm * self.wrist + dspan_hand * out,
-                    dspan_hand * out,
+                    &hand,
+                    shoulder_g + arm.span * self.wrist + hand.span * out,
+                    shoulder_rate + arm.span_rate * self.wrist + hand.span_rate * out,
+                    arm.dspan * self.wrist + hand.dspan * out,
+                    hand.dspan * out,
                 )
             } else {
                 (
-                    span_arm,
-                    shoulder + span_arm * r,
-                    dspan_arm * r,
+                    &arm,
+                    shoulder_g + arm.span * r,
+                    shoulder_rate + arm.span_rate * r,
+                    arm.dspan * r,
                     Vector3::zeros(),
                 )
             };
-            // Jacobian columns in G.
-            let col_pitch = rotate_rate(sb, cb, &pos_b);
-            let col_flap = rotate(sb, cb, &dpos_dflap);
-            let col_fold = rotate(sb, cb, &dpos_dfold);
-            let velocity = body_velocity
-                + col_pitch * w
-                + col_flap * flap_rate
-                + col_fold * pose.fold_rate;
-
-            // Element frame: ĉ0 = x̂_B, n̂0 = x̂ × ŝ, pitched by θ_i about ŝ.
-            let normal0 = Vector3::new(0.0, -span.z, span.y);
-            let chord_b = Vector3::new(cos_t, 0.0, 0.0) + normal0 * sin_t;
-            let normal_b = normal0 * cos_t - Vector3::new(sin_t, 0.0, 0.0);
+            let velocity =
+                body_velocity + col_pitch * w + col_flap * flap_rate + col_fold * pose.fold_rate;
             let frame = ElementFrame {
-                span: rotate(sb, cb, &span),
-                chord: rotate(sb, cb, &chord_b),
-                normal: rotate(sb, cb, &normal_b),
+                span: wing.span,
+                chord: chord0 * cos_t + wing.normal0 * sin_t,
+                normal: wing.normal0 * cos_t - chord0 * sin_t,
             };
             let load = self.element.force(&velocity, &frame);
             let f = load.force;
+            // Both wings: twice the left wing's X, Z, θ and φ parts.
             aero[0] += 2.0 * f.x;
             aero[1] += 2.0 * f.z;
             aero[2] += 2.0 * f.dot(&col_pitch);
@@ -253,46 +276,48 @@ impl WingBody {
                 out[i] = SegmentLoad {
                     force: f,
                     alpha: load.alpha(),
-                    position: rotate(sb, cb, &pos_b),
+                    position,
                 };
             }
-
-            if !hand {
-                // Armwing point mass: J = [x̂, ẑ, R'r, R ∂r/∂φ]; J̇q̇ from R'' = −R (xz) and ŝ'' = −ŝ.
-                let cols = [
-                    Vector3::new(1.0, 0.0, 0.0),
-                    Vector3::new(0.0, 0.0, 1.0),
-                    col_pitch,
-                    col_flap,
-                ];
-                for a in 0..4 {
-                    for b in a..4 {
-                        let d = mw * cols[a].dot(&cols[b]);
-                        mass[(a, b)] += d;
-                        if a != b {
-                            mass[(b, a)] += d;
-                        }
-                    }
-                }
-                let pos_g_xz = rotate(sb, cb, &pos_b);
-                let accel_bias = Vector3::new(-pos_g_xz.x, 0.0, -pos_g_xz.z) * (w * w)
-                    + rotate_rate(sb, cb, &dpos_dflap) * (2.0 * w * flap_rate)
-                    - rotate(sb, cb, &(span_arm * r)) * (flap_rate * flap_rate);
-                for a in 0..4 {
-                    bias[a] += mw * (cols[a].dot(&accel_bias) + g * cols[a].z);
-                }
-            }
-            // Next segment's pitch.
             let s_next = sin_t * cos_step + cos_t * sin_step;
             cos_t = cos_t * cos_step - sin_t * sin_step;
             sin_t = s_next;
         }
         if p.body_drag_area > 0.0 {
-            let speed = body_velocity.norm();
-            let k = 0.5 * p.air_density * p.body_drag_area * speed;
+            let k = 0.5 * p.air_density * p.body_drag_area * body_velocity.norm();
             aero[0] -= k * body.vx;
             aero[1] -= k * body.vz;
         }
+
+        // Armwing point masses (both wings), Jacobian J = [x̂, ẑ, A + rB, rC] with
+        // A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a; acceleration bias plus gravity J̇q̇ + gẑ = E + rF
+        // from R'' = −R (xz rows) and ŝ'' = −ŝ.
+        let (m0, m1, m2) = self.mass_moments;
+        let (a, b, c) = (shoulder_rate, arm.span_rate, arm.dspan);
+        let xz = |v: Vector3<f64>| Vector3::new(v.x, 0.0, v.z);
+        let e = -xz(shoulder_g) * (w * w) + Vector3::new(0.0, 0.0, p.gravity);
+        let f = -xz(arm.span) * (w * w) + arm.dspan_rate * (2.0 * w * flap_rate)
+            - arm.span * (flap_rate * flap_rate);
+        let mut mass = Matrix4::zeros();
+        let mb = p.body_mass();
+        mass[(0, 0)] = mb + m0;
+        mass[(1, 1)] = mb + m0;
+        mass[(2, 2)] = p.body_pitch_inertia + m0 * a.dot(&a) + 2.0 * m1 * a.dot(&b) + m2 * b.dot(&b);
+        mass[(3, 3)] = m2 * c.dot(&c);
+        mass[(0, 2)] = m0 * a.x + m1 * b.x;
+        mass[(1, 2)] = m0 * a.z + m1 * b.z;
+        mass[(0, 3)] = m1 * c.x;
+        mass[(1, 3)] = m1 * c.z;
+        mass[(2, 3)] = m1 * a.dot(&c) + m2 * b.dot(&c);
+        for (i, j) in [(0, 2), (1, 2), (0, 3), (1, 3), (2, 3)] {
+            mass[(j, i)] = mass[(i, j)];
+        }
+        let bias = Vector4::new(
+            m0 * e.x + m1 * f.x,
+            mb * p.gravity + m0 * e.z + m1 * f.z,
+            m0 * a.dot(&e) + m1 * (a.dot(&f) + b.dot(&e)) + m2 * b.dot(&f),
+            m1 * c.dot(&e) + m2 * c.dot(&f),
+        );
         Terms {
             mass,
             bias,
@@ -386,5 +411,178 @@ fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
             .lu()
             .solve(b)
             .unwrap_or_else(|| Vector3::repeat(f64::NAN)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::WingCommand;
+
+    impl WingBody {
+        /// Reference form of [`WingBody::terms`]: the per-point Lagrangian sums written out.
+        /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
+        /// if `segments` is given, the load on each blade element of the left wing.
+        fn terms_reference(
+            &self,
+            body: &BodyState,
+            pose: &WingPose,
+            mut segments: Option<&mut [SegmentLoad]>,
+        ) -> Terms {
+            let p = &self.params;
+            let n = p.segments;
+            let (sb, cb) = body.pitch.sin_cos();
+            let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
+            let (span_arm, dspan_arm) = span_direction(pose.flap);
+            let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
+            let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
+            let w = body.pitch_rate;
+            let flap_rate = pose.flap_rate;
+    
+            let mut mass = Matrix4::zeros();
+            mass[(0, 0)] = p.body_mass();
+            mass[(1, 1)] = p.body_mass();
+            mass[(2, 2)] = p.body_pitch_inertia;
+            let mut bias = Vector4::new(0.0, p.body_mass() * p.gravity, 0.0, 0.0);
+            let mut aero = Vector4::zeros();
+            let mut fold_moment = 0.0;
+    
+            // Segment pitch θ_i = θ_r + i δ: sines and cosines by the angle-addition recurrence.
+            let step = if n > 1 {
+                pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
+            } else {
+                0.0
+            };
+            let (sin_step, cos_step) = step.sin_cos();
+            let (mut sin_t, mut cos_t) = pose.pitch.sin_cos();
+    
+            // Both wings: twice the left wing's X, Z, θ and φ parts.
+            let mw = 2.0 * p.point_mass();
+            let g = p.gravity;
+            for i in 0..n {
+                let r = self.stations[i];
+                let hand = i >= self.armwing;
+                // Position in B and its partial derivatives with respect to φ and σ.
+                let (span, pos_b, dpos_dflap, dpos_dfold) = if hand {
+                    let out = r - self.wrist;
+                    (
+                        span_hand,
+                        shoulder + span_arm * self.wrist + span_hand * out,
+                        dspan_arm * self.wrist + dspan_hand * out,
+                        dspan_hand * out,
+                    )
+                } else {
+                    (
+                        span_arm,
+                        shoulder + span_arm * r,
+                        dspan_arm * r,
+                        Vector3::zeros(),
+                    )
+                };
+                // Jacobian columns in G.
+                let col_pitch = rotate_rate(sb, cb, &pos_b);
+                let col_flap = rotate(sb, cb, &dpos_dflap);
+                let col_fold = rotate(sb, cb, &dpos_dfold);
+                let velocity = body_velocity
+                    + col_pitch * w
+                    + col_flap * flap_rate
+                    + col_fold * pose.fold_rate;
+    
+                // Element frame: ĉ0 = x̂_B, n̂0 = x̂ × ŝ, pitched by θ_i about ŝ.
+                let normal0 = Vector3::new(0.0, -span.z, span.y);
+                let chord_b = Vector3::new(cos_t, 0.0, 0.0) + normal0 * sin_t;
+                let normal_b = normal0 * cos_t - Vector3::new(sin_t, 0.0, 0.0);
+                let frame = ElementFrame {
+                    span: rotate(sb, cb, &span),
+                    chord: rotate(sb, cb, &chord_b),
+                    normal: rotate(sb, cb, &normal_b),
+                };
+                let load = self.element.force(&velocity, &frame);
+                let f = load.force;
+                aero[0] += 2.0 * f.x;
+                aero[1] += 2.0 * f.z;
+                aero[2] += 2.0 * f.dot(&col_pitch);
+                aero[3] += 2.0 * f.dot(&col_flap);
+                fold_moment += 2.0 * f.dot(&col_fold);
+                if let Some(out) = segments.as_deref_mut() {
+                    out[i] = SegmentLoad {
+                        force: f,
+                        alpha: load.alpha(),
+                        position: rotate(sb, cb, &pos_b),
+                    };
+                }
+    
+                if !hand {
+                    // Armwing point mass: J = [x̂, ẑ, R'r, R ∂r/∂φ]; J̇q̇ from R'' = −R (xz) and ŝ'' = −ŝ.
+                    let cols = [
+                        Vector3::new(1.0, 0.0, 0.0),
+                        Vector3::new(0.0, 0.0, 1.0),
+                        col_pitch,
+                        col_flap,
+                    ];
+                    for a in 0..4 {
+                        for b in a..4 {
+                            let d = mw * cols[a].dot(&cols[b]);
+                            mass[(a, b)] += d;
+                            if a != b {
+                                mass[(b, a)] += d;
+                            }
+                        }
+                    }
+                    let pos_g_xz = rotate(sb, cb, &pos_b);
+                    let accel_bias = Vector3::new(-pos_g_xz.x, 0.0, -pos_g_xz.z) * (w * w)
+                        + rotate_rate(sb, cb, &dpos_dflap) * (2.0 * w * flap_rate)
+                        - rotate(sb, cb, &(span_arm * r)) * (flap_rate * flap_rate);
+                    for a in 0..4 {
+                        bias[a] += mw * (cols[a].dot(&accel_bias) + g * cols[a].z);
+                    }
+                }
+                // Next segment's pitch.
+                let s_next = sin_t * cos_step + cos_t * sin_step;
+                cos_t = cos_t * cos_step - sin_t * sin_step;
+                sin_t = s_next;
+            }
+            if p.body_drag_area > 0.0 {
+                let speed = body_velocity.norm();
+                let k = 0.5 * p.air_density * p.body_drag_area * speed;
+                aero[0] -= k * body.vx;
+                aero[1] -= k * body.vz;
+            }
+            Terms {
+                mass,
+                bias,
+                aero,
+                velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
+                fold_moment,
+                fold_rate: pose.fold_rate,
+            }
+        }
+    
+    }
+
+    #[test]
+    fn fast_terms_equal_the_per_point_sums() {
+        let mut p = Params::default();
+        p.shoulder_x = 0.012;
+        p.shoulder_z = -0.007;
+        p.body_drag_area = 1e-3;
+        let model = WingBody::new(p);
+        let body = BodyState { x: 0.1, z: -0.2, pitch: 0.35, vx: 4.0, vz: -0.6, pitch_rate: 2.5 };
+        let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.3, pitch_offset: 0.2, twist_ratio: 2.5, fold_amplitude: 1.0 };
+        for k in 0..16 {
+            let pose = WingPose::at_phase(model.params(), &cmd, 0.4 * k as f64, 56.0);
+            let mut sa = [SegmentLoad::default(); MAX_SEGMENTS];
+            let mut sb = [SegmentLoad::default(); MAX_SEGMENTS];
+            let a = model.terms(&body, &pose, Some(&mut sa[..]));
+            let b = model.terms_reference(&body, &pose, Some(&mut sb[..]));
+            assert!((a.mass - b.mass).amax() < 1e-15, "{} vs {}", a.mass, b.mass);
+            assert!((a.bias - b.bias).amax() < 1e-13, "{} vs {}", a.bias, b.bias);
+            assert!((a.aero - b.aero).amax() < 1e-13);
+            assert!((a.fold_moment - b.fold_moment).abs() < 1e-14);
+            for i in 0..10 {
+                assert!((sa[i].force - sb[i].force).amax() < 1e-14);
+                assert!((sa[i].position - sb[i].position).amax() < 1e-15);
+            }
+        }
     }
 }

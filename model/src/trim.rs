@@ -228,6 +228,8 @@ struct Shooting<'a> {
     case: TrimCase,
     intervals: usize,
     steps_per_interval: usize,
+    /// Shooting intervals integrated so far (a cost counter for the logs).
+    integrated: std::sync::atomic::AtomicUsize,
 }
 
 /// Unknowns of the periodic solve: nodes (4 each), then Θ_o, then f.
@@ -252,7 +254,13 @@ impl<'a> Shooting<'a> {
             case,
             intervals: p.shooting_intervals,
             steps_per_interval: p.steps_per_wingbeat / p.shooting_intervals,
+            integrated: std::sync::atomic::AtomicUsize::new(0),
         }
+    }
+
+    /// Wingbeats integrated so far (intervals / M).
+    fn wingbeats_integrated(&self) -> f64 {
+        self.integrated.load(std::sync::atomic::Ordering::Relaxed) as f64 / self.intervals as f64
     }
 
     fn command(&self, phase: f64, offset: f64, frequency: f64) -> WingCommand {
@@ -268,6 +276,7 @@ impl<'a> Shooting<'a> {
     /// Integrates interval `j` from reduced state `r`: returns the end state (θ, Ẋ, Ż, θ̇)
     /// and the increments ΔX, ΔZ.
     fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
+        self.integrated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let steps = self.steps_per_interval;
         let h = 1.0 / (cmd.frequency_hz * (steps * self.intervals) as f64);
         let start = FlightState {
@@ -311,7 +320,54 @@ impl<'a> Shooting<'a> {
         res
     }
 
-    /// Residual and its Jacobian with respect to y (square) and to Θ_p (one column).
+    /// The map of interval `j` and its forward-difference derivatives with respect to
+    /// the node state (4 columns), Θ_o, f and, with `with_phase`, Θ_p.
+    fn interval_derivatives(
+        &self,
+        j: usize,
+        y: &DVector<f64>,
+        phase: f64,
+        with_phase: bool,
+    ) -> ([f64; 6], [[f64; 6]; 7]) {
+        let m = self.intervals;
+        let (offset, f) = (y[4 * m], y[4 * m + 1]);
+        let r = Self::node(y, j);
+        let base = self.interval(j, &r, &self.command(phase, offset, f));
+        let mut columns = [[0.0; 6]; 7];
+        let eps = 1e-7;
+        let kinds = if with_phase { 7 } else { 6 };
+        for (k, column) in columns.iter_mut().enumerate().take(kinds) {
+            let mut rr = r;
+            let (mut c_phase, mut c_offset, mut c_f) = (phase, offset, f);
+            let h = match k {
+                0..=3 => {
+                    let h = eps * (1.0 + r[k].abs());
+                    rr[k] += h;
+                    h
+                }
+                4 => {
+                    c_offset += eps;
+                    eps
+                }
+                5 => {
+                    c_f += eps * f;
+                    eps * f
+                }
+                _ => {
+                    c_phase += eps;
+                    eps
+                }
+            };
+            let out = self.interval(j, &rr, &self.command(c_phase, c_offset, c_f));
+            for i in 0..6 {
+                column[i] = (out[i] - base[i]) / h;
+            }
+        }
+        (base, columns)
+    }
+
+    /// Residual and its Jacobian with respect to y (square) and to Θ_p (one column); the
+    /// intervals are differentiated in parallel.
     fn linearise(
         &self,
         y: &DVector<f64>,
@@ -320,17 +376,16 @@ impl<'a> Shooting<'a> {
     ) -> (DVector<f64>, DMatrix<f64>, DVector<f64>) {
         let m = self.intervals;
         let n = 4 * m + 2;
-        let (offset, f) = (y[4 * m], y[4 * m + 1]);
-        let cmd = self.command(phase, offset, f);
+        let f = y[4 * m + 1];
+        let blocks: Vec<([f64; 6], [[f64; 6]; 7])> = (0..m)
+            .into_par_iter()
+            .map(|j| self.interval_derivatives(j, y, phase, with_phase))
+            .collect();
         let mut res = DVector::zeros(n);
         let mut jac = DMatrix::zeros(n, n);
         let mut dphase = DVector::zeros(n);
         let (mut dx, mut dz) = (0.0, 0.0);
-        // Per-interval columns: 4 node states, Θ_o, f, Θ_p.
-        let eps = 1e-7;
-        for j in 0..m {
-            let r = Self::node(y, j);
-            let base = self.interval(j, &r, &cmd);
+        for (j, (base, columns)) in blocks.iter().enumerate() {
             let next = (j + 1) % m;
             for k in 0..4 {
                 res[4 * j + k] = base[k] - y[4 * next + k];
@@ -338,53 +393,24 @@ impl<'a> Shooting<'a> {
             }
             dx += base[4];
             dz += base[5];
-            let column = |delta: [f64; 7]| -> [f64; 6] {
-                let mut rr = r;
-                for k in 0..4 {
-                    rr[k] += delta[k];
-                }
-                let c = self.command(phase + delta[6], offset + delta[4], f + delta[5]);
-                let out = self.interval(j, &rr, &c);
-                let scale = delta.iter().fold(0.0f64, |a, d| a.max(d.abs()));
-                let mut d = [0.0; 6];
-                for k in 0..6 {
-                    d[k] = (out[k] - base[k]) / scale;
-                }
-                d
-            };
-            let write = |jac: &mut DMatrix<f64>, col: usize, d: &[f64; 6]| {
+            // Columns: the node's 4 states, then Θ_o and f (shared), then Θ_p.
+            let targets = [4 * j, 4 * j + 1, 4 * j + 2, 4 * j + 3, 4 * m, 4 * m + 1];
+            for (d, &col) in columns.iter().zip(targets.iter()) {
                 for k in 0..4 {
                     jac[(4 * j + k, col)] += d[k];
                 }
+                // Mean-velocity rows: ΣΔX f − U_x, ΣΔZ f − U_z.
                 jac[(4 * m, col)] += d[4] * f;
                 jac[(4 * m + 1, col)] += d[5] * f;
-            };
-            for k in 0..4 {
-                let h = eps * (1.0 + r[k].abs());
-                let mut delta = [0.0; 7];
-                delta[k] = h;
-                let d = column(delta);
-                write(&mut jac, 4 * j + k, &d);
             }
-            let mut delta = [0.0; 7];
-            delta[4] = eps;
-            let d = column(delta);
-            write(&mut jac, 4 * m, &d);
-            let mut delta = [0.0; 7];
-            delta[5] = eps * f;
-            let d = column(delta);
-            write(&mut jac, 4 * m + 1, &d);
-            if !with_phase {
-                continue;
+            if with_phase {
+                let d = &columns[6];
+                for k in 0..4 {
+                    dphase[4 * j + k] += d[k];
+                }
+                dphase[4 * m] += d[4] * f;
+                dphase[4 * m + 1] += d[5] * f;
             }
-            let mut delta = [0.0; 7];
-            delta[6] = eps;
-            let d = column(delta);
-            for k in 0..4 {
-                dphase[4 * j + k] += d[k];
-            }
-            dphase[4 * m] += d[4] * f;
-            dphase[4 * m + 1] += d[5] * f;
         }
         res[4 * m] = dx * f - self.case.speed;
         res[4 * m + 1] = dz * f - self.case.climb_rate;
@@ -559,12 +585,24 @@ impl<'a> Shooting<'a> {
     /// falling f, with a turning-point locator (Illinois regula falsi on the f-component of
     /// the unit tangent) once f starts to rise. Returns the minimum-f orbit and whether the
     /// locator converged.
-    fn minimise(&self, start: Point, opts: &TrimOptions) -> (Orbit, bool) {
+    fn minimise(&self, start: Point, opts: &TrimOptions, seen: &[Vec<(f64, DVector<f64>)>]) -> Continuation {
+        let mut path = vec![(start.phase, start.y.clone())];
+        let (orbit, converged, merged) = self.walk(start, opts, seen, &mut path);
+        Continuation { orbit, converged, merged, path }
+    }
+
+    fn walk(
+        &self,
+        start: Point,
+        opts: &TrimOptions,
+        seen: &[Vec<(f64, DVector<f64>)>],
+        path: &mut Vec<(f64, DVector<f64>)>,
+    ) -> (Orbit, bool, bool) {
         let n = start.y.len();
         let mut e_phase = DVector::zeros(n + 1);
         e_phase[n] = 1.0;
         let Some(mut t) = start.tangent(&e_phase) else {
-            return (self.orbit(&start, f64::NAN), false);
+            return (self.orbit(&start, f64::NAN), false, false);
         };
         if t[n - 1] > 0.0 {
             t = -t;
@@ -574,18 +612,24 @@ impl<'a> Shooting<'a> {
         for _ in 0..opts.max_secant {
             if t[n - 1].abs() < 1e-12 {
                 let tf = t[n - 1];
-                return (self.orbit(&p, tf), true);
+                return (self.orbit(&p, tf), true, false);
             }
             let chord = bordered(&p.jac, &p.dphase, &t).lu();
             let z_pred = p.z() + &t * ds;
             match self.correct(&z_pred, &t, &chord, opts.tolerance) {
                 Some(q) => {
                     let Some(tq) = q.tangent(&t) else {
-                        return (self.orbit(&q, f64::NAN), false);
+                        return (self.orbit(&q, f64::NAN), false, false);
                     };
                     tracing::trace!(phase = q.phase, f = q.frequency(), tangent_f = tq[n - 1], ds, "continuation");
                     if tq[n - 1] >= 0.0 {
-                        return self.locate(p, t, q, tq, opts);
+                        let (o, c) = self.locate(p, t, q, tq, opts);
+                        return (o, c, false);
+                    }
+                    path.push((q.phase, q.y.clone()));
+                    if on_a_seen_path(seen, q.phase, &q.y) {
+                        let tf = tq[n - 1];
+                        return (self.orbit(&q, tf), false, true);
                     }
                     p = q;
                     t = tq;
@@ -600,7 +644,7 @@ impl<'a> Shooting<'a> {
             }
         }
         let tf = t[n - 1];
-        (self.orbit(&p, tf), false)
+        (self.orbit(&p, tf), false, false)
     }
 
     /// Locates the zero of the tangent's f-component between `p` (negative, tangent `t`)
@@ -665,6 +709,24 @@ fn arclength_distance(a: &Point, b: &Point) -> f64 {
 }
 
 type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
+
+/// The outcome of one continuation.
+struct Continuation {
+    orbit: Orbit,
+    converged: bool,
+    /// It joined the path of an earlier continuation (same branch), so it stopped.
+    merged: bool,
+    path: Vec<(f64, DVector<f64>)>,
+}
+
+/// True when (Θ_p, y) is within 2 % of a point on one of the earlier continuation paths:
+/// the same branch, whose minimum the earlier continuation already located.
+fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64>) -> bool {
+    seen.iter().flatten().any(|(ph, yy)| {
+        wrap_phase(ph - phase).abs() < 0.02
+            && yy.iter().zip(y.iter()).all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
+    })
+}
 
 /// Weight of f (per Hz) against Θ_p (per rad) in the arclength of the continuation.
 const FREQUENCY_WEIGHT: f64 = 0.1;
@@ -797,18 +859,38 @@ pub fn trim_with(
     for s in &opts.starts {
         guesses.push((s.pitch_phase, initial_unknowns(&sh, s)));
     }
-    let run = |(phase, y0): &(f64, DVector<f64>)| -> Option<(Orbit, bool)> {
-        let first = sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton)?;
-        Some(sh.minimise(first, opts))
+    let cold = |(phase, y0): &(f64, DVector<f64>)| -> Option<Point> {
+        sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton)
     };
-    let outcomes: Vec<Option<(Orbit, bool)>> = if opts.parallel {
-        guesses.par_iter().map(run).collect()
+    let firsts: Vec<Option<Point>> = if opts.parallel {
+        guesses.par_iter().map(cold).collect()
     } else {
-        guesses.iter().map(run).collect()
+        guesses.iter().map(cold).collect()
     };
+    let after_cold = sh.wingbeats_integrated();
     let starts = guesses.len();
-    let found: Vec<(Orbit, bool)> = outcomes.into_iter().flatten().collect();
-    let starts_converged = found.len();
+    let firsts: Vec<Point> = firsts.into_iter().flatten().collect();
+    let starts_converged = firsts.len();
+    // Continuations in order of rising f of their first orbit; one that joins the path of
+    // an earlier one is on the same branch and stops there.
+    let mut firsts = firsts;
+    firsts.sort_by(|a, b| a.frequency().total_cmp(&b.frequency()));
+    let mut paths: Vec<Vec<(f64, DVector<f64>)>> = Vec::new();
+    let mut found: Vec<(Orbit, bool)> = Vec::new();
+    for p in firsts {
+        let c = sh.minimise(p, opts, &paths);
+        paths.push(c.path);
+        if !c.merged {
+            found.push((c.orbit, c.converged));
+        }
+    }
+    tracing::debug!(
+        cold_wingbeats = after_cold,
+        continuation_wingbeats = sh.wingbeats_integrated() - after_cold,
+        starts,
+        starts_converged,
+        "trim cost"
+    );
     // Distinct branches: minima apart in Θ_p (mod 2π) or in f.
     let mut branches: Vec<&(Orbit, bool)> = Vec::new();
     for o in &found {
