@@ -27,6 +27,8 @@ enum Command {
     Cycle(commands::cycle::CycleArgs),
     /// The paper's study: maps, time-series plots and a findings report.
     Paper(commands::paper::PaperArgs),
+    /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
+    Fmu(batwing_fmu::cli::FmuArgs),
     /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
     Rig(batwing_bridge::cli::RigArgs),
     /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => a.run(),
         Command::Cycle(a) => a.run(),
         Command::Paper(a) => a.run(),
+        Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Rig(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Bridge(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Tail(a) => a.run().map(|()| ExitCode::SUCCESS),

@@ -41,15 +41,20 @@ fn indices_and_units_are_consistent() {
 }
 
 #[test]
-fn readme_section_has_the_current_variable_table() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("README-section.md");
-    let text = std::fs::read_to_string(&path).expect("fmu/README-section.md");
+fn readme_has_the_current_variable_table() {
+    // The README's "Use the FMU" section ends with the table generated from the variable
+    // table; BATWING_BLESS=1 rewrites it.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md");
+    let text = std::fs::read_to_string(&path).expect("README.md");
+    let section = text.find("## Use the FMU").expect("a \"## Use the FMU\" section");
     let marker = "### Variables\n\n";
-    let head = &text[..text.find(marker).expect("a ### Variables heading") + marker.len()];
-    let want = format!("{head}{}", batwing_fmu::doc::markdown_table());
+    let start = section + text[section..].find(marker).expect("a ### Variables heading") + marker.len();
+    let end = start + text[start..].find("\n## ").map_or(text.len() - start, |e| e + 1);
+    let table = batwing_fmu::doc::markdown_table();
+    let want = format!("{}{}{}", &text[..start], table, if end < text.len() { format!("\n{}", &text[end..]) } else { String::new() });
     if std::env::var_os("BATWING_BLESS").is_some() {
         std::fs::write(&path, &want).unwrap();
     }
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text == want, "fmu/README-section.md's variable table is stale; regenerate with BATWING_BLESS=1");
+    assert!(text == want, "README.md's FMU variable table is stale; regenerate with BATWING_BLESS=1");
 }

@@ -33,7 +33,8 @@ fn fmpy_command_line_validate_finds_no_problem() {
 
 #[test]
 fn the_readme_script_runs() {
-    let section = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README-section.md")).unwrap();
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
+    let section = &readme[readme.find("## Use the FMU").expect("a \"## Use the FMU\" section")..];
     let start = section.find("```python\n").expect("a python block") + "```python\n".len();
     let end = start + section[start..].find("```").expect("end of the python block");
     let script = &section[start..end];
