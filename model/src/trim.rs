@@ -446,6 +446,7 @@ impl<'a> Shooting<'a> {
         let mut res = self.residual(&y, phase);
         let mut norm = res.amax();
         let initial = norm;
+        let mut stalls = 0;
         for iter in 0..max_iter {
             if !norm.is_finite() {
                 return None;
@@ -453,6 +454,7 @@ impl<'a> Shooting<'a> {
             if norm <= tolerance {
                 return self.finish(y, phase, tolerance);
             }
+            tracing::trace!(phase, iter, norm, "newton");
             // Fail fast on a cold start that is going nowhere.
             if iter >= 10 && norm > 1e-3 * initial {
                 return None;
@@ -484,6 +486,14 @@ impl<'a> Shooting<'a> {
             match accepted {
                 Some((trial, r, rn, lambda)) => {
                     let contraction = rn / norm;
+                    // A Newton step that cut the residual by less than 1 %: the start
+                    // is in no basin of attraction; four such steps end it.
+                    if !use_chord && contraction > 0.99 {
+                        stalls += 1;
+                        if stalls >= 4 {
+                            return None;
+                        }
+                    }
                     y = trial;
                     res = r;
                     norm = rn;
@@ -662,15 +672,18 @@ impl<'a> Shooting<'a> {
         let n = p.y.len();
         let mut lo = (p, t);
         let mut hi = (q, tq);
-        let mut stale = 0i8;
+        // Illinois weights: the end kept twice in a row has its value halved.
+        let (mut g_lo, mut g_hi) = (lo.1[n - 1], hi.1[n - 1]);
+        let mut last_side = 0i8;
+        let mut previous_f = f64::NAN;
+        let mut converged = false;
         for _ in 0..opts.max_secant {
-            let (g_lo, g_hi) = (lo.1[n - 1], hi.1[n - 1]);
             let gap = arclength_distance(&lo.0, &hi.0);
             if gap < opts.phase_tolerance || g_lo.abs() < 1e-10 {
+                converged = true;
                 break;
             }
-            let weight_hi = if stale >= 2 { 0.5 } else { 1.0 };
-            let s = gap * (-g_lo) / (weight_hi * g_hi - g_lo);
+            let s = gap * (-g_lo) / (g_hi - g_lo);
             let chord = bordered(&lo.0.jac, &lo.0.dphase, &lo.1).lu();
             let z_pred = lo.0.z() + &lo.1 * s;
             let Some(r) = self.correct(&z_pred, &lo.1, &chord, opts.tolerance) else {
@@ -678,20 +691,33 @@ impl<'a> Shooting<'a> {
             };
             let Some(tr) = r.tangent(&lo.1) else { break };
             let g = tr[n - 1];
-            tracing::trace!(phase = r.phase, f = r.frequency(), tangent_f = g, s, "locate");
+            let f = r.frequency();
+            tracing::trace!(phase = r.phase, f, tangent_f = g, s, "locate");
+            // f is stationary at the turning point: once successive trials agree to
+            // 1e-11 relative, the minimum is found to the noise of the FD tangent.
+            let stationary = (f - previous_f).abs() <= 1e-11 * f;
+            previous_f = f;
             if g < 0.0 {
                 lo = (r, tr);
-                stale = if stale < 0 { 0 } else { stale + 1 };
+                g_lo = g;
+                if last_side == -1 {
+                    g_hi *= 0.5;
+                }
+                last_side = -1;
             } else {
                 hi = (r, tr);
-                stale = if stale > 0 { 0 } else { stale - 1 };
-                if stale <= -2 {
-                    stale = 2;
+                g_hi = g;
+                if last_side == 1 {
+                    g_lo *= 0.5;
                 }
+                last_side = 1;
+            }
+            if stationary {
+                converged = true;
+                break;
             }
         }
         let (g_lo, g_hi) = (lo.1[n - 1], hi.1[n - 1]);
-        let converged = arclength_distance(&lo.0, &hi.0) < 1e-6 || g_lo.abs() < 1e-8;
         // The lower-frequency end of the final bracket.
         if lo.0.frequency() <= hi.0.frequency() {
             (self.orbit(&lo.0, g_lo), converged)

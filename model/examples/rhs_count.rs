@@ -1,0 +1,16 @@
+//! Evaluates the right-hand side N times (for instruction counts under callgrind):
+//! `valgrind --tool=callgrind target/release/examples/rhs_count 100000`.
+use batwing_model::{FlightState, Params, WingBody, WingCommand};
+fn main() {
+    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let model = WingBody::new(Params::default());
+    let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.1, pitch_offset: 0.25, twist_ratio: 2.0, fold_amplitude: 0.7 };
+    let mut s = FlightState::default();
+    s.body.vx = 5.0;
+    let mut acc = 0.0;
+    for k in 0..n {
+        s.phase = k as f64 * 1e-3;
+        acc += model.derivative(&cmd, &s)[3];
+    }
+    println!("{acc}");
+}
