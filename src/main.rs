@@ -35,6 +35,8 @@ enum Command {
     Bridge(batwing_bridge::cli::BridgeArgs),
     /// Live telemetry and status of a rig (`--json`: one object per sample).
     Tail(batwing_bridge::cli::TailArgs),
+    /// MCAP logging of the bridge's local iceoryx2 streams: `log record|info|export|plot`.
+    Log(batwing_bridge::cli::LogArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,6 +57,7 @@ fn main() -> ExitCode {
         Command::Rig(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Bridge(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Tail(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Log(a) => a.run().map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,

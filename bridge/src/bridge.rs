@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::client::{LinkStats, RigClient};
 use crate::error::BridgeError;
+use crate::local::{limits_of, LocalLink, LocalSummary};
 use crate::safety::ServoWave;
 
 /// One step of a plan: from `at` seconds on, fly the trim of (speed, twist, fold).
@@ -217,6 +218,8 @@ pub struct BridgeSummary {
     pub predicted_power: f64,
     /// State the rig was left in.
     pub final_state: Option<String>,
+    /// The iceoryx2 side (None when it is off).
+    pub local: Option<LocalSummary>,
 }
 
 /// Options of a bridge run.
@@ -230,6 +233,8 @@ pub struct RunOptions {
     pub duration: Option<Duration>,
     /// Print a live line every this long (None: quiet).
     pub report: Option<Duration>,
+    /// Republish on the local machine over iceoryx2 and take local requests (None: off).
+    pub local: Option<Arc<LocalLink>>,
 }
 
 fn predict(wind: f64, cmd: &WingCommand) -> Result<ClampedCycle, BridgeError> {
@@ -265,10 +270,16 @@ pub fn run_bridge(
     let hb_stop = Arc::new(AtomicBool::new(false));
     let hb = {
         let (client, hb_stop, period) = (client.clone(), hb_stop.clone(), opts.heartbeat);
+        let local = opts.local.clone();
         std::thread::spawn(move || {
             let t0 = Instant::now();
             while !hb_stop.load(Ordering::Relaxed) {
-                if let Err(e) = client.heartbeat(t0.elapsed().as_nanos() as u64) {
+                let t = t0.elapsed().as_nanos() as u64;
+                let r = client.heartbeat(t);
+                if let Some(l) = &local {
+                    l.heartbeat_sent(t, &r);
+                }
+                if let Err(e) = r {
                     tracing::warn!(%e, "heartbeat failed");
                 }
                 std::thread::sleep(period);
@@ -277,8 +288,14 @@ pub fn run_bridge(
     };
     let result = drive(&client, &telemetry, steps, opts, &stop);
     // Leave the rig safe whatever happened: stop the motor, disarm.
-    let _ = client.motor(0.0, 20.0, true);
-    let _ = client.arm(false);
+    let r = client.motor(0.0, 20.0, true);
+    if let Some(l) = &opts.local {
+        l.motor_sent(0.0, 20.0, true, &r);
+    }
+    let r = client.arm(false);
+    if let Some(l) = &opts.local {
+        l.arm_sent(false, &r);
+    }
     let final_state = wait_state(&client, RigState::Disarmed, Duration::from_secs(1))
         .or_else(|| client.status())
         .map(|s| format!("{:?}", s.state));
@@ -294,6 +311,7 @@ pub fn run_bridge(
         summary.watchdog_trips = s.watchdog_trips;
     }
     summary.link = client.stats();
+    summary.local = opts.local.as_ref().map(|l| l.summary());
     Ok(summary)
 }
 
@@ -313,7 +331,16 @@ fn drive(
         ));
     }
     let info = status.info;
-    client.arm(true)?;
+    let local = opts.local.as_deref();
+    let limits = limits_of(&info);
+    if let Some(l) = local {
+        l.status(&status);
+    }
+    let r = client.arm(true);
+    if let Some(l) = local {
+        l.arm_sent(true, &r);
+    }
+    r?;
     if wait_state(client, RigState::Armed, Duration::from_secs(2)).is_none() {
         return Err(BridgeError::Refused(format!(
             "arming: {:?}",
@@ -353,14 +380,27 @@ fn drive(
             if (s.step.speed - wind).abs() > 1e-6 {
                 tracing::warn!(speed = s.step.speed, wind, "tunnel wind differs from the trim speed; predicting at the wind speed");
             }
-            client.servo(servo_wave(&s.command))?;
-            client.motor(s.frequency_hz as f32, s.step.ramp as f32, false)?;
+            let wave = servo_wave(&s.command);
+            let r = client.servo(wave);
+            if let Some(l) = local {
+                l.servo_sent(&wave, &r);
+            }
+            r?;
+            let (hz, ramp) = (s.frequency_hz as f32, s.step.ramp as f32);
+            let r = client.motor(hz, ramp, false);
+            if let Some(l) = local {
+                l.motor_sent(hz, ramp, false, &r);
+            }
+            r?;
             prediction = Some(predict(wind, &s.command)?);
             tracing::info!(f = s.frequency_hz, theta_p = s.pitch_phase, theta_o = s.pitch_offset, "step {next_step} commanded");
             next_step += 1;
         }
         match telemetry.recv_timeout(Duration::from_millis(20)) {
             Ok((_, t)) => {
+                if let Some(l) = local {
+                    l.telemetry(&t);
+                }
                 if let Some(c) = averager.push(&t) {
                     cycles += 1;
                     last_cycle = Some(c);
@@ -369,7 +409,15 @@ fn drive(
             Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
             Err(_) => break,
         }
+        if let Some(l) = local {
+            // Local requests only while the bridge flies the rig (armed), through the
+            // same validation the rig applies.
+            l.serve(client, &limits);
+        }
         if let Some(s) = client.status() {
+            if let Some(l) = local {
+                l.status(&s);
+            }
             if s.last_rejection != last_rejection {
                 if let Some(r) = s.last_rejection {
                     eprintln!("rig refused {:?} #{}: {}", r.kind, r.seq, r.reason);
@@ -421,5 +469,6 @@ fn drive(
         predicted_thrust: prediction.map_or(f64::NAN, |p| p.mean_balance_x),
         predicted_power: prediction.map_or(f64::NAN, |p| p.mean_positive_power),
         final_state: None,
+        local: None,
     })
 }

@@ -12,6 +12,8 @@ use clap::{Args, Subcommand};
 
 use crate::bridge::{run_bridge, trim_plan, Plan, RunOptions};
 use crate::client::RigClient;
+use crate::local::LocalLink;
+pub use crate::log::LogArgs;
 use crate::rig::{run_rig, RigConfig};
 use crate::rig_sim::RigParams;
 use crate::safety::Limits;
@@ -181,6 +183,12 @@ pub struct RunArgs {
     /// Print the final summary as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// iceoryx2 service prefix of the local streams: `<prefix>/<id>/telemetry`, ...
+    #[arg(long, default_value = batwing_local::DEFAULT_PREFIX)]
+    pub iox_prefix: String,
+    /// Do not republish over iceoryx2 nor take local commands.
+    #[arg(long)]
+    pub no_local: bool,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -204,11 +212,24 @@ impl RunArgs {
         let stop = ctrl_c();
         let session = self.zenoh.open(Role::Connect)?;
         let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?)?);
+        // The local side is an add-on: if iceoryx2 cannot start, the bridge flies without it.
+        let local = if self.no_local {
+            None
+        } else {
+            match LocalLink::open(&self.iox_prefix, &self.id) {
+                Ok(l) => Some(Arc::new(l)),
+                Err(e) => {
+                    tracing::warn!(%e, "iceoryx2 unavailable; running without local republishing");
+                    None
+                }
+            }
+        };
         let opts = RunOptions {
             heartbeat: Duration::from_millis(self.heartbeat_ms.max(1)),
             rig_timeout: Duration::from_secs_f64(self.rig_timeout),
             duration: self.duration.map(Duration::from_secs_f64),
             report: Some(Duration::from_secs(1)),
+            local,
         };
         let result = run_bridge(client.clone(), &steps, &opts, stop);
         client.close();

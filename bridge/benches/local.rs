@@ -1,0 +1,233 @@
+//! The local iceoryx2 path: publish-to-logger latency (the bridge's republisher → the
+//! `batwing-log` process writing MCAP) in the same run as a bare iceoryx2 publish-subscribe
+//! ping-pong of the same payload (`LocalTelemetry`, 96 B) across processes, both woken by
+//! an iceoryx2 event after every sample and both paced at 1 kHz; then the logger's sustained
+//! rate writing MCAP at 100 000 samples/s. Prints a table.
+//!
+//! Run: `cargo bench -p batwing-bridge --bench local`. `BENCH_SAMPLES` (default 5000) sets the
+//! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
+//! 100 000/s) the throughput run.
+
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use batwing_bridge::log::read::scan;
+use batwing_bridge::log::schema::TELEMETRY_TOPIC;
+use batwing_bridge::local_types::{self as local, now_ns, LocalTelemetry, Names, Republisher};
+use iceoryx2::prelude::*;
+
+const LOGGER: &str = env!("CARGO_BIN_EXE_batwing-log");
+
+fn env_or(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+fn pct(v: &mut [u64], p: f64) -> u64 {
+    v.sort_unstable();
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+fn sample(i: u64) -> LocalTelemetry {
+    LocalTelemetry {
+        seq: i,
+        rig_time_ns: i * 1_000_000,
+        crank_angle: (i % 628) as f32 * 0.01,
+        crank_rate: 50.0,
+        flap_angle: 0.1,
+        motor_current: 1.0,
+        bus_voltage: 12.0,
+        servo_angle: 0.1,
+        balance: [0.1, 0.0, 0.3, 0.0, 0.01, 0.0],
+        flags: 3,
+        command_seq: 7,
+        ..LocalTelemetry::default()
+    }
+}
+
+struct Ports {
+    publisher: iceoryx2::port::publisher::Publisher<ipc::Service, LocalTelemetry, ()>,
+    subscriber: iceoryx2::port::subscriber::Subscriber<ipc::Service, LocalTelemetry, ()>,
+    notifier: iceoryx2::port::notifier::Notifier<ipc::Service>,
+    listener: iceoryx2::port::listener::Listener<ipc::Service>,
+    _node: Node<ipc::Service>,
+}
+
+/// Bare iceoryx2: publish on `<p>/<out>`, notify `<p>/<out>_ev`; subscribe `<p>/<inp>`, listen
+/// on `<p>/<inp>_ev`.
+fn ports(prefix: &str, out: &str, inp: &str) -> Ports {
+    let node = NodeBuilder::new()
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<ipc::Service>()
+        .unwrap();
+    let name = |s: &str| ServiceName::new(&format!("{prefix}/{s}")).unwrap();
+    let ps = |s: &str| {
+        node.service_builder(&name(s))
+            .publish_subscribe::<LocalTelemetry>()
+            .enable_safe_overflow(true)
+            .subscriber_max_buffer_size(local::TELEMETRY_BUFFER)
+            .open_or_create()
+            .unwrap()
+    };
+    let ev = |s: &str| node.service_builder(&name(&format!("{s}_ev"))).event().open_or_create().unwrap();
+    Ports {
+        publisher: ps(out).publisher_builder().create().unwrap(),
+        subscriber: ps(inp).subscriber_builder().create().unwrap(),
+        notifier: ev(out).notifier_builder().create().unwrap(),
+        listener: ev(inp).listener_builder().create().unwrap(),
+        _node: node,
+    }
+}
+
+fn recv(p: &Ports) -> LocalTelemetry {
+    loop {
+        if let Some(s) = p.subscriber.receive().unwrap() {
+            return *s.payload();
+        }
+        let _ = p.listener.timed_wait(|_| {}, Duration::from_millis(100));
+    }
+}
+
+/// The pong side (this binary re-run with BATWING_IOX_PONG=prefix): echoes every sample.
+fn pong(prefix: &str, n: u64) {
+    let p = ports(prefix, "pong", "ping");
+    for _ in 0..n {
+        let v = recv(&p);
+        p.publisher.send_copy(v).unwrap();
+        p.notifier.notify().unwrap();
+    }
+}
+
+fn pace(next: &mut Instant, period: Duration) {
+    *next += period;
+    while Instant::now() < *next {
+        std::hint::spin_loop();
+        if *next - Instant::now() > Duration::from_micros(200) {
+            std::thread::sleep(Duration::from_micros(100));
+        }
+    }
+}
+
+fn bare(prefix: &str, n: u64) -> (Vec<u64>, Vec<u64>) {
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .env("BATWING_IOX_PONG", prefix)
+        .env("BENCH_SAMPLES", n.to_string())
+        .spawn()
+        .unwrap();
+    let p = ports(prefix, "ping", "pong");
+    std::thread::sleep(Duration::from_millis(500));
+    let (mut rtt, mut one_way) = (Vec::new(), Vec::new());
+    let mut next = Instant::now();
+    for i in 0..n {
+        pace(&mut next, Duration::from_millis(1));
+        let t0 = Instant::now();
+        let mut v = sample(i);
+        v.header.publish_time_ns = now_ns();
+        p.publisher.send_copy(v).unwrap();
+        p.notifier.notify().unwrap();
+        let back = recv(&p);
+        assert_eq!(back.seq, i, "pong out of step");
+        let r = t0.elapsed().as_nanos() as u64;
+        rtt.push(r);
+        one_way.push(r / 2);
+    }
+    child.wait().unwrap();
+    (rtt, one_way)
+}
+
+struct Logger(Child);
+
+impl Logger {
+    fn start(prefix: &str, out: &std::path::Path) -> Self {
+        let c = Command::new(LOGGER)
+            .args(["record", "--out", out.to_str().unwrap(), "--id", "bench", "--iox-prefix", prefix, "--json"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(700));
+        Logger(c)
+    }
+
+    fn stop(self) -> serde_json::Value {
+        std::thread::sleep(Duration::from_millis(300));
+        Command::new("kill").args(["-INT", &self.0.id().to_string()]).status().unwrap();
+        let out = self.0.wait_with_output().unwrap();
+        assert!(out.status.success(), "logger failed");
+        serde_json::from_slice(&out.stdout).unwrap()
+    }
+}
+
+fn main() {
+    if let Ok(prefix) = std::env::var("BATWING_IOX_PONG") {
+        pong(&prefix, env_or("BENCH_SAMPLES", 5000));
+        return;
+    }
+    if std::env::args().any(|a| a == "--list" || a == "--test") {
+        return;
+    }
+    let n = env_or("BENCH_SAMPLES", 5000);
+    let dir = std::env::temp_dir().join(format!("batwing-bench-local-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let prefix = format!("batwing-bench-{}", std::process::id());
+
+    // 1. Bare iceoryx2 ping-pong, same payload, across processes.
+    let (mut rtt, mut bare_one_way) = bare(&format!("{prefix}-bare"), n);
+
+    // 2. The republisher → the logger process writing MCAP, one-way (wall clock in the payload).
+    let names = Names::new(&prefix, "bench");
+    let rp = Republisher::new(names).unwrap();
+    let logger = Logger::start(&prefix, &dir.join("latency.mcap"));
+    let mut next = Instant::now();
+    for i in 0..n {
+        pace(&mut next, Duration::from_millis(1));
+        rp.telemetry_record(sample(i));
+    }
+    let s = logger.stop();
+    let lat = &s["latency"];
+    assert_eq!(s["telemetry"]["received"].as_u64(), Some(n), "latency run lost samples: {s}");
+
+    // 3. Sustained rate: 100 000 samples/s in bursts of 100 per ms.
+    let m = env_or("BENCH_RATE_SAMPLES", 500_000);
+    let rate = env_or("BENCH_RATE", 100_000);
+    let burst = (rate / 1000).max(1);
+    let file = dir.join("rate.mcap");
+    let logger = Logger::start(&prefix, &file);
+    let t0 = Instant::now();
+    let mut next = Instant::now();
+    let mut i = 0;
+    while i < m {
+        for _ in 0..burst.min(m - i) {
+            rp.telemetry_record(sample(i));
+            i += 1;
+        }
+        pace(&mut next, Duration::from_millis(1));
+    }
+    let publish_s = t0.elapsed().as_secs_f64();
+    let r = logger.stop();
+    let info = scan(&file, |_| {}).unwrap();
+    let ch = info.channels.iter().find(|c| c.topic == TELEMETRY_TOPIC).unwrap();
+    let span = (ch.last_log_time_ns.unwrap() - ch.first_log_time_ns.unwrap()) as f64 * 1e-9;
+
+    let us = |v: u64| v as f64 / 1000.0;
+    let (b50, b99, bmax) = (pct(&mut bare_one_way, 0.5), pct(&mut bare_one_way, 0.99), *bare_one_way.last().unwrap());
+    let (l50, l99, lmax) = (lat["p50_ns"].as_u64().unwrap(), lat["p99_ns"].as_u64().unwrap(), lat["max_ns"].as_u64().unwrap());
+    println!();
+    println!("local iceoryx2 path, {n} samples each at 1 kHz, 96 B payload, event wake-up, across processes");
+    println!("| path | p50 µs | p99 µs | max µs |");
+    println!("|---|---|---|---|");
+    println!("| bare iceoryx2 ping-pong, round trip | {:.1} | {:.1} | {:.1} |", us(pct(&mut rtt, 0.5)), us(pct(&mut rtt, 0.99)), us(*rtt.last().unwrap()));
+    println!("| bare iceoryx2, one way (round trip / 2) | {:.1} | {:.1} | {:.1} |", us(b50), us(b99), us(bmax));
+    println!("| republisher → logger writing MCAP, one way | {:.1} | {:.1} | {:.1} |", us(l50), us(l99), us(lmax));
+    println!("| ratio logger / bare one way | {:.2} | {:.2} | {:.2} |", l50 as f64 / b50 as f64, l99 as f64 / b99 as f64, lmax as f64 / bmax as f64);
+    println!();
+    println!(
+        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB",
+        m as f64 / publish_s,
+        ch.messages,
+        ch.messages as f64 / span.max(1e-9),
+        r["telemetry"]["gaps"],
+        r["telemetry"]["missing"],
+        info.bytes as f64 / 1e6
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,378 @@
+//! `batwing log record`: subscribes to a bridge's iceoryx2 streams and writes MCAP — one
+//! channel per stream, JSON with a JSON Schema, log time (the logger's wall clock at
+//! receipt) and publish time (the bridge's), chunked and compressed, with every lost sample
+//! recorded on `/gaps`.
+//!
+//! Crash safety: the writer closes a chunk at least every `flush_every` (default 100 ms) and
+//! whenever it reaches `chunk_size`, and flushes it to the file; a killed logger loses at
+//! most the chunk it was filling. The summary section is written only on a clean stop;
+//! `batwing log info` reads a file without one.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use batwing_local::{
+    leaf, now_ns, open_wake, subscriber, Header, LocalCommand, LocalStatus, LocalTelemetry, Names,
+    EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
+};
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Compression, WriteOptions, Writer};
+use serde::Serialize;
+
+use super::schema::{
+    command_schema, gap_schema, status_schema, telemetry_schema, CommandJson, GapJson,
+    StatusJson, TelemetryJson, COMMANDS_TOPIC, GAPS_TOPIC, STATUS_TOPIC, TELEMETRY_TOPIC,
+};
+use super::LogError;
+
+/// Options of a recording.
+#[derive(Debug, Clone)]
+pub struct RecordOptions {
+    /// Output file.
+    pub out: PathBuf,
+    /// Service prefix.
+    pub prefix: String,
+    /// Rig id.
+    pub id: String,
+    /// Stop after this long (None: until `stop`).
+    pub duration: Option<Duration>,
+    /// Close and flush a chunk at least this often.
+    pub flush_every: Duration,
+    /// Close a chunk when its uncompressed size reaches this many bytes.
+    pub chunk_size: u64,
+    /// Chunk compression (None: uncompressed).
+    pub compression: Option<Compression>,
+    /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
+    pub buffer: usize,
+    /// Test only: sleep this long after every telemetry sample, to simulate a logger that
+    /// cannot keep up.
+    pub sample_delay: Option<Duration>,
+}
+
+impl RecordOptions {
+    /// Defaults for `out`, rig `id` under `prefix`.
+    pub fn new(out: PathBuf, prefix: &str, id: &str) -> Self {
+        Self {
+            out,
+            prefix: prefix.into(),
+            id: id.into(),
+            duration: None,
+            flush_every: Duration::from_millis(100),
+            chunk_size: 256 * 1024,
+            compression: Some(Compression::Zstd),
+            buffer: TELEMETRY_BUFFER,
+            sample_delay: None,
+        }
+    }
+}
+
+/// Counters of one stream.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
+pub struct StreamStats {
+    /// Samples written.
+    pub received: u64,
+    /// Gaps seen (each one `/gaps` message).
+    pub gaps: u64,
+    /// Samples lost in the gaps.
+    pub missing: u64,
+    /// First local sequence number recorded (where the logger joined).
+    pub first_seq: Option<u64>,
+    /// Last local sequence number recorded.
+    pub last_seq: Option<u64>,
+    /// Publisher sessions seen (a bridge restart starts a new one).
+    pub sessions: u64,
+    /// Samples that came out of order or twice (not written).
+    pub stale: u64,
+    #[serde(skip)]
+    session: u64,
+}
+
+impl StreamStats {
+    /// Takes the header of a received sample; returns the gap it closes (last, next) if any,
+    /// or `Err(())` for a stale sample that should not be written.
+    fn observe(&mut self, h: &Header) -> Result<Option<(u64, u64)>, ()> {
+        if self.sessions == 0 || h.session != self.session {
+            if self.sessions > 0 {
+                tracing::info!(old = self.session, new = h.session, "publisher restarted");
+            }
+            self.sessions += 1;
+            self.session = h.session;
+            self.first_seq.get_or_insert(h.seq);
+            self.last_seq = Some(h.seq);
+            self.received += 1;
+            return Ok(None);
+        }
+        let last = self.last_seq.unwrap_or(0);
+        if h.seq <= last {
+            self.stale += 1;
+            return Err(());
+        }
+        self.received += 1;
+        self.last_seq = Some(h.seq);
+        if h.seq > last + 1 {
+            self.gaps += 1;
+            self.missing += h.seq - last - 1;
+            return Ok(Some((last, h.seq)));
+        }
+        Ok(None)
+    }
+}
+
+/// Delivery latency publish → logger, ns.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
+pub struct Latency {
+    /// Samples measured.
+    pub count: u64,
+    /// Median, ns.
+    pub p50_ns: u64,
+    /// 99th percentile, ns.
+    pub p99_ns: u64,
+    /// Largest, ns.
+    pub max_ns: u64,
+}
+
+/// What a recording wrote.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordSummary {
+    /// Output file.
+    pub file: String,
+    /// Telemetry stream.
+    pub telemetry: StreamStats,
+    /// Command stream.
+    pub commands: StreamStats,
+    /// Status stream.
+    pub status: StreamStats,
+    /// Telemetry delivery latency (bridge publish → logger receipt, wall clock).
+    pub latency: Latency,
+    /// Recording time, s.
+    pub duration_s: f64,
+    /// Messages written per second of recording (all channels).
+    pub rate_per_s: f64,
+    /// Chunks flushed by time (the rest closed by size).
+    pub timed_flushes: u64,
+}
+
+struct Channels {
+    telemetry: u16,
+    commands: u16,
+    status: u16,
+    gaps: u16,
+}
+
+struct Out {
+    writer: Writer<BufWriter<File>>,
+    ch: Channels,
+    buf: Vec<u8>,
+    dirty: bool,
+    gap_seq: u32,
+}
+
+impl Out {
+    fn write<T: Serialize>(&mut self, channel: u16, seq: u64, log_time: u64, publish_time: u64, v: &T) -> Result<(), LogError> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, v).map_err(|e| LogError::Format(e.to_string()))?;
+        self.writer.write_to_known_channel(
+            &MessageHeader {
+                channel_id: channel,
+                sequence: seq as u32,
+                log_time,
+                publish_time,
+            },
+            &self.buf,
+        )?;
+        self.dirty = true;
+        Ok(())
+    }
+
+    fn gap(&mut self, stream: &str, last: u64, next: u64, log_time: u64) -> Result<(), LogError> {
+        tracing::warn!(stream, last, next, missing = next - last - 1, "samples lost (logger behind)");
+        self.gap_seq += 1;
+        let g = GapJson {
+            stream: stream.into(),
+            last_seq: last,
+            next_seq: next,
+            missing: next - last - 1,
+        };
+        let s = self.gap_seq as u64;
+        self.write(self.ch.gaps, s, log_time, log_time, &g)
+    }
+}
+
+fn add(w: &mut Writer<BufWriter<File>>, topic: &str, (name, schema): (&str, serde_json::Value), names: &Names) -> Result<u16, LogError> {
+    let sid = w.add_schema(name, "jsonschema", schema.to_string().as_bytes())?;
+    let mut meta = BTreeMap::new();
+    meta.insert("iceoryx2_service".to_string(), names.name(topic.trim_start_matches('/')));
+    Ok(w.add_channel(sid, topic, "json", &meta)?)
+}
+
+fn percentile(sorted: &[u64], p: f64) -> u64 {
+    if sorted.is_empty() {
+        return 0;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+/// Records until `stop`, the duration, or an error; writes the summary section and returns
+/// the counters.
+pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSummary, LogError> {
+    let names = Names::new(&opts.prefix, &opts.id);
+    let node = batwing_local::node(&format!("batwing-log-{}", std::process::id()))?;
+    let buffer = opts.buffer.clamp(1, TELEMETRY_BUFFER);
+    let tsub = batwing_local::open_stream::<LocalTelemetry>(&node, &names, leaf::TELEMETRY, TELEMETRY_BUFFER)?
+        .subscriber_builder()
+        .buffer_size(buffer)
+        .create()
+        .map_err(|e| LogError::Local(batwing_local::LocalError::Iox {
+            what: "subscribing to telemetry".into(),
+            error: format!("{e:?}"),
+        }))?;
+    let csub = subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, EVENT_BUFFER)?;
+    let ssub = subscriber::<LocalStatus>(&node, &names, leaf::STATUS, EVENT_BUFFER)?;
+    let wake = open_wake(&node, &names)?
+        .listener_builder()
+        .create()
+        .map_err(|e| LogError::Local(batwing_local::LocalError::Iox {
+            what: "creating the wake listener".into(),
+            error: format!("{e:?}"),
+        }))?;
+
+    let file = File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
+    let mut writer = WriteOptions::new()
+        .compression(opts.compression)
+        .compression_level(1)
+        .chunk_size(Some(opts.chunk_size))
+        .profile("")
+        .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
+        .create(BufWriter::with_capacity(1 << 20, file))?;
+    let ch = Channels {
+        telemetry: add(&mut writer, TELEMETRY_TOPIC, telemetry_schema(), &names)?,
+        commands: add(&mut writer, COMMANDS_TOPIC, command_schema(), &names)?,
+        status: add(&mut writer, STATUS_TOPIC, status_schema(), &names)?,
+        gaps: add(&mut writer, GAPS_TOPIC, gap_schema(), &names)?,
+    };
+    let started = now_ns();
+    let mut meta = BTreeMap::new();
+    meta.insert("rig_id".to_string(), opts.id.clone());
+    meta.insert("iceoryx2_prefix".to_string(), opts.prefix.clone());
+    meta.insert("started_ns".to_string(), started.to_string());
+    meta.insert("layout_version".to_string(), batwing_local::LAYOUT_VERSION.to_string());
+    meta.insert("telemetry_buffer".to_string(), buffer.to_string());
+    writer.write_metadata(&Metadata { name: "batwing".into(), metadata: meta })?;
+    // Header, schemas, channels and the metadata on disk before the first sample.
+    writer.flush()?;
+    let mut out = Out { writer, ch, buf: Vec::with_capacity(1024), dirty: false, gap_seq: 0 };
+    let (mut ts, mut cs, mut ss) = (StreamStats::default(), StreamStats::default(), StreamStats::default());
+    let mut latencies: Vec<u64> = Vec::with_capacity(1 << 16);
+    let t0 = Instant::now();
+    let mut last_flush = Instant::now();
+    let mut timed_flushes = 0u64;
+    tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
+    let iox = |what: &str| {
+        let what = what.to_string();
+        move |e: iceoryx2::port::ReceiveError| LogError::Local(batwing_local::LocalError::Iox { what, error: format!("{e:?}") })
+    };
+    let mut finishing = false;
+    loop {
+        if !finishing && (stop.load(Ordering::Relaxed) || opts.duration.is_some_and(|d| t0.elapsed() >= d)) {
+            // One last drain of what is already in the buffers, then stop.
+            finishing = true;
+        } else if !finishing {
+            let _ = wake.timed_wait(|_| {}, WAKE_TIMEOUT);
+        }
+        while let Some(s) = tsub.receive().map_err(iox("receiving telemetry"))? {
+            let log_time = now_ns();
+            let v = *s.payload();
+            drop(s);
+            let h = v.header;
+            latencies.push(log_time.saturating_sub(h.publish_time_ns));
+            match ts.observe(&h) {
+                Err(()) => continue,
+                Ok(Some((last, next))) => out.gap("telemetry", last, next, log_time)?,
+                Ok(None) => {}
+            }
+            out.write(out.ch.telemetry, h.seq, log_time, h.publish_time_ns, &TelemetryJson::from(&v))?;
+            if let Some(d) = opts.sample_delay {
+                std::thread::sleep(d);
+            }
+            if last_flush.elapsed() >= opts.flush_every {
+                out.writer.flush()?;
+                out.dirty = false;
+                timed_flushes += 1;
+                last_flush = Instant::now();
+            }
+        }
+        while let Some(s) = csub.receive().map_err(iox("receiving commands"))? {
+            let log_time = now_ns();
+            let v = *s.payload();
+            drop(s);
+            match cs.observe(&v.header) {
+                Err(()) => continue,
+                Ok(Some((last, next))) => out.gap("commands", last, next, log_time)?,
+                Ok(None) => {}
+            }
+            out.write(out.ch.commands, v.header.seq, log_time, v.header.publish_time_ns, &CommandJson::from(&v))?;
+        }
+        while let Some(s) = ssub.receive().map_err(iox("receiving status"))? {
+            let log_time = now_ns();
+            let v = *s.payload();
+            drop(s);
+            match ss.observe(&v.header) {
+                Err(()) => continue,
+                Ok(Some((last, next))) => out.gap("status", last, next, log_time)?,
+                Ok(None) => {}
+            }
+            out.write(out.ch.status, v.header.seq, log_time, v.header.publish_time_ns, &StatusJson::from(&v))?;
+        }
+        if out.dirty && last_flush.elapsed() >= opts.flush_every {
+            out.writer.flush()?;
+            out.dirty = false;
+            timed_flushes += 1;
+            last_flush = Instant::now();
+        }
+        if finishing {
+            break;
+        }
+    }
+    let elapsed = t0.elapsed().as_secs_f64();
+    latencies.sort_unstable();
+    let latency = Latency {
+        count: latencies.len() as u64,
+        p50_ns: percentile(&latencies, 0.5),
+        p99_ns: percentile(&latencies, 0.99),
+        max_ns: latencies.last().copied().unwrap_or(0),
+    };
+    let total = ts.received + cs.received + ss.received;
+    let summary = RecordSummary {
+        file: opts.out.display().to_string(),
+        telemetry: ts,
+        commands: cs,
+        status: ss,
+        latency,
+        duration_s: elapsed,
+        rate_per_s: total as f64 / elapsed.max(1e-9),
+        timed_flushes,
+    };
+    let mut meta = BTreeMap::new();
+    for (name, s) in [("telemetry", &ts), ("commands", &cs), ("status", &ss)] {
+        meta.insert(format!("{name}.received"), s.received.to_string());
+        meta.insert(format!("{name}.gaps"), s.gaps.to_string());
+        meta.insert(format!("{name}.missing"), s.missing.to_string());
+        meta.insert(format!("{name}.first_seq"), s.first_seq.map_or(String::new(), |v| v.to_string()));
+        meta.insert(format!("{name}.last_seq"), s.last_seq.map_or(String::new(), |v| v.to_string()));
+    }
+    meta.insert("stopped_ns".to_string(), now_ns().to_string());
+    meta.insert("latency_p50_ns".to_string(), latency.p50_ns.to_string());
+    meta.insert("latency_p99_ns".to_string(), latency.p99_ns.to_string());
+    out.writer.write_metadata(&Metadata { name: "batwing.summary".into(), metadata: meta })?;
+    out.writer.finish()?;
+    std::io::Write::flush(&mut out.writer.into_inner())
+        .map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
+    tracing::info!(?summary.telemetry, "recording finished");
+    Ok(summary)
+}
