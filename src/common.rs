@@ -40,6 +40,27 @@ impl ModelArgs {
     }
 }
 
+/// `--speed`, `--twist`, `--fold`: one level-flight case (fold in degrees).
+#[derive(Debug, Clone, Args)]
+pub struct CaseArgs {
+    /// Mean forward speed, m/s.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Twist ratio ξ (tip/root pitch; 1 = flat wing).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub twist: f64,
+    /// Fold amplitude Σ, degrees (0…180).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub fold: f64,
+}
+
+impl CaseArgs {
+    /// The checked case.
+    pub fn case(&self) -> Result<TrimCase> {
+        level_case(self.speed, self.twist, self.fold)
+    }
+}
+
 /// Parses "a,b,c" into numbers, refusing NaN and infinities.
 pub fn parse_list(s: &str) -> Result<Vec<f64>> {
     s.split(',')

@@ -107,14 +107,7 @@ pub fn wingbeat(model: &WingBody, orbit: &Orbit) -> Vec<CycleSample> {
     let mut last = orbit.initial_state();
     for (j, node) in orbit.nodes.iter().enumerate() {
         let mut s = FlightState {
-            body: crate::dynamics::BodyState {
-                x,
-                z,
-                pitch: node[0],
-                vx: node[1],
-                vz: node[2],
-                pitch_rate: node[3],
-            },
+            body: crate::dynamics::BodyState::from_reduced(node, x, z),
             phase: TAU * j as f64 / m as f64,
             positive_work: work,
         };

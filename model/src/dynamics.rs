@@ -50,6 +50,18 @@ impl BodyState {
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }
+    /// The state at position (`x`, `z`) with the reduced state `reduced` = (θ_b, Ẋ, Ż, θ̇_b)
+    /// of a shooting node.
+    pub fn from_reduced(reduced: &[f64; 4], x: f64, z: f64) -> Self {
+        Self {
+            x,
+            z,
+            pitch: reduced[0],
+            vx: reduced[1],
+            vz: reduced[2],
+            pitch_rate: reduced[3],
+        }
+    }
 }
 
 /// Load on one blade element of the left wing at one instant.

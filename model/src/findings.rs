@@ -75,15 +75,16 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
     };
     match (cyc(1.0, 0.0), cyc(1.0, 45.0), cyc(3.0, 0.0)) {
         (Some(base), Some(fold), Some(twist)) => {
-            let shrinks = fold.0 > base.0 && fold.1 > base.1 && twist.0 > base.0 && twist.1 > base.1;
-            out.push(Finding {
-                statement: "With twist or fold, negative lift and thrust in the upstroke shrink (5 m/s)".into(),
-                reproduced: Some(shrinks),
-                evidence: format!(
-                    "upstroke minimum lift/weight, thrust/weight: flat {:.2}, {:.2}; Σ = 45° {:.2}, {:.2}; ξ = 3 {:.2}, {:.2}",
-                    base.0, base.1, fold.0, fold.1, twist.0, twist.1
-                ),
-            });
+            for (name, case) in [("fold (Σ = 45°)", fold), ("twist (ξ = 3)", twist)] {
+                out.push(Finding {
+                    statement: format!("With {name}, negative lift and thrust in the upstroke shrink (5 m/s)"),
+                    reproduced: Some(case.0 > base.0 && case.1 > base.1),
+                    evidence: format!(
+                        "upstroke minimum lift/weight {:.2} → {:.2}, thrust/weight {:.2} → {:.2} (flat wing → {name})",
+                        base.0, case.0, base.1, case.1
+                    ),
+                });
+            }
             out.push(Finding {
                 statement: "The handwing can give positive thrust throughout the cycle (5 m/s, Σ = 45°)".into(),
                 reproduced: Some(fold.2 > 0.0),

@@ -105,15 +105,7 @@ pub struct Orbit {
 impl Orbit {
     /// Body state at ψ = 0 with X = Z = 0.
     pub fn initial_body(&self) -> BodyState {
-        let r = self.nodes[0];
-        BodyState {
-            x: 0.0,
-            z: 0.0,
-            pitch: r[0],
-            vx: r[1],
-            vz: r[2],
-            pitch_rate: r[3],
-        }
+        BodyState::from_reduced(&self.nodes[0], 0.0, 0.0)
     }
     /// Flight state at ψ = 0 with X = Z = 0 and no work done yet.
     pub fn initial_state(&self) -> FlightState {
@@ -280,14 +272,7 @@ impl<'a> Shooting<'a> {
         let steps = self.steps_per_interval;
         let h = 1.0 / (cmd.frequency_hz * (steps * self.intervals) as f64);
         let start = FlightState {
-            body: BodyState {
-                x: 0.0,
-                z: 0.0,
-                pitch: r[0],
-                vx: r[1],
-                vz: r[2],
-                pitch_rate: r[3],
-            },
+            body: BodyState::from_reduced(r, 0.0, 0.0),
             phase: TAU * j as f64 / self.intervals as f64,
             positive_work: 0.0,
         };

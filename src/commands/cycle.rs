@@ -11,21 +11,14 @@ use batwing_model::WingBody;
 use clap::Args;
 use serde::Serialize;
 
-use crate::common::{level_case, ModelArgs};
+use crate::common::{level_case, CaseArgs, ModelArgs};
 use crate::plots;
 
 /// Arguments of `batwing cycle`.
 #[derive(Debug, Args)]
 pub struct CycleArgs {
-    /// Mean forward speed, m/s.
-    #[arg(long, allow_hyphen_values = true)]
-    speed: f64,
-    /// Twist ratio ξ.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    twist: f64,
-    /// Fold amplitude Σ, degrees.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    fold: f64,
+    #[command(flatten)]
+    case: CaseArgs,
     /// Output folder.
     #[arg(long, default_value = "out/cycle")]
     out: PathBuf,
@@ -116,8 +109,9 @@ impl CycleArgs {
     /// Trims, then writes the wingbeat's CSV and plots.
     pub fn run(self) -> Result<ExitCode> {
         let model = WingBody::new(self.model.params()?);
-        let (r, samples) = trimmed_wingbeat(&model, self.speed, self.twist, self.fold)?;
-        let title = format!("U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz", self.speed, self.twist, self.fold, r.trim.orbit.as_ref().unwrap().command.frequency_hz);
+        let c = &self.case;
+        let (r, samples) = trimmed_wingbeat(&model, c.speed, c.twist, c.fold)?;
+        let title = format!("U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz", c.speed, c.twist, c.fold, r.trim.orbit.as_ref().unwrap().command.frequency_hz);
         write_cycle(&self.out, "cycle", &title, &samples)?;
         println!("wrote {}/cycle.csv and cycle.png ({title})", self.out.display());
         if !r.trim.converged {

@@ -8,20 +8,13 @@ use batwing_model::trim::TrimOptions;
 use batwing_model::WingBody;
 use clap::Args;
 
-use crate::common::{level_case, ModelArgs, TrimRecord};
+use crate::common::{CaseArgs, ModelArgs, TrimRecord};
 
 /// Arguments of `batwing trim`.
 #[derive(Debug, Args)]
 pub struct TrimArgs {
-    /// Mean forward speed, m/s.
-    #[arg(long, allow_hyphen_values = true)]
-    speed: f64,
-    /// Twist ratio ξ (tip/root pitch; 1 = flat wing).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    twist: f64,
-    /// Fold amplitude Σ, degrees (0…180).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    fold: f64,
+    #[command(flatten)]
+    case: CaseArgs,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
@@ -32,7 +25,7 @@ pub struct TrimArgs {
 impl TrimArgs {
     /// Trims and prints; exit code 0 when converged, 2 when not.
     pub fn run(self) -> Result<ExitCode> {
-        let case = level_case(self.speed, self.twist, self.fold)?;
+        let case = self.case.case()?;
         let params = self.model.params()?;
         let model = WingBody::new(params.clone());
         let result = solve_case(&model, &case, &TrimOptions::default(), &[])?;
