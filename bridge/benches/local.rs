@@ -87,14 +87,20 @@ fn recv(p: &Ports) -> LocalTelemetry {
     }
 }
 
-/// The pong side (this binary re-run with BATWING_IOX_PONG=prefix): echoes every sample.
+/// The pong side (this binary re-run with BATWING_IOX_PONG=prefix): echoes every sample,
+/// and measures its one-way latency as the logger does (wall clock at receipt minus the
+/// publish time in the payload); prints `p50 p99 max` in ns at the end.
 fn pong(prefix: &str, n: u64) {
     let p = ports(prefix, "pong", "ping");
+    let mut one_way = Vec::with_capacity(n as usize);
     for _ in 0..n {
         let v = recv(&p);
+        one_way.push(now_ns().saturating_sub(v.header.publish_time_ns));
         p.publisher.send_copy(v).unwrap();
         p.notifier.notify().unwrap();
     }
+    let max = *one_way.iter().max().unwrap();
+    println!("{} {} {max}", pct(&mut one_way, 0.5), pct(&mut one_way, 0.99));
 }
 
 fn pace(next: &mut Instant, period: Duration) {
@@ -107,15 +113,16 @@ fn pace(next: &mut Instant, period: Duration) {
     }
 }
 
-fn bare(prefix: &str, n: u64) -> (Vec<u64>, Vec<u64>) {
-    let mut child = Command::new(std::env::current_exe().unwrap())
+fn bare(prefix: &str, n: u64) -> (Vec<u64>, [u64; 3]) {
+    let child = Command::new(std::env::current_exe().unwrap())
         .env("BATWING_IOX_PONG", prefix)
         .env("BENCH_SAMPLES", n.to_string())
+        .stdout(Stdio::piped())
         .spawn()
         .unwrap();
     let p = ports(prefix, "ping", "pong");
     std::thread::sleep(Duration::from_millis(500));
-    let (mut rtt, mut one_way) = (Vec::new(), Vec::new());
+    let mut rtt = Vec::new();
     let mut next = Instant::now();
     for i in 0..n {
         pace(&mut next, Duration::from_millis(1));
@@ -128,10 +135,10 @@ fn bare(prefix: &str, n: u64) -> (Vec<u64>, Vec<u64>) {
         assert_eq!(back.seq, i, "pong out of step");
         let r = t0.elapsed().as_nanos() as u64;
         rtt.push(r);
-        one_way.push(r / 2);
     }
-    child.wait().unwrap();
-    (rtt, one_way)
+    let out = child.wait_with_output().unwrap();
+    let v: Vec<u64> = String::from_utf8_lossy(&out.stdout).split_whitespace().map(|s| s.parse().unwrap()).collect();
+    (rtt, [v[0], v[1], v[2]])
 }
 
 struct Logger(Child);
@@ -171,7 +178,7 @@ fn main() {
     let prefix = format!("batwing-bench-{}", std::process::id());
 
     // 1. Bare iceoryx2 ping-pong, same payload, across processes.
-    let (mut rtt, mut bare_one_way) = bare(&format!("{prefix}-bare"), n);
+    let (mut rtt, [b50, b99, bmax]) = bare(&format!("{prefix}-bare"), n);
 
     // 2. The republisher → the logger process writing MCAP, one-way (wall clock in the payload).
     let names = Names::new(&prefix, "bench");
@@ -209,14 +216,15 @@ fn main() {
     let span = (ch.last_log_time_ns.unwrap() - ch.first_log_time_ns.unwrap()) as f64 * 1e-9;
 
     let us = |v: u64| v as f64 / 1000.0;
-    let (b50, b99, bmax) = (pct(&mut bare_one_way, 0.5), pct(&mut bare_one_way, 0.99), *bare_one_way.last().unwrap());
     let (l50, l99, lmax) = (lat["p50_ns"].as_u64().unwrap(), lat["p99_ns"].as_u64().unwrap(), lat["max_ns"].as_u64().unwrap());
     println!();
     println!("local iceoryx2 path, {n} samples each at 1 kHz, 96 B payload, event wake-up, across processes");
     println!("| path | p50 µs | p99 µs | max µs |");
     println!("|---|---|---|---|");
-    println!("| bare iceoryx2 ping-pong, round trip | {:.1} | {:.1} | {:.1} |", us(pct(&mut rtt, 0.5)), us(pct(&mut rtt, 0.99)), us(*rtt.last().unwrap()));
-    println!("| bare iceoryx2, one way (round trip / 2) | {:.1} | {:.1} | {:.1} |", us(b50), us(b99), us(bmax));
+    let (r50, r99) = (pct(&mut rtt, 0.5), pct(&mut rtt, 0.99));
+    println!("| bare iceoryx2 ping-pong, round trip | {:.1} | {:.1} | {:.1} |", us(r50), us(r99), us(*rtt.last().unwrap()));
+    println!("| bare iceoryx2 ping-pong, round trip / 2 | {:.1} | {:.1} | |", us(r50 / 2), us(r99 / 2));
+    println!("| bare iceoryx2, one way at the pong side | {:.1} | {:.1} | {:.1} |", us(b50), us(b99), us(bmax));
     println!("| republisher → logger writing MCAP, one way | {:.1} | {:.1} | {:.1} |", us(l50), us(l99), us(lmax));
     println!("| ratio logger / bare one way | {:.2} | {:.2} | {:.2} |", l50 as f64 / b50 as f64, l99 as f64 / b99 as f64, lmax as f64 / bmax as f64);
     println!();

@@ -53,12 +53,13 @@ pub const DEFAULT_PREFIX: &str = "batwing";
 /// Version of the payload layouts below; part of every type name.
 pub const LAYOUT_VERSION: u32 = 1;
 
-/// Subscriber buffer of the telemetry service, samples (8 s at 1 kHz, 80 ms at 100 kHz).
-pub const TELEMETRY_BUFFER: usize = 8192;
+/// Subscriber buffer of the telemetry service, samples (16 s at 1 kHz, 160 ms at 100 kHz).
+pub const TELEMETRY_BUFFER: usize = 16384;
 /// Subscriber buffer of the command, status and ingress services, samples.
 pub const EVENT_BUFFER: usize = 1024;
-/// Most subscribers per service (logger, tail-like tools, controllers).
-pub const MAX_SUBSCRIBERS: usize = 8;
+/// Most subscribers per service (a logger, a controller, two more). The shared memory a
+/// publisher needs grows with subscribers × buffer (≈ 6.5 MB for telemetry).
+pub const MAX_SUBSCRIBERS: usize = 4;
 /// Most publishers per service.
 pub const MAX_PUBLISHERS: usize = 4;
 /// Most nodes per service.

@@ -103,7 +103,7 @@ pub struct RecordArgs {
     /// Chunk compression.
     #[arg(long, value_enum, default_value = "zstd")]
     pub compression: CompressionArg,
-    /// Telemetry subscriber buffer, samples (at most 8192).
+    /// Telemetry subscriber buffer, samples (at most 16384).
     #[arg(long, default_value_t = batwing_local::TELEMETRY_BUFFER)]
     pub buffer: usize,
     /// For tests only: sleep this many µs after every telemetry sample, to make a logger
