@@ -886,12 +886,15 @@ pub fn trim_with(
     // an earlier one is on the same branch and stops there.
     let mut firsts = firsts;
     firsts.sort_by(|a, b| a.frequency().total_cmp(&b.frequency()));
+    // Only the paths of continuations that located their minimum count as seen.
     let mut paths: Vec<Vec<(f64, DVector<f64>)>> = Vec::new();
     let mut found: Vec<(Orbit, bool)> = Vec::new();
     for p in firsts {
         let c = sh.minimise(p, opts, &paths);
-        paths.push(c.path);
         if !c.merged {
+            if c.converged {
+                paths.push(c.path);
+            }
             found.push((c.orbit, c.converged));
         }
     }
