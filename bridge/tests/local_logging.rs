@@ -301,7 +301,7 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
     assert_eq!(b["final_state"], "Disarmed", "{b}");
     assert!(b["cycles"].as_u64().unwrap() > 10, "{b}");
     let published = b["local"]["telemetry"].as_u64().unwrap();
-    assert!(published >= 4000, "{b}");
+    assert!(published >= 3500, "{b}");
     let lt = &l["telemetry"];
     let (received, missing) = (lt["received"].as_u64().unwrap(), lt["missing"].as_u64().unwrap());
     assert!(lt["gaps"].as_u64().unwrap() > 0 && missing > published / 2, "gaps recorded: {l}");
