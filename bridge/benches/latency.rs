@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use batwing_bridge::client::RigClient;
 use batwing_bridge::protocol::{encode, flags, ServoCommand, Telemetry, MAX_MESSAGE_LEN};
 use batwing_bridge::safety::ServoWave;
-use batwing_bridge::session::{RigKeys, Role, ZenohArgs, COMMAND_QOS, TELEMETRY_QOS};
+use batwing_bridge::session::{RigKeys, Role, ZenohArgs, COMMAND_QOS, TELEMETRY_ECHO_QOS};
 use zenoh::Wait;
 
 const RIG: &str = env!("CARGO_BIN_EXE_batwing-bridge");
@@ -48,9 +48,9 @@ fn pong(port: u16) {
     let s = ZenohArgs::loopback(port).open(Role::Listen).unwrap();
     let publisher = s
         .declare_publisher("bench/pong")
-        .congestion_control(TELEMETRY_QOS.congestion)
-        .priority(TELEMETRY_QOS.priority)
-        .express(TELEMETRY_QOS.express)
+        .congestion_control(TELEMETRY_ECHO_QOS.congestion)
+        .priority(TELEMETRY_ECHO_QOS.priority)
+        .express(TELEMETRY_ECHO_QOS.express)
         .wait()
         .unwrap();
     let _sub = s

@@ -20,7 +20,7 @@ use zenoh::Wait;
 use crate::error::BridgeError;
 use crate::rig_sim::{RigParams, VirtualRig};
 use crate::safety::{Input, Limits, Safety};
-use crate::session::{publisher, RigKeys, Role, ZenohArgs, TELEMETRY_QOS};
+use crate::session::{publisher, RigKeys, Role, ZenohArgs, TELEMETRY_ECHO_QOS, TELEMETRY_QOS};
 
 /// Physics step of the virtual rig, s.
 pub const PHYSICS_STEP: f64 = 2.5e-4;
@@ -113,6 +113,7 @@ pub fn run_rig(
         subscribers.push(sub);
     }
     let telemetry_pub = publisher::<Telemetry>(&session, keys.key(keys::TELEMETRY), TELEMETRY_QOS)?;
+    let echo_pub = publisher::<Telemetry>(&session, keys.key(keys::TELEMETRY), TELEMETRY_ECHO_QOS)?;
     let status_pub = publisher::<RigStatus>(&session, keys.key(keys::STATUS), TELEMETRY_QOS)?;
     let _token = session
         .liveliness()
@@ -257,7 +258,7 @@ pub fn run_rig(
             flags: f,
             command_seq: last_command_seq,
         };
-        put(&telemetry_pub, &t, &mut buf)?;
+        put(if echo { &echo_pub } else { &telemetry_pub }, &t, &mut buf)?;
         seq += 1;
         maybe_status(&status_pub, &mut buf, &safety, &dropped, &info, sample_ns, &mut status_seq, &mut published_revision, &mut last_status_ns)?;
     }

@@ -201,9 +201,20 @@ pub const ESTOP_QOS: Qos = Qos {
     express: true,
 };
 
-/// Telemetry and status: dropped under congestion so that a slow or frozen subscriber
-/// never stalls the rig's control loop; express so that a sample leaves at once.
+/// Periodic telemetry and status: dropped under congestion so that a slow or frozen
+/// subscriber never stalls the rig's control loop; batched (not express), so that a rig loop
+/// that catches up after a stall sends its burst in a few batches instead of one batch per
+/// sample, which overflowed the transmit queue and dropped tens of samples at a time.
 pub const TELEMETRY_QOS: Qos = Qos {
+    congestion: CongestionControl::Drop,
+    priority: Priority::DataHigh,
+    express: false,
+};
+
+/// The telemetry sample that answers a command (flag `COMMAND_ECHO`): the same key and
+/// priority as [`TELEMETRY_QOS`] (so it stays in order with the periodic samples) but
+/// express, so the command → telemetry round trip is not held by batching.
+pub const TELEMETRY_ECHO_QOS: Qos = Qos {
     congestion: CongestionControl::Drop,
     priority: Priority::DataHigh,
     express: true,

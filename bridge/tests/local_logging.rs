@@ -176,7 +176,8 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
     let file = d.join("run.mcap");
     let _rig = spawn_rig(p, id);
     let log = logger(&file, id, &pre, &[]);
-    let b = summary(&bridge_cmd(p, id, &pre, 10).output().unwrap());
+    // 11 s of flight: the count starts at arming, so 10 s at 1 kHz fit with a margin.
+    let b = summary(&bridge_cmd(p, id, &pre, 11).output().unwrap());
     let l = stop_logger(log);
     let published = b["local"]["telemetry"].as_u64().unwrap();
     // (Zenoh link gaps are issue 4's test; under a loaded machine telemetry may drop there,

@@ -128,7 +128,7 @@ fn ten_seconds_at_1khz_without_a_gap() {
             "bridge", "run", "--id", "gapless", "--port", &p.to_string(), "--duration", "10",
             "--json", "--rig-timeout", "20",
         ])
-        .stderr(Stdio::null())
+        .stderr(Stdio::piped())
         .output()
         .expect("run bridge");
     assert!(out.status.success(), "bridge failed: {out:?}");
