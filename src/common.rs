@@ -65,7 +65,10 @@ impl CaseArgs {
 pub fn parse_list(s: &str) -> Result<Vec<f64>> {
     s.split(',')
         .map(|t| {
-            let v: f64 = t.trim().parse().with_context(|| format!("{t:?} is not a number"))?;
+            let v: f64 = t
+                .trim()
+                .parse()
+                .with_context(|| format!("{t:?} is not a number"))?;
             if !v.is_finite() {
                 bail!("{t:?} is not a finite number");
             }
@@ -79,7 +82,10 @@ pub fn parse_range(s: &str) -> Result<Vec<f64>> {
     if !s.contains(':') {
         return parse_list(s);
     }
-    let parts = s.split(':').map(|t| t.trim().parse::<f64>()).collect::<Result<Vec<_>, _>>()
+    let parts = s
+        .split(':')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<Vec<_>, _>>()
         .with_context(|| format!("{s:?} is not start:stop:step"))?;
     if parts.len() != 3 || parts.iter().any(|v| !v.is_finite()) {
         bail!("{s:?} is not start:stop:step with finite numbers");

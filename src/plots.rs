@@ -34,7 +34,9 @@ pub fn cot_map(path: &Path, speed: f64, grid: &SweepGrid, results: &[CaseResult]
     let cell = |xi: f64, fold: f64| {
         results.iter().find(|r| {
             let c = &r.trim.case;
-            (c.speed - speed).abs() < 1e-9 && (c.twist_ratio - xi).abs() < 1e-9 && (c.fold_amplitude.to_degrees() - fold).abs() < 1e-6
+            (c.speed - speed).abs() < 1e-9
+                && (c.twist_ratio - xi).abs() < 1e-9
+                && (c.fold_amplitude.to_degrees() - fold).abs() < 1e-6
         })
     };
     let cots: Vec<f64> = results
@@ -77,23 +79,38 @@ pub fn cot_map(path: &Path, speed: f64, grid: &SweepGrid, results: &[CaseResult]
             let rect = [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])];
             match cell(xi, fold).and_then(|r| r.cot()) {
                 Some(c) => {
-                    chart.draw_series(std::iter::once(Rectangle::new(rect, colour(c).filled()))).map_err(err)?;
                     chart
-                        .draw_series(std::iter::once(Text::new(format!("{c:.2}"), ((xe[i] + xe[i + 1]) / 2.0, (ye[j] + ye[j + 1]) / 2.0), ("sans-serif", 13).into_font().color(&WHITE))))
+                        .draw_series(std::iter::once(Rectangle::new(rect, colour(c).filled())))
+                        .map_err(err)?;
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            format!("{c:.2}"),
+                            ((xe[i] + xe[i + 1]) / 2.0, (ye[j] + ye[j + 1]) / 2.0),
+                            ("sans-serif", 13).into_font().color(&WHITE),
+                        )))
                         .map_err(err)?;
                     if best.is_none_or(|b| c < b.2) {
                         best = Some((xi, fold, c));
                     }
                 }
                 None => {
-                    chart.draw_series(std::iter::once(Rectangle::new(rect, RGBColor(200, 200, 200).filled()))).map_err(err)?;
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            rect,
+                            RGBColor(200, 200, 200).filled(),
+                        )))
+                        .map_err(err)?;
                 }
             }
         }
     }
     if let Some((xi, fold, c)) = best {
         chart
-            .draw_series(std::iter::once(Circle::new((xi, fold), 14, ShapeStyle::from(&RED).stroke_width(3))))
+            .draw_series(std::iter::once(Circle::new(
+                (xi, fold),
+                14,
+                ShapeStyle::from(&RED).stroke_width(3),
+            )))
             .map_err(err)?
             .label(format!("best: ξ = {xi}, Σ = {fold:.0}°, COT {c:.3}"))
             .legend(|(x, y)| Circle::new((x, y), 6, ShapeStyle::from(&RED).stroke_width(2)));
@@ -113,12 +130,21 @@ pub fn cot_map(path: &Path, speed: f64, grid: &SweepGrid, results: &[CaseResult]
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..1.0, lo..hi)
             .map_err(err)?;
-        cb.configure_mesh().disable_mesh().disable_x_axis().y_desc("COT").draw().map_err(err)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc("COT")
+            .draw()
+            .map_err(err)?;
         let n = 100;
         for k in 0..n {
             let a = lo + (hi - lo) * k as f64 / n as f64;
             let b = lo + (hi - lo) * (k + 1) as f64 / n as f64;
-            cb.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled()))).map_err(err)?;
+            cb.draw_series(std::iter::once(Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                colour(0.5 * (a + b)).filled(),
+            )))
+            .map_err(err)?;
         }
     }
     root.present().map_err(err)?;
@@ -134,26 +160,53 @@ pub fn cycle_plots(path: &Path, title: &str, samples: &[CycleSample]) -> Result<
     let panels = root.split_evenly((3, 2));
     type Getter = fn(&CycleSample) -> f64;
     let series: [(&str, &str, Vec<(&str, Getter, RGBColor)>); 6] = [
-        ("lift / weight", "", vec![
-            ("1/4 semispan", |s| s.quarter.lift, BLUE),
-            ("3/4 semispan", |s| s.three_quarter.lift, RED),
-        ]),
-        ("thrust / weight", "", vec![
-            ("1/4 semispan", |s| s.quarter.thrust, BLUE),
-            ("3/4 semispan", |s| s.three_quarter.thrust, RED),
-        ]),
-        ("effective angle of attack", "deg", vec![
-            ("1/4 semispan", |s| s.quarter.alpha.to_degrees(), BLUE),
-            ("3/4 semispan", |s| s.three_quarter.alpha.to_degrees(), RED),
-        ]),
-        ("power P_tot", "W", vec![("P_tot", |s| s.power, BLACK), ("fold hinge", |s| s.fold_power, MAGENTA)]),
-        ("total lift and thrust / weight", "", vec![("lift", |s| s.lift, BLUE), ("thrust", |s| s.thrust, RED)]),
-        ("kinematics", "deg", vec![
-            ("flap φ_r", |s| s.flap.to_degrees(), BLUE),
-            ("pitch θ_r", |s| s.pitch.to_degrees(), RED),
-            ("fold σ", |s| s.fold.to_degrees(), GREEN),
-            ("body pitch θ_b", |s| s.state.body.pitch.to_degrees(), BLACK),
-        ]),
+        (
+            "lift / weight",
+            "",
+            vec![
+                ("1/4 semispan", |s| s.quarter.lift, BLUE),
+                ("3/4 semispan", |s| s.three_quarter.lift, RED),
+            ],
+        ),
+        (
+            "thrust / weight",
+            "",
+            vec![
+                ("1/4 semispan", |s| s.quarter.thrust, BLUE),
+                ("3/4 semispan", |s| s.three_quarter.thrust, RED),
+            ],
+        ),
+        (
+            "effective angle of attack",
+            "deg",
+            vec![
+                ("1/4 semispan", |s| s.quarter.alpha.to_degrees(), BLUE),
+                ("3/4 semispan", |s| s.three_quarter.alpha.to_degrees(), RED),
+            ],
+        ),
+        (
+            "power P_tot",
+            "W",
+            vec![
+                ("P_tot", |s| s.power, BLACK),
+                ("fold hinge", |s| s.fold_power, MAGENTA),
+            ],
+        ),
+        (
+            "total lift and thrust / weight",
+            "",
+            vec![("lift", |s| s.lift, BLUE), ("thrust", |s| s.thrust, RED)],
+        ),
+        (
+            "kinematics",
+            "deg",
+            vec![
+                ("flap φ_r", |s| s.flap.to_degrees(), BLUE),
+                ("pitch θ_r", |s| s.pitch.to_degrees(), RED),
+                ("fold σ", |s| s.fold.to_degrees(), GREEN),
+                ("body pitch θ_b", |s| s.state.body.pitch.to_degrees(), BLACK),
+            ],
+        ),
     ];
     for (area, (name, unit, lines)) in panels.iter().zip(series.iter()) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -175,16 +228,29 @@ pub fn cycle_plots(path: &Path, title: &str, samples: &[CycleSample]) -> Result<
             .y_label_area_size(55)
             .build_cartesian_2d(0.0..1.0, (lo - pad)..(hi + pad))
             .map_err(err)?;
-        chart.configure_mesh().x_desc("t / T").y_desc(*unit).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("t / T")
+            .y_desc(*unit)
+            .draw()
+            .map_err(err)?;
         for (label, g, c) in lines {
             let c = *c;
             chart
-                .draw_series(LineSeries::new(samples.iter().map(|s| (s.t_over_period, g(s))), ShapeStyle::from(&c).stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    samples.iter().map(|s| (s.t_over_period, g(s))),
+                    ShapeStyle::from(&c).stroke_width(2),
+                ))
                 .map_err(err)?
                 .label(*label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
         }
-        chart.draw_series(LineSeries::new([(0.5, lo - pad), (0.5, hi + pad)], BLACK.mix(0.3))).map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                [(0.5, lo - pad), (0.5, hi + pad)],
+                BLACK.mix(0.3),
+            ))
+            .map_err(err)?;
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))

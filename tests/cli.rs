@@ -8,15 +8,40 @@ fn batwing() -> Command {
 
 #[test]
 fn trim_json_has_exactly_the_documented_keys() {
-    let out = batwing().args(["trim", "--speed", "5", "--twist", "1", "--fold", "0", "--json"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = batwing()
+        .args([
+            "trim", "--speed", "5", "--twist", "1", "--fold", "0", "--json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     keys.sort();
     let mut want = vec![
-        "speed", "twist", "fold_deg", "converged", "frequency_hz", "pitch_phase_deg", "pitch_offset_deg",
-        "body_pitch_mean_deg", "body_pitch_range_deg", "cot", "mean_power_w", "mean_power_unclamped_w",
-        "peak_power_w", "fold_power_w", "residual", "starts", "starts_converged", "wall_s",
+        "speed",
+        "twist",
+        "fold_deg",
+        "converged",
+        "frequency_hz",
+        "pitch_phase_deg",
+        "pitch_offset_deg",
+        "body_pitch_mean_deg",
+        "body_pitch_range_deg",
+        "cot",
+        "mean_power_w",
+        "mean_power_unclamped_w",
+        "peak_power_w",
+        "fold_power_w",
+        "residual",
+        "starts",
+        "starts_converged",
+        "wall_s",
     ];
     want.sort();
     assert_eq!(keys, want);
@@ -34,7 +59,10 @@ fn bad_input_is_refused_with_a_reason() {
         (vec!["trim", "--speed", "NaN"], "speed"),
         (vec!["trim", "--speed", "5", "--twist", "-1"], "twist"),
         (vec!["trim", "--speed", "5", "--fold", "181"], "fold"),
-        (vec!["sweep", "--speeds", "2,x", "--out", "/tmp/never"], "speeds"),
+        (
+            vec!["sweep", "--speeds", "2,x", "--out", "/tmp/never"],
+            "speeds",
+        ),
     ] {
         let out = batwing().args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(1), "{args:?}");
@@ -49,12 +77,18 @@ fn params_file_with_unknown_key_is_refused() {
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "span = 0.36\nwingspan = 0.4\n").unwrap();
-    let out = batwing().args(["trim", "--speed", "5", "--params", bad.to_str().unwrap()]).output().unwrap();
+    let out = batwing()
+        .args(["trim", "--speed", "5", "--params", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("wingspan"));
     let nan = dir.join("nan.toml");
     std::fs::write(&nan, "span = nan\n").unwrap();
-    let out = batwing().args(["trim", "--speed", "5", "--params", nan.to_str().unwrap()]).output().unwrap();
+    let out = batwing()
+        .args(["trim", "--speed", "5", "--params", nan.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("span"));
 }
@@ -63,10 +97,24 @@ fn params_file_with_unknown_key_is_refused() {
 fn sweep_writes_csv_and_maps() {
     let dir = std::env::temp_dir().join(format!("batwing-sweep-{}", std::process::id()));
     let out = batwing()
-        .args(["sweep", "--speeds", "5", "--twist", "1,2", "--fold", "0,45", "--out", dir.to_str().unwrap()])
+        .args([
+            "sweep",
+            "--speeds",
+            "5",
+            "--twist",
+            "1,2",
+            "--fold",
+            "0,45",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(matches!(out.status.code(), Some(0) | Some(2)), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(2)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
     assert!(csv.starts_with("speed,twist,fold_deg,converged,frequency_hz"));

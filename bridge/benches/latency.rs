@@ -21,7 +21,13 @@ const RIG: &str = env!("CARGO_BIN_EXE_batwing-bridge");
 fn sizes() -> (usize, usize) {
     let mut buf = [0u8; MAX_MESSAGE_LEN];
     let cmd = encode(
-        &ServoCommand { seq: 1000, amplitude: 0.26, phase: 0.5, offset: 0.05, twist_ratio: 2.0 },
+        &ServoCommand {
+            seq: 1000,
+            amplitude: 0.26,
+            phase: 0.5,
+            offset: 0.05,
+            twist_ratio: 2.0,
+        },
         &mut buf,
     )
     .unwrap()
@@ -62,7 +68,11 @@ fn pong(port: u16) {
         })
         .wait()
         .unwrap();
-    let _token = s.liveliness().declare_token("bench/pong/alive").wait().unwrap();
+    let _token = s
+        .liveliness()
+        .declare_token("bench/pong/alive")
+        .wait()
+        .unwrap();
     std::thread::sleep(Duration::from_secs(600));
 }
 
@@ -90,7 +100,10 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let n: usize = std::env::var("BENCH_SAMPLES").ok().and_then(|s| s.parse().ok()).unwrap_or(5000);
+    let n: usize = std::env::var("BENCH_SAMPLES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5000);
     let base = 30_000 + (std::process::id() % 1000) as u16 * 2;
     let (ping_len, pong_len) = sizes();
 
@@ -113,16 +126,34 @@ fn main() {
         .declare_subscriber("bench/pong")
         .callback(move |s| {
             let b = s.payload().to_bytes();
-            let _ = tx.try_send((Instant::now(), u64::from_le_bytes(b[..8].try_into().unwrap())));
+            let _ = tx.try_send((
+                Instant::now(),
+                u64::from_le_bytes(b[..8].try_into().unwrap()),
+            ));
         })
         .wait()
         .unwrap();
-    let alive = bare.liveliness().declare_subscriber("bench/pong/alive").history(true).wait().unwrap();
-    alive.recv_timeout(Duration::from_secs(20)).unwrap().expect("pong process up");
+    let alive = bare
+        .liveliness()
+        .declare_subscriber("bench/pong/alive")
+        .history(true)
+        .wait()
+        .unwrap();
+    alive
+        .recv_timeout(Duration::from_secs(20))
+        .unwrap()
+        .expect("pong process up");
 
     // Our side: the virtual rig process and the bridge client.
     let mut rig = Command::new(RIG)
-        .args(["rig", "sim", "--id", "bench", "--port", &(base + 1).to_string()])
+        .args([
+            "rig",
+            "sim",
+            "--id",
+            "bench",
+            "--port",
+            &(base + 1).to_string(),
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -143,7 +174,9 @@ fn main() {
     };
     client.arm(true).unwrap();
     client
-        .wait_status(Duration::from_secs(5), |s| s.state == batwing_bridge::protocol::RigState::Armed)
+        .wait_status(Duration::from_secs(5), |s| {
+            s.state == batwing_bridge::protocol::RigState::Armed
+        })
         .expect("armed");
 
     let bare_round = |k: usize, out: &mut Vec<f64>| {
@@ -166,12 +199,19 @@ fn main() {
     let ours_round = |k: usize, out: &mut Vec<f64>| {
         let mut next = Instant::now();
         for i in 0..k {
-            let w = ServoWave { amplitude: 0.26, phase: 0.5 + (i % 7) as f32 * 0.01, offset: 0.05, twist_ratio: 2.0 };
+            let w = ServoWave {
+                amplitude: 0.26,
+                phase: 0.5 + (i % 7) as f32 * 0.01,
+                offset: 0.05,
+                twist_ratio: 2.0,
+            };
             while telemetry.try_recv().is_ok() {}
             let t0 = Instant::now();
             let seq = client.servo(w).unwrap();
             loop {
-                let (at, t) = telemetry.recv_timeout(Duration::from_secs(2)).expect("echo");
+                let (at, t) = telemetry
+                    .recv_timeout(Duration::from_secs(2))
+                    .expect("echo");
                 if t.flags & flags::COMMAND_ECHO != 0 && t.command_seq == seq {
                     out.push(at.duration_since(t0).as_secs_f64() * 1e6);
                     break;
@@ -200,10 +240,19 @@ fn main() {
 
     let (bp50, bp99, bmax, bn) = stats(b);
     let (op50, op99, omax, on) = stats(o);
-    println!("round trip over Zenoh loopback at 1 kHz (µs), command {ping_len} B → reply {pong_len} B");
+    println!(
+        "round trip over Zenoh loopback at 1 kHz (µs), command {ping_len} B → reply {pong_len} B"
+    );
     println!("| path | n | p50 | p99 | max |");
     println!("|---|---|---|---|---|");
-    println!("| bare Zenoh ping-pong (process ↔ process) | {bn} | {bp50:.0} | {bp99:.0} | {bmax:.0} |");
+    println!(
+        "| bare Zenoh ping-pong (process ↔ process) | {bn} | {bp50:.0} | {bp99:.0} | {bmax:.0} |"
+    );
     println!("| bridge client → virtual rig → telemetry echo | {on} | {op50:.0} | {op99:.0} | {omax:.0} |");
-    println!("| ratio ours/bare | | {:.2} | {:.2} | {:.2} |", op50 / bp50, op99 / bp99, omax / bmax);
+    println!(
+        "| ratio ours/bare | | {:.2} | {:.2} | {:.2} |",
+        op50 / bp50,
+        op99 / bp99,
+        omax / bmax
+    );
 }

@@ -11,15 +11,18 @@
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use batwing_bridge::local_types::{self as local, now_ns, LocalTelemetry, Names, Republisher};
 use batwing_bridge::log::read::scan;
 use batwing_bridge::log::schema::TELEMETRY_TOPIC;
-use batwing_bridge::local_types::{self as local, now_ns, LocalTelemetry, Names, Republisher};
 use iceoryx2::prelude::*;
 
 const LOGGER: &str = env!("CARGO_BIN_EXE_batwing-log");
 
 fn env_or(name: &str, default: u64) -> u64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 fn pct(v: &mut [u64], p: f64) -> u64 {
@@ -68,7 +71,12 @@ fn ports(prefix: &str, out: &str, inp: &str) -> Ports {
             .open_or_create()
             .unwrap()
     };
-    let ev = |s: &str| node.service_builder(&name(&format!("{s}_ev"))).event().open_or_create().unwrap();
+    let ev = |s: &str| {
+        node.service_builder(&name(&format!("{s}_ev")))
+            .event()
+            .open_or_create()
+            .unwrap()
+    };
     Ports {
         publisher: ps(out).publisher_builder().create().unwrap(),
         subscriber: ps(inp).subscriber_builder().create().unwrap(),
@@ -100,7 +108,11 @@ fn pong(prefix: &str, n: u64) {
         p.notifier.notify().unwrap();
     }
     let max = *one_way.iter().max().unwrap();
-    println!("{} {} {max}", pct(&mut one_way, 0.5), pct(&mut one_way, 0.99));
+    println!(
+        "{} {} {max}",
+        pct(&mut one_way, 0.5),
+        pct(&mut one_way, 0.99)
+    );
 }
 
 fn pace(next: &mut Instant, period: Duration) {
@@ -137,7 +149,10 @@ fn bare(prefix: &str, n: u64) -> (Vec<u64>, [u64; 3]) {
         rtt.push(r);
     }
     let out = child.wait_with_output().unwrap();
-    let v: Vec<u64> = String::from_utf8_lossy(&out.stdout).split_whitespace().map(|s| s.parse().unwrap()).collect();
+    let v: Vec<u64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|s| s.parse().unwrap())
+        .collect();
     (rtt, [v[0], v[1], v[2]])
 }
 
@@ -146,7 +161,16 @@ struct Logger(Child);
 impl Logger {
     fn start(prefix: &str, out: &std::path::Path) -> Self {
         let c = Command::new(LOGGER)
-            .args(["record", "--out", out.to_str().unwrap(), "--id", "bench", "--iox-prefix", prefix, "--json"])
+            .args([
+                "record",
+                "--out",
+                out.to_str().unwrap(),
+                "--id",
+                "bench",
+                "--iox-prefix",
+                prefix,
+                "--json",
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
@@ -157,7 +181,10 @@ impl Logger {
 
     fn stop(self) -> serde_json::Value {
         std::thread::sleep(Duration::from_millis(300));
-        Command::new("kill").args(["-INT", &self.0.id().to_string()]).status().unwrap();
+        Command::new("kill")
+            .args(["-INT", &self.0.id().to_string()])
+            .status()
+            .unwrap();
         let out = self.0.wait_with_output().unwrap();
         assert!(out.status.success(), "logger failed");
         serde_json::from_slice(&out.stdout).unwrap()
@@ -191,7 +218,11 @@ fn main() {
     }
     let s = logger.stop();
     let lat = &s["latency"];
-    assert_eq!(s["telemetry"]["received"].as_u64(), Some(n), "latency run lost samples: {s}");
+    assert_eq!(
+        s["telemetry"]["received"].as_u64(),
+        Some(n),
+        "latency run lost samples: {s}"
+    );
 
     // 3. Sustained rate: 100 000 samples/s in bursts of 100 per ms.
     let m = env_or("BENCH_RATE_SAMPLES", 500_000);
@@ -212,21 +243,53 @@ fn main() {
     let publish_s = t0.elapsed().as_secs_f64();
     let r = logger.stop();
     let info = scan(&file, |_| {}).unwrap();
-    let ch = info.channels.iter().find(|c| c.topic == TELEMETRY_TOPIC).unwrap();
+    let ch = info
+        .channels
+        .iter()
+        .find(|c| c.topic == TELEMETRY_TOPIC)
+        .unwrap();
     let span = (ch.last_log_time_ns.unwrap() - ch.first_log_time_ns.unwrap()) as f64 * 1e-9;
 
     let us = |v: u64| v as f64 / 1000.0;
-    let (l50, l99, lmax) = (lat["p50_ns"].as_u64().unwrap(), lat["p99_ns"].as_u64().unwrap(), lat["max_ns"].as_u64().unwrap());
+    let (l50, l99, lmax) = (
+        lat["p50_ns"].as_u64().unwrap(),
+        lat["p99_ns"].as_u64().unwrap(),
+        lat["max_ns"].as_u64().unwrap(),
+    );
     println!();
     println!("local iceoryx2 path, {n} samples each at 1 kHz, 96 B payload, event wake-up, across processes");
     println!("| path | p50 µs | p99 µs | max µs |");
     println!("|---|---|---|---|");
     let (r50, r99) = (pct(&mut rtt, 0.5), pct(&mut rtt, 0.99));
-    println!("| bare iceoryx2 ping-pong, round trip | {:.1} | {:.1} | {:.1} |", us(r50), us(r99), us(*rtt.last().unwrap()));
-    println!("| bare iceoryx2 ping-pong, round trip / 2 | {:.1} | {:.1} | |", us(r50 / 2), us(r99 / 2));
-    println!("| bare iceoryx2, one way at the pong side | {:.1} | {:.1} | {:.1} |", us(b50), us(b99), us(bmax));
-    println!("| republisher → logger writing MCAP, one way | {:.1} | {:.1} | {:.1} |", us(l50), us(l99), us(lmax));
-    println!("| ratio logger / bare one way | {:.2} | {:.2} | {:.2} |", l50 as f64 / b50 as f64, l99 as f64 / b99 as f64, lmax as f64 / bmax as f64);
+    println!(
+        "| bare iceoryx2 ping-pong, round trip | {:.1} | {:.1} | {:.1} |",
+        us(r50),
+        us(r99),
+        us(*rtt.last().unwrap())
+    );
+    println!(
+        "| bare iceoryx2 ping-pong, round trip / 2 | {:.1} | {:.1} | |",
+        us(r50 / 2),
+        us(r99 / 2)
+    );
+    println!(
+        "| bare iceoryx2, one way at the pong side | {:.1} | {:.1} | {:.1} |",
+        us(b50),
+        us(b99),
+        us(bmax)
+    );
+    println!(
+        "| republisher → logger writing MCAP, one way | {:.1} | {:.1} | {:.1} |",
+        us(l50),
+        us(l99),
+        us(lmax)
+    );
+    println!(
+        "| ratio logger / bare one way | {:.2} | {:.2} | {:.2} |",
+        l50 as f64 / b50 as f64,
+        l99 as f64 / b99 as f64,
+        lmax as f64 / bmax as f64
+    );
     println!();
     println!(
         "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB",

@@ -18,7 +18,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let names = Names::new(&prefix, &id);
     let mut controller = local::Controller::new(&names)?;
     let node = local::node(&format!("local-controller-{}", std::process::id()))?;
-    let commands = local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)?;
+    let commands =
+        local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)?;
 
     // Sweep the flapping frequency 6 → 9 Hz, then ask for one out-of-range frequency.
     let plan = [6.0, 7.0, 8.0, 9.0, 30.0];
@@ -31,7 +32,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             while let Some(s) = commands.receive()? {
                 let c = s.payload();
                 if c.source == local::source::LOCAL && c.request_seq == seq {
-                    let what = if c.outcome == local::outcome::SENT { "sent to the rig".to_string() } else { format!("refused: {}", c.reason.text()) };
+                    let what = if c.outcome == local::outcome::SENT {
+                        "sent to the rig".to_string()
+                    } else {
+                        format!("refused: {}", c.reason.text())
+                    };
                     println!("  request #{seq}: {what} (wire seq {})", c.wire_seq);
                 }
             }

@@ -97,7 +97,10 @@ pub fn trim_plan(plan: &Plan) -> Result<Vec<TrimmedStep>, BridgeError> {
     plan.step
         .iter()
         .map(|s| {
-            let r = trim(&params, &TrimCase::level(s.speed, s.twist, s.fold.to_radians()))?;
+            let r = trim(
+                &params,
+                &TrimCase::level(s.speed, s.twist, s.fold.to_radians()),
+            )?;
             let cmd = r.command().ok_or(BridgeError::NoTrim {
                 speed: s.speed,
                 twist: s.twist,
@@ -165,13 +168,15 @@ impl CycleAverager {
                 return None;
             }
             let dt = (t.rig_time_ns - prev.rig_time_ns) as f64 * 1e-9;
-            let p = (prev.motor_current as f64 * self.torque_per_amp * prev.crank_rate as f64).max(0.0);
+            let p =
+                (prev.motor_current as f64 * self.torque_per_amp * prev.crank_rate as f64).max(0.0);
             self.acc[0] += prev.balance[0] as f64 * dt;
             self.acc[1] += prev.balance[2] as f64 * dt;
             self.acc[2] += p * dt;
             self.acc[3] += prev.crank_rate as f64 * dt;
             self.dur += dt;
-            let wrapped = prev.crank_rate > 0.0 && t.crank_angle < prev.crank_angle - std::f32::consts::PI;
+            let wrapped =
+                prev.crank_rate > 0.0 && t.crank_angle < prev.crank_angle - std::f32::consts::PI;
             if wrapped {
                 if self.start_ns.is_some() && self.dur > 0.0 {
                     out = Some(MeasuredCycle {
@@ -378,7 +383,11 @@ fn drive(
                 );
             }
             if (s.step.speed - wind).abs() > 1e-6 {
-                tracing::warn!(speed = s.step.speed, wind, "tunnel wind differs from the trim speed; predicting at the wind speed");
+                tracing::warn!(
+                    speed = s.step.speed,
+                    wind,
+                    "tunnel wind differs from the trim speed; predicting at the wind speed"
+                );
             }
             let wave = servo_wave(&s.command);
             let r = client.servo(wave);
@@ -393,7 +402,12 @@ fn drive(
             }
             r?;
             prediction = Some(predict(wind, &s.command)?);
-            tracing::info!(f = s.frequency_hz, theta_p = s.pitch_phase, theta_o = s.pitch_offset, "step {next_step} commanded");
+            tracing::info!(
+                f = s.frequency_hz,
+                theta_p = s.pitch_phase,
+                theta_o = s.pitch_offset,
+                "step {next_step} commanded"
+            );
             next_step += 1;
         }
         match telemetry.recv_timeout(Duration::from_millis(20)) {

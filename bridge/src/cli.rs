@@ -206,7 +206,13 @@ impl RunArgs {
         for s in &steps {
             eprintln!(
                 "step at {:.1} s: {} m/s ξ {} Σ {}° → f {:.3} Hz Θp {:.3} rad Θo {:.3} rad",
-                s.step.at, s.step.speed, s.step.twist, s.step.fold, s.frequency_hz, s.pitch_phase, s.pitch_offset
+                s.step.at,
+                s.step.speed,
+                s.step.twist,
+                s.step.fold,
+                s.frequency_hz,
+                s.pitch_phase,
+                s.pitch_offset
             );
         }
         let stop = ctrl_c();
@@ -281,7 +287,11 @@ impl EStopArgs {
             }
         }
         client.close();
-        anyhow::bail!("rig {} did not confirm {want:?}: {:?}", self.id, client.status())
+        anyhow::bail!(
+            "rig {} did not confirm {want:?}: {:?}",
+            self.id,
+            client.status()
+        )
     }
 }
 

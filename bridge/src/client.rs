@@ -8,8 +8,8 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use batwing_protocol::{
-    decode, encode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
-    MotorCommand, RigStatus, ServoCommand, Telemetry, MAX_MESSAGE_LEN,
+    decode, encode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat,
+    Message, MotorCommand, RigStatus, ServoCommand, Telemetry, MAX_MESSAGE_LEN,
 };
 use zenoh::pubsub::Publisher;
 use zenoh::sample::SampleKind;
@@ -111,16 +111,18 @@ impl RigClient {
         let sh = shared.clone();
         let ssub = session
             .declare_subscriber(keys.key(keys::STATUS))
-            .callback(move |sample| match decode::<RigStatus>(&sample.payload().to_bytes()) {
-                Ok(s) => {
-                    *sh.status.lock().unwrap() = Some(s);
-                    sh.status_changed.notify_all();
-                }
-                Err(e) => {
-                    sh.stats.lock().unwrap().1.count(&e);
-                    tracing::warn!(reason = %e, "status payload dropped");
-                }
-            })
+            .callback(
+                move |sample| match decode::<RigStatus>(&sample.payload().to_bytes()) {
+                    Ok(s) => {
+                        *sh.status.lock().unwrap() = Some(s);
+                        sh.status_changed.notify_all();
+                    }
+                    Err(e) => {
+                        sh.stats.lock().unwrap().1.count(&e);
+                        tracing::warn!(reason = %e, "status payload dropped");
+                    }
+                },
+            )
             .wait()
             .map_err(z)?;
         let sh = shared.clone();
@@ -223,7 +225,12 @@ impl RigClient {
             if left.is_zero() {
                 return Err(BridgeError::RigNotFound(self.keys.id.clone()));
             }
-            g = self.shared.rig_alive_changed.wait_timeout(g, left).unwrap().0;
+            g = self
+                .shared
+                .rig_alive_changed
+                .wait_timeout(g, left)
+                .unwrap()
+                .0;
         }
         Ok(())
     }
@@ -242,7 +249,12 @@ impl RigClient {
     }
 
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.
-    pub fn motor(&self, target_hz: f32, ramp_hz_per_s: f32, stop: bool) -> Result<u32, BridgeError> {
+    pub fn motor(
+        &self,
+        target_hz: f32,
+        ramp_hz_per_s: f32,
+        stop: bool,
+    ) -> Result<u32, BridgeError> {
         let seq = self.next_seq(CommandKind::Motor);
         self.send(
             &self.motor,
@@ -289,7 +301,13 @@ impl RigClient {
     /// Sends a heartbeat with `sender_time_ns` (ns); returns its sequence number.
     pub fn heartbeat(&self, sender_time_ns: u64) -> Result<u32, BridgeError> {
         let seq = self.next_seq(CommandKind::Heartbeat);
-        self.send(&self.heartbeat, &Heartbeat { seq, sender_time_ns })?;
+        self.send(
+            &self.heartbeat,
+            &Heartbeat {
+                seq,
+                sender_time_ns,
+            },
+        )?;
         Ok(seq)
     }
 

@@ -11,11 +11,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use batwing_local::{
-    kind_code, outcome, source, Ingress, LocalError, LocalCommand, Names, Reason, Request, Republisher,
+    kind_code, outcome, source, Ingress, LocalCommand, LocalError, Names, Reason, Republisher,
+    Request,
 };
-use batwing_protocol::{
-    ArmCommand, CommandKind, RejectReason, RigInfo, RigStatus, Telemetry,
-};
+use batwing_protocol::{ArmCommand, CommandKind, RejectReason, RigInfo, RigStatus, Telemetry};
 use serde::Serialize;
 
 use crate::client::RigClient;
@@ -90,7 +89,11 @@ impl LocalLink {
         let names = Names::new(prefix, id);
         let ingress = Ingress::new(&names)?;
         let republisher = Republisher::new(names)?;
-        tracing::info!(prefix, id, "iceoryx2 republisher and local command ingress ready");
+        tracing::info!(
+            prefix,
+            id,
+            "iceoryx2 republisher and local command ingress ready"
+        );
         Ok(Self {
             republisher,
             ingress,
@@ -107,7 +110,10 @@ impl LocalLink {
 
     /// Republishes `s` unless it was already (same status sequence number).
     pub fn status(&self, s: &RigStatus) {
-        let mut last = self.last_status_seq.lock().unwrap_or_else(|e| e.into_inner());
+        let mut last = self
+            .last_status_seq
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
         if *last != Some(s.seq) {
             *last = Some(s.seq);
             drop(last);
@@ -210,7 +216,9 @@ impl LocalLink {
                 }
                 Ok(()) => {
                     let r = match &req {
-                        Request::Motor(m) => client.motor(m.target_hz, m.ramp_hz_per_s, m.stop != 0),
+                        Request::Motor(m) => {
+                            client.motor(m.target_hz, m.ramp_hz_per_s, m.stop != 0)
+                        }
                         Request::Servo(s) => client.servo(ServoWave {
                             amplitude: s.amplitude,
                             phase: s.phase,
@@ -257,36 +265,49 @@ mod tests {
     #[test]
     fn validation_is_the_rigs() {
         let l = Limits::default();
-        let m = |hz: f32, ramp: f32| Request::Motor(MotorRequest {
-            seq: 1,
-            target_hz: hz,
-            ramp_hz_per_s: ramp,
-            ..MotorRequest::default()
-        });
+        let m = |hz: f32, ramp: f32| {
+            Request::Motor(MotorRequest {
+                seq: 1,
+                target_hz: hz,
+                ramp_hz_per_s: ramp,
+                ..MotorRequest::default()
+            })
+        };
         assert_eq!(validate(&l, &m(8.0, 10.0)), Ok(()));
         assert!(matches!(
             validate(&l, &m(25.0, 10.0)),
-            Err(RejectReason::OutOfRange { field: Field::TargetHz, .. })
+            Err(RejectReason::OutOfRange {
+                field: Field::TargetHz,
+                ..
+            })
         ));
         assert!(matches!(
             validate(&l, &m(5.0, 0.0)),
-            Err(RejectReason::OutOfRange { field: Field::Ramp, .. })
+            Err(RejectReason::OutOfRange {
+                field: Field::Ramp,
+                ..
+            })
         ));
         assert!(matches!(
             validate(&l, &m(f32::NAN, 10.0)),
             Err(RejectReason::NotFinite(Field::TargetHz))
         ));
-        let s = |amp: f32, off: f32| Request::Servo(ServoRequest {
-            seq: 2,
-            amplitude: amp,
-            phase: 0.0,
-            offset: off,
-            twist_ratio: 2.0,
-        });
+        let s = |amp: f32, off: f32| {
+            Request::Servo(ServoRequest {
+                seq: 2,
+                amplitude: amp,
+                phase: 0.0,
+                offset: off,
+                twist_ratio: 2.0,
+            })
+        };
         assert_eq!(validate(&l, &s(0.26, 0.05)), Ok(()));
         assert!(matches!(
             validate(&l, &s(0.8, 0.5)),
-            Err(RejectReason::OutOfRange { field: Field::Offset, .. })
+            Err(RejectReason::OutOfRange {
+                field: Field::Offset,
+                ..
+            })
         ));
     }
 }

@@ -11,9 +11,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_protocol::{
-    decode, encode, flags, keys, ArmCommand, DecodeError, DropCounters, EStop, Heartbeat,
-    Message, MotorCommand, RigInfo, RigState, RigStatus, ServoCommand, Telemetry,
-    MAX_MESSAGE_LEN,
+    decode, encode, flags, keys, ArmCommand, DecodeError, DropCounters, EStop, Heartbeat, Message,
+    MotorCommand, RigInfo, RigState, RigStatus, ServoCommand, Telemetry, MAX_MESSAGE_LEN,
 };
 use zenoh::Wait;
 
@@ -193,7 +192,17 @@ pub fn run_rig(
                 if !echo {
                     // A heartbeat or a dropped payload: no sample, but the watchdog runs.
                     safety.tick(now);
-                    maybe_status(&status_pub, &mut buf, &safety, &dropped, &info, now, &mut status_seq, &mut published_revision, &mut last_status_ns)?;
+                    maybe_status(
+                        &status_pub,
+                        &mut buf,
+                        &safety,
+                        &dropped,
+                        &info,
+                        now,
+                        &mut status_seq,
+                        &mut published_revision,
+                        &mut last_status_ns,
+                    )?;
                     continue;
                 }
                 sample_ns = now;
@@ -260,7 +269,17 @@ pub fn run_rig(
         };
         put(if echo { &echo_pub } else { &telemetry_pub }, &t, &mut buf)?;
         seq += 1;
-        maybe_status(&status_pub, &mut buf, &safety, &dropped, &info, sample_ns, &mut status_seq, &mut published_revision, &mut last_status_ns)?;
+        maybe_status(
+            &status_pub,
+            &mut buf,
+            &safety,
+            &dropped,
+            &info,
+            sample_ns,
+            &mut status_seq,
+            &mut published_revision,
+            &mut last_status_ns,
+        )?;
     }
     drop(subscribers);
     let _ = session.close().wait();

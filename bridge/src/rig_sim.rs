@@ -124,11 +124,18 @@ impl FourBar {
     pub fn design(amplitude: f64, ground: f64, coupler: f64, rocker: f64) -> Option<Self> {
         let (b, c, d) = (coupler, rocker, ground);
         // Rocker angle ∠O₂O₄B when crank and coupler are collinear (|O₂B| = l).
-        let at = |l: f64| ((c * c + d * d - l * l) / (2.0 * c * d)).clamp(-1.0, 1.0).acos();
+        let at = |l: f64| {
+            ((c * c + d * d - l * l) / (2.0 * c * d))
+                .clamp(-1.0, 1.0)
+                .acos()
+        };
         let swing = |a: f64| at(b + a) - at(b - a);
         // Grashof crank-rocker: the crank is the shortest link and a + d ≤ b + c, and the
         // coupler must reach: |d − c| ≤ b − a, b + a ≤ d + c.
-        let a_max = (b + c - d).min(d + c - b).min(b - (d - c).abs()).min(b.min(c).min(d));
+        let a_max = (b + c - d)
+            .min(d + c - b)
+            .min(b - (d - c).abs())
+            .min(b.min(c).min(d));
         if !(a_max > 0.0) || !(amplitude > 0.0) || swing(a_max) < 2.0 * amplitude {
             return None;
         }
@@ -185,7 +192,9 @@ impl FourBar {
         let l2 = dx * dx + dy * dy;
         let l = l2.sqrt();
         let beta = dy.atan2(dx);
-        let delta = ((c * c + l2 - b * b) / (2.0 * c * l)).clamp(-1.0, 1.0).acos();
+        let delta = ((c * c + l2 - b * b) / (2.0 * c * l))
+            .clamp(-1.0, 1.0)
+            .acos();
         // Angle of O₄B; the ground direction O₄→O₂ is π.
         let g = beta + delta;
         // Report as the angle from O₄O₂, continuous over a turn.
@@ -355,7 +364,11 @@ impl VirtualRig {
     pub fn step(&mut self, dt: f64, sp: &Setpoints) {
         let p = self.params;
         // Frequency set point ramp.
-        let target = if sp.brake { 0.0 } else { sp.motor_target_hz as f64 };
+        let target = if sp.brake {
+            0.0
+        } else {
+            sp.motor_target_hz as f64
+        };
         let ramp = (sp.ramp_hz_per_s as f64).max(0.0) * dt;
         let diff = target - self.f_ref;
         self.f_ref += diff.clamp(-ramp, ramp);
@@ -425,8 +438,8 @@ impl VirtualRig {
         self.servo_rate = rate;
         self.twist_ratio = w.twist_ratio as f64;
         // Supply.
-        let electrical = torque_cmd * self.omega
-            + self.current * self.current * p.winding_resistance;
+        let electrical =
+            torque_cmd * self.omega + self.current * self.current * p.winding_resistance;
         let bus_current = (electrical / p.supply_voltage).max(0.0);
         self.bus_voltage = p.supply_voltage - p.source_resistance * bus_current;
         self.loads = self.loads_at(self.alpha).0;
@@ -480,7 +493,10 @@ mod tests {
             lo = lo.min(f);
             hi = hi.max(f);
         }
-        assert!((lo + amp).abs() < 1e-6 && (hi - amp).abs() < 1e-4, "{lo} {hi}");
+        assert!(
+            (lo + amp).abs() < 1e-6 && (hi - amp).abs() < 1e-4,
+            "{lo} {hi}"
+        );
         // Derivatives agree with finite differences of the angle.
         let (_, d1, _) = fb.flap_derivatives(1.0);
         let fd = (fb.flap(1.001) - fb.flap(0.999)) / 0.002;

@@ -410,8 +410,14 @@ mod tests {
     #[test]
     fn disarmed_refuses_motion_and_arming_enables_it() {
         let mut s = Safety::new(Limits::default(), 0);
-        assert_eq!(s.handle(1, motor(0, 5.0, 10.0)), Err(RejectReason::NotArmed));
-        assert_eq!(s.handle(1, servo(0, 0.2, 0.0, 2.0)), Err(RejectReason::NotArmed));
+        assert_eq!(
+            s.handle(1, motor(0, 5.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
+        assert_eq!(
+            s.handle(1, servo(0, 0.2, 0.0, 2.0)),
+            Err(RejectReason::NotArmed)
+        );
         assert_eq!(s.setpoints().motor_target_hz, 0.0);
         assert_eq!(s.state(), RigState::Disarmed);
         s.handle(2, arm(0, true)).unwrap();
@@ -469,8 +475,14 @@ mod tests {
         s.handle(0, servo(1, 0.2, 0.1, 2.0)).unwrap();
         s.handle(0, motor(1, 8.0, 10.0)).unwrap();
         for t in (10..=100).step_by(10) {
-            s.handle(t * MS, Input::Heartbeat(Heartbeat { seq: t as u32, sender_time_ns: 0 }))
-                .unwrap();
+            s.handle(
+                t * MS,
+                Input::Heartbeat(Heartbeat {
+                    seq: t as u32,
+                    sender_time_ns: 0,
+                }),
+            )
+            .unwrap();
             assert!(!s.tick(t * MS + MS / 2));
         }
         // Heartbeats skipped 9 numbers between each (10, 20, ...).
@@ -485,7 +497,10 @@ mod tests {
         assert_eq!(s.setpoints().ramp_hz_per_s, l.safe_ramp_hz_per_s);
         assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
         assert!(!s.tick(300 * MS), "trips once");
-        assert_eq!(s.handle(300 * MS, motor(2, 8.0, 10.0)), Err(RejectReason::NotArmed));
+        assert_eq!(
+            s.handle(300 * MS, motor(2, 8.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
         s.handle(301 * MS, arm(1, true)).unwrap();
         assert!(!s.watchdog_tripped());
     }
@@ -506,18 +521,36 @@ mod tests {
         assert_eq!(s.state(), RigState::EStopped);
         assert!(s.setpoints().brake);
         assert_eq!(s.setpoints().motor_target_hz, 0.0);
-        for input in [arm(1, true), arm(2, false), motor(2, 5.0, 10.0), servo(3, 0.1, 0.0, 1.0)] {
+        for input in [
+            arm(1, true),
+            arm(2, false),
+            motor(2, 5.0, 10.0),
+            servo(3, 0.1, 0.0, 1.0),
+        ] {
             assert_eq!(s.handle(2, input), Err(RejectReason::EStopLatched));
             assert_eq!(s.state(), RigState::EStopped);
         }
         // No watchdog business while latched, heartbeats are harmless.
         assert!(!s.tick(10_000 * MS));
-        s.handle(3, Input::Heartbeat(Heartbeat { seq: 0, sender_time_ns: 0 })).unwrap();
+        s.handle(
+            3,
+            Input::Heartbeat(Heartbeat {
+                seq: 0,
+                sender_time_ns: 0,
+            }),
+        )
+        .unwrap();
         s.handle(4, estop(1, EStopAction::Reset)).unwrap();
         assert_eq!(s.state(), RigState::Disarmed);
         assert!(!s.setpoints().brake);
-        assert_eq!(s.handle(5, estop(2, EStopAction::Reset)), Err(RejectReason::NotLatched));
-        assert_eq!(s.handle(5, motor(3, 5.0, 10.0)), Err(RejectReason::NotArmed));
+        assert_eq!(
+            s.handle(5, estop(2, EStopAction::Reset)),
+            Err(RejectReason::NotLatched)
+        );
+        assert_eq!(
+            s.handle(5, motor(3, 5.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
         s.handle(6, arm(3, true)).unwrap();
         s.handle(6, motor(4, 5.0, 10.0)).unwrap();
         assert_eq!(s.state(), RigState::Running);

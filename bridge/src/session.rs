@@ -61,10 +61,12 @@ impl ZenohArgs {
     /// `--listen`/`--connect` endpoints.
     pub fn config(&self, role: Role) -> Result<Config, BridgeError> {
         let mut config = match &self.zenoh_config {
-            Some(path) => Config::from_file(path).map_err(|e| BridgeError::Zenoh(format!(
-                "reading Zenoh configuration {}: {e}",
-                path.display()
-            )))?,
+            Some(path) => Config::from_file(path).map_err(|e| {
+                BridgeError::Zenoh(format!(
+                    "reading Zenoh configuration {}: {e}",
+                    path.display()
+                ))
+            })?,
             None => {
                 let mut c = Config::default();
                 let local = format!("tcp/127.0.0.1:{}", self.port);

@@ -8,8 +8,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_protocol::{
-    decode, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus,
-    ServoCommand, Telemetry, KEY_ROOT,
+    decode, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus, ServoCommand,
+    Telemetry, KEY_ROOT,
 };
 use zenoh::Wait;
 
@@ -66,7 +66,11 @@ pub struct TailOptions {
 }
 
 /// Runs the tail until `stop`, the count or the duration.
-pub fn run_tail(zenoh: &ZenohArgs, opts: &TailOptions, stop: Arc<AtomicBool>) -> Result<(), BridgeError> {
+pub fn run_tail(
+    zenoh: &ZenohArgs,
+    opts: &TailOptions,
+    stop: Arc<AtomicBool>,
+) -> Result<(), BridgeError> {
     if opts.id != "*" {
         crate::session::RigKeys::new(&opts.id)?;
     }
@@ -100,7 +104,11 @@ pub fn run_tail(zenoh: &ZenohArgs, opts: &TailOptions, stop: Arc<AtomicBool>) ->
             Err(e) => {
                 tracing::warn!(%key, %encoding, reason = %e, "payload dropped");
                 if opts.json {
-                    let _ = writeln!(out, "{}", serde_json::json!({"key": key, "type": "dropped", "reason": e.to_string()}));
+                    let _ = writeln!(
+                        out,
+                        "{}",
+                        serde_json::json!({"key": key, "type": "dropped", "reason": e.to_string()})
+                    );
                 }
             }
             Ok(msg) => {

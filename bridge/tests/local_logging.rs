@@ -69,8 +69,19 @@ fn spawn_rig(port: u16, id: &str) -> Proc {
 fn bridge_cmd(port: u16, id: &str, prefix: &str, secs: u32) -> Command {
     let mut c = Command::new(BRIDGE);
     c.args([
-        "bridge", "run", "--id", id, "--port", &port.to_string(), "--duration", &secs.to_string(),
-        "--json", "--rig-timeout", "20", "--iox-prefix", prefix,
+        "bridge",
+        "run",
+        "--id",
+        id,
+        "--port",
+        &port.to_string(),
+        "--duration",
+        &secs.to_string(),
+        "--json",
+        "--rig-timeout",
+        "20",
+        "--iox-prefix",
+        prefix,
     ])
     .stdout(Stdio::piped())
     .stderr(Stdio::null());
@@ -85,7 +96,16 @@ fn summary(out: &Output) -> Value {
 fn logger(file: &Path, id: &str, prefix: &str, extra: &[&str]) -> Proc {
     let p = Proc(Some(
         Command::new(LOGGER)
-            .args(["record", "--out", file.to_str().unwrap(), "--id", id, "--iox-prefix", prefix, "--json"])
+            .args([
+                "record",
+                "--out",
+                file.to_str().unwrap(),
+                "--id",
+                id,
+                "--iox-prefix",
+                prefix,
+                "--json",
+            ])
             .args(extra)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
@@ -95,7 +115,10 @@ fn logger(file: &Path, id: &str, prefix: &str, extra: &[&str]) -> Proc {
     // Until the file has its header, channels and metadata, the logger is not subscribed.
     let t0 = Instant::now();
     while std::fs::metadata(file).map_or(0, |m| m.len()) < 100 {
-        assert!(t0.elapsed() < Duration::from_secs(20), "logger never started");
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "logger never started"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     p
@@ -104,13 +127,20 @@ fn logger(file: &Path, id: &str, prefix: &str, extra: &[&str]) -> Proc {
 /// SIGINT (the logger finishes its file), then its summary.
 fn stop_logger(mut p: Proc) -> Value {
     let pid = p.child().id().to_string();
-    assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
     let child = p.0.take().expect("running");
     summary(&child.wait_with_output().unwrap())
 }
 
 fn info_json(file: &Path) -> Value {
-    let out = Command::new(LOGGER).args(["info", file.to_str().unwrap(), "--json"]).output().unwrap();
+    let out = Command::new(LOGGER)
+        .args(["info", file.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
     summary(&out)
 }
 
@@ -131,8 +161,17 @@ fn contents(file: &Path) -> (Vec<TelemetryJson>, Vec<CommandJson>) {
 fn assert_contiguous(t: &[TelemetryJson], what: &str) -> u64 {
     let mut rig_missing = 0;
     for w in t.windows(2) {
-        assert_eq!(w[1].local_seq, w[0].local_seq + 1, "{what}: local gap after {}", w[0].local_seq);
-        assert!(w[1].seq > w[0].seq, "{what}: rig sequence out of order at {}", w[0].seq);
+        assert_eq!(
+            w[1].local_seq,
+            w[0].local_seq + 1,
+            "{what}: local gap after {}",
+            w[0].local_seq
+        );
+        assert!(
+            w[1].seq > w[0].seq,
+            "{what}: rig sequence out of order at {}",
+            w[0].seq
+        );
         rig_missing += w[1].seq - w[0].seq - 1;
     }
     rig_missing
@@ -144,7 +183,10 @@ fn python() -> PathBuf {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let p = root.join(".venv/bin/python");
-    assert!(p.exists(), "no Python with the mcap package: set BATWING_PYTHON or run scripts/setup.sh");
+    assert!(
+        p.exists(),
+        "no Python with the mcap package: set BATWING_PYTHON or run scripts/setup.sh"
+    );
     p
 }
 
@@ -187,19 +229,39 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
     assert_eq!(b["local"]["failures"], 0, "{b}");
     assert!(published >= 10_000, "10 s at 1 kHz: {published}");
     let lt = &l["telemetry"];
-    assert_eq!(lt["received"].as_u64(), Some(published), "every sample: {l}");
-    assert_eq!((lt["gaps"].as_u64(), lt["missing"].as_u64()), (Some(0), Some(0)), "{l}");
-    assert_eq!((lt["first_seq"].as_u64(), lt["last_seq"].as_u64()), (Some(0), Some(published - 1)));
+    assert_eq!(
+        lt["received"].as_u64(),
+        Some(published),
+        "every sample: {l}"
+    );
+    assert_eq!(
+        (lt["gaps"].as_u64(), lt["missing"].as_u64()),
+        (Some(0), Some(0)),
+        "{l}"
+    );
+    assert_eq!(
+        (lt["first_seq"].as_u64(), lt["last_seq"].as_u64()),
+        (Some(0), Some(published - 1))
+    );
     assert_eq!(l["commands"]["received"], b["local"]["commands"], "{l} {b}");
     assert_eq!(l["status"]["received"], b["local"]["status"], "{l} {b}");
 
     let (t, c) = contents(&file);
     assert_eq!(t.len() as u64, published);
     let rig_missing = assert_contiguous(&t, "file");
-    assert!(rig_missing <= b["link"]["gaps"].as_u64().unwrap(), "only what Zenoh dropped: {rig_missing} {b}");
-    assert!(t.iter().any(|s| s.running && s.crank_hz > 3.0), "the rig flapped");
+    assert!(
+        rig_missing <= b["link"]["gaps"].as_u64().unwrap(),
+        "only what Zenoh dropped: {rig_missing} {b}"
+    );
+    assert!(
+        t.iter().any(|s| s.running && s.crank_hz > 3.0),
+        "the rig flapped"
+    );
     for kind in ["arm", "servo", "motor", "heartbeat"] {
-        assert!(c.iter().any(|c| c.kind == kind && c.outcome == "sent"), "{kind} recorded");
+        assert!(
+            c.iter().any(|c| c.kind == kind && c.outcome == "sent"),
+            "{kind} recorded"
+        );
     }
     let info = info_json(&file);
     assert_eq!(info["complete"], true, "{info}");
@@ -208,34 +270,72 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
     assert!(info["duration_s"].as_f64().unwrap() > 9.0, "{info}");
 
     // A reader other than ours.
-    let out = Command::new(python()).args(["-c", PY_READ, file.to_str().unwrap()]).output().unwrap();
+    let out = Command::new(python())
+        .args(["-c", PY_READ, file.to_str().unwrap()])
+        .output()
+        .unwrap();
     let py = summary(&out);
-    for (topic, schema) in [("/telemetry", "batwing.Telemetry"), ("/commands", "batwing.Command"), ("/status", "batwing.Status"), ("/gaps", "batwing.Gap")] {
+    for (topic, schema) in [
+        ("/telemetry", "batwing.Telemetry"),
+        ("/commands", "batwing.Command"),
+        ("/status", "batwing.Status"),
+        ("/gaps", "batwing.Gap"),
+    ] {
         let ch = &py["channels"][topic];
         assert_eq!(ch["encoding"], "json", "{py}");
         assert_eq!(ch["schema"], schema, "{py}");
         assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
     }
     assert_eq!(py["counts"]["/telemetry"].as_u64(), Some(published), "{py}");
-    assert_eq!(py["statistics"]["/telemetry"].as_u64(), Some(published), "{py}");
+    assert_eq!(
+        py["statistics"]["/telemetry"].as_u64(),
+        Some(published),
+        "{py}"
+    );
     assert_eq!(py["counts"]["/commands"], l["commands"]["received"], "{py}");
     assert_eq!(py["compression"], serde_json::json!(["zstd"]), "{py}");
-    assert!(py["chunks"].as_u64().unwrap() >= 50, "small chunks (≤100 ms each): {py}");
+    assert!(
+        py["chunks"].as_u64().unwrap() >= 50,
+        "small chunks (≤100 ms each): {py}"
+    );
 
     // Export and plot the same file.
-    let out = Command::new(LOGGER).args(["export", file.to_str().unwrap(), "--csv", d.join("csv").to_str().unwrap()]).output().unwrap();
+    let out = Command::new(LOGGER)
+        .args([
+            "export",
+            file.to_str().unwrap(),
+            "--csv",
+            d.join("csv").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{out:?}");
     let csv = std::fs::read_to_string(d.join("csv/telemetry.csv")).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("log_time_ns,publish_time_ns,sequence,") && header.contains("balance.fz"), "{header}");
+    assert!(
+        header.starts_with("log_time_ns,publish_time_ns,sequence,")
+            && header.contains("balance.fz"),
+        "{header}"
+    );
     assert_eq!(lines.count() as u64, published);
     assert!(d.join("csv/commands.csv").exists());
-    let out = Command::new(LOGGER).args(["plot", file.to_str().unwrap(), "--out", d.join("png").to_str().unwrap()]).output().unwrap();
+    let out = Command::new(LOGGER)
+        .args([
+            "plot",
+            file.to_str().unwrap(),
+            "--out",
+            d.join("png").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{out:?}");
     for png in ["balance.png", "crank_rate.png"] {
         let bytes = std::fs::read(d.join("png").join(png)).unwrap();
-        assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{png}");
+        assert!(
+            bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"),
+            "{png}"
+        );
     }
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -268,17 +368,30 @@ fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_sta
     assert_eq!(info["complete"], false, "{info}");
     assert!(info["truncated"].as_str().is_some(), "{info}");
     let (t1, _) = contents(&first);
-    assert!(t1.len() > 1000, "the first ~3 s are in the killed file: {}", t1.len());
+    assert!(
+        t1.len() > 1000,
+        "the first ~3 s are in the killed file: {}",
+        t1.len()
+    );
     assert_eq!(t1[0].local_seq, 0);
     assert_contiguous(&t1, "first file");
-    let text = Command::new(LOGGER).args(["info", first.to_str().unwrap()]).output().unwrap();
+    let text = Command::new(LOGGER)
+        .args(["info", first.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(text.status.success());
-    assert!(String::from_utf8_lossy(&text.stdout).contains("NOTE:"), "a clear note");
+    assert!(
+        String::from_utf8_lossy(&text.stdout).contains("NOTE:"),
+        "a clear note"
+    );
 
     // The second file starts where it joined and has no gap up to the end.
     let (t2, _) = contents(&second);
     assert!(t2.len() > 1000, "{}", t2.len());
-    assert!(t2[0].local_seq > t1.last().unwrap().local_seq, "joined after the first ended");
+    assert!(
+        t2[0].local_seq > t1.last().unwrap().local_seq,
+        "joined after the first ended"
+    );
     assert_contiguous(&t2, "second file");
     assert_eq!(t2.last().unwrap().local_seq, published - 1);
     assert_eq!(l2["telemetry"]["gaps"], 0, "{l2}");
@@ -294,21 +407,43 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
     let file = d.join("slow.mcap");
     let _rig = spawn_rig(p, id);
     // 3 ms per sample against 1 kHz, with a 64-sample buffer.
-    let log = logger(&file, id, &pre, &["--buffer", "64", "--sample-delay-us", "3000"]);
+    let log = logger(
+        &file,
+        id,
+        &pre,
+        &["--buffer", "64", "--sample-delay-us", "3000"],
+    );
     let b = summary(&bridge_cmd(p, id, &pre, 4).output().unwrap());
     let l = stop_logger(log);
-    assert_eq!(b["link"]["local_overflow"], 0, "the bridge loop kept up: {b}");
+    assert_eq!(
+        b["link"]["local_overflow"], 0,
+        "the bridge loop kept up: {b}"
+    );
     assert_eq!(b["watchdog_trips"], 0, "{b}");
     assert_eq!(b["final_state"], "Disarmed", "{b}");
     assert!(b["cycles"].as_u64().unwrap() > 10, "{b}");
     let published = b["local"]["telemetry"].as_u64().unwrap();
     assert!(published >= 3500, "{b}");
     let lt = &l["telemetry"];
-    let (received, missing) = (lt["received"].as_u64().unwrap(), lt["missing"].as_u64().unwrap());
-    assert!(lt["gaps"].as_u64().unwrap() > 0 && missing > published / 2, "gaps recorded: {l}");
-    assert_eq!(received + missing, published, "every sample either written or counted lost: {l}");
+    let (received, missing) = (
+        lt["received"].as_u64().unwrap(),
+        lt["missing"].as_u64().unwrap(),
+    );
+    assert!(
+        lt["gaps"].as_u64().unwrap() > 0 && missing > published / 2,
+        "gaps recorded: {l}"
+    );
+    assert_eq!(
+        received + missing,
+        published,
+        "every sample either written or counted lost: {l}"
+    );
     let info = info_json(&file);
-    assert_eq!(info["gaps"]["telemetry"][1].as_u64(), Some(missing), "the file's /gaps: {info}");
+    assert_eq!(
+        info["gaps"]["telemetry"][1].as_u64(),
+        Some(missing),
+        "the file's /gaps: {info}"
+    );
     assert_eq!(info["gaps"]["telemetry"][0], lt["gaps"], "{info}");
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -320,7 +455,11 @@ fn a_file_cut_short_is_read_with_a_clear_note() {
     let log = logger(&file, "cut", &pre, &["--flush-ms", "20"]);
     let rp = local::Republisher::new(Names::new(&pre, "cut")).unwrap();
     for i in 0..3000u64 {
-        rp.telemetry_record(LocalTelemetry { seq: i, rig_time_ns: i * 1_000_000, ..LocalTelemetry::default() });
+        rp.telemetry_record(LocalTelemetry {
+            seq: i,
+            rig_time_ns: i * 1_000_000,
+            ..LocalTelemetry::default()
+        });
         if i % 10 == 0 {
             std::thread::sleep(Duration::from_millis(1));
         }
@@ -333,10 +472,26 @@ fn a_file_cut_short_is_read_with_a_clear_note() {
     std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
     let info = info_json(&cut);
     assert_eq!(info["complete"], false, "{info}");
-    assert!(info["truncated"].as_str().unwrap().contains("cut short"), "{info}");
-    let n = info["channels"].as_array().unwrap().iter().find(|c| c["topic"] == "/telemetry").unwrap()["messages"].as_u64().unwrap();
-    assert!(n > 500 && n < 3000, "the complete chunks before the cut: {n}");
-    let text = Command::new(LOGGER).args(["info", cut.to_str().unwrap()]).output().unwrap();
+    assert!(
+        info["truncated"].as_str().unwrap().contains("cut short"),
+        "{info}"
+    );
+    let n = info["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["topic"] == "/telemetry")
+        .unwrap()["messages"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        n > 500 && n < 3000,
+        "the complete chunks before the cut: {n}"
+    );
+    let text = Command::new(LOGGER)
+        .args(["info", cut.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(text.status.success(), "{text:?}");
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.contains("NOTE: the file is cut short"), "{text}");
@@ -353,8 +508,16 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
     let _rig = spawn_rig(p, id);
     let names = Names::new(&pre, id);
     let node = local::node("ctl-test").unwrap();
-    let commands = local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER).unwrap();
-    let telemetry = local::subscriber::<LocalTelemetry>(&node, &names, leaf::TELEMETRY, local::TELEMETRY_BUFFER).unwrap();
+    let commands =
+        local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)
+            .unwrap();
+    let telemetry = local::subscriber::<LocalTelemetry>(
+        &node,
+        &names,
+        leaf::TELEMETRY,
+        local::TELEMETRY_BUFFER,
+    )
+    .unwrap();
     let mut ctl = local::Controller::new(&names).unwrap();
     let bridge = bridge_cmd(p, id, &pre, 7).spawn().unwrap();
     let mut seen: Vec<LocalCommand> = Vec::new();
@@ -365,8 +528,14 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
     };
     // Wait until the bridge flies the rig (its own motor command went out).
     let t0 = Instant::now();
-    while !seen.iter().any(|c| c.kind == 0 && c.source == local::source::BRIDGE) {
-        assert!(t0.elapsed() < Duration::from_secs(20), "the bridge never commanded the motor");
+    while !seen
+        .iter()
+        .any(|c| c.kind == 0 && c.source == local::source::BRIDGE)
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "the bridge never commanded the motor"
+        );
         drain(&mut seen);
         std::thread::sleep(Duration::from_millis(10));
     }
@@ -400,5 +569,8 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
     let b = summary(&bridge.wait_with_output().unwrap());
     assert_eq!(b["local"]["requests"], 3, "{b}");
     assert_eq!(b["local"]["refused"], 1, "{b}");
-    assert_eq!(b["rig_rejected"], 0, "the refused request never reached the rig: {b}");
+    assert_eq!(
+        b["rig_rejected"], 0,
+        "the refused request never reached the rig: {b}"
+    );
 }

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_bridge::protocol::{
-    encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason,
-    RigState, RigStatus, MAX_MESSAGE_LEN,
+    encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason, RigState,
+    RigStatus, MAX_MESSAGE_LEN,
 };
 use batwing_bridge::safety::ServoWave;
 use batwing_bridge::session::{RigKeys, Role, ZenohArgs};
@@ -125,8 +125,17 @@ fn ten_seconds_at_1khz_without_a_gap() {
     let _rig = spawn_rig(p, "gapless");
     let out = Command::new(EXE)
         .args([
-            "bridge", "run", "--id", "gapless", "--port", &p.to_string(), "--duration", "10",
-            "--json", "--rig-timeout", "20",
+            "bridge",
+            "run",
+            "--id",
+            "gapless",
+            "--port",
+            &p.to_string(),
+            "--duration",
+            "10",
+            "--json",
+            "--rig-timeout",
+            "20",
         ])
         .stderr(Stdio::piped())
         .output()
@@ -140,13 +149,22 @@ fn ten_seconds_at_1khz_without_a_gap() {
     assert_eq!(link["gaps"], 0, "{v}");
     assert_eq!(received, last - first + 1, "every sample arrived once: {v}");
     assert!(received >= 10_000, "10 s at 1 kHz: {received}");
-    for k in ["dropped_empty", "dropped_wrong_version", "dropped_malformed", "dropped_trailing", "local_overflow"] {
+    for k in [
+        "dropped_empty",
+        "dropped_wrong_version",
+        "dropped_malformed",
+        "dropped_trailing",
+        "local_overflow",
+    ] {
         assert_eq!(link[k], 0, "{k}: {v}");
     }
     assert_eq!(v["rig_rejected"], 0, "{v}");
     assert_eq!(v["rig_sequence_gaps"], 0, "{v}");
     assert_eq!(v["watchdog_trips"], 0, "{v}");
-    assert_eq!(v["final_state"], "Disarmed", "the bridge disarms before it exits");
+    assert_eq!(
+        v["final_state"], "Disarmed",
+        "the bridge disarms before it exits"
+    );
     assert!(v["cycles"].as_u64().unwrap() > 50, "{v}");
 }
 
@@ -159,7 +177,16 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     let telemetry = observer.take_telemetry().unwrap();
     let mut bridge = Proc(
         Command::new(EXE)
-            .args(["bridge", "run", "--id", "orphan", "--port", &p.to_string(), "--duration", "120"])
+            .args([
+                "bridge",
+                "run",
+                "--id",
+                "orphan",
+                "--port",
+                &p.to_string(),
+                "--duration",
+                "120",
+            ])
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -177,7 +204,9 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     bridge.0.kill().unwrap();
     let _ = bridge.0.wait();
     let stopped = loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry after the kill");
+        let (_, t) = telemetry
+            .recv_timeout(WAIT)
+            .expect("telemetry after the kill");
         if t.crank_rate == 0.0 {
             break t;
         }
@@ -219,13 +248,26 @@ fn estop_latches_and_refuses_until_reset() {
         assert!(Instant::now() < deadline);
     }
     let seq = c.arm(true).unwrap();
-    assert_eq!(rejected(&c, CommandKind::Arm, seq), RejectReason::EStopLatched);
+    assert_eq!(
+        rejected(&c, CommandKind::Arm, seq),
+        RejectReason::EStopLatched
+    );
     let seq = c.motor(5.0, 10.0, false).unwrap();
-    assert_eq!(rejected(&c, CommandKind::Motor, seq), RejectReason::EStopLatched);
+    assert_eq!(
+        rejected(&c, CommandKind::Motor, seq),
+        RejectReason::EStopLatched
+    );
     let seq = c.arm(false).unwrap();
-    assert_eq!(rejected(&c, CommandKind::Arm, seq), RejectReason::EStopLatched);
+    assert_eq!(
+        rejected(&c, CommandKind::Arm, seq),
+        RejectReason::EStopLatched
+    );
     std::thread::sleep(Duration::from_millis(300));
-    assert_eq!(c.status().unwrap().state, RigState::EStopped, "still latched");
+    assert_eq!(
+        c.status().unwrap().state,
+        RigState::EStopped,
+        "still latched"
+    );
     while let Ok((_, t)) = telemetry.try_recv() {
         assert_eq!(t.crank_rate, 0.0, "never moved while latched");
     }
@@ -285,7 +327,10 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     assert_eq!(s.dropped.empty, 1);
     // Nothing was acted on: still running at the old target, e-stop not pressed.
     assert_eq!(s.state, RigState::Running);
-    assert_eq!(s.rejected, before.rejected, "dropped payloads are not commands");
+    assert_eq!(
+        s.rejected, before.rejected,
+        "dropped payloads are not commands"
+    );
     std::thread::sleep(Duration::from_millis(1500));
     let mut last = None;
     while let Ok((_, t)) = telemetry.try_recv() {
@@ -295,7 +340,10 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     let f = t.crank_rate / std::f32::consts::TAU;
     assert!((f - 6.0).abs() < 1.5, "still near 6 Hz, not 19: {f}");
     // (Telemetry gaps are checked by the 10 s test; here a second peer joins mid-run.)
-    assert!(t.rig_time_ns > s.rig_time_ns + 1_000_000_000, "the rig's clock runs on");
+    assert!(
+        t.rig_time_ns > s.rig_time_ns + 1_000_000_000,
+        "the rig's clock runs on"
+    );
     assert_eq!(c.status().unwrap().state, RigState::Running);
     drop(hb);
 }
@@ -307,7 +355,10 @@ fn out_of_range_commands_are_refused_with_their_reason() {
     let _rig = spawn_rig(p, "limits");
     let c = Arc::new(client(p, "limits"));
     let seq = c.motor(5.0, 10.0, false).unwrap();
-    assert_eq!(rejected(&c, CommandKind::Motor, seq), RejectReason::NotArmed);
+    assert_eq!(
+        rejected(&c, CommandKind::Motor, seq),
+        RejectReason::NotArmed
+    );
     let hb = Heartbeats::start(c.clone());
     c.arm(true).unwrap();
     state_is(&c, RigState::Armed);
@@ -331,7 +382,10 @@ fn out_of_range_commands_are_refused_with_their_reason() {
             twist_ratio: 1.0,
         })
         .unwrap();
-    assert_eq!(field_of(rejected(&c, CommandKind::Servo, seq)), Field::Offset);
+    assert_eq!(
+        field_of(rejected(&c, CommandKind::Servo, seq)),
+        Field::Offset
+    );
     let seq = c
         .servo(ServoWave {
             amplitude: 0.2,

@@ -26,11 +26,21 @@ fn main() {
     let steps = (SIM_SECONDS / H).round() as usize;
     let cmd = batwing_fmu::sim::default_command();
     println!("BatWing CS benchmark: {SIM_SECONDS} s simulated, communication step {H} s, internal step {H} s");
-    println!("{:<44} {:>12} {:>14} {:>10}", "run", "wall [ms]", "× real time", "overhead");
+    println!(
+        "{:<44} {:>12} {:>14} {:>10}",
+        "run", "wall [ms]", "× real time", "overhead"
+    );
     let mut best_model = f64::INFINITY;
     for _ in 0..3 {
         let model = WingBody::new(Params::default());
-        let mut s = FlightState { body: BodyState { vx: 5.0, ..BodyState::default() }, phase: 0.0, positive_work: 0.0 };
+        let mut s = FlightState {
+            body: BodyState {
+                vx: 5.0,
+                ..BodyState::default()
+            },
+            phase: 0.0,
+            positive_work: 0.0,
+        };
         let t0 = Instant::now();
         for _ in 0..steps {
             s = model.advance(&cmd, &s, H, H);
@@ -38,11 +48,33 @@ fn main() {
         best_model = best_model.min(t0.elapsed().as_secs_f64());
         std::hint::black_box(s);
     }
-    println!("{:<44} {:>12.2} {:>14.0} {:>10}", "model advance (reference)", best_model * 1e3, SIM_SECONDS / best_model, "-");
+    println!(
+        "{:<44} {:>12.2} {:>14.0} {:>10}",
+        "model advance (reference)",
+        best_model * 1e3,
+        SIM_SECONDS / best_model,
+        "-"
+    );
     let cases: [(&str, &[&str]); 3] = [
         ("FMU: DoStep only", &[]),
-        ("FMU: DoStep + GetReal 6 body states", &["x", "z", "pitch", "vx", "vz", "pitch_rate"]),
-        ("FMU: DoStep + GetReal states, lift, power", &["x", "z", "pitch", "vx", "vz", "pitch_rate", "lift", "thrust", "power"]),
+        (
+            "FMU: DoStep + GetReal 6 body states",
+            &["x", "z", "pitch", "vx", "vz", "pitch_rate"],
+        ),
+        (
+            "FMU: DoStep + GetReal states, lift, power",
+            &[
+                "x",
+                "z",
+                "pitch",
+                "vx",
+                "vz",
+                "pitch_rate",
+                "lift",
+                "thrust",
+                "power",
+            ],
+        ),
     ];
     for (name, outputs) in cases {
         let vrs: Vec<u32> = outputs.iter().map(|n| vr(n)).collect();

@@ -44,7 +44,10 @@ impl BuildArgs {
             Some(l) => l.clone(),
             None => crate::package::find_library()?,
         };
-        let out = self.out.clone().unwrap_or_else(|| crate::package::default_output(&lib));
+        let out = self
+            .out
+            .clone()
+            .unwrap_or_else(|| crate::package::default_output(&lib));
         Ok(crate::package::pack(&lib, &out)?)
     }
 }

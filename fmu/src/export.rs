@@ -50,20 +50,26 @@ unsafe fn call(
         inst.logger.log(FMI2_OK, "logCalls", func);
     }
     if inst.mode == Mode::Fatal && func != "fmi2Reset" {
-        inst.logger.log(FMI2_FATAL, "logStatusFatal", &format!("{func}: the instance is in the Fatal state"));
+        inst.logger.log(
+            FMI2_FATAL,
+            "logStatusFatal",
+            &format!("{func}: the instance is in the Fatal state"),
+        );
         return FMI2_FATAL;
     }
     match catch_unwind(AssertUnwindSafe(|| f(inst))) {
         Ok(Ok(status)) => status,
         Ok(Err(e)) => {
             let status = e.status();
-            inst.logger.log(status, category(status), &format!("{func}: {e}"));
+            inst.logger
+                .log(status, category(status), &format!("{func}: {e}"));
             status
         }
         Err(p) => {
             let e = FmuError::Panic(panic_text(p));
             inst.mode = Mode::Fatal;
-            inst.logger.log(FMI2_FATAL, "logStatusFatal", &format!("{func}: {e}"));
+            inst.logger
+                .log(FMI2_FATAL, "logStatusFatal", &format!("{func}: {e}"));
             FMI2_FATAL
         }
     }
@@ -85,7 +91,11 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &'static str) -> Result<&'a 
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &'static str) -> Result<&'a mut [T], FmuError> {
+unsafe fn slice_mut<'a, T>(
+    p: *mut T,
+    n: usize,
+    what: &'static str,
+) -> Result<&'a mut [T], FmuError> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -144,7 +154,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = unsafe { c_str(instanceName, "instanceName") }.unwrap_or_default();
         let logger = Logger::new(Some(callbacks), &name, loggingOn != 0);
         let refuse = |why: String| {
-            logger.log(FMI2_ERROR, "logStatusError", &format!("fmi2Instantiate: {why}"));
+            logger.log(
+                FMI2_ERROR,
+                "logStatusError",
+                &format!("fmi2Instantiate: {why}"),
+            );
             ptr::null_mut()
         };
         if instanceName.is_null() || name.is_empty() {
@@ -203,12 +217,16 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2EnterInitializationMode", |inst| ok(inst.enter_initialization()))
+    call(c, "fmi2EnterInitializationMode", |inst| {
+        ok(inst.enter_initialization())
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2ExitInitializationMode", |inst| ok(inst.exit_initialization()))
+    call(c, "fmi2ExitInitializationMode", |inst| {
+        ok(inst.exit_initialization())
+    })
 }
 
 #[no_mangle]
@@ -256,7 +274,10 @@ unsafe fn set_as<T: Copy>(
 ) -> fmi2Status {
     call(c, func, |inst| {
         let vrs = slice(vr, nvr, "vr")?;
-        let vals: Vec<f64> = slice(value, nvr, "value")?.iter().map(|&v| conv(v)).collect();
+        let vals: Vec<f64> = slice(value, nvr, "value")?
+            .iter()
+            .map(|&v| conv(v))
+            .collect();
         ok(inst.set(ty, vrs, &vals))
     })
 }
@@ -282,7 +303,9 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get_as(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| v as fmi2Integer)
+    get_as(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| {
+        v as fmi2Integer
+    })
 }
 
 #[no_mangle]
@@ -292,7 +315,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_as(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| (v != 0.0) as fmi2Boolean)
+    get_as(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| {
+        (v != 0.0) as fmi2Boolean
+    })
 }
 
 #[no_mangle]
@@ -306,7 +331,10 @@ pub unsafe extern "C" fn fmi2GetString(
         let vrs = slice(vr, nvr, "vr")?;
         match vrs.first() {
             None => Ok(FMI2_OK),
-            Some(&v) => Err(FmuError::UnknownValueReference { vr: v, kind: "String" }),
+            Some(&v) => Err(FmuError::UnknownValueReference {
+                vr: v,
+                kind: "String",
+            }),
         }
     })
 }
@@ -328,7 +356,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set_as(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |v| v as f64)
+    set_as(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |v| {
+        v as f64
+    })
 }
 
 #[no_mangle]
@@ -338,7 +368,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set_as(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |v| (v != 0) as i32 as f64)
+    set_as(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |v| {
+        (v != 0) as i32 as f64
+    })
 }
 
 #[no_mangle]
@@ -352,7 +384,10 @@ pub unsafe extern "C" fn fmi2SetString(
         let vrs = slice(vr, nvr, "vr")?;
         match vrs.first() {
             None => Ok(FMI2_OK),
-            Some(&v) => Err(FmuError::UnknownValueReference { vr: v, kind: "String" }),
+            Some(&v) => Err(FmuError::UnknownValueReference {
+                vr: v,
+                kind: "String",
+            }),
         }
     })
 }
@@ -385,7 +420,9 @@ fn own_state(inst: &Instance, s: fmi2FMUstate) -> Result<*mut Snapshot, FmuError
         return Err(FmuError::NullPointer("FMUstate"));
     }
     if !inst.states.contains(&p) {
-        return Err(FmuError::BadState("not a live state of this instance".into()));
+        return Err(FmuError::BadState(
+            "not a live state of this instance".into(),
+        ));
     }
     Ok(p)
 }
@@ -403,7 +440,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     call(c, "fmi2FreeFMUstate", |inst| {
         if state.is_null() {
             return Err(FmuError::NullPointer("FMUstate"));
@@ -506,7 +546,10 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2EnterEventMode", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2EnterEventMode on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2EnterEventMode on a Co-Simulation instance",
+        )?;
         inst.require(&[Mode::EventMode, Mode::ContinuousTimeMode])?;
         inst.mode = Mode::EventMode;
         Ok(FMI2_OK)
@@ -514,9 +557,15 @@ pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    info: *mut fmi2EventInfo,
+) -> fmi2Status {
     call(c, "fmi2NewDiscreteStates", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2NewDiscreteStates on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2NewDiscreteStates on a Co-Simulation instance",
+        )?;
         inst.require(&[Mode::EventMode])?;
         if info.is_null() {
             return Err(FmuError::NullPointer("fmi2EventInfo"));
@@ -539,7 +588,10 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, info: *mut fmi2
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2EnterContinuousTimeMode", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2EnterContinuousTimeMode on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2EnterContinuousTimeMode on a Co-Simulation instance",
+        )?;
         inst.require(&[Mode::EventMode])?;
         inst.mode = Mode::ContinuousTimeMode;
         Ok(FMI2_OK)
@@ -554,10 +606,15 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     call(c, "fmi2CompletedIntegratorStep", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2CompletedIntegratorStep on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2CompletedIntegratorStep on a Co-Simulation instance",
+        )?;
         inst.require(&[Mode::ContinuousTimeMode])?;
         if enterEventMode.is_null() || terminateSimulation.is_null() {
-            return Err(FmuError::NullPointer("enterEventMode or terminateSimulation"));
+            return Err(FmuError::NullPointer(
+                "enterEventMode or terminateSimulation",
+            ));
         }
         inst.sim.completed_integrator_step();
         // SAFETY: valid out-pointers.
@@ -572,24 +629,41 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     call(c, "fmi2SetTime", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2SetTime on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2SetTime on a Co-Simulation instance",
+        )?;
         ok(inst.set_time(time))
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
     call(c, "fmi2SetContinuousStates", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2SetContinuousStates on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2SetContinuousStates on a Co-Simulation instance",
+        )?;
         let x = slice(x, nx, "x")?;
         ok(inst.set_states(x))
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
     call(c, "fmi2GetDerivatives", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2GetDerivatives on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2GetDerivatives on a Co-Simulation instance",
+        )?;
         let dx = slice_mut(derivatives, nx, "derivatives")?;
         ok(inst.get_derivatives(dx))
     })
@@ -602,7 +676,10 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     ni: usize,
 ) -> fmi2Status {
     call(c, "fmi2GetEventIndicators", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2GetEventIndicators on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2GetEventIndicators on a Co-Simulation instance",
+        )?;
         if ni != 0 {
             return Err(FmuError::OutOfRange {
                 name: "ni".into(),
@@ -615,9 +692,16 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
     call(c, "fmi2GetContinuousStates", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2GetContinuousStates on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2GetContinuousStates on a Co-Simulation instance",
+        )?;
         let x = slice_mut(x, nx, "x")?;
         ok(inst.get_states(x))
     })
@@ -630,7 +714,10 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     nx: usize,
 ) -> fmi2Status {
     call(c, "fmi2GetNominalsOfContinuousStates", |inst| {
-        inst.require_kind(Kind::ModelExchange, "fmi2GetNominalsOfContinuousStates on a Co-Simulation instance")?;
+        inst.require_kind(
+            Kind::ModelExchange,
+            "fmi2GetNominalsOfContinuousStates on a Co-Simulation instance",
+        )?;
         let x = slice_mut(x_nominal, nx, "x_nominal")?;
         if nx != batwing_model::integrate::STATE_LEN {
             return Err(FmuError::OutOfRange {
@@ -655,7 +742,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _value: *const fmi2Real,
 ) -> fmi2Status {
     call(c, "fmi2SetRealInputDerivatives", |_| {
-        Err(FmuError::Unsupported("fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")"))
+        Err(FmuError::Unsupported(
+            "fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")",
+        ))
     })
 }
 
@@ -668,7 +757,9 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _value: *mut fmi2Real,
 ) -> fmi2Status {
     call(c, "fmi2GetRealOutputDerivatives", |_| {
-        Err(FmuError::Unsupported("fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")"))
+        Err(FmuError::Unsupported(
+            "fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")",
+        ))
     })
 }
 
@@ -680,7 +771,10 @@ pub unsafe extern "C" fn fmi2DoStep(
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
     call(c, "fmi2DoStep", |inst| {
-        inst.require_kind(Kind::CoSimulation, "fmi2DoStep on a Model Exchange instance")?;
+        inst.require_kind(
+            Kind::CoSimulation,
+            "fmi2DoStep on a Model Exchange instance",
+        )?;
         ok(inst.do_step(currentCommunicationPoint, communicationStepSize))
     })
 }
@@ -688,17 +782,26 @@ pub unsafe extern "C" fn fmi2DoStep(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2CancelStep", |_| {
-        Err(FmuError::Unsupported("fmi2CancelStep (fmi2DoStep never returns fmi2Pending)"))
+        Err(FmuError::Unsupported(
+            "fmi2CancelStep (fmi2DoStep never returns fmi2Pending)",
+        ))
     })
 }
 
 fn cs_status(inst: &Instance) -> Result<(), FmuError> {
-    inst.require_kind(Kind::CoSimulation, "status query on a Model Exchange instance")?;
+    inst.require_kind(
+        Kind::CoSimulation,
+        "status query on a Model Exchange instance",
+    )?;
     inst.require(&[Mode::StepComplete, Mode::StepFailed, Mode::Terminated])
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _s: c_int, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    _s: c_int,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     call(c, "fmi2GetStatus", |inst| {
         cs_status(inst)?;
         if value.is_null() {
@@ -710,7 +813,11 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _s: c_int, value: *mut 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     call(c, "fmi2GetRealStatus", |inst| {
         cs_status(inst)?;
         if value.is_null() {
@@ -727,7 +834,11 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *m
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _s: c_int, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    _s: c_int,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     call(c, "fmi2GetIntegerStatus", |inst| {
         cs_status(inst)?;
         if value.is_null() {
@@ -738,7 +849,11 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _s: c_int, value
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: c_int, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     call(c, "fmi2GetBooleanStatus", |inst| {
         cs_status(inst)?;
         if value.is_null() {
@@ -755,7 +870,11 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: c_int, value:
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _s: c_int, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    _s: c_int,
+    value: *mut fmi2String,
+) -> fmi2Status {
     call(c, "fmi2GetStringStatus", |inst| {
         cs_status(inst)?;
         if value.is_null() {
@@ -767,17 +886,48 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _s: c_int, value:
 
 /// The names of the 44 exported functions (for the `nm -D` test).
 pub const EXPORTED: [&str; 44] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal",
-    "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative", "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
-    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
-    "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 ];

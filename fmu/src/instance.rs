@@ -61,11 +61,23 @@ impl Mode {
 
 /// Log categories declared in modelDescription.xml, with what each one carries.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
-    ("logEvents", "State changes of the instance, the trim result, saved and restored states"),
+    (
+        "logEvents",
+        "State changes of the instance, the trim result, saved and restored states",
+    ),
     ("logStatusWarning", "Calls that returned fmi2Warning"),
-    ("logStatusDiscard", "Calls that returned fmi2Discard (a diverged step)"),
-    ("logStatusError", "Calls that returned fmi2Error, with the reason"),
-    ("logStatusFatal", "Calls that returned fmi2Fatal (a caught panic)"),
+    (
+        "logStatusDiscard",
+        "Calls that returned fmi2Discard (a diverged step)",
+    ),
+    (
+        "logStatusError",
+        "Calls that returned fmi2Error, with the reason",
+    ),
+    (
+        "logStatusFatal",
+        "Calls that returned fmi2Fatal (a caught panic)",
+    ),
     ("logCalls", "Every FMI call as it is made"),
     ("logAll", "All of the above"),
 ];
@@ -113,10 +125,7 @@ impl Logger {
                     return Err(FmuError::OutOfRange {
                         name: format!("log category \"{c}\""),
                         value: f64::NAN,
-                        allowed: format!(
-                            "one of {}",
-                            LOG_CATEGORIES.map(|(n, _)| n).join(", ")
-                        ),
+                        allowed: format!("one of {}", LOG_CATEGORIES.map(|(n, _)| n).join(", ")),
                     })
                 }
             }
@@ -190,7 +199,10 @@ impl Snapshot {
     /// Deserialises, refusing a wrong magic, version or length.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, FmuError> {
         if bytes.len() < 12 {
-            return Err(FmuError::BadState(format!("{} bytes is too short", bytes.len())));
+            return Err(FmuError::BadState(format!(
+                "{} bytes is too short",
+                bytes.len()
+            )));
         }
         if &bytes[..8] != STATE_MAGIC {
             return Err(FmuError::BadState("not a BatWing state (wrong tag)".into()));
@@ -373,7 +385,12 @@ impl Instance {
                 self.config.trim_speed, c.frequency_hz, c.pitch_phase, c.pitch_offset, sim.state
             ));
         }
-        self.started_cache = Some((self.config.clone(), self.inputs, self.start_time, sim.clone()));
+        self.started_cache = Some((
+            self.config.clone(),
+            self.inputs,
+            self.start_time,
+            sim.clone(),
+        ));
         self.sim = sim;
         self.started = true;
         Ok(())
@@ -691,9 +708,11 @@ pub unsafe fn c_str(p: fmi2String, what: &'static str) -> Result<String, FmuErro
     }
     // SAFETY: the caller guarantees a zero-terminated string.
     let s = unsafe { CStr::from_ptr(p) };
-    s.to_str().map(str::to_owned).map_err(|_| FmuError::OutOfRange {
-        name: what.to_string(),
-        value: f64::NAN,
-        allowed: "UTF-8".into(),
-    })
+    s.to_str()
+        .map(str::to_owned)
+        .map_err(|_| FmuError::OutOfRange {
+            name: what.to_string(),
+            value: f64::NAN,
+            allowed: "UTF-8".into(),
+        })
 }

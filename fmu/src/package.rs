@@ -69,7 +69,10 @@ pub fn library_candidates() -> Vec<PathBuf> {
         dirs.push(PathBuf::from(t).join("release"));
     }
     dirs.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/release"));
-    let mut out: Vec<PathBuf> = std::env::var_os("BATWING_FMU_LIB").map(PathBuf::from).into_iter().collect();
+    let mut out: Vec<PathBuf> = std::env::var_os("BATWING_FMU_LIB")
+        .map(PathBuf::from)
+        .into_iter()
+        .collect();
     out.extend(dirs.into_iter().map(|d| d.join(&name)));
     out
 }
@@ -77,10 +80,17 @@ pub fn library_candidates() -> Vec<PathBuf> {
 /// The built cdylib: the first of [`library_candidates`] that exists.
 pub fn find_library() -> Result<PathBuf, PackageError> {
     let c = library_candidates();
-    c.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::LibraryNotFound {
-        name: library_file_name(),
-        searched: c.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
-    })
+    c.iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .ok_or_else(|| PackageError::LibraryNotFound {
+            name: library_file_name(),
+            searched: c
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
 }
 
 /// The default output, `target/fmu/BatWing.fmu`, next to the target directory that holds
@@ -114,19 +124,26 @@ pub fn pack(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
     {
         let file = File::create(&tmp).map_err(io(&tmp))?;
         let mut zip = zip::ZipWriter::new(file);
-        let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let opts =
+            SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("modelDescription.xml", opts)?;
-        zip.write_all(model_description().as_bytes()).map_err(io(&tmp))?;
+        zip.write_all(model_description().as_bytes())
+            .map_err(io(&tmp))?;
         zip.add_directory("binaries/", opts)?;
         zip.add_directory(format!("binaries/{}/", platform_folder()), opts)?;
         zip.start_file(
-            format!("binaries/{}/{MODEL_IDENTIFIER}{}", platform_folder(), std::env::consts::DLL_SUFFIX),
+            format!(
+                "binaries/{}/{MODEL_IDENTIFIER}{}",
+                platform_folder(),
+                std::env::consts::DLL_SUFFIX
+            ),
             opts,
         )?;
         zip.write_all(&lib).map_err(io(&tmp))?;
         zip.add_directory("documentation/", opts)?;
         zip.start_file("documentation/index.html", opts)?;
-        zip.write_all(crate::doc::index_html().as_bytes()).map_err(io(&tmp))?;
+        zip.write_all(crate::doc::index_html().as_bytes())
+            .map_err(io(&tmp))?;
         zip.finish()?;
     }
     std::fs::rename(&tmp, out).map_err(io(out))?;
@@ -136,6 +153,8 @@ pub fn pack(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
 /// Finds the built cdylib and packs `out` (or `target/fmu/BatWing.fmu` when `None`).
 pub fn build_fmu(out: Option<&Path>) -> Result<PathBuf, PackageError> {
     let lib = find_library()?;
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| default_output(&lib));
+    let out = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| default_output(&lib));
     pack(&lib, &out)
 }

@@ -154,7 +154,11 @@ impl Wingbeat {
     pub fn new(time: f64, state: &FlightState) -> Self {
         let k = (state.phase / TAU).round();
         let on_boundary = (state.phase - TAU * k).abs() <= PHASE_TOLERANCE;
-        let next = if on_boundary { k + 1.0 } else { (state.phase / TAU).floor() + 1.0 };
+        let next = if on_boundary {
+            k + 1.0
+        } else {
+            (state.phase / TAU).floor() + 1.0
+        };
         Self {
             start: on_boundary.then_some((time, state.body.x, state.positive_work)),
             next,
@@ -329,9 +333,19 @@ impl Sim {
             BodyMode::Free => self.model.derivative(&self.command, state),
             BodyMode::Clamped => {
                 let rate = TAU * self.command.frequency_hz;
-                let pose = WingPose::at_phase(self.model.params(), &self.command, state.phase, rate);
+                let pose =
+                    WingPose::at_phase(self.model.params(), &self.command, state.phase, rate);
                 let loads = self.model.clamped(&self.mount.body(), &pose);
-                [self.mount.wind_speed, 0.0, 0.0, 0.0, 0.0, 0.0, rate, loads.power.max(0.0)]
+                [
+                    self.mount.wind_speed,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    rate,
+                    loads.power.max(0.0),
+                ]
             }
         }
     }
@@ -409,7 +423,8 @@ impl Sim {
     pub fn completed_integrator_step(&mut self) {
         let (t0, s0) = self.last_step;
         let weight = self.model.params().weight();
-        self.wingbeat.observe(t0, &s0, self.time, &self.state, weight);
+        self.wingbeat
+            .observe(t0, &s0, self.time, &self.state, weight);
         self.last_step = (self.time, self.state);
     }
 
@@ -439,7 +454,9 @@ impl Sim {
         };
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
-                let terms = self.model.terms(&self.state.body, &pose, Some(&mut segs[..n]));
+                let terms = self
+                    .model
+                    .terms(&self.state.body, &pose, Some(&mut segs[..n]));
                 let ff = WingBody::solve_free(&terms, pose.flap_accel);
                 (
                     ff.aero_force,
@@ -450,9 +467,17 @@ impl Sim {
                 )
             }
             BodyMode::Clamped => {
-                let terms = self.model.terms(&self.mount.body(), &pose, Some(&mut segs[..n]));
+                let terms = self
+                    .model
+                    .terms(&self.mount.body(), &pose, Some(&mut segs[..n]));
                 let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
-                (cl.aero_force, cl.flap_torque, cl.power, cl.fold_power, [0.0; 3])
+                (
+                    cl.aero_force,
+                    cl.flap_torque,
+                    cl.power,
+                    cl.fold_power,
+                    [0.0; 3],
+                )
             }
         };
         out.lift = aero_force[1] / weight;
@@ -477,7 +502,10 @@ mod tests {
 
     fn at(phase: f64, x: f64, w: f64) -> FlightState {
         FlightState {
-            body: BodyState { x, ..BodyState::default() },
+            body: BodyState {
+                x,
+                ..BodyState::default()
+            },
             phase,
             positive_work: w,
         }
@@ -488,14 +516,32 @@ mod tests {
         let mut b = Wingbeat::new(0.0, &at(0.0, 0.0, 0.0));
         assert!(b.start.is_some());
         // The last sub-step ends at 2π − 1e-15: the wingbeat is complete there.
-        b.observe(0.0, &at(0.0, 0.0, 0.0), 0.1, &at(TAU - 1e-15, 0.5, 0.2), 1.0);
+        b.observe(
+            0.0,
+            &at(0.0, 0.0, 0.0),
+            0.1,
+            &at(TAU - 1e-15, 0.5, 0.2),
+            1.0,
+        );
         assert_eq!(b.completed, 1);
         assert!((b.mean_positive_power - 2.0).abs() < 1e-9);
         assert!((b.mean_speed - 5.0).abs() < 1e-9);
         // The next sub-step does not count it again.
-        b.observe(0.1, &at(TAU - 1e-15, 0.5, 0.2), 0.11, &at(TAU + 0.5, 0.55, 0.22), 1.0);
+        b.observe(
+            0.1,
+            &at(TAU - 1e-15, 0.5, 0.2),
+            0.11,
+            &at(TAU + 0.5, 0.55, 0.22),
+            1.0,
+        );
         assert_eq!(b.completed, 1);
-        b.observe(0.11, &at(TAU + 0.5, 0.55, 0.22), 0.2, &at(2.0 * TAU + 1e-15, 1.0, 0.4), 1.0);
+        b.observe(
+            0.11,
+            &at(TAU + 0.5, 0.55, 0.22),
+            0.2,
+            &at(2.0 * TAU + 1e-15, 1.0, 0.4),
+            1.0,
+        );
         assert_eq!(b.completed, 2);
         assert!((b.cost_of_transport - b.mean_positive_power / b.mean_speed).abs() < 1e-12);
     }

@@ -187,7 +187,12 @@ struct B {
 }
 
 impl B {
-    fn new(name: &'static str, causality: Causality, description: &'static str, access: Access) -> Self {
+    fn new(
+        name: &'static str,
+        causality: Causality,
+        description: &'static str,
+        access: Access,
+    ) -> Self {
         let (variability, initial) = match causality {
             Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
             Causality::Input => (Variability::Continuous, None),
@@ -238,7 +243,12 @@ impl B {
     }
 }
 
-fn param(name: &'static str, d: &'static str, get: fn(&Config) -> f64, set: fn(&mut Config, f64)) -> B {
+fn param(
+    name: &'static str,
+    d: &'static str,
+    get: fn(&Config) -> f64,
+    set: fn(&mut Config, f64),
+) -> B {
     B::new(name, Causality::Parameter, d, Access::Param { get, set })
 }
 fn input(
@@ -260,12 +270,28 @@ fn local(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> B {
 }
 
 /// Names of the continuous states in state-vector order, [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
-pub const STATE_NAMES: [&str; STATE_LEN] =
-    ["x", "z", "pitch", "vx", "vz", "pitch_rate", "phase", "positive_work"];
+pub const STATE_NAMES: [&str; STATE_LEN] = [
+    "x",
+    "z",
+    "pitch",
+    "vx",
+    "vz",
+    "pitch_rate",
+    "phase",
+    "positive_work",
+];
 
 /// Names of the state derivatives in state order.
-pub const DERIVATIVE_NAMES: [&str; STATE_LEN] =
-    ["vx", "vz", "pitch_rate", "ax", "az", "pitch_accel", "phase_rate", "positive_power"];
+pub const DERIVATIVE_NAMES: [&str; STATE_LEN] = [
+    "vx",
+    "vz",
+    "pitch_rate",
+    "ax",
+    "az",
+    "pitch_accel",
+    "phase_rate",
+    "positive_power",
+];
 
 fn build() -> Vec<Variable> {
     use Causality::{Local, Output};
@@ -354,7 +380,10 @@ fn build() -> Vec<Variable> {
     ];
     rows.into_iter()
         .enumerate()
-        .map(|(k, b)| Variable { vr: k as u32, ..b.v })
+        .map(|(k, b)| Variable {
+            vr: k as u32,
+            ..b.v
+        })
         .collect()
 }
 
@@ -389,7 +418,12 @@ mod tests {
         let vars = variables();
         for (k, v) in vars.iter().enumerate() {
             assert_eq!(v.vr as usize, k);
-            assert_eq!(vars.iter().filter(|w| w.name == v.name).count(), 1, "{}", v.name);
+            assert_eq!(
+                vars.iter().filter(|w| w.name == v.name).count(),
+                1,
+                "{}",
+                v.name
+            );
             if let Some(of) = v.derivative_of {
                 assert!(by_name(of).is_some(), "{of}");
             }
@@ -406,7 +440,8 @@ mod tests {
     fn start_values_are_in_range() {
         for v in variables() {
             if let Some(s) = v.start() {
-                v.check(s).unwrap_or_else(|e| panic!("{} start {s}: {e}", v.name));
+                v.check(s)
+                    .unwrap_or_else(|e| panic!("{} start {s}: {e}", v.name));
             }
         }
     }

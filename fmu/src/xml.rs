@@ -5,7 +5,9 @@ use std::fmt::Write;
 use std::sync::LazyLock;
 
 use crate::instance::LOG_CATEGORIES;
-use crate::variables::{by_name, variables, Causality, Initial, VarType, DERIVATIVE_NAMES, STATE_NAMES};
+use crate::variables::{
+    by_name, variables, Causality, Initial, VarType, DERIVATIVE_NAMES, STATE_NAMES,
+};
 
 /// Model identifier: the name of the shared library in `binaries/<platform>/`.
 pub const MODEL_IDENTIFIER: &str = "BatWing";
@@ -62,11 +64,27 @@ fn body() -> String {
             }
         }
         if display.is_empty() {
-            writeln!(w, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>", esc(name)).unwrap();
+            writeln!(
+                w,
+                "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>",
+                esc(name)
+            )
+            .unwrap();
         } else {
-            writeln!(w, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>", esc(name)).unwrap();
+            writeln!(
+                w,
+                "    <Unit name=\"{}\">\n      <BaseUnit{base}/>",
+                esc(name)
+            )
+            .unwrap();
             for (d, f) in display.iter() {
-                writeln!(w, "      <DisplayUnit name=\"{}\" factor=\"{}\"/>", esc(d), real(*f)).unwrap();
+                writeln!(
+                    w,
+                    "      <DisplayUnit name=\"{}\" factor=\"{}\"/>",
+                    esc(d),
+                    real(*f)
+                )
+                .unwrap();
             }
             writeln!(w, "    </Unit>").unwrap();
         }
@@ -74,10 +92,19 @@ fn body() -> String {
     writeln!(w, "  </UnitDefinitions>").unwrap();
     writeln!(w, "  <LogCategories>").unwrap();
     for (name, d) in LOG_CATEGORIES {
-        writeln!(w, "    <Category name=\"{name}\" description=\"{}\"/>", esc(d)).unwrap();
+        writeln!(
+            w,
+            "    <Category name=\"{name}\" description=\"{}\"/>",
+            esc(d)
+        )
+        .unwrap();
     }
     writeln!(w, "  </LogCategories>").unwrap();
-    writeln!(w, "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.001\"/>").unwrap();
+    writeln!(
+        w,
+        "  <DefaultExperiment startTime=\"0.0\" stopTime=\"1.0\" stepSize=\"0.001\"/>"
+    )
+    .unwrap();
     writeln!(w, "  <ModelVariables>").unwrap();
     for v in variables() {
         write!(
@@ -104,7 +131,13 @@ fn body() -> String {
             }
         }
         if v.ty != VarType::Boolean {
-            let f = |x: f64| if v.ty == VarType::Integer { format!("{}", x as i64) } else { real(x) };
+            let f = |x: f64| {
+                if v.ty == VarType::Integer {
+                    format!("{}", x as i64)
+                } else {
+                    real(x)
+                }
+            };
             if let Some(m) = v.min {
                 write!(w, " min=\"{}\"", f(m)).unwrap();
             }
@@ -128,13 +161,21 @@ fn body() -> String {
     writeln!(w, "  </ModelVariables>").unwrap();
     writeln!(w, "  <ModelStructure>").unwrap();
     writeln!(w, "    <Outputs>").unwrap();
-    for v in variables().iter().filter(|v| v.causality == Causality::Output) {
+    for v in variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
         writeln!(w, "      <Unknown index=\"{}\"/>", v.index()).unwrap();
     }
     writeln!(w, "    </Outputs>").unwrap();
     writeln!(w, "    <Derivatives>").unwrap();
     for d in DERIVATIVE_NAMES {
-        writeln!(w, "      <Unknown index=\"{}\"/>", by_name(d).expect("derivative").index()).unwrap();
+        writeln!(
+            w,
+            "      <Unknown index=\"{}\"/>",
+            by_name(d).expect("derivative").index()
+        )
+        .unwrap();
     }
     writeln!(w, "    </Derivatives>").unwrap();
     writeln!(w, "    <InitialUnknowns>").unwrap();
@@ -178,7 +219,14 @@ fn fnv128(bytes: &[u8]) -> u128 {
 static GUID: LazyLock<String> = LazyLock::new(|| {
     let h = fnv128((header("") + &body()).as_bytes());
     let s = format!("{h:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &s[0..8], &s[8..12], &s[12..16], &s[16..20], &s[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &s[0..8],
+        &s[8..12],
+        &s[12..16],
+        &s[16..20],
+        &s[20..32]
+    )
 });
 
 /// The GUID of this FMU: a hash of the model description without it.

@@ -25,12 +25,34 @@ fn cmd() -> WingCommand {
 }
 
 fn set_inputs(inst: &mut impl Common, c: &WingCommand) {
-    let vrs = ["frequency", "pitch_phase", "pitch_offset", "twist_ratio", "fold_amplitude"].map(vr);
-    let vals = [c.frequency_hz, c.pitch_phase, c.pitch_offset, c.twist_ratio, c.fold_amplitude];
+    let vrs = [
+        "frequency",
+        "pitch_phase",
+        "pitch_offset",
+        "twist_ratio",
+        "fold_amplitude",
+    ]
+    .map(vr);
+    let vals = [
+        c.frequency_hz,
+        c.pitch_phase,
+        c.pitch_offset,
+        c.twist_ratio,
+        c.fold_amplitude,
+    ];
     inst.set_real(&vrs, &vals).expect("set inputs");
 }
 
-const STATE: [&str; 8] = ["x", "z", "pitch", "vx", "vz", "pitch_rate", "phase", "positive_work"];
+const STATE: [&str; 8] = [
+    "x",
+    "z",
+    "pitch",
+    "vx",
+    "vz",
+    "pitch_rate",
+    "phase",
+    "positive_work",
+];
 
 fn get_state(inst: &mut impl Common) -> [f64; 8] {
     let vrs = STATE.map(vr);
@@ -40,7 +62,9 @@ fn get_state(inst: &mut impl Common) -> [f64; 8] {
 }
 
 fn started_cs(imp: &Fmi2Import, name: &str, c: &WingCommand) -> InstanceCS {
-    let mut inst = imp.instantiate_cs(name, false, true).expect("instantiate CS");
+    let mut inst = imp
+        .instantiate_cs(name, false, true)
+        .expect("instantiate CS");
     set_inputs(&mut inst, c);
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut inst).unwrap();
@@ -60,7 +84,10 @@ fn co_simulation_equals_the_models_own_advance() {
     // plus a step that needs several sub-steps).
     let model = WingBody::new(Params::default());
     let mut s = FlightState {
-        body: BodyState { vx: 5.0, ..BodyState::default() },
+        body: BodyState {
+            vx: 5.0,
+            ..BodyState::default()
+        },
         phase: 0.0,
         positive_work: 0.0,
     };
@@ -73,12 +100,19 @@ fn co_simulation_equals_the_models_own_advance() {
         let got = get_state(&mut inst);
         let want = s.to_array();
         for i in 0..8 {
-            assert!(rel_close(got[i], want[i], 1e-12), "step {k}, {}: {} vs {}", STATE[i], got[i], want[i]);
+            assert!(
+                rel_close(got[i], want[i], 1e-12),
+                "step {k}, {}: {} vs {}",
+                STATE[i],
+                got[i],
+                want[i]
+            );
         }
     }
     // Outputs are finite and the lift is of order one weight.
     let mut out = [0.0; 3];
-    inst.get_real(&[vr("lift"), vr("power"), vr("joint_torque")], &mut out).unwrap();
+    inst.get_real(&[vr("lift"), vr("power"), vr("joint_torque")], &mut out)
+        .unwrap();
     assert!(out.iter().all(|v| v.is_finite()), "{out:?}");
     assert!(out[0].abs() < 50.0);
     // Wingbeats completed: the mean P+ is positive.
@@ -107,7 +141,11 @@ fn state_get_set_and_serialise_round_trip_exactly() {
             t += 1e-3;
         }
         let mut m = [0.0; 2];
-        inst.get_real(&[vr("mean_positive_power"), vr("cost_of_transport")], &mut m).unwrap();
+        inst.get_real(
+            &[vr("mean_positive_power"), vr("cost_of_transport")],
+            &mut m,
+        )
+        .unwrap();
         (get_state(inst), m)
     };
     let first = run(&mut inst);
@@ -117,7 +155,14 @@ fn state_get_set_and_serialise_round_trip_exactly() {
     let second = run(&mut inst);
     assert_eq!(first, second);
     // Deserialised into another instance: the same again.
-    let mut other = started_cs(&imp, "other", &WingCommand { frequency_hz: 3.0, ..c });
+    let mut other = started_cs(
+        &imp,
+        "other",
+        &WingCommand {
+            frequency_hz: 3.0,
+            ..c
+        },
+    );
     let restored = other.deserialize_fmu_state(&bytes).unwrap();
     assert!(!other.set_fmu_state(&restored).is_error());
     assert_eq!(get_state(&mut other), at_save);
@@ -132,7 +177,9 @@ fn state_get_set_and_serialise_round_trip_exactly() {
     let mut bad = bytes.clone();
     bad[8] = 99;
     assert!(other.deserialize_fmu_state(&bad).is_err());
-    assert!(other.deserialize_fmu_state(&bytes[..bytes.len() - 1]).is_err());
+    assert!(other
+        .deserialize_fmu_state(&bytes[..bytes.len() - 1])
+        .is_err());
     let mut longer = bytes.clone();
     longer.push(0);
     assert!(other.deserialize_fmu_state(&longer).is_err());
@@ -145,7 +192,11 @@ fn state_get_set_and_serialise_round_trip_exactly() {
 fn two_instances_do_not_disturb_each_other() {
     let imp = import();
     let a_cmd = cmd();
-    let b_cmd = WingCommand { frequency_hz: 11.0, fold_amplitude: 0.0, ..cmd() };
+    let b_cmd = WingCommand {
+        frequency_hz: 11.0,
+        fold_amplitude: 0.0,
+        ..cmd()
+    };
     let mut a = started_cs(&imp, "a", &a_cmd);
     let mut b = started_cs(&imp, "b", &b_cmd);
     let mut alone = started_cs(&imp, "alone", &a_cmd);
@@ -171,7 +222,9 @@ fn two_instances_do_not_disturb_each_other() {
 fn model_exchange_derivatives_are_the_models() {
     let imp = import();
     let c = cmd();
-    let mut inst = imp.instantiate_me("me", false, true).expect("instantiate ME");
+    let mut inst = imp
+        .instantiate_me("me", false, true)
+        .expect("instantiate ME");
     set_inputs(&mut inst, &c);
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut inst).unwrap();
@@ -192,7 +245,12 @@ fn model_exchange_derivatives_are_the_models() {
         let want = model.derivative(&c, &reference);
         for i in 0..8 {
             // The same code compiled into two binaries may differ in the last bit.
-            assert!(rel_close(dx[i], want[i], 1e-12), "{i}: {} vs {}", dx[i], want[i]);
+            assert!(
+                rel_close(dx[i], want[i], 1e-12),
+                "{i}: {} vs {}",
+                dx[i],
+                want[i]
+            );
         }
         for i in 0..8 {
             x[i] += h * dx[i];
@@ -244,10 +302,15 @@ fn bad_calls_are_refused_and_the_instance_stays_usable() {
     assert!(inst.set_real(&[vr("span")], &[-1.0]).is_err());
     assert!(inst.set_real(&[9999], &[1.0]).is_err());
     assert!(inst.set_real(&[vr("lift")], &[1.0]).is_err());
-    assert!(inst.set_real(&[vr("segments")], &[4.0]).is_err(), "Integer through SetReal");
+    assert!(
+        inst.set_real(&[vr("segments")], &[4.0]).is_err(),
+        "Integer through SetReal"
+    );
     assert!(inst.set_integer(&[vr("segments")], &[1000]).is_err());
     // A refused multi-value call changes nothing.
-    assert!(inst.set_real(&[vr("frequency"), vr("fold_amplitude")], &[6.0, -1.0]).is_err());
+    assert!(inst
+        .set_real(&[vr("frequency"), vr("fold_amplitude")], &[6.0, -1.0])
+        .is_err());
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     inst.get_real(&[vr("frequency")], &mut v).unwrap();
     assert_eq!(v[0], 8.0, "the refused call left the input alone");
@@ -265,18 +328,27 @@ fn bad_calls_are_refused_and_the_instance_stays_usable() {
     assert!(FmiInstance::set_debug_logging(&mut inst, true, &["noSuchCategory"]).is_err());
     FmiInstance::set_debug_logging(&mut inst, true, &["logEvents", "logStatusError"]).unwrap();
     // Still usable.
-    inst.do_step(0.0, 1e-3, true).expect("usable after refusals");
+    inst.do_step(0.0, 1e-3, true)
+        .expect("usable after refusals");
     inst.get_real(&[vr("x")], &mut v).unwrap();
     assert!(v[0] > 0.0);
     // Directional derivatives are not provided.
-    assert!(Common::get_directional_derivative(&mut inst, &[vr("x")], &[vr("frequency")], &[1.0], &mut [0.0]).is_err());
+    assert!(Common::get_directional_derivative(
+        &mut inst,
+        &[vr("x")],
+        &[vr("frequency")],
+        &[1.0],
+        &mut [0.0]
+    )
+    .is_err());
     // Terminate, then no more steps; Reset brings back the defaults.
     FmiInstance::terminate(&mut inst).unwrap();
     assert!(inst.do_step(1e-3, 1e-3, true).is_err());
     FmiInstance::reset(&mut inst).unwrap();
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut inst).unwrap();
-    inst.get_real(&[vr("x"), vr("frequency")], &mut [0.0; 2]).unwrap();
+    inst.get_real(&[vr("x"), vr("frequency")], &mut [0.0; 2])
+        .unwrap();
     let mut fx = [0.0; 2];
     inst.get_real(&[vr("x"), vr("frequency")], &mut fx).unwrap();
     assert_eq!(fx, [0.0, 8.0]);
@@ -288,7 +360,8 @@ fn clamped_body_stays_on_the_mount() {
     let imp = import();
     let mut inst = imp.instantiate_cs("clamped", false, true).unwrap();
     inst.set_integer(&[vr("body_mode")], &[1]).unwrap();
-    inst.set_real(&[vr("wind_speed"), vr("mount_pitch")], &[4.0, 0.1]).unwrap();
+    inst.set_real(&[vr("wind_speed"), vr("mount_pitch")], &[4.0, 0.1])
+        .unwrap();
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut inst).unwrap();
     let mut t = 0.0;
@@ -297,10 +370,17 @@ fn clamped_body_stays_on_the_mount() {
         t += 1e-3;
     }
     let s = get_state(&mut inst);
-    assert!((s[0] - 4.0 * t).abs() < 1e-12, "x moves at the wind speed: {s:?}");
+    assert!(
+        (s[0] - 4.0 * t).abs() < 1e-12,
+        "x moves at the wind speed: {s:?}"
+    );
     assert_eq!(&s[1..6], &[0.0, 0.1, 4.0, 0.0, 0.0]);
     assert!((s[6] - std::f64::consts::TAU * 8.0 * t).abs() < 1e-9);
     let mut p = [0.0; 2];
-    inst.get_real(&[vr("mean_positive_power"), vr("cost_of_transport")], &mut p).unwrap();
+    inst.get_real(
+        &[vr("mean_positive_power"), vr("cost_of_transport")],
+        &mut p,
+    )
+    .unwrap();
     assert!(p[0] > 0.0 && p[1] > 0.0, "{p:?}");
 }

@@ -5,7 +5,8 @@ use std::path::Path;
 
 #[test]
 fn checked_in_model_description_is_current() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/modelDescription.xml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/modelDescription.xml");
     let xml = batwing_fmu::xml::model_description();
     if std::env::var_os("BATWING_BLESS").is_some() {
         std::fs::write(&path, &xml).unwrap();
@@ -32,7 +33,11 @@ fn indices_and_units_are_consistent() {
     // Every unit a variable uses is defined; every derivative index points at a state.
     for v in variables() {
         if let Some(u) = v.unit {
-            assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "unit {u} of {}", v.name);
+            assert!(
+                xml.contains(&format!("<Unit name=\"{u}\">")),
+                "unit {u} of {}",
+                v.name
+            );
         }
     }
     assert!(xml.contains("<Derivatives>") && xml.contains("<InitialUnknowns>"));
@@ -46,15 +51,36 @@ fn readme_has_the_current_variable_table() {
     // table; BATWING_BLESS=1 rewrites it.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md");
     let text = std::fs::read_to_string(&path).expect("README.md");
-    let section = text.find("## Use the FMU").expect("a \"## Use the FMU\" section");
+    let section = text
+        .find("## Use the FMU")
+        .expect("a \"## Use the FMU\" section");
     let marker = "### Variables\n\n";
-    let start = section + text[section..].find(marker).expect("a ### Variables heading") + marker.len();
-    let end = start + text[start..].find("\n## ").map_or(text.len() - start, |e| e + 1);
+    let start = section
+        + text[section..]
+            .find(marker)
+            .expect("a ### Variables heading")
+        + marker.len();
+    let end = start
+        + text[start..]
+            .find("\n## ")
+            .map_or(text.len() - start, |e| e + 1);
     let table = batwing_fmu::doc::markdown_table();
-    let want = format!("{}{}{}", &text[..start], table, if end < text.len() { format!("\n{}", &text[end..]) } else { String::new() });
+    let want = format!(
+        "{}{}{}",
+        &text[..start],
+        table,
+        if end < text.len() {
+            format!("\n{}", &text[end..])
+        } else {
+            String::new()
+        }
+    );
     if std::env::var_os("BATWING_BLESS").is_some() {
         std::fs::write(&path, &want).unwrap();
     }
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text == want, "README.md's FMU variable table is stale; regenerate with BATWING_BLESS=1");
+    assert!(
+        text == want,
+        "README.md's FMU variable table is stale; regenerate with BATWING_BLESS=1"
+    );
 }

@@ -10,8 +10,14 @@ use std::process::Command;
 use common::{fmu, python};
 
 fn run(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e} (run scripts/setup.sh for the venv with FMPy)"));
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let out = cmd.output().unwrap_or_else(|e| {
+        panic!("cannot run {cmd:?}: {e} (run scripts/setup.sh for the venv with FMPy)")
+    });
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.status.success(), "{cmd:?} failed:\n{text}");
     text
 }
@@ -33,12 +39,22 @@ fn fmpy_command_line_validate_finds_no_problem() {
 
 #[test]
 fn the_readme_script_runs() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
-    let section = &readme[readme.find("## Use the FMU").expect("a \"## Use the FMU\" section")..];
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
+            .unwrap();
+    let section = &readme[readme
+        .find("## Use the FMU")
+        .expect("a \"## Use the FMU\" section")..];
     let start = section.find("```python\n").expect("a python block") + "```python\n".len();
-    let end = start + section[start..].find("```").expect("end of the python block");
+    let end = start
+        + section[start..]
+            .find("```")
+            .expect("end of the python block");
     let script = &section[start..end];
-    let text = run(Command::new(python()).arg("-c").arg(script).env("BATWING_FMU", fmu()));
+    let text = run(Command::new(python())
+        .arg("-c")
+        .arg(script)
+        .env("BATWING_FMU", fmu()));
     println!("{text}");
     let speed: f64 = text
         .split("mean speed ")
@@ -46,5 +62,8 @@ fn the_readme_script_runs() {
         .and_then(|s| s.split_whitespace().next())
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no mean speed in: {text}"));
-    assert!((speed - 5.0).abs() < 0.05, "the bat flies at about 5 m/s: {text}");
+    assert!(
+        (speed - 5.0).abs() < 0.05,
+        "the bat flies at about 5 m/s: {text}"
+    );
 }

@@ -7,7 +7,11 @@ use std::process::Command;
 #[test]
 fn all_44_fmi2_functions_are_exported() {
     let lib = common::library();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("run nm");
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&lib)
+        .output()
+        .expect("run nm");
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     let exported: std::collections::BTreeSet<&str> = text
@@ -19,7 +23,11 @@ fn all_44_fmi2_functions_are_exported() {
         })
         .collect();
     for name in batwing_fmu::export::EXPORTED {
-        assert!(exported.contains(name), "{name} is not exported by {}", lib.display());
+        assert!(
+            exported.contains(name),
+            "{name} is not exported by {}",
+            lib.display()
+        );
     }
     assert_eq!(exported.len(), 44, "{exported:?}");
 }

@@ -12,26 +12,43 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 fn benches(c: &mut Criterion) {
     let model = WingBody::new(Params::default());
-    let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.1, pitch_offset: 0.25, twist_ratio: 1.0, fold_amplitude: 0.0 };
+    let cmd = WingCommand {
+        frequency_hz: 9.0,
+        pitch_phase: 0.1,
+        pitch_offset: 0.25,
+        twist_ratio: 1.0,
+        fold_amplitude: 0.0,
+    };
     let mut state = FlightState::default();
     state.body.vx = 5.0;
     state.body.pitch = 0.1;
-    c.bench_function("rhs", |b| b.iter(|| model.derivative(black_box(&cmd), black_box(&state))));
+    c.bench_function("rhs", |b| {
+        b.iter(|| model.derivative(black_box(&cmd), black_box(&state)))
+    });
     let steps = model.params().steps_per_wingbeat;
     let h = 1.0 / (cmd.frequency_hz * steps as f64);
-    c.bench_function("wingbeat", |b| b.iter(|| model.integrate_steps(black_box(&cmd), black_box(&state), h, steps)));
+    c.bench_function("wingbeat", |b| {
+        b.iter(|| model.integrate_steps(black_box(&cmd), black_box(&state), h, steps))
+    });
 
     let mut g = c.benchmark_group("trim");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     let opts = TrimOptions::default();
-    g.bench_function("trim_5ms_flat", |b| b.iter(|| trim_with(&model, &TrimCase::level(5.0, 1.0, 0.0), &opts, &[]).unwrap()));
+    g.bench_function("trim_5ms_flat", |b| {
+        b.iter(|| trim_with(&model, &TrimCase::level(5.0, 1.0, 0.0), &opts, &[]).unwrap())
+    });
     let grid = SweepGrid {
         speeds: vec![2.0, 5.0, 8.0],
         twists: vec![1.0, 2.0, 3.0],
-        folds: [0.0f64, 45.0, 90.0].iter().map(|d| d.to_radians()).collect(),
+        folds: [0.0f64, 45.0, 90.0]
+            .iter()
+            .map(|d| d.to_radians())
+            .collect(),
     };
     g.sample_size(10).measurement_time(Duration::from_secs(30));
-    g.bench_function("grid_27", |b| b.iter(|| sweep(&model, &grid, &opts, &|_| {}).unwrap()));
+    g.bench_function("grid_27", |b| {
+        b.iter(|| sweep(&model, &grid, &opts, &|_| {}).unwrap())
+    });
     g.finish();
 }
 

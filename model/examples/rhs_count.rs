@@ -2,9 +2,18 @@
 //! `valgrind --tool=callgrind target/release/examples/rhs_count 100000`.
 use batwing_model::{FlightState, Params, WingBody, WingCommand};
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(100_000);
     let model = WingBody::new(Params::default());
-    let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.1, pitch_offset: 0.25, twist_ratio: 2.0, fold_amplitude: 0.7 };
+    let cmd = WingCommand {
+        frequency_hz: 9.0,
+        pitch_phase: 0.1,
+        pitch_offset: 0.25,
+        twist_ratio: 2.0,
+        fold_amplitude: 0.7,
+    };
     let mut s = FlightState::default();
     s.body.vx = 5.0;
     let mut acc = 0.0;

@@ -129,7 +129,7 @@ mod tests {
         let p = Params::default();
         let k = ElementConstants::new(&p);
         let q = k.half_rho_area; // U = 1
-        // α = 45°: C_l = 1.6 (up), C_d = 1.135 (backwards).
+                                 // α = 45°: C_l = 1.6 (up), C_d = 1.135 (backwards).
         let (frame, v) = element_at(45f64.to_radians());
         let f = k.force(&v, &frame);
         assert!((f.alpha() - 45f64.to_radians()).abs() < 1e-14);

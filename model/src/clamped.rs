@@ -179,7 +179,9 @@ mod tests {
         // Flat plate at zero incidence: drag only, C_d = d0 − d2.
         let p = model.params();
         let q = 0.5 * p.air_density * 25.0 * p.span * p.chord();
-        assert!((l.aero_force[0] + q * (p.drag_coefficient_0 - p.drag_coefficient_2)).abs() < 1e-12);
+        assert!(
+            (l.aero_force[0] + q * (p.drag_coefficient_0 - p.drag_coefficient_2)).abs() < 1e-12
+        );
         assert!(l.aero_force[1].abs() < 1e-12);
     }
 }

@@ -67,7 +67,12 @@ pub fn reported_segments(segments: usize) -> (usize, usize) {
 }
 
 /// The instantaneous report at `state` under the orbit's command.
-pub fn sample(model: &WingBody, orbit: &Orbit, state: &FlightState, t_over_period: f64) -> CycleSample {
+pub fn sample(
+    model: &WingBody,
+    orbit: &Orbit,
+    state: &FlightState,
+    t_over_period: f64,
+) -> CycleSample {
     let p = model.params();
     let cmd = &orbit.command;
     let pose = WingPose::at_phase(p, cmd, state.phase, TAU * cmd.frequency_hz);

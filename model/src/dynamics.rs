@@ -33,7 +33,14 @@ pub struct BodyState {
 impl BodyState {
     /// The state as an array [X, Z, θ, Ẋ, Ż, θ̇].
     pub fn to_array(&self) -> [f64; 6] {
-        [self.x, self.z, self.pitch, self.vx, self.vz, self.pitch_rate]
+        [
+            self.x,
+            self.z,
+            self.pitch,
+            self.vx,
+            self.vz,
+            self.pitch_rate,
+        ]
     }
     /// The state from an array [X, Z, θ, Ẋ, Ż, θ̇].
     pub fn from_array(a: [f64; 6]) -> Self {
@@ -314,7 +321,8 @@ impl WingBody {
         let mb = p.body_mass();
         mass[(0, 0)] = mb + m0;
         mass[(1, 1)] = mb + m0;
-        mass[(2, 2)] = p.body_pitch_inertia + m0 * a.dot(&a) + 2.0 * m1 * a.dot(&b) + m2 * b.dot(&b);
+        mass[(2, 2)] =
+            p.body_pitch_inertia + m0 * a.dot(&a) + 2.0 * m1 * a.dot(&b) + m2 * b.dot(&b);
         mass[(3, 3)] = m2 * c.dot(&c);
         mass[(0, 2)] = m0 * a.x + m1 * b.x;
         mass[(1, 2)] = m0 * a.z + m1 * b.z;
@@ -351,10 +359,10 @@ impl WingBody {
         let d = &t.mass;
         let d_bb = d.fixed_view::<3, 3>(0, 0).into_owned();
         let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();
-        let rhs: Vector3<f64> = t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
+        let rhs: Vector3<f64> =
+            t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
         let body_accel = solve3(&d_bb, &rhs);
-        let flap_torque =
-            d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
+        let flap_torque = d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
         let power = flap_torque * t.velocity[3];
         FreeFlight {
             body_accel,
@@ -409,8 +417,7 @@ impl WingBody {
         let wing_height: f64 = (0..self.armwing)
             .map(|i| rotate(sb, cb, &(shoulder + span_arm * self.stations[i])).z)
             .sum();
-        let potential =
-            p.gravity * (p.total_mass * body.z + 2.0 * p.point_mass() * wing_height);
+        let potential = p.gravity * (p.total_mass * body.z + 2.0 * p.point_mass() * wing_height);
         kinetic + potential
     }
 }
@@ -419,10 +426,7 @@ impl WingBody {
 fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
     match a.cholesky() {
         Some(ch) => ch.solve(b),
-        None => a
-            .lu()
-            .solve(b)
-            .unwrap_or_else(|| Vector3::repeat(f64::NAN)),
+        None => a.lu().solve(b).unwrap_or_else(|| Vector3::repeat(f64::NAN)),
     }
 }
 
@@ -450,7 +454,7 @@ mod tests {
             let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
             let w = body.pitch_rate;
             let flap_rate = pose.flap_rate;
-    
+
             let mut mass = Matrix4::zeros();
             mass[(0, 0)] = p.body_mass();
             mass[(1, 1)] = p.body_mass();
@@ -458,7 +462,7 @@ mod tests {
             let mut bias = Vector4::new(0.0, p.body_mass() * p.gravity, 0.0, 0.0);
             let mut aero = Vector4::zeros();
             let mut fold_moment = 0.0;
-    
+
             // Segment pitch θ_i = θ_r + i δ: sines and cosines by the angle-addition recurrence.
             let step = if n > 1 {
                 pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
@@ -467,7 +471,7 @@ mod tests {
             };
             let (sin_step, cos_step) = step.sin_cos();
             let (mut sin_t, mut cos_t) = pose.pitch.sin_cos();
-    
+
             // Both wings: twice the left wing's X, Z, θ and φ parts.
             let mw = 2.0 * p.point_mass();
             let g = p.gravity;
@@ -499,7 +503,7 @@ mod tests {
                     + col_pitch * w
                     + col_flap * flap_rate
                     + col_fold * pose.fold_rate;
-    
+
                 // Element frame: ĉ0 = x̂_B, n̂0 = x̂ × ŝ, pitched by θ_i about ŝ.
                 let normal0 = Vector3::new(0.0, -span.z, span.y);
                 let chord_b = Vector3::new(cos_t, 0.0, 0.0) + normal0 * sin_t;
@@ -523,7 +527,7 @@ mod tests {
                         position: rotate(sb, cb, &pos_b),
                     };
                 }
-    
+
                 if !hand {
                     // Armwing point mass: J = [x̂, ẑ, R'r, R ∂r/∂φ]; J̇q̇ from R'' = −R (xz) and ŝ'' = −ŝ.
                     let cols = [
@@ -569,7 +573,6 @@ mod tests {
                 fold_rate: pose.fold_rate,
             }
         }
-    
     }
 
     #[test]
@@ -579,8 +582,21 @@ mod tests {
         p.shoulder_z = -0.007;
         p.body_drag_area = 1e-3;
         let model = WingBody::new(p);
-        let body = BodyState { x: 0.1, z: -0.2, pitch: 0.35, vx: 4.0, vz: -0.6, pitch_rate: 2.5 };
-        let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.3, pitch_offset: 0.2, twist_ratio: 2.5, fold_amplitude: 1.0 };
+        let body = BodyState {
+            x: 0.1,
+            z: -0.2,
+            pitch: 0.35,
+            vx: 4.0,
+            vz: -0.6,
+            pitch_rate: 2.5,
+        };
+        let cmd = WingCommand {
+            frequency_hz: 9.0,
+            pitch_phase: 0.3,
+            pitch_offset: 0.2,
+            twist_ratio: 2.5,
+            fold_amplitude: 1.0,
+        };
         for k in 0..16 {
             let pose = WingPose::at_phase(model.params(), &cmd, 0.4 * k as f64, 56.0);
             let mut sa = [SegmentLoad::default(); MAX_SEGMENTS];

@@ -25,7 +25,12 @@ fn at_speed(results: &[CaseResult], speed: f64) -> Vec<&CaseResult> {
 }
 
 /// The converged case nearest to (speed, ξ, Σ°), within 1e-6.
-pub fn find_case(results: &[CaseResult], speed: f64, twist: f64, fold_deg: f64) -> Option<&CaseResult> {
+pub fn find_case(
+    results: &[CaseResult],
+    speed: f64,
+    twist: f64,
+    fold_deg: f64,
+) -> Option<&CaseResult> {
     results.iter().find(|r| {
         let c = &r.trim.case;
         (c.speed - speed).abs() < 1e-9
@@ -54,16 +59,24 @@ fn describe(r: &CaseResult) -> String {
 /// Upstroke extremes of one wingbeat: (min total lift, min total thrust, min thrust of
 /// the 3/4-semispan (handwing) segment over the whole cycle), all / (m g).
 pub fn upstroke_extremes(samples: &[CycleSample]) -> (f64, f64, f64) {
-    let up = samples.iter().filter(|s| s.state.phase.rem_euclid(std::f64::consts::TAU) >= std::f64::consts::PI);
+    let up = samples
+        .iter()
+        .filter(|s| s.state.phase.rem_euclid(std::f64::consts::TAU) >= std::f64::consts::PI);
     let min_lift = up.clone().map(|s| s.lift).fold(f64::INFINITY, f64::min);
     let min_thrust = up.map(|s| s.thrust).fold(f64::INFINITY, f64::min);
-    let hand_min = samples.iter().map(|s| s.three_quarter.thrust).fold(f64::INFINITY, f64::min);
+    let hand_min = samples
+        .iter()
+        .map(|s| s.three_quarter.thrust)
+        .fold(f64::INFINITY, f64::min);
     (min_lift, min_thrust, hand_min)
 }
 
 /// Evaluates the findings of MODEL.md §8 on a sweep (`results`) and on the wingbeats of
 /// the 5 m/s cases (ξ, Σ°) = (1, 0), (1, 45) and (3, 0) given in `cycles_5ms`.
-pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSample>)]) -> Vec<Finding> {
+pub fn evaluate(
+    results: &[CaseResult],
+    cycles_5ms: &[((f64, f64), Vec<CycleSample>)],
+) -> Vec<Finding> {
     let mut out = Vec::new();
 
     // 1. Upstroke negative lift and thrust shrink with twist or fold; handwing thrust.
@@ -106,7 +119,10 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
     let mut ev = Vec::new();
     let mut any = false;
     for u in [2.0, 5.0, 8.0] {
-        match (find_case(results, u, 1.0, 0.0), find_case(results, u, 1.0, 45.0)) {
+        match (
+            find_case(results, u, 1.0, 0.0),
+            find_case(results, u, 1.0, 45.0),
+        ) {
             (Some(a), Some(b)) => {
                 any = true;
                 let (ca, cb) = (a.cot().unwrap(), b.cot().unwrap());
@@ -157,7 +173,9 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
         out.push(Finding {
             statement: (*statement).into(),
             reproduced: best.map(|b| ok(b)),
-            evidence: best.map_or("no converged case".into(), |b| format!("best here: {}", describe(b))),
+            evidence: best.map_or("no converged case".into(), |b| {
+                format!("best here: {}", describe(b))
+            }),
         });
     }
 
@@ -166,11 +184,18 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
         let xi = best.trim.case.twist_ratio;
         let row: Vec<f64> = at_speed(results, 5.0)
             .into_iter()
-            .filter(|r| (r.trim.case.twist_ratio - xi).abs() < 1e-9 && r.trim.case.fold_amplitude.to_degrees() > 40.0)
+            .filter(|r| {
+                (r.trim.case.twist_ratio - xi).abs() < 1e-9
+                    && r.trim.case.fold_amplitude.to_degrees() > 40.0
+            })
             .map(|r| r.cot().unwrap())
             .collect();
         if row.len() >= 2 {
-            let (lo, hi) = row.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| (a.min(c), b.max(c)));
+            let (lo, hi) = row
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| {
+                    (a.min(c), b.max(c))
+                });
             out.push(Finding {
                 statement: "At 5 m/s COT is flat for Σ > 40°".into(),
                 reproduced: Some(hi / lo - 1.0 <= 0.10),
@@ -180,13 +205,19 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
         out.push(Finding {
             statement: "Optimal COT at 5 m/s ≈ 1.3".into(),
             reproduced: Some((best.cot().unwrap() - 1.3).abs() <= 0.3),
-            evidence: format!("best at 5 m/s: {} (within ±0.3 of 1.3 counts)", describe(best)),
+            evidence: format!(
+                "best at 5 m/s: {} (within ±0.3 of 1.3 counts)",
+                describe(best)
+            ),
         });
     }
 
     // Peak power cut by fold at 5 m/s.
     if let (Some(flat), Some(best)) = (find_case(results, 5.0, 1.0, 0.0), best_case(results, 5.0)) {
-        let (pf, pb) = (flat.metrics.unwrap().peak_power, best.metrics.unwrap().peak_power);
+        let (pf, pb) = (
+            flat.metrics.unwrap().peak_power,
+            best.metrics.unwrap().peak_power,
+        );
         out.push(Finding {
             statement: "Fold cuts the peak power at 5 m/s (paper: about 80 W → 10 W, 8×)".into(),
             reproduced: Some(pb < pf),
@@ -200,7 +231,10 @@ pub fn evaluate(results: &[CaseResult], cycles_5ms: &[((f64, f64), Vec<CycleSamp
 
     // Range of COT at 8 m/s narrower than at 2 and 5 m/s.
     let range = |u: f64| {
-        let cots: Vec<f64> = at_speed(results, u).iter().map(|r| r.cot().unwrap()).collect();
+        let cots: Vec<f64> = at_speed(results, u)
+            .iter()
+            .map(|r| r.cot().unwrap())
+            .collect();
         if cots.len() < 2 {
             return None;
         }

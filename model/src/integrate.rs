@@ -35,7 +35,16 @@ impl FlightState {
     /// The state as an array [X, Z, θ, Ẋ, Ż, θ̇, ψ, ∫P⁺dt].
     pub fn to_array(&self) -> [f64; STATE_LEN] {
         let b = self.body.to_array();
-        [b[0], b[1], b[2], b[3], b[4], b[5], self.phase, self.positive_work]
+        [
+            b[0],
+            b[1],
+            b[2],
+            b[3],
+            b[4],
+            b[5],
+            self.phase,
+            self.positive_work,
+        ]
     }
     /// The state from an array [X, Z, θ, Ẋ, Ż, θ̇, ψ, ∫P⁺dt].
     pub fn from_array(a: [f64; STATE_LEN]) -> Self {

@@ -170,7 +170,10 @@ mod tests {
         let top = WingPose::at_phase(&p, &cmd(0.0), 0.0, 10.0);
         assert!((top.flap + p.flap_amplitude).abs() < 1e-15);
         let mid = WingPose::at_phase(&p, &cmd(0.0), 0.5 * PI, 10.0);
-        assert!(mid.flap_rate > 0.0, "downstroke: φ grows (wing moves ventrally)");
+        assert!(
+            mid.flap_rate > 0.0,
+            "downstroke: φ grows (wing moves ventrally)"
+        );
     }
 
     #[test]

@@ -157,7 +157,10 @@ impl Params {
                 return Err(ModelError::invalid(field, value, "a finite number ≥ 0"));
             }
         }
-        for (field, value) in [("shoulder_x", self.shoulder_x), ("shoulder_z", self.shoulder_z)] {
+        for (field, value) in [
+            ("shoulder_x", self.shoulder_x),
+            ("shoulder_z", self.shoulder_z),
+        ] {
             if !(value.is_finite() && value.abs() <= self.span) {
                 return Err(ModelError::invalid(
                     field,

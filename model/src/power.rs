@@ -37,12 +37,21 @@ pub fn cycle_metrics(params: &Params, samples: &[CycleSample], frequency_hz: f64
     let mean = |g: &dyn Fn(&CycleSample) -> f64| body.iter().map(g).sum::<f64>() / n;
     let mean_positive_power = (last.state.positive_work - first.state.positive_work) / period;
     let mean_speed = (last.state.body.x - first.state.body.x) / period;
-    let pitch_max = body.iter().map(|s| s.state.body.pitch).fold(f64::NEG_INFINITY, f64::max);
-    let pitch_min = body.iter().map(|s| s.state.body.pitch).fold(f64::INFINITY, f64::min);
+    let pitch_max = body
+        .iter()
+        .map(|s| s.state.body.pitch)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let pitch_min = body
+        .iter()
+        .map(|s| s.state.body.pitch)
+        .fold(f64::INFINITY, f64::min);
     CycleMetrics {
         mean_positive_power,
         mean_power: mean(&|s| s.power),
-        peak_power: body.iter().map(|s| s.power).fold(f64::NEG_INFINITY, f64::max),
+        peak_power: body
+            .iter()
+            .map(|s| s.power)
+            .fold(f64::NEG_INFINITY, f64::max),
         fold_power: mean(&|s| s.fold_power.max(0.0)),
         cost_of_transport: mean_positive_power / (params.weight() * mean_speed.abs().max(1e-12)),
         body_pitch_mean: mean(&|s| s.state.body.pitch),

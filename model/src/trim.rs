@@ -200,15 +200,22 @@ impl Default for TrimOptions {
 /// with Θ_o = 10° and θ_b(0) = 0, at f = 14 Hz (8 Hz at 40° and 315°, where the slow
 /// branches of the fast-flight cases lie). The branches lie far apart in Θ_p.
 pub fn default_starts() -> Vec<TrimStart> {
-    [(0.0, 14.0), (40.0, 8.0), (90.0, 14.0), (180.0, 14.0), (270.0, 14.0), (315.0, 8.0)]
-        .iter()
-        .map(|&(phase_deg, frequency_hz): &(f64, f64)| TrimStart {
-            pitch_phase: phase_deg.to_radians(),
-            pitch_offset: 10f64.to_radians(),
-            frequency_hz,
-            body_pitch: 0.0,
-        })
-        .collect()
+    [
+        (0.0, 14.0),
+        (40.0, 8.0),
+        (90.0, 14.0),
+        (180.0, 14.0),
+        (270.0, 14.0),
+        (315.0, 8.0),
+    ]
+    .iter()
+    .map(|&(phase_deg, frequency_hz): &(f64, f64)| TrimStart {
+        pitch_phase: phase_deg.to_radians(),
+        pitch_offset: 10f64.to_radians(),
+        frequency_hz,
+        body_pitch: 0.0,
+    })
+    .collect()
 }
 
 /// Lowest and highest flapping frequencies the solver may visit, Hz.
@@ -268,7 +275,8 @@ impl<'a> Shooting<'a> {
     /// Integrates interval `j` from reduced state `r`: returns the end state (θ, Ẋ, Ż, θ̇)
     /// and the increments ΔX, ΔZ.
     fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
-        self.integrated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.integrated
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let steps = self.steps_per_interval;
         let h = 1.0 / (cmd.frequency_hz * (steps * self.intervals) as f64);
         let start = FlightState {
@@ -580,10 +588,20 @@ impl<'a> Shooting<'a> {
     /// falling f, with a turning-point locator (Illinois regula falsi on the f-component of
     /// the unit tangent) once f starts to rise. Returns the minimum-f orbit and whether the
     /// locator converged.
-    fn minimise(&self, start: Point, opts: &TrimOptions, seen: &[Vec<(f64, DVector<f64>)>]) -> Continuation {
+    fn minimise(
+        &self,
+        start: Point,
+        opts: &TrimOptions,
+        seen: &[Vec<(f64, DVector<f64>)>],
+    ) -> Continuation {
         let mut path = vec![(start.phase, start.y.clone())];
         let (orbit, converged, merged) = self.walk(start, opts, seen, &mut path);
-        Continuation { orbit, converged, merged, path }
+        Continuation {
+            orbit,
+            converged,
+            merged,
+            path,
+        }
     }
 
     fn walk(
@@ -616,7 +634,13 @@ impl<'a> Shooting<'a> {
                     let Some(tq) = q.tangent(&t) else {
                         return (self.orbit(&q, f64::NAN), false, false);
                     };
-                    tracing::trace!(phase = q.phase, f = q.frequency(), tangent_f = tq[n - 1], ds, "continuation");
+                    tracing::trace!(
+                        phase = q.phase,
+                        f = q.frequency(),
+                        tangent_f = tq[n - 1],
+                        ds,
+                        "continuation"
+                    );
                     if tq[n - 1] >= 0.0 {
                         let (o, c) = self.locate(p, t, q, tq, opts);
                         return (o, c, false);
@@ -735,7 +759,10 @@ struct Continuation {
 fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64>) -> bool {
     seen.iter().flatten().any(|(ph, yy)| {
         wrap_phase(ph - phase).abs() < 0.02
-            && yy.iter().zip(y.iter()).all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
+            && yy
+                .iter()
+                .zip(y.iter())
+                .all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
     })
 }
 
@@ -844,7 +871,12 @@ fn initial_unknowns(sh: &Shooting<'_>, start: &TrimStart) -> DVector<f64> {
 /// Trims `case` with the default parameters' model and options.
 pub fn trim(params: &Params, case: &TrimCase) -> Result<TrimResult, ModelError> {
     params.validate()?;
-    trim_with(&WingBody::new(params.clone()), case, &TrimOptions::default(), &[])
+    trim_with(
+        &WingBody::new(params.clone()),
+        case,
+        &TrimOptions::default(),
+        &[],
+    )
 }
 
 /// Trims `case`: multi-start periodic solves, then the minimum of f over Θ_p on every
@@ -922,9 +954,11 @@ pub fn trim_with(
         .filter(|(o, _)| o.residual <= opts.tolerance * 100.0)
         .min_by(|a, b| {
             // Prefer minima that met df/dΘp = 0, then the lowest frequency.
-            (!a.1)
-                .cmp(&!b.1)
-                .then(a.0.command.frequency_hz.total_cmp(&b.0.command.frequency_hz))
+            (!a.1).cmp(&!b.1).then(
+                a.0.command
+                    .frequency_hz
+                    .total_cmp(&b.0.command.frequency_hz),
+            )
         })
         .cloned();
     let (orbit, converged, stop_reason) = match best {

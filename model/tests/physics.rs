@@ -20,7 +20,14 @@ fn command(fold_deg: f64, twist: f64) -> WingCommand {
 
 fn start() -> FlightState {
     FlightState {
-        body: BodyState { x: 0.0, z: 0.0, pitch: 0.2, vx: 4.0, vz: 0.3, pitch_rate: 1.0 },
+        body: BodyState {
+            x: 0.0,
+            z: 0.0,
+            pitch: 0.2,
+            vx: 4.0,
+            vz: 0.3,
+            pitch_rate: 1.0,
+        },
         phase: 0.0,
         positive_work: 0.0,
     }
@@ -45,7 +52,10 @@ fn momentum_is_conserved_without_air_and_gravity() {
     for _ in 0..2000 {
         s = model.rk4_step(&cmd, &s, h);
         let pm = model.linear_momentum(&s.body, &pose(&model, &cmd, &s));
-        assert!((pm - p0).norm() <= 1e-12 * p0.norm(), "momentum drifted: {p0} → {pm}");
+        assert!(
+            (pm - p0).norm() <= 1e-12 * p0.norm(),
+            "momentum drifted: {p0} → {pm}"
+        );
     }
     // The body did move: the wings shook it.
     assert!((s.body.vz - 0.3).abs() > 1e-6 || (s.body.pitch_rate - 1.0).abs() > 1e-6);
@@ -94,7 +104,11 @@ fn work_of_joint_and_air_equals_energy_change() {
     }
     let e1 = model.energy(&s.body, &pose(&model, &cmd, &s));
     let rel = ((e1 - e0) - work).abs() / work.abs().max((e1 - e0).abs());
-    assert!(rel <= 1e-9, "ΔE = {}, W = {work}, relative error {rel:e}", e1 - e0);
+    assert!(
+        rel <= 1e-9,
+        "ΔE = {}, W = {work}, relative error {rel:e}",
+        e1 - e0
+    );
 }
 
 #[test]
@@ -134,15 +148,28 @@ fn fold_signs() {
     let p = Params::default();
     let c = command(80.0, 1.0);
     let top = WingPose::at_phase(&p, &c, 0.0, 1.0);
-    assert!((top.fold - 40f64.to_radians()).abs() < 1e-14, "σ = ½Σ at the top of the stroke");
+    assert!(
+        (top.fold - 40f64.to_radians()).abs() < 1e-14,
+        "σ = ½Σ at the top of the stroke"
+    );
     let up = WingPose::at_phase(&p, &c, 1.5 * PI, 1.0);
-    assert!((up.fold - 80f64.to_radians()).abs() < 1e-14, "σ = Σ at mid-upstroke");
+    assert!(
+        (up.fold - 80f64.to_radians()).abs() < 1e-14,
+        "σ = Σ at mid-upstroke"
+    );
     // Positive fold moves the handwing tip ventrally (down) with the wing level.
     let model = WingBody::new(p.clone());
     let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
-    let level = WingPose { fold: 0.5, twist_ratio: 1.0, ..WingPose::default() };
+    let level = WingPose {
+        fold: 0.5,
+        twist_ratio: 1.0,
+        ..WingPose::default()
+    };
     model.terms(&BodyState::default(), &level, Some(&mut segs[..]));
-    assert!(segs[p.segments - 1].position.z < 0.0, "handwing tip below the wrist for σ > 0");
+    assert!(
+        segs[p.segments - 1].position.z < 0.0,
+        "handwing tip below the wrist for σ > 0"
+    );
     assert!(segs[0].position.z.abs() < 1e-15, "armwing level at φ = 0");
 }
 
@@ -151,12 +178,26 @@ fn downstroke_makes_lift_in_still_air() {
     // Hovering body, flat wing at zero pitch: mid-downstroke relative wind comes from
     // below, so the lift on the wing points up and drag opposes the motion (up as well).
     let model = WingBody::new(Params::default());
-    let cmd = WingCommand { frequency_hz: 8.0, pitch_phase: 0.0, pitch_offset: 0.0, twist_ratio: 1.0, fold_amplitude: 0.0 };
+    let cmd = WingCommand {
+        frequency_hz: 8.0,
+        pitch_phase: 0.0,
+        pitch_offset: 0.0,
+        twist_ratio: 1.0,
+        fold_amplitude: 0.0,
+    };
     let mut p = model.params().clone();
     p.pitch_amplitude = 0.0;
     let model = WingBody::new(p);
     let pose = WingPose::at_phase(model.params(), &cmd, 0.5 * PI, TAU * 8.0);
     let ff = model.free_flight(&BodyState::default(), &pose);
-    assert!(ff.aero_force[1] > 0.0, "downstroke force is upward: {}", ff.aero_force[1]);
-    assert!(ff.power > 0.0, "the joint does work against the air: {}", ff.power);
+    assert!(
+        ff.aero_force[1] > 0.0,
+        "downstroke force is upward: {}",
+        ff.aero_force[1]
+    );
+    assert!(
+        ff.power > 0.0,
+        "the joint does work against the air: {}",
+        ff.power
+    );
 }

@@ -16,9 +16,22 @@ const COLUMNS: &str = "t,x,z,pitch,vx,vz,pitch_rate,phase,positive_work,power,li
 
 fn reference_run() -> String {
     let model = WingBody::new(Params::default());
-    let cmd = WingCommand { frequency_hz: 9.0, pitch_phase: 0.1, pitch_offset: 0.25, twist_ratio: 2.0, fold_amplitude: 45f64.to_radians() };
+    let cmd = WingCommand {
+        frequency_hz: 9.0,
+        pitch_phase: 0.1,
+        pitch_offset: 0.25,
+        twist_ratio: 2.0,
+        fold_amplitude: 45f64.to_radians(),
+    };
     let mut s = FlightState {
-        body: BodyState { x: 0.0, z: 0.0, pitch: 0.1, vx: 5.0, vz: 0.0, pitch_rate: 0.0 },
+        body: BodyState {
+            x: 0.0,
+            z: 0.0,
+            pitch: 0.1,
+            vx: 5.0,
+            vz: 0.0,
+            pitch_rate: 0.0,
+        },
         phase: 0.0,
         positive_work: 0.0,
     };
@@ -53,14 +66,20 @@ fn one_wingbeat_matches_the_checked_in_reference() {
     }
     let want = std::fs::read_to_string(&path).expect("tests/data/wingbeat_reference.csv");
     let parse = |text: &str| -> Vec<Vec<f64>> {
-        text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect()
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
     };
     let (a, b) = (parse(&now), parse(&want));
     assert_eq!(a.len(), b.len(), "row count");
     for (i, (ra, rb)) in a.iter().zip(&b).enumerate() {
         for (j, (x, y)) in ra.iter().zip(rb).enumerate() {
             let col = COLUMNS.split(',').nth(j).unwrap();
-            assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "row {i}, {col}: now {x:e}, reference {y:e}");
+            assert!(
+                (x - y).abs() <= 1e-12 * (1.0 + y.abs()),
+                "row {i}, {col}: now {x:e}, reference {y:e}"
+            );
         }
     }
 }

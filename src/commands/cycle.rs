@@ -85,7 +85,8 @@ impl Row {
 pub fn write_cycle(out: &Path, stem: &str, title: &str, samples: &[CycleSample]) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join(format!("{stem}.csv"));
-    let mut w = csv::Writer::from_path(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = csv::Writer::from_path(&path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
     for s in samples {
         w.serialize(Row::new(s))?;
     }
@@ -95,7 +96,12 @@ pub fn write_cycle(out: &Path, stem: &str, title: &str, samples: &[CycleSample])
 }
 
 /// Trims a case and returns it with its wingbeat samples.
-pub fn trimmed_wingbeat(model: &WingBody, speed: f64, twist: f64, fold_deg: f64) -> Result<(CaseResult, Vec<CycleSample>)> {
+pub fn trimmed_wingbeat(
+    model: &WingBody,
+    speed: f64,
+    twist: f64,
+    fold_deg: f64,
+) -> Result<(CaseResult, Vec<CycleSample>)> {
     let case = level_case(speed, twist, fold_deg)?;
     let r = solve_case(model, &case, &TrimOptions::default(), &[])?;
     let Some(orbit) = r.trim.orbit.as_ref() else {
@@ -111,11 +117,23 @@ impl CycleArgs {
         let model = WingBody::new(self.model.params()?);
         let c = &self.case;
         let (r, samples) = trimmed_wingbeat(&model, c.speed, c.twist, c.fold)?;
-        let title = format!("U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz", c.speed, c.twist, c.fold, r.trim.orbit.as_ref().unwrap().command.frequency_hz);
+        let title = format!(
+            "U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz",
+            c.speed,
+            c.twist,
+            c.fold,
+            r.trim.orbit.as_ref().unwrap().command.frequency_hz
+        );
         write_cycle(&self.out, "cycle", &title, &samples)?;
-        println!("wrote {}/cycle.csv and cycle.png ({title})", self.out.display());
+        println!(
+            "wrote {}/cycle.csv and cycle.png ({title})",
+            self.out.display()
+        );
         if !r.trim.converged {
-            eprintln!("batwing: the trim did not converge: {}", r.trim.stop_reason.describe());
+            eprintln!(
+                "batwing: the trim did not converge: {}",
+                r.trim.stop_reason.describe()
+            );
             return Ok(ExitCode::from(2));
         }
         Ok(ExitCode::SUCCESS)

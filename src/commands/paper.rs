@@ -51,7 +51,12 @@ impl PaperArgs {
         ];
         for u in [2.0, 5.0, 8.0] {
             if let Some(b) = best_case(&results, u) {
-                wanted.push((u, b.trim.case.twist_ratio, b.trim.case.fold_amplitude.to_degrees(), format!("cycle_{u}ms_best")));
+                wanted.push((
+                    u,
+                    b.trim.case.twist_ratio,
+                    b.trim.case.fold_amplitude.to_degrees(),
+                    format!("cycle_{u}ms_best"),
+                ));
             }
         }
         let mut cycles_5ms = Vec::new();
@@ -63,7 +68,11 @@ impl PaperArgs {
             };
             let orbit = r.trim.orbit.as_ref().expect("converged case has an orbit");
             let samples = wingbeat(&model, orbit);
-            let title = format!("U = {u} m/s, ξ = {xi}, Σ = {fold:.0}°, f = {:.3} Hz, COT {:.3}", orbit.command.frequency_hz, r.cot().unwrap_or(f64::NAN));
+            let title = format!(
+                "U = {u} m/s, ξ = {xi}, Σ = {fold:.0}°, f = {:.3} Hz, COT {:.3}",
+                orbit.command.frequency_hz,
+                r.cot().unwrap_or(f64::NAN)
+            );
             write_cycle(&self.out, stem, &title, &samples)?;
             cycle_files.push(format!("{stem}.png"));
             if (*u - 5.0).abs() < 1e-9 && !stem.ends_with("best") {
@@ -77,7 +86,10 @@ impl PaperArgs {
         writeln!(md, "Grid: speeds 2, 5, 8 m/s × ξ {} × Σ {}° ({} cases, {} converged), shoulder at ({}, {}) m in the body frame, {} steps per wingbeat. Wall time {:.1} s.\n",
             self.twist, self.fold, results.len(), results.iter().filter(|r| r.trim.converged).count(), params.shoulder_x, params.shoulder_z, params.steps_per_wingbeat, started.elapsed().as_secs_f64())?;
         writeln!(md, "## Findings of MODEL.md §8\n")?;
-        writeln!(md, "| finding (paper) | reproduced | numbers from this model |")?;
+        writeln!(
+            md,
+            "| finding (paper) | reproduced | numbers from this model |"
+        )?;
         writeln!(md, "|---|---|---|")?;
         for f in &found {
             let verdict = match f.reproduced {
@@ -95,21 +107,37 @@ impl PaperArgs {
             if let Some(b) = best_case(&results, u) {
                 let m = b.metrics.unwrap();
                 let o = b.trim.orbit.as_ref().unwrap();
-                writeln!(md, "| {u} | {:.2} | {:.0} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} |",
-                    b.trim.case.twist_ratio, b.trim.case.fold_amplitude.to_degrees(), o.command.frequency_hz,
-                    m.cost_of_transport, m.mean_positive_power, m.peak_power, m.body_pitch_mean.to_degrees())?;
+                writeln!(
+                    md,
+                    "| {u} | {:.2} | {:.0} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} |",
+                    b.trim.case.twist_ratio,
+                    b.trim.case.fold_amplitude.to_degrees(),
+                    o.command.frequency_hz,
+                    m.cost_of_transport,
+                    m.mean_positive_power,
+                    m.peak_power,
+                    m.body_pitch_mean.to_degrees()
+                )?;
             }
         }
         writeln!(md, "\n## Files\n")?;
-        writeln!(md, "- `sweep.csv`: every case (the fields of `batwing trim --json`).")?;
+        writeln!(
+            md,
+            "- `sweep.csv`: every case (the fields of `batwing trim --json`)."
+        )?;
         for m in &maps {
-            writeln!(md, "- `{}`: COT map (ξ against Σ, best case circled).", m.file_name().unwrap().to_string_lossy())?;
+            writeln!(
+                md,
+                "- `{}`: COT map (ξ against Σ, best case circled).",
+                m.file_name().unwrap().to_string_lossy()
+            )?;
         }
         for c in &cycle_files {
             writeln!(md, "- `{c}` and its CSV: one wingbeat (segment lift, thrust and eAoA at 1/4 and 3/4 semispan, P_tot, kinematics).")?;
         }
         let report = self.out.join("report.md");
-        std::fs::write(&report, md).with_context(|| format!("cannot write {}", report.display()))?;
+        std::fs::write(&report, md)
+            .with_context(|| format!("cannot write {}", report.display()))?;
         println!("wrote {} ({} findings)", report.display(), found.len());
         Ok(ExitCode::SUCCESS)
     }

@@ -55,9 +55,11 @@ pub fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
 pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> {
     let bar = ProgressBar::new(grid.len() as u64);
     bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} cases, {elapsed} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     bar.set_prefix("trim");
     let results = sweep(model, grid, &TrimOptions::default(), &|_| bar.inc(1))?;
@@ -67,7 +69,8 @@ pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> 
 
 /// Writes sweep.csv (one row per case, the trim fields).
 pub fn write_csv(path: &Path, results: &[CaseResult]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     for r in results {
         w.serialize(TrimRecord::new(r))?;
     }
@@ -96,7 +99,12 @@ impl SweepArgs {
         let results = run_sweep(&model, &grid)?;
         write_outputs(&self.out, &grid, &results)?;
         let failed = results.iter().filter(|r| !r.trim.converged).count();
-        println!("{} cases, {} converged; wrote {}", results.len(), results.len() - failed, self.out.display());
+        println!(
+            "{} cases, {} converged; wrote {}",
+            results.len(),
+            results.len() - failed,
+            self.out.display()
+        );
         if failed > 0 {
             eprintln!("batwing: {failed} cases did not converge (converged = false in sweep.csv)");
             return Ok(ExitCode::from(2));

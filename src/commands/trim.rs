@@ -33,22 +33,40 @@ impl TrimArgs {
         if self.json {
             println!("{}", serde_json::to_string(&rec)?);
         } else {
-            println!("trim at U = {} m/s, ξ = {}, Σ = {}°, shoulder ({}, {}) m", rec.speed, rec.twist, rec.fold_deg, params.shoulder_x, params.shoulder_z);
+            println!(
+                "trim at U = {} m/s, ξ = {}, Σ = {}°, shoulder ({}, {}) m",
+                rec.speed, rec.twist, rec.fold_deg, params.shoulder_x, params.shoulder_z
+            );
             let rows: [(&str, String); 16] = [
                 ("converged", rec.converged.to_string()),
-                ("stop reason", result.trim.stop_reason.describe().to_string()),
+                (
+                    "stop reason",
+                    result.trim.stop_reason.describe().to_string(),
+                ),
                 ("frequency f", format!("{:.6} Hz", rec.frequency_hz)),
                 ("pitch phase Θp", format!("{:.3}°", rec.pitch_phase_deg)),
                 ("pitch offset Θo", format!("{:.3}°", rec.pitch_offset_deg)),
-                ("body pitch mean", format!("{:.3}°", rec.body_pitch_mean_deg)),
-                ("body pitch range", format!("{:.3}°", rec.body_pitch_range_deg)),
+                (
+                    "body pitch mean",
+                    format!("{:.3}°", rec.body_pitch_mean_deg),
+                ),
+                (
+                    "body pitch range",
+                    format!("{:.3}°", rec.body_pitch_range_deg),
+                ),
                 ("COT", format!("{:.4}", rec.cot)),
                 ("mean power P̄ (P⁺)", format!("{:.4} W", rec.mean_power_w)),
-                ("mean power (unclamped)", format!("{:.4} W", rec.mean_power_unclamped_w)),
+                (
+                    "mean power (unclamped)",
+                    format!("{:.4} W", rec.mean_power_unclamped_w),
+                ),
                 ("peak power", format!("{:.4} W", rec.peak_power_w)),
                 ("fold hinge power", format!("{:.4} W", rec.fold_power_w)),
                 ("residual", format!("{:.3e}", rec.residual)),
-                ("starts converged", format!("{} of {}", rec.starts_converged, rec.starts)),
+                (
+                    "starts converged",
+                    format!("{} of {}", rec.starts_converged, rec.starts),
+                ),
                 ("branches", result.trim.branches.to_string()),
                 ("wall time", format!("{:.3} s", rec.wall_s)),
             ];
@@ -59,7 +77,10 @@ impl TrimArgs {
         if rec.converged {
             Ok(ExitCode::SUCCESS)
         } else {
-            eprintln!("batwing: the trim did not converge: {}", result.trim.stop_reason.describe());
+            eprintln!(
+                "batwing: the trim did not converge: {}",
+                result.trim.stop_reason.describe()
+            );
             Ok(ExitCode::from(2))
         }
     }

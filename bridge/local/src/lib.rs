@@ -227,7 +227,14 @@ impl Default for Reason {
     }
 }
 
-const FIELD_NAMES: [&str; 6] = ["target_hz", "ramp", "amplitude", "phase", "offset", "twist_ratio"];
+const FIELD_NAMES: [&str; 6] = [
+    "target_hz",
+    "ramp",
+    "amplitude",
+    "phase",
+    "offset",
+    "twist_ratio",
+];
 
 impl Reason {
     /// No reason.
@@ -244,9 +251,18 @@ impl Reason {
     pub fn from_protocol(r: &RejectReason) -> Self {
         let f = |f: &Field| *f as u8;
         match r {
-            RejectReason::NotArmed => Reason { code: 1, ..Self::NONE },
-            RejectReason::EStopLatched => Reason { code: 2, ..Self::NONE },
-            RejectReason::NotLatched => Reason { code: 3, ..Self::NONE },
+            RejectReason::NotArmed => Reason {
+                code: 1,
+                ..Self::NONE
+            },
+            RejectReason::EStopLatched => Reason {
+                code: 2,
+                ..Self::NONE
+            },
+            RejectReason::NotLatched => Reason {
+                code: 3,
+                ..Self::NONE
+            },
             RejectReason::NotFinite(field) => Reason {
                 code: 4,
                 field: f(field),
@@ -585,7 +601,10 @@ pub fn publisher<T: std::fmt::Debug + ZeroCopySend>(
         .map_err(iox(format!("publishing on {}", names.name(leaf))))
 }
 
-fn send<T: std::fmt::Debug + ZeroCopySend>(p: &Publisher<Ipc, T, ()>, value: T) -> Result<usize, String> {
+fn send<T: std::fmt::Debug + ZeroCopySend>(
+    p: &Publisher<Ipc, T, ()>,
+    value: T,
+) -> Result<usize, String> {
     let s = p.loan_uninit().map_err(|e| format!("{e:?}"))?;
     s.write_payload(value).send().map_err(|e| format!("{e:?}"))
 }
@@ -796,7 +815,12 @@ impl Controller {
 
     /// Asks for a motor frequency (Hz) with a ramp (Hz/s); returns the request's seq and
     /// how many subscribers got it.
-    pub fn motor(&mut self, target_hz: f32, ramp_hz_per_s: f32, stop: bool) -> Result<(u64, usize), LocalError> {
+    pub fn motor(
+        &mut self,
+        target_hz: f32,
+        ramp_hz_per_s: f32,
+        stop: bool,
+    ) -> Result<(u64, usize), LocalError> {
         self.seq += 1;
         let r = MotorRequest {
             seq: self.seq,
@@ -814,7 +838,13 @@ impl Controller {
 
     /// Asks for a servo waveform (angles rad); returns the request's seq and how many
     /// subscribers got it.
-    pub fn servo(&mut self, amplitude: f32, phase: f32, offset: f32, twist_ratio: f32) -> Result<(u64, usize), LocalError> {
+    pub fn servo(
+        &mut self,
+        amplitude: f32,
+        phase: f32,
+        offset: f32,
+        twist_ratio: f32,
+    ) -> Result<(u64, usize), LocalError> {
         self.seq += 1;
         let r = ServoRequest {
             seq: self.seq,
@@ -848,7 +878,10 @@ mod tests {
         });
         assert_eq!(r.code, 5);
         assert_eq!(r.text(), "target_hz = 25 outside 0…20");
-        assert_eq!(Reason::from_protocol(&RejectReason::NotArmed).text(), "not armed");
+        assert_eq!(
+            Reason::from_protocol(&RejectReason::NotArmed).text(),
+            "not armed"
+        );
         assert_eq!(Reason::NONE.text(), "");
     }
 
@@ -867,7 +900,8 @@ mod tests {
         let names = Names::new(&format!("batwing-test-{}", std::process::id()), "unit");
         let rp = Republisher::new(names.clone()).unwrap();
         let n = node("unit-sub").unwrap();
-        let sub = subscriber::<LocalTelemetry>(&n, &names, leaf::TELEMETRY, TELEMETRY_BUFFER).unwrap();
+        let sub =
+            subscriber::<LocalTelemetry>(&n, &names, leaf::TELEMETRY, TELEMETRY_BUFFER).unwrap();
         let t = Telemetry {
             seq: 7,
             rig_time_ns: 1,

@@ -407,7 +407,9 @@ impl core::fmt::Display for EncodeError {
 pub fn encode<'b, M: Message>(msg: &M, buf: &'b mut [u8]) -> Result<&'b mut [u8], EncodeError> {
     let (head, rest) = buf.split_first_mut().ok_or(EncodeError)?;
     *head = SCHEMA_VERSION;
-    let n = postcard::to_slice(msg, rest).map_err(|_| EncodeError)?.len();
+    let n = postcard::to_slice(msg, rest)
+        .map_err(|_| EncodeError)?
+        .len();
     Ok(&mut buf[..n + 1])
 }
 

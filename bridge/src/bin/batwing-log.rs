@@ -5,7 +5,10 @@ use batwing_bridge::log::LogArgs;
 use clap::Parser;
 
 #[derive(Parser)]
-#[command(name = "batwing-log", about = "Record a BatWing bridge's iceoryx2 streams to MCAP, and read the files")]
+#[command(
+    name = "batwing-log",
+    about = "Record a BatWing bridge's iceoryx2 streams to MCAP, and read the files"
+)]
 struct Cli {
     #[command(flatten)]
     log: LogArgs,

@@ -14,7 +14,11 @@ fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
     match v {
         Value::Object(m) => {
             for (k, v) in m {
-                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 flatten(&key, v, out);
             }
         }
@@ -64,18 +68,40 @@ pub fn export_csv(file: &Path, dir: &Path) -> Result<(Vec<(PathBuf, u64)>, FileI
                     return;
                 }
             };
-            let mut columns: Vec<String> = vec!["log_time_ns".into(), "publish_time_ns".into(), "sequence".into()];
+            let mut columns: Vec<String> = vec![
+                "log_time_ns".into(),
+                "publish_time_ns".into(),
+                "sequence".into(),
+            ];
             columns.extend(fields.iter().map(|(k, _)| k.clone()));
             if let Err(e) = w.write_record(&columns) {
                 err = Some(LogError::Format(e.to_string()));
                 return;
             }
-            sheets.insert(name.clone(), Sheet { writer: w, columns, rows: 0 });
+            sheets.insert(
+                name.clone(),
+                Sheet {
+                    writer: w,
+                    columns,
+                    rows: 0,
+                },
+            );
         }
         let sheet = sheets.get_mut(&name).expect("inserted above");
-        let map: BTreeMap<&str, &str> = fields.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
-        let mut row = vec![m.log_time.to_string(), m.publish_time.to_string(), m.sequence.to_string()];
-        row.extend(sheet.columns[3..].iter().map(|c| map.get(c.as_str()).copied().unwrap_or("").to_string()));
+        let map: BTreeMap<&str, &str> = fields
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.as_str()))
+            .collect();
+        let mut row = vec![
+            m.log_time.to_string(),
+            m.publish_time.to_string(),
+            m.sequence.to_string(),
+        ];
+        row.extend(
+            sheet.columns[3..]
+                .iter()
+                .map(|c| map.get(c.as_str()).copied().unwrap_or("").to_string()),
+        );
         if let Err(e) = sheet.writer.write_record(&row) {
             err = Some(LogError::Format(e.to_string()));
             return;
@@ -87,7 +113,9 @@ pub fn export_csv(file: &Path, dir: &Path) -> Result<(Vec<(PathBuf, u64)>, FileI
     }
     let mut files = Vec::new();
     for (name, mut s) in sheets {
-        s.writer.flush().map_err(|e| LogError::Io(name.clone(), e))?;
+        s.writer
+            .flush()
+            .map_err(|e| LogError::Io(name.clone(), e))?;
         files.push((dir.join(format!("{name}.csv")), s.rows));
     }
     Ok((files, info))

@@ -14,7 +14,9 @@ fn err<E: std::fmt::Display>(e: E) -> LogError {
 }
 
 fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -22,7 +24,13 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn chart(path: &Path, title: &str, y_label: &str, t: &[f64], series: &[(&str, Vec<f64>, RGBColor)]) -> Result<(), LogError> {
+fn chart(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    t: &[f64],
+    series: &[(&str, Vec<f64>, RGBColor)],
+) -> Result<(), LogError> {
     let root = BitMapBackend::new(path, (1100, 600)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (x0, x1) = range(t.iter().copied());
@@ -34,13 +42,20 @@ fn chart(path: &Path, title: &str, y_label: &str, t: &[f64], series: &[(&str, Ve
         .y_label_area_size(65)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
-    c.configure_mesh().x_desc("rig time, s").y_desc(y_label).draw().map_err(err)?;
+    c.configure_mesh()
+        .x_desc("rig time, s")
+        .y_desc(y_label)
+        .draw()
+        .map_err(err)?;
     for (name, ys, color) in series {
         let color = *color;
-        c.draw_series(LineSeries::new(t.iter().copied().zip(ys.iter().copied()), color))
-            .map_err(err)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        c.draw_series(LineSeries::new(
+            t.iter().copied().zip(ys.iter().copied()),
+            color,
+        ))
+        .map_err(err)?
+        .label(*name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
     }
     c.configure_series_labels()
         .background_style(WHITE.mix(0.8))
@@ -64,7 +79,10 @@ pub fn plot(file: &Path, dir: &Path) -> Result<(Vec<PathBuf>, FileInfo), LogErro
         }
     })?;
     if samples.is_empty() {
-        return Err(LogError::Format(format!("{}: no telemetry to plot", file.display())));
+        return Err(LogError::Format(format!(
+            "{}: no telemetry to plot",
+            file.display()
+        )));
     }
     let t: Vec<f64> = samples.iter().map(|s| s.rig_time_s).collect();
     let f = |g: fn(&TelemetryJson) -> f32| samples.iter().map(|s| g(s) as f64).collect::<Vec<_>>();
@@ -81,6 +99,12 @@ pub fn plot(file: &Path, dir: &Path) -> Result<(Vec<PathBuf>, FileInfo), LogErro
         ],
     )?;
     let crank = dir.join("crank_rate.png");
-    chart(&crank, "Crank rate", "crank rate, rad/s", &t, &[("crank rate", f(|s| s.crank_rate), BLUE)])?;
+    chart(
+        &crank,
+        "Crank rate",
+        "crank rate, rad/s",
+        &t,
+        &[("crank rate", f(|s| s.crank_rate), BLUE)],
+    )?;
     Ok((vec![balance, crank], info))
 }

@@ -83,7 +83,10 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
         ..FileInfo::default()
     };
     if buf.len() < 8 || &buf[..8] != mcap::MAGIC {
-        return Err(LogError::Format(format!("{} is not an MCAP file (no magic)", path.display())));
+        return Err(LogError::Format(format!(
+            "{} is not an MCAP file (no magic)",
+            path.display()
+        )));
     }
     let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
     let mut channels: BTreeMap<u16, ChannelInfo> = BTreeMap::new();
@@ -106,7 +109,8 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
                 schemas.insert(header.id, (header.name.clone(), header.encoding.clone()));
             }
             Record::Channel(c) => {
-                let (schema, schema_encoding) = schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                let (schema, schema_encoding) =
+                    schemas.get(&c.schema_id).cloned().unwrap_or_default();
                 channels.entry(c.id).or_insert(ChannelInfo {
                     id: c.id,
                     topic: c.topic.clone(),
@@ -118,12 +122,19 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
             }
             Record::Message { header, data } if in_data => {
                 let Some(ch) = channels.get_mut(&header.channel_id) else {
-                    info.truncated = Some(format!("message on unknown channel {}", header.channel_id));
+                    info.truncated =
+                        Some(format!("message on unknown channel {}", header.channel_id));
                     break;
                 };
                 ch.messages += 1;
-                ch.first_log_time_ns = Some(ch.first_log_time_ns.map_or(header.log_time, |t| t.min(header.log_time)));
-                ch.last_log_time_ns = Some(ch.last_log_time_ns.map_or(header.log_time, |t| t.max(header.log_time)));
+                ch.first_log_time_ns = Some(
+                    ch.first_log_time_ns
+                        .map_or(header.log_time, |t| t.min(header.log_time)),
+                );
+                ch.last_log_time_ns = Some(
+                    ch.last_log_time_ns
+                        .map_or(header.log_time, |t| t.max(header.log_time)),
+                );
                 if ch.topic == GAPS_TOPIC {
                     if let Ok(g) = serde_json::from_slice::<GapJson>(&data) {
                         let e = info.gaps.entry(g.stream).or_default();
@@ -159,8 +170,16 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
     }
     info.channels = channels.into_values().collect();
     info.messages = info.channels.iter().map(|c| c.messages).sum();
-    info.start_ns = info.channels.iter().filter_map(|c| c.first_log_time_ns).min();
-    info.end_ns = info.channels.iter().filter_map(|c| c.last_log_time_ns).max();
+    info.start_ns = info
+        .channels
+        .iter()
+        .filter_map(|c| c.first_log_time_ns)
+        .min();
+    info.end_ns = info
+        .channels
+        .iter()
+        .filter_map(|c| c.last_log_time_ns)
+        .max();
     info.duration_s = match (info.start_ns, info.end_ns) {
         (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
         _ => 0.0,
@@ -182,15 +201,27 @@ impl FileInfo {
             "{} messages over {:.3} s{}",
             self.messages,
             self.duration_s,
-            if self.complete { "" } else { " (incomplete file)" }
+            if self.complete {
+                ""
+            } else {
+                " (incomplete file)"
+            }
         );
-        let _ = writeln!(s, "{:<12} {:>10} {:>10}  {:<20} encoding", "topic", "messages", "span s", "schema");
+        let _ = writeln!(
+            s,
+            "{:<12} {:>10} {:>10}  {:<20} encoding",
+            "topic", "messages", "span s", "schema"
+        );
         for c in &self.channels {
             let span = match (c.first_log_time_ns, c.last_log_time_ns) {
                 (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
                 _ => 0.0,
             };
-            let _ = writeln!(s, "{:<12} {:>10} {:>10.3}  {:<20} {}", c.topic, c.messages, span, c.schema, c.encoding);
+            let _ = writeln!(
+                s,
+                "{:<12} {:>10} {:>10.3}  {:<20} {}",
+                c.topic, c.messages, span, c.schema, c.encoding
+            );
         }
         if self.gaps.is_empty() {
             let _ = writeln!(s, "gaps: none");
@@ -200,7 +231,14 @@ impl FileInfo {
             }
         }
         for (name, m) in &self.metadata {
-            let _ = writeln!(s, "metadata {name}: {}", m.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" "));
+            let _ = writeln!(
+                s,
+                "metadata {name}: {}",
+                m.iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
         }
         s
     }

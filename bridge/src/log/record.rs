@@ -25,8 +25,8 @@ use mcap::{Compression, WriteOptions, Writer};
 use serde::Serialize;
 
 use super::schema::{
-    command_schema, gap_schema, status_schema, telemetry_schema, CommandJson, GapJson,
-    StatusJson, TelemetryJson, COMMANDS_TOPIC, GAPS_TOPIC, STATUS_TOPIC, TELEMETRY_TOPIC,
+    command_schema, gap_schema, status_schema, telemetry_schema, CommandJson, GapJson, StatusJson,
+    TelemetryJson, COMMANDS_TOPIC, GAPS_TOPIC, STATUS_TOPIC, TELEMETRY_TOPIC,
 };
 use super::LogError;
 
@@ -173,7 +173,14 @@ struct Out {
 }
 
 impl Out {
-    fn write<T: Serialize>(&mut self, channel: u16, seq: u64, log_time: u64, publish_time: u64, v: &T) -> Result<(), LogError> {
+    fn write<T: Serialize>(
+        &mut self,
+        channel: u16,
+        seq: u64,
+        log_time: u64,
+        publish_time: u64,
+        v: &T,
+    ) -> Result<(), LogError> {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, v).map_err(|e| LogError::Format(e.to_string()))?;
         self.writer.write_to_known_channel(
@@ -190,7 +197,13 @@ impl Out {
     }
 
     fn gap(&mut self, stream: &str, last: u64, next: u64, log_time: u64) -> Result<(), LogError> {
-        tracing::warn!(stream, last, next, missing = next - last - 1, "samples lost (logger behind)");
+        tracing::warn!(
+            stream,
+            last,
+            next,
+            missing = next - last - 1,
+            "samples lost (logger behind)"
+        );
         self.gap_seq += 1;
         let g = GapJson {
             stream: stream.into(),
@@ -203,10 +216,18 @@ impl Out {
     }
 }
 
-fn add(w: &mut Writer<BufWriter<File>>, topic: &str, (name, schema): (&str, serde_json::Value), names: &Names) -> Result<u16, LogError> {
+fn add(
+    w: &mut Writer<BufWriter<File>>,
+    topic: &str,
+    (name, schema): (&str, serde_json::Value),
+    names: &Names,
+) -> Result<u16, LogError> {
     let sid = w.add_schema(name, "jsonschema", schema.to_string().as_bytes())?;
     let mut meta = BTreeMap::new();
-    meta.insert("iceoryx2_service".to_string(), names.name(topic.trim_start_matches('/')));
+    meta.insert(
+        "iceoryx2_service".to_string(),
+        names.name(topic.trim_start_matches('/')),
+    );
     Ok(w.add_channel(sid, topic, "json", &meta)?)
 }
 
@@ -224,25 +245,35 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
     let names = Names::new(&opts.prefix, &opts.id);
     let node = batwing_local::node(&format!("batwing-log-{}", std::process::id()))?;
     let buffer = opts.buffer.clamp(1, TELEMETRY_BUFFER);
-    let tsub = batwing_local::open_stream::<LocalTelemetry>(&node, &names, leaf::TELEMETRY, TELEMETRY_BUFFER)?
-        .subscriber_builder()
-        .buffer_size(buffer)
-        .create()
-        .map_err(|e| LogError::Local(batwing_local::LocalError::Iox {
+    let tsub = batwing_local::open_stream::<LocalTelemetry>(
+        &node,
+        &names,
+        leaf::TELEMETRY,
+        TELEMETRY_BUFFER,
+    )?
+    .subscriber_builder()
+    .buffer_size(buffer)
+    .create()
+    .map_err(|e| {
+        LogError::Local(batwing_local::LocalError::Iox {
             what: "subscribing to telemetry".into(),
             error: format!("{e:?}"),
-        }))?;
+        })
+    })?;
     let csub = subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, EVENT_BUFFER)?;
     let ssub = subscriber::<LocalStatus>(&node, &names, leaf::STATUS, EVENT_BUFFER)?;
     let wake = open_wake(&node, &names)?
         .listener_builder()
         .create()
-        .map_err(|e| LogError::Local(batwing_local::LocalError::Iox {
-            what: "creating the wake listener".into(),
-            error: format!("{e:?}"),
-        }))?;
+        .map_err(|e| {
+            LogError::Local(batwing_local::LocalError::Iox {
+                what: "creating the wake listener".into(),
+                error: format!("{e:?}"),
+            })
+        })?;
 
-    let file = File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
+    let file =
+        File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
     let mut writer = WriteOptions::new()
         .compression(opts.compression)
         .compression_level(1)
@@ -261,13 +292,29 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
     meta.insert("rig_id".to_string(), opts.id.clone());
     meta.insert("iceoryx2_prefix".to_string(), opts.prefix.clone());
     meta.insert("started_ns".to_string(), started.to_string());
-    meta.insert("layout_version".to_string(), batwing_local::LAYOUT_VERSION.to_string());
+    meta.insert(
+        "layout_version".to_string(),
+        batwing_local::LAYOUT_VERSION.to_string(),
+    );
     meta.insert("telemetry_buffer".to_string(), buffer.to_string());
-    writer.write_metadata(&Metadata { name: "batwing".into(), metadata: meta })?;
+    writer.write_metadata(&Metadata {
+        name: "batwing".into(),
+        metadata: meta,
+    })?;
     // Header, schemas, channels and the metadata on disk before the first sample.
     writer.flush()?;
-    let mut out = Out { writer, ch, buf: Vec::with_capacity(1024), dirty: false, gap_seq: 0 };
-    let (mut ts, mut cs, mut ss) = (StreamStats::default(), StreamStats::default(), StreamStats::default());
+    let mut out = Out {
+        writer,
+        ch,
+        buf: Vec::with_capacity(1024),
+        dirty: false,
+        gap_seq: 0,
+    };
+    let (mut ts, mut cs, mut ss) = (
+        StreamStats::default(),
+        StreamStats::default(),
+        StreamStats::default(),
+    );
     let mut latencies: Vec<u64> = Vec::with_capacity(1 << 16);
     let t0 = Instant::now();
     let mut last_flush = Instant::now();
@@ -275,11 +322,18 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
     let iox = |what: &str| {
         let what = what.to_string();
-        move |e: iceoryx2::port::ReceiveError| LogError::Local(batwing_local::LocalError::Iox { what, error: format!("{e:?}") })
+        move |e: iceoryx2::port::ReceiveError| {
+            LogError::Local(batwing_local::LocalError::Iox {
+                what,
+                error: format!("{e:?}"),
+            })
+        }
     };
     let mut finishing = false;
     loop {
-        if !finishing && (stop.load(Ordering::Relaxed) || opts.duration.is_some_and(|d| t0.elapsed() >= d)) {
+        if !finishing
+            && (stop.load(Ordering::Relaxed) || opts.duration.is_some_and(|d| t0.elapsed() >= d))
+        {
             // One last drain of what is already in the buffers, then stop.
             finishing = true;
         } else if !finishing {
@@ -296,7 +350,13 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
                 Ok(Some((last, next))) => out.gap("telemetry", last, next, log_time)?,
                 Ok(None) => {}
             }
-            out.write(out.ch.telemetry, h.seq, log_time, h.publish_time_ns, &TelemetryJson::from(&v))?;
+            out.write(
+                out.ch.telemetry,
+                h.seq,
+                log_time,
+                h.publish_time_ns,
+                &TelemetryJson::from(&v),
+            )?;
             if let Some(d) = opts.sample_delay {
                 std::thread::sleep(d);
             }
@@ -316,7 +376,13 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
                 Ok(Some((last, next))) => out.gap("commands", last, next, log_time)?,
                 Ok(None) => {}
             }
-            out.write(out.ch.commands, v.header.seq, log_time, v.header.publish_time_ns, &CommandJson::from(&v))?;
+            out.write(
+                out.ch.commands,
+                v.header.seq,
+                log_time,
+                v.header.publish_time_ns,
+                &CommandJson::from(&v),
+            )?;
         }
         while let Some(s) = ssub.receive().map_err(iox("receiving status"))? {
             let log_time = now_ns();
@@ -327,7 +393,13 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
                 Ok(Some((last, next))) => out.gap("status", last, next, log_time)?,
                 Ok(None) => {}
             }
-            out.write(out.ch.status, v.header.seq, log_time, v.header.publish_time_ns, &StatusJson::from(&v))?;
+            out.write(
+                out.ch.status,
+                v.header.seq,
+                log_time,
+                v.header.publish_time_ns,
+                &StatusJson::from(&v),
+            )?;
         }
         if out.dirty && last_flush.elapsed() >= opts.flush_every {
             out.writer.flush()?;
@@ -363,13 +435,22 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
         meta.insert(format!("{name}.received"), s.received.to_string());
         meta.insert(format!("{name}.gaps"), s.gaps.to_string());
         meta.insert(format!("{name}.missing"), s.missing.to_string());
-        meta.insert(format!("{name}.first_seq"), s.first_seq.map_or(String::new(), |v| v.to_string()));
-        meta.insert(format!("{name}.last_seq"), s.last_seq.map_or(String::new(), |v| v.to_string()));
+        meta.insert(
+            format!("{name}.first_seq"),
+            s.first_seq.map_or(String::new(), |v| v.to_string()),
+        );
+        meta.insert(
+            format!("{name}.last_seq"),
+            s.last_seq.map_or(String::new(), |v| v.to_string()),
+        );
     }
     meta.insert("stopped_ns".to_string(), now_ns().to_string());
     meta.insert("latency_p50_ns".to_string(), latency.p50_ns.to_string());
     meta.insert("latency_p99_ns".to_string(), latency.p99_ns.to_string());
-    out.writer.write_metadata(&Metadata { name: "batwing.summary".into(), metadata: meta })?;
+    out.writer.write_metadata(&Metadata {
+        name: "batwing.summary".into(),
+        metadata: meta,
+    })?;
     out.writer.finish()?;
     std::io::Write::flush(&mut out.writer.into_inner())
         .map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;

@@ -91,7 +91,14 @@ impl From<&LocalTelemetry> for TelemetryJson {
             motor_current: t.motor_current,
             bus_voltage: t.bus_voltage,
             servo_angle: t.servo_angle,
-            balance: Balance { fx: b[0], fy: b[1], fz: b[2], mx: b[3], my: b[4], mz: b[5] },
+            balance: Balance {
+                fx: b[0],
+                fy: b[1],
+                fz: b[2],
+                mx: b[3],
+                my: b[4],
+                mz: b[5],
+            },
             flags: t.flags,
             armed: t.flags & flags::ARMED != 0,
             running: t.flags & flags::RUNNING != 0,
@@ -142,7 +149,12 @@ impl From<&LocalCommand> for CommandJson {
         Self {
             local_seq: c.header.seq,
             kind: kind_name(c.kind).into(),
-            source: if c.source == source::LOCAL { "local" } else { "bridge" }.into(),
+            source: if c.source == source::LOCAL {
+                "local"
+            } else {
+                "bridge"
+            }
+            .into(),
             outcome: match c.outcome {
                 outcome::SENT => "sent",
                 outcome::REFUSED => "refused",
@@ -209,9 +221,17 @@ impl From<&LocalStatus> for StatusJson {
             sequence_gaps: s.sequence_gaps,
             watchdog_trips: s.watchdog_trips,
             last_contact_ns: s.last_contact_ns,
-            rejection_kind: if has { kind_name(s.rejection_kind).into() } else { String::new() },
+            rejection_kind: if has {
+                kind_name(s.rejection_kind).into()
+            } else {
+                String::new()
+            },
             rejection_seq: s.rejection_seq,
-            rejection_reason: if has { s.rejection_reason.text() } else { String::new() },
+            rejection_reason: if has {
+                s.rejection_reason.text()
+            } else {
+                String::new()
+            },
         }
     }
 }
@@ -303,10 +323,22 @@ pub fn command_schema() -> (&'static str, Value) {
             "batwing.Command",
             vec![
                 ("local_seq", int("Local stream sequence number")),
-                ("kind", json!({"type": "string", "enum": ["motor", "servo", "arm", "estop", "heartbeat"]})),
-                ("source", json!({"type": "string", "enum": ["bridge", "local"]})),
-                ("outcome", json!({"type": "string", "enum": ["sent", "refused", "failed"]})),
-                ("reason", text("Why the bridge refused it (empty when sent)")),
+                (
+                    "kind",
+                    json!({"type": "string", "enum": ["motor", "servo", "arm", "estop", "heartbeat"]}),
+                ),
+                (
+                    "source",
+                    json!({"type": "string", "enum": ["bridge", "local"]}),
+                ),
+                (
+                    "outcome",
+                    json!({"type": "string", "enum": ["sent", "refused", "failed"]}),
+                ),
+                (
+                    "reason",
+                    text("Why the bridge refused it (empty when sent)"),
+                ),
                 ("wire_seq", int("Sequence number on the Zenoh key")),
                 ("request_seq", int("Local requester's sequence number")),
                 ("target_hz", num("Motor target frequency, Hz")),
@@ -332,7 +364,10 @@ pub fn status_schema() -> (&'static str, Value) {
                 ("local_seq", int("Local stream sequence number")),
                 ("seq", int("Rig status sequence number")),
                 ("rig_time_ns", int("Rig time, ns")),
-                ("state", json!({"type": "string", "enum": ["Disarmed", "Armed", "Running", "EStopped"]})),
+                (
+                    "state",
+                    json!({"type": "string", "enum": ["Disarmed", "Armed", "Running", "EStopped"]}),
+                ),
                 ("accepted", int("Commands accepted")),
                 ("rejected", int("Commands refused")),
                 ("dropped", int("Payloads dropped by the rig")),
@@ -354,7 +389,10 @@ pub fn gap_schema() -> (&'static str, Value) {
         object(
             "batwing.Gap",
             vec![
-                ("stream", json!({"type": "string", "enum": ["telemetry", "commands", "status"]})),
+                (
+                    "stream",
+                    json!({"type": "string", "enum": ["telemetry", "commands", "status"]}),
+                ),
                 ("last_seq", int("Last local sequence number before the gap")),
                 ("next_seq", int("First local sequence number after it")),
                 ("missing", int("Samples lost")),

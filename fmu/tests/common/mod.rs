@@ -9,7 +9,10 @@ use std::sync::OnceLock;
 /// target/<profile>: the test executable lives in target/<profile>/deps/.
 pub fn profile_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("current exe");
-    exe.parent().and_then(Path::parent).expect("target/<profile>").to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>")
+        .to_path_buf()
 }
 
 /// The built shared library, built with cargo into the same target dir if missing.
@@ -27,7 +30,8 @@ pub fn library() -> PathBuf {
     if newest(&dir).is_none() {
         let target = dir.parent().expect("target dir");
         let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-        cmd.args(["build", "-p", "batwing-fmu", "--lib"]).env("CARGO_TARGET_DIR", target);
+        cmd.args(["build", "-p", "batwing-fmu", "--lib"])
+            .env("CARGO_TARGET_DIR", target);
         if dir.file_name().is_some_and(|n| n == "release") {
             cmd.arg("--release");
         }
@@ -53,7 +57,9 @@ pub fn fmu() -> PathBuf {
 
 /// Value reference by name, from the variable table.
 pub fn vr(name: &str) -> u32 {
-    batwing_fmu::variables::by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+    batwing_fmu::variables::by_name(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
 }
 
 /// The Python with FMPy: $BATWING_PYTHON, else the workspace's .venv.
