@@ -55,10 +55,20 @@ impl Drop for Proc {
     }
 }
 
+/// A virtual rig whose watchdog is 500 ms: these tests are about telemetry, commands and
+/// logging, not the watchdog, and a 2-core machine running rig, bridge, logger and the test
+/// harness can delay a 25 ms heartbeat past the default 100 ms (seen: "the rig's watchdog
+/// tripped"). The watchdog itself is tested with its default in `rig_process.rs`.
 fn spawn_rig(port: u16, id: &str) -> Proc {
+    spawn_rig_with_watchdog(port, id, &["--watchdog-ms", "500"])
+}
+
+/// A virtual rig with extra watchdog arguments (none: the default 100 ms).
+fn spawn_rig_with_watchdog(port: u16, id: &str, watchdog: &[&str]) -> Proc {
     Proc(Some(
         Command::new(BRIDGE)
             .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
+            .args(watchdog)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -84,7 +94,7 @@ fn bridge_cmd(port: u16, id: &str, prefix: &str, secs: u32) -> Command {
         prefix,
     ])
     .stdout(Stdio::piped())
-    .stderr(Stdio::null());
+    .stderr(Stdio::piped());
     c
 }
 

@@ -41,10 +41,20 @@ impl Drop for Proc {
     }
 }
 
+/// A virtual rig whose watchdog is 500 ms: these tests are about telemetry, commands and
+/// logging, not the watchdog, and a 2-core machine running rig, bridge, logger and the test
+/// harness can delay a 25 ms heartbeat past the default 100 ms (seen: "the rig's watchdog
+/// tripped"). The watchdog itself is tested with its default in `rig_process.rs`.
 fn spawn_rig(port: u16, id: &str) -> Proc {
+    spawn_rig_with_watchdog(port, id, &["--watchdog-ms", "500"])
+}
+
+/// A virtual rig with extra watchdog arguments (none: the default 100 ms).
+fn spawn_rig_with_watchdog(port: u16, id: &str, watchdog: &[&str]) -> Proc {
     Proc(
         Command::new(EXE)
             .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
+            .args(watchdog)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -172,7 +182,7 @@ fn ten_seconds_at_1khz_without_a_gap() {
 fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     let _serial = serial();
     let p = port(2);
-    let _rig = spawn_rig(p, "orphan");
+    let _rig = spawn_rig_with_watchdog(p, "orphan", &[]);
     let observer = client(p, "orphan");
     let telemetry = observer.take_telemetry().unwrap();
     let mut bridge = Proc(
