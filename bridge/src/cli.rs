@@ -240,13 +240,18 @@ impl RunArgs {
         let result = run_bridge(client.clone(), &steps, &opts, stop);
         client.close();
         let summary = result?;
-        if self.json {
-            println!("{}", serde_json::to_string(&summary)?);
-        } else {
-            eprintln!("{}", serde_json::to_string_pretty(&summary)?);
-        }
-        Ok(())
+        print_summary(self.json, &summary)
     }
+}
+
+/// Prints a run summary: one JSON line on stdout with `json`, else pretty JSON on stderr.
+pub(crate) fn print_summary<T: serde::Serialize>(json: bool, summary: &T) -> anyhow::Result<()> {
+    if json {
+        println!("{}", serde_json::to_string(summary)?);
+    } else {
+        eprintln!("{}", serde_json::to_string_pretty(summary)?);
+    }
+    Ok(())
 }
 
 /// `batwing bridge estop`.

@@ -140,12 +140,7 @@ impl RecordArgs {
         opts.buffer = self.buffer;
         opts.sample_delay = self.sample_delay_us.map(Duration::from_micros);
         let summary = record::record(&opts, stop_on_signals())?;
-        if self.json {
-            println!("{}", serde_json::to_string(&summary)?);
-        } else {
-            eprintln!("{}", serde_json::to_string_pretty(&summary)?);
-        }
-        Ok(())
+        crate::cli::print_summary(self.json, &summary)
     }
 }
 
