@@ -74,33 +74,38 @@ impl ElementConstants {
     /// Force on an element whose quarter-chord point moves at `velocity` (G, m/s)
     /// through still air, with orientation `frame` (MODEL.md §4 steps 1–4).
     ///
-    /// Written in the element's (ĉ, n̂) basis: with a = w⊥·n̂ and b = −w⊥·ĉ,
-    /// U² sin 2α = 2ab and U² cos 2α = b² − a², so the force needs no trigonometry.
+    /// Written in the element's (ĉ, n̂) basis (see [`ElementConstants::components`]).
     #[inline]
     pub fn force(&self, velocity: &Vector3<f64>, frame: &ElementFrame) -> ElementForce {
         // w = −v; components of w⊥ along n̂ and −ĉ (the spanwise part drops out).
         let a = -velocity.dot(&frame.normal);
         let b = velocity.dot(&frame.chord);
-        let u2 = a * a + b * b;
-        if u2 <= f64::MIN_POSITIVE {
-            return ElementForce {
-                force: Vector3::zeros(),
-                normal_wind: 0.0,
-                chord_wind: 0.0,
-            };
-        }
-        let u = u2.sqrt();
-        // Lift along ŝ × ŵ = (a ĉ + b n̂)/U, drag along ŵ = (−b ĉ + a n̂)/U.
-        let lift_u2 = self.lift * 2.0 * a * b; // U² C_l
-        let drag_u2 = self.drag_0 * u2 - self.drag_2 * (b * b - a * a); // U² C_d
-        let scale = self.half_rho_area / u;
-        let along_chord = scale * (lift_u2 * a - drag_u2 * b);
-        let along_normal = scale * (lift_u2 * b + drag_u2 * a);
+        let (along_chord, along_normal) = self.components(a, b);
         ElementForce {
             force: frame.chord * along_chord + frame.normal * along_normal,
             normal_wind: a,
             chord_wind: b,
         }
+    }
+
+    /// The force of one element in its own (ĉ, n̂) basis, N, from the chordwise relative
+    /// wind components a = w⊥·n̂ and b = −w⊥·ĉ (m/s): returns (F·ĉ, F·n̂); zero in still air.
+    ///
+    /// With U² sin 2α = 2ab and U² cos 2α = b² − a², lift along ŝ × ŵ = (a ĉ + b n̂)/U and
+    /// drag along ŵ = (−b ĉ + a n̂)/U, the force needs no trigonometry.
+    #[inline(always)]
+    pub fn components(&self, a: f64, b: f64) -> (f64, f64) {
+        let u2 = a * a + b * b;
+        if u2 <= f64::MIN_POSITIVE {
+            return (0.0, 0.0);
+        }
+        let lift_u2 = self.lift * 2.0 * a * b; // U² C_l
+        let drag_u2 = self.drag_0 * u2 - self.drag_2 * (b * b - a * a); // U² C_d
+        let scale = self.half_rho_area / u2.sqrt();
+        (
+            scale * (lift_u2 * a - drag_u2 * b),
+            scale * (lift_u2 * b + drag_u2 * a),
+        )
     }
 }
 

@@ -6,11 +6,11 @@
 //! [X_b, Z_b, θ_b, φ_r] and reports τ_θ = 0.
 //! Everything is computed for the left wing and doubled: the right wing is its mirror image.
 
-use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
+use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use crate::aero::{ElementConstants, ElementFrame};
-use crate::kinematics::WingPose;
+use crate::aero::ElementConstants;
+use crate::kinematics::{span_direction, WingGeometry, WingPose};
 use crate::params::{Params, MAX_SEGMENTS};
 
 /// Body state x = [X_b, Z_b, θ_b, Ẋ_b, Ż_b, θ̇_b] in G: m, m, rad, m/s, m/s, rad/s.
@@ -141,19 +141,26 @@ pub struct WingBody {
     params: Params,
     element: ElementConstants,
     stations: [f64; MAX_SEGMENTS],
-    wrist: f64,
     armwing: usize,
     /// Moments Σm, Σm r, Σm r² of the armwing point masses of both wings (kg, kg m, kg m²).
     mass_moments: (f64, f64, f64),
 }
 
-/// The rotated directions of one wing part (armwing or handwing) in G.
-struct WingPart {
-    span: Vector3<f64>,
-    dspan: Vector3<f64>,
-    span_rate: Vector3<f64>,
-    dspan_rate: Vector3<f64>,
-    normal0: Vector3<f64>,
+/// B-frame image of a pitch rotation: R(θ)ᵀ R'(θ) p = (−p_z, 0, p_x), the velocity per unit
+/// θ̇_b of the point p.
+#[inline]
+fn pitch_velocity(p: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(-p.z, 0.0, p.x)
+}
+
+/// Sums of one part's element forces, written F_i = ĉ0 G_c,i + n̂0 G_n,i in B
+/// (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n.
+#[derive(Default)]
+struct PartSums {
+    chord: f64,
+    normal: f64,
+    chord_moment: f64,
+    normal_moment: f64,
 }
 
 /// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
@@ -166,13 +173,6 @@ fn rotate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
 #[inline]
 fn rotate_rate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(-s * v.x - c * v.z, 0.0, c * v.x - s * v.z)
-}
-
-/// Span direction (0, cos a, −sin a) in B and its derivative (0, −sin a, −cos a).
-#[inline]
-fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
-    let (s, c) = angle.sin_cos();
-    (Vector3::new(0.0, c, -s), Vector3::new(0.0, -s, -c))
 }
 
 impl WingBody {
@@ -192,7 +192,6 @@ impl WingBody {
         Self {
             element: ElementConstants::new(&params),
             stations,
-            wrist: 0.5 * params.semispan(),
             armwing: params.armwing_segments(),
             mass_moments,
             params,
@@ -207,100 +206,99 @@ impl WingBody {
     /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
     /// if `segments` is given, the load on each blade element of the left wing.
     ///
-    /// Every Jacobian column is linear in the spanwise station r along a wing part
-    /// (armwing or handwing), so the rotated directions are formed once per part and the
-    /// armwing point masses enter through their moments Σm, Σm r, Σm r²: no per-point
-    /// matrix products and no trigonometry per segment (the segment pitch angles follow
-    /// from the angle-addition recurrence).
+    /// The aerodynamics are evaluated in the body frame B, where the wing geometry depends
+    /// on the pose only and the body enters through its velocity in B. Along a wing part
+    /// (armwing or handwing) the element velocity and every Jacobian column are linear in
+    /// the spanwise coordinate, so each element reduces to a few scalars and the generalised
+    /// forces follow from four sums per part: no per-element vectors, and no trigonometry
+    /// per element (the segment pitch angles follow from the angle-addition recurrence).
+    /// The armwing point masses enter through their moments Σm, Σm r, Σm r².
     pub fn terms(
         &self,
         body: &BodyState,
         pose: &WingPose,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> Terms {
+        self.terms_at(body, &WingGeometry::new(&self.params, pose), segments)
+    }
+
+    /// [`WingBody::terms`] from a precomputed wing geometry (the same terms, without
+    /// recomputing what depends on the pose only).
+    pub fn terms_at(
+        &self,
+        body: &BodyState,
+        geometry: &WingGeometry,
         mut segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
         let p = &self.params;
         let n = p.segments;
+        let pose = &geometry.pose;
+        let (arm, hand) = (&geometry.arm, &geometry.hand);
         let (sb, cb) = body.pitch.sin_cos();
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
         let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
-        let shoulder = Vector3::new(p.shoulder_x, 0.0, p.shoulder_z);
-        // Directions in G: R x̂, the shoulder and its R' image, and per wing part the span
-        // ŝ, its φ-derivative ŝ', the zero-pitch normal n̂0 = x̂ × ŝ, and their R' images.
-        let chord0 = Vector3::new(cb, 0.0, sb);
-        let shoulder_g = rotate(sb, cb, &shoulder);
-        let shoulder_rate = rotate_rate(sb, cb, &shoulder);
-        let part = |angle: f64| {
-            let (span, dspan) = span_direction(angle);
-            let normal0 = Vector3::new(0.0, -span.z, span.y);
-            WingPart {
-                span: rotate(sb, cb, &span),
-                dspan: rotate(sb, cb, &dspan),
-                span_rate: rotate_rate(sb, cb, &span),
-                dspan_rate: rotate_rate(sb, cb, &dspan),
-                normal0: rotate(sb, cb, &normal0),
-            }
-        };
-        let arm = part(pose.flap);
-        let hand = part(pose.flap + pose.fold);
+        // Body velocity in B: Rᵀ (Ẋ, 0, Ż).
+        let u = Vector3::new(
+            cb * body.vx + sb * body.vz,
+            0.0,
+            cb * body.vz - sb * body.vx,
+        );
+        // Segment pitch θ_i = θ_r + i δ, its sine and cosine by the angle-addition
+        // recurrence, carried from the armwing into the handwing.
+        let (sin_step, cos_step) = geometry.pitch_step;
+        let (mut sin_t, mut cos_t) = geometry.root_pitch;
 
         let mut aero = Vector4::zeros();
         let mut fold_moment = 0.0;
-        // Segment pitch θ_i = θ_r + i δ: sines and cosines by the angle-addition recurrence.
-        let step = if n > 1 {
-            pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
-        } else {
-            0.0
-        };
-        let (sin_step, cos_step) = step.sin_cos();
-        let (mut sin_t, mut cos_t) = pose.pitch.sin_cos();
-        for i in 0..n {
-            let r = self.stations[i];
-            let is_hand = i >= self.armwing;
-            // Position (relative to the body CoM) and Jacobian columns θ_b, φ, σ in G.
-            let (wing, position, col_pitch, col_flap, col_fold) = if is_hand {
-                let out = r - self.wrist;
-                (
-                    &hand,
-                    shoulder_g + arm.span * self.wrist + hand.span * out,
-                    shoulder_rate + arm.span_rate * self.wrist + hand.span_rate * out,
-                    arm.dspan * self.wrist + hand.dspan * out,
-                    hand.dspan * out,
-                )
-            } else {
-                (
-                    &arm,
-                    shoulder_g + arm.span * r,
-                    shoulder_rate + arm.span_rate * r,
-                    arm.dspan * r,
-                    Vector3::zeros(),
-                )
-            };
-            let velocity =
-                body_velocity + col_pitch * w + col_flap * flap_rate + col_fold * pose.fold_rate;
-            let frame = ElementFrame {
-                span: wing.span,
-                chord: chord0 * cos_t + wing.normal0 * sin_t,
-                normal: wing.normal0 * cos_t - chord0 * sin_t,
-            };
-            let load = self.element.force(&velocity, &frame);
-            let f = load.force;
-            // Both wings: twice the left wing's X, Z, θ and φ parts.
-            aero[0] += 2.0 * f.x;
-            aero[1] += 2.0 * f.z;
-            aero[2] += 2.0 * f.dot(&col_pitch);
-            aero[3] += 2.0 * f.dot(&col_flap);
-            fold_moment += 2.0 * f.dot(&col_fold);
-            if let Some(out) = segments.as_deref_mut() {
-                out[i] = SegmentLoad {
-                    force: f,
-                    alpha: load.alpha(),
-                    position,
-                };
+        for (part, range) in [(arm, 0..self.armwing), (hand, self.armwing..n)] {
+            let fold_rate = if part.folds { pose.fold_rate } else { 0.0 };
+            // Element velocity in B, V0 + ρ V1, and its components along ĉ0 = x̂ and n̂0.
+            let v0 = u + pitch_velocity(&part.origin) * w + part.flap_origin * flap_rate;
+            let v1 = pitch_velocity(&part.span) * w + part.dspan * (flap_rate + fold_rate);
+            let (vc0, vc1) = (v0.x, v1.x);
+            let (vn0, vn1) = (v0.dot(&part.normal0), v1.dot(&part.normal0));
+            let mut sums = PartSums::default();
+            let first = range.start;
+            for (k, &r) in self.stations[range].iter().enumerate() {
+                let rho = r - part.root;
+                let (s, c) = (sin_t, cos_t);
+                sin_t = s * cos_step + c * sin_step;
+                cos_t = c * cos_step - s * sin_step;
+                let (vc, vn) = (vc0 + rho * vc1, vn0 + rho * vn1);
+                // ĉ = c ĉ0 + s n̂0, n̂ = c n̂0 − s ĉ0; a = w⊥·n̂ = −v·n̂, b = −w⊥·ĉ = v·ĉ.
+                let a = s * vc - c * vn;
+                let b = c * vc + s * vn;
+                let (fc, fn_) = self.element.components(a, b);
+                let (gc, gn) = (c * fc - s * fn_, s * fc + c * fn_);
+                sums.chord += gc;
+                sums.normal += gn;
+                sums.chord_moment += rho * gc;
+                sums.normal_moment += rho * gn;
+                if let Some(out) = segments.as_deref_mut() {
+                    let force_b = Vector3::new(gc, 0.0, 0.0) + part.normal0 * gn;
+                    out[first + k] = SegmentLoad {
+                        force: rotate(sb, cb, &force_b),
+                        alpha: a.atan2(b),
+                        position: rotate(sb, cb, &(part.origin + part.span * rho)),
+                    };
+                }
             }
-            let s_next = sin_t * cos_step + cos_t * sin_step;
-            cos_t = cos_t * cos_step - sin_t * sin_step;
-            sin_t = s_next;
+            // Σ F and Σ ρ F of the part in B, and the generalised forces they give (both
+            // wings: twice the left wing's X, Z, θ, φ and σ parts).
+            let force = Vector3::new(sums.chord, 0.0, 0.0) + part.normal0 * sums.normal;
+            let moment =
+                Vector3::new(sums.chord_moment, 0.0, 0.0) + part.normal0 * sums.normal_moment;
+            let force_g = rotate(sb, cb, &force);
+            aero[0] += 2.0 * force_g.x;
+            aero[1] += 2.0 * force_g.z;
+            aero[2] += 2.0
+                * (force.dot(&pitch_velocity(&part.origin))
+                    + moment.dot(&pitch_velocity(&part.span)));
+            aero[3] += 2.0 * (force.dot(&part.flap_origin) + moment.dot(&part.dspan));
+            if part.folds {
+                fold_moment += 2.0 * moment.dot(&part.dspan);
+            }
         }
         if p.body_drag_area > 0.0 {
             let k = 0.5 * p.air_density * p.body_drag_area * body_velocity.norm();
@@ -308,15 +306,22 @@ impl WingBody {
             aero[1] -= k * body.vz;
         }
 
-        // Armwing point masses (both wings), Jacobian J = [x̂, ẑ, A + rB, rC] with
+        // Armwing point masses (both wings), Jacobian J = [x̂, ẑ, A + rB, rC] in G with
         // A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a; acceleration bias plus gravity J̇q̇ + gẑ = E + rF
         // from R'' = −R (xz rows) and ŝ'' = −ŝ.
+        let shoulder_g = rotate(sb, cb, &arm.origin);
+        let span_g = rotate(sb, cb, &arm.span);
+        let dspan_rate = rotate_rate(sb, cb, &arm.dspan);
+        let (a, b, c) = (
+            rotate_rate(sb, cb, &arm.origin),
+            rotate_rate(sb, cb, &arm.span),
+            rotate(sb, cb, &arm.dspan),
+        );
         let (m0, m1, m2) = self.mass_moments;
-        let (a, b, c) = (shoulder_rate, arm.span_rate, arm.dspan);
         let xz = |v: Vector3<f64>| Vector3::new(v.x, 0.0, v.z);
         let e = -xz(shoulder_g) * (w * w) + Vector3::new(0.0, 0.0, p.gravity);
-        let f = -xz(arm.span) * (w * w) + arm.dspan_rate * (2.0 * w * flap_rate)
-            - arm.span * (flap_rate * flap_rate);
+        let f = -xz(span_g) * (w * w) + dspan_rate * (2.0 * w * flap_rate)
+            - span_g * (flap_rate * flap_rate);
         let mut mass = Matrix4::zeros();
         let mb = p.body_mass();
         mass[(0, 0)] = mb + m0;
@@ -354,14 +359,19 @@ impl WingBody {
         Self::solve_free(&t, pose.flap_accel)
     }
 
+    /// [`WingBody::free_flight`] from a precomputed wing geometry.
+    pub fn free_flight_at(&self, body: &BodyState, geometry: &WingGeometry) -> FreeFlight {
+        let t = self.terms_at(body, geometry, None);
+        Self::solve_free(&t, geometry.pose.flap_accel)
+    }
+
     /// Free-flight solution from precomputed terms and the prescribed φ̈.
     pub fn solve_free(t: &Terms, flap_accel: f64) -> FreeFlight {
         let d = &t.mass;
-        let d_bb = d.fixed_view::<3, 3>(0, 0).into_owned();
         let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();
         let rhs: Vector3<f64> =
             t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
-        let body_accel = solve3(&d_bb, &rhs);
+        let body_accel = solve_body_block(d, &rhs);
         let flap_torque = d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
         let power = flap_torque * t.velocity[3];
         FreeFlight {
@@ -422,17 +432,28 @@ impl WingBody {
     }
 }
 
-/// Solves the symmetric positive-definite 3×3 system A x = b (Cholesky, LU as fallback).
-fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-    match a.cholesky() {
-        Some(ch) => ch.solve(b),
-        None => a.lu().solve(b).unwrap_or_else(|| Vector3::repeat(f64::NAN)),
-    }
+/// Solves D_bb a = `rhs` for the body accelerations, where D_bb is the body block of the
+/// mass matrix `d`. Its X and Z columns of the Jacobians are the orthogonal unit vectors
+/// x̂ and ẑ, so D_bb = [[M, 0, d_xθ], [0, M, d_zθ], [d_xθ, d_zθ, d_θθ]]: eliminating X and Z
+/// leaves one scalar equation for θ̈ (the Schur complement, positive since D is).
+#[inline]
+fn solve_body_block(d: &Matrix4<f64>, rhs: &Vector3<f64>) -> Vector3<f64> {
+    debug_assert!(d[(0, 1)] == 0.0 && d[(1, 0)] == 0.0);
+    let (inv_x, inv_z) = (1.0 / d[(0, 0)], 1.0 / d[(1, 1)]);
+    let (a, b) = (d[(0, 2)], d[(1, 2)]);
+    let schur = d[(2, 2)] - a * a * inv_x - b * b * inv_z;
+    let pitch = (rhs[2] - a * rhs[0] * inv_x - b * rhs[1] * inv_z) / schur;
+    Vector3::new(
+        (rhs[0] - a * pitch) * inv_x,
+        (rhs[1] - b * pitch) * inv_z,
+        pitch,
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::ElementFrame;
     use crate::kinematics::WingCommand;
 
     impl WingBody {
@@ -453,6 +474,7 @@ mod tests {
             let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
             let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
             let w = body.pitch_rate;
+            let wrist = 0.5 * p.semispan();
             let flap_rate = pose.flap_rate;
 
             let mut mass = Matrix4::zeros();
@@ -480,11 +502,11 @@ mod tests {
                 let hand = i >= self.armwing;
                 // Position in B and its partial derivatives with respect to φ and σ.
                 let (span, pos_b, dpos_dflap, dpos_dfold) = if hand {
-                    let out = r - self.wrist;
+                    let out = r - wrist;
                     (
                         span_hand,
-                        shoulder + span_arm * self.wrist + span_hand * out,
-                        dspan_arm * self.wrist + dspan_hand * out,
+                        shoulder + span_arm * wrist + span_hand * out,
+                        dspan_arm * wrist + dspan_hand * out,
                         dspan_hand * out,
                     )
                 } else {
@@ -576,6 +598,31 @@ mod tests {
     }
 
     #[test]
+    fn body_block_solve_equals_lu() {
+        let model = WingBody::new(Params::default());
+        let body = BodyState {
+            pitch: 0.7,
+            pitch_rate: -3.0,
+            vx: 5.0,
+            ..BodyState::default()
+        };
+        let cmd = WingCommand {
+            frequency_hz: 9.0,
+            pitch_phase: 0.3,
+            pitch_offset: 0.2,
+            twist_ratio: 1.5,
+            fold_amplitude: 0.8,
+        };
+        let pose = WingPose::at_phase(model.params(), &cmd, 1.1, 60.0);
+        let t = model.terms(&body, &pose, None);
+        let rhs = Vector3::new(0.3, -0.2, 1e-3);
+        let d_bb = t.mass.fixed_view::<3, 3>(0, 0).into_owned();
+        let lu = d_bb.lu().solve(&rhs).unwrap();
+        let fast = solve_body_block(&t.mass, &rhs);
+        assert!((fast - lu).amax() < 1e-12 * lu.amax(), "{fast} vs {lu}");
+    }
+
+    #[test]
     fn fast_terms_equal_the_per_point_sums() {
         let mut p = Params::default();
         p.shoulder_x = 0.012;
@@ -610,6 +657,7 @@ mod tests {
             for i in 0..10 {
                 assert!((sa[i].force - sb[i].force).amax() < 1e-14);
                 assert!((sa[i].position - sb[i].position).amax() < 1e-15);
+                assert!((sa[i].alpha - sb[i].alpha).abs() < 1e-13);
             }
         }
     }

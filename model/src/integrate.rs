@@ -6,15 +6,15 @@
 //! function of the frequency, which the trim's Newton solves and finite-difference
 //! Jacobians need (an adaptive step would switch step counts and make it non-smooth); and
 //! the FMU must land exactly on every communication point with sub-steps no larger than
-//! its step parameter. The error is O(h⁴): with the default 240 steps per wingbeat the
-//! trimmed f_min moves by ≈1e-9 relative when the step is halved (see the trim tests).
+//! its step parameter. The error is O(h⁴): with the default 120 steps per wingbeat the
+//! trimmed f_min moves by ≈2e-7 relative when the step is halved (see the trim tests).
 
 use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{BodyState, WingBody};
-use crate::kinematics::{WingCommand, WingPose};
+use crate::kinematics::{WingCommand, WingGeometry, WingPose};
 
 /// Integrated state of a free-flight simulation: the body, the wingbeat phase ψ and the
 /// running integrals of P⁺ = max(P_tot, 0) and of the fold-hinge power.
@@ -30,6 +30,9 @@ pub struct FlightState {
 
 /// Number of integrated scalars in a [`FlightState`].
 pub const STATE_LEN: usize = 8;
+
+/// Index of the wingbeat phase ψ in [`FlightState::to_array`].
+const PHASE_INDEX: usize = 6;
 
 impl FlightState {
     /// The state as an array [X, Z, θ, Ẋ, Ż, θ̇, ψ, ∫P⁺dt].
@@ -63,9 +66,24 @@ impl FlightState {
 impl WingBody {
     /// Time derivative of the flight state under command `cmd` (its frequency sets ψ̇).
     pub fn derivative(&self, cmd: &WingCommand, state: &FlightState) -> [f64; STATE_LEN] {
+        self.derivative_at(cmd, state, &self.geometry_at(cmd, state.phase))
+    }
+
+    /// The wing geometry at phase ψ = `phase` (rad) under command `cmd`.
+    pub fn geometry_at(&self, cmd: &WingCommand, phase: f64) -> WingGeometry {
+        let pose = WingPose::at_phase(self.params(), cmd, phase, TAU * cmd.frequency_hz);
+        WingGeometry::new(self.params(), &pose)
+    }
+
+    /// [`WingBody::derivative`] with the wing geometry at the state's phase precomputed.
+    fn derivative_at(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        geometry: &WingGeometry,
+    ) -> [f64; STATE_LEN] {
         let phase_rate = TAU * cmd.frequency_hz;
-        let pose = WingPose::at_phase(self.params(), cmd, state.phase, phase_rate);
-        let ff = self.free_flight(&state.body, &pose);
+        let ff = self.free_flight_at(&state.body, geometry);
         let b = &state.body;
         [
             b.vx,
@@ -81,6 +99,22 @@ impl WingBody {
 
     /// One classical RK4 step of length `h` (s).
     pub fn rk4_step(&self, cmd: &WingCommand, state: &FlightState, h: f64) -> FlightState {
+        self.rk4_step_from(cmd, state, h, &self.geometry_at(cmd, state.phase))
+            .0
+    }
+
+    /// One RK4 step from `state`, whose wing geometry is `start`; returns the new state and
+    /// its wing geometry. The phase rate ψ̇ = 2πf is constant over the step, so the two
+    /// middle stages share one phase and one geometry, and the phase is advanced exactly
+    /// as ψ + h ψ̇, which is bit for bit the phase of the last stage: its geometry is the
+    /// next step's first (no pose is computed twice along a run).
+    fn rk4_step_from(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        h: f64,
+        start: &WingGeometry,
+    ) -> (FlightState, WingGeometry) {
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
             let mut y = y0;
@@ -89,15 +123,22 @@ impl WingBody {
             }
             FlightState::from_array(y)
         };
-        let k1 = self.derivative(cmd, state);
-        let k2 = self.derivative(cmd, &add(&k1, 0.5 * h));
-        let k3 = self.derivative(cmd, &add(&k2, 0.5 * h));
-        let k4 = self.derivative(cmd, &add(&k3, h));
+        let k1 = self.derivative_at(cmd, state, start);
+        let s2 = add(&k1, 0.5 * h);
+        let middle = self.geometry_at(cmd, s2.phase);
+        let k2 = self.derivative_at(cmd, &s2, &middle);
+        let s3 = add(&k2, 0.5 * h);
+        debug_assert_eq!(s3.phase, s2.phase);
+        let k3 = self.derivative_at(cmd, &s3, &middle);
+        let s4 = add(&k3, h);
+        let end = self.geometry_at(cmd, s4.phase);
+        let k4 = self.derivative_at(cmd, &s4, &end);
         let mut y = y0;
         for i in 0..STATE_LEN {
             y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         }
-        FlightState::from_array(y)
+        y[PHASE_INDEX] = s4.phase;
+        (FlightState::from_array(y), end)
     }
 
     /// Integrates `steps` equal RK4 steps of length `h` (s).
@@ -109,8 +150,9 @@ impl WingBody {
         steps: usize,
     ) -> FlightState {
         let mut s = *state;
+        let mut geometry = self.geometry_at(cmd, s.phase);
         for _ in 0..steps {
-            s = self.rk4_step(cmd, &s, h);
+            (s, geometry) = self.rk4_step_from(cmd, &s, h, &geometry);
         }
         s
     }

@@ -1,6 +1,8 @@
 //! Prescribed wing kinematics (MODEL.md §3, the paper's (1)–(4)): root flapping,
-//! root pitching, linear twist and handwing fold as functions of the wingbeat phase ψ.
+//! root pitching, linear twist and handwing fold as functions of the wingbeat phase ψ, and
+//! the wing's geometry in the body frame at one pose.
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
@@ -134,6 +136,94 @@ impl WingPose {
     /// Pitch θ_i of segment `i` (0-based), rad.
     pub fn segment_pitch(&self, i: usize, segments: usize) -> f64 {
         self.pitch * self.twist_factor(i, segments)
+    }
+}
+
+/// One wing part (armwing or handwing) of the left wing in the body frame B. Along the
+/// part every point is linear in the spanwise coordinate ρ measured from the part's root:
+/// position p(ρ) = `origin` + ρ ŝ, ∂p/∂φ = `flap_origin` + ρ ŝ', and for the handwing
+/// ∂p/∂σ = ρ ŝ'.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingPart {
+    /// Root of the part relative to the body CoM in B, m (the shoulder or the wrist).
+    pub origin: Vector3<f64>,
+    /// ∂(origin)/∂φ in B, m/rad.
+    pub flap_origin: Vector3<f64>,
+    /// Span direction ŝ in B.
+    pub span: Vector3<f64>,
+    /// ŝ' = ∂ŝ/∂(part angle) in B, 1/rad.
+    pub dspan: Vector3<f64>,
+    /// Zero-pitch upper-surface normal n̂0 = x̂ × ŝ in B.
+    pub normal0: Vector3<f64>,
+    /// Spanwise station of the part's root, m (0 for the armwing, R/2 for the handwing).
+    pub root: f64,
+    /// Whether the part turns with the fold angle σ (the handwing).
+    pub folds: bool,
+}
+
+/// Span direction (0, cos a, −sin a) in B and its derivative (0, −sin a, −cos a).
+#[inline]
+pub fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let (s, c) = angle.sin_cos();
+    (Vector3::new(0.0, c, -s), Vector3::new(0.0, -s, -c))
+}
+
+/// The left wing's geometry in the body frame at one pose (MODEL.md §3): the two wing
+/// parts and the segment pitch angles. It depends on the pose only, not on the body
+/// state, so one evaluation serves every body state at the same phase (the two middle
+/// stages of an RK4 step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WingGeometry {
+    /// The pose it was built from.
+    pub pose: WingPose,
+    /// The armwing, from the shoulder to the wrist.
+    pub arm: WingPart,
+    /// The handwing, from the wrist to the tip.
+    pub hand: WingPart,
+    /// (sin, cos) of the root segment's pitch θ_r.
+    pub root_pitch: (f64, f64),
+    /// (sin, cos) of the pitch increment δ = θ_r (ξ − 1)/(N − 1) from one segment to the
+    /// next, so that θ_i = θ_r + i δ.
+    pub pitch_step: (f64, f64),
+}
+
+impl WingGeometry {
+    /// The geometry of the wing described by `params` at `pose`.
+    pub fn new(params: &Params, pose: &WingPose) -> Self {
+        let n = params.segments;
+        let wrist = 0.5 * params.semispan();
+        let shoulder = Vector3::new(params.shoulder_x, 0.0, params.shoulder_z);
+        let (span_arm, dspan_arm) = span_direction(pose.flap);
+        let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
+        let normal0 = |s: &Vector3<f64>| Vector3::new(0.0, -s.z, s.y);
+        let step = if n > 1 {
+            pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
+        } else {
+            0.0
+        };
+        Self {
+            pose: *pose,
+            arm: WingPart {
+                origin: shoulder,
+                flap_origin: Vector3::zeros(),
+                span: span_arm,
+                dspan: dspan_arm,
+                normal0: normal0(&span_arm),
+                root: 0.0,
+                folds: false,
+            },
+            hand: WingPart {
+                origin: shoulder + span_arm * wrist,
+                flap_origin: dspan_arm * wrist,
+                span: span_hand,
+                dspan: dspan_hand,
+                normal0: normal0(&span_hand),
+                root: wrist,
+                folds: true,
+            },
+            root_pitch: pose.pitch.sin_cos(),
+            pitch_step: step.sin_cos(),
+        }
     }
 }
 
