@@ -1,11 +1,11 @@
-//! Evaluates the right-hand side N times (for instruction counts under callgrind):
-//! `valgrind --tool=callgrind target/release/examples/rhs_count 100000`.
+//! Evaluates the right-hand side N times, or with `rk4` takes N RK4 steps (for instruction
+//! counts under callgrind, which are repeatable whatever else the machine is doing):
+//! `valgrind --tool=callgrind target/release/examples/rhs_count 100000 [rk4]`.
 use batwing_model::{FlightState, Params, WingBody, WingCommand};
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(100_000);
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let rk4 = args.next().as_deref() == Some("rk4");
     let model = WingBody::new(Params::default());
     let cmd = WingCommand {
         frequency_hz: 9.0,
@@ -16,6 +16,11 @@ fn main() {
     };
     let mut s = FlightState::default();
     s.body.vx = 5.0;
+    if rk4 {
+        let end = model.integrate_steps(&cmd, &s, 1e-3, n);
+        println!("{}", end.body.vx);
+        return;
+    }
     let mut acc = 0.0;
     for k in 0..n {
         s.phase = k as f64 * 1e-3;

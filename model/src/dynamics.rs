@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix4, Vector2, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
+use wide::f64x2;
 
 use crate::aero::ElementConstants;
 use crate::kinematics::{span_direction, WingGeometry, WingPose};
@@ -144,6 +145,17 @@ pub struct WingBody {
     armwing: usize,
     /// Moments Σm, Σm r, Σm r² of the armwing point masses of both wings (kg, kg m, kg m²).
     mass_moments: (f64, f64, f64),
+    /// The elements of the armwing and of the handwing, two per lane.
+    lanes: [ElementLanes; 2],
+}
+
+/// The blade elements of one wing part, two per lane.
+#[derive(Debug, Clone)]
+struct ElementLanes {
+    /// Spanwise coordinate ρ of each element from the root of its part, m.
+    rho: Vec<f64x2>,
+    /// 1 for an element, 0 for the padding lane after an odd number of elements.
+    weight: Vec<f64x2>,
 }
 
 /// B-frame image of a pitch rotation: R(θ)ᵀ R'(θ) p = (−p_z, 0, p_x), the velocity per unit
@@ -154,14 +166,15 @@ fn pitch_velocity(p: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// Sums of one part's element forces, written F_i = ĉ0 G_c,i + n̂0 G_n,i in B
-/// (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n.
+/// (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n (per lane while accumulating).
 #[derive(Default)]
-struct PartSums {
-    chord: f64,
-    normal: f64,
-    chord_moment: f64,
-    normal_moment: f64,
+struct PartSums<T> {
+    chord: T,
+    normal: T,
+    chord_moment: T,
+    normal_moment: T,
 }
+
 
 /// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
 #[inline]
@@ -189,9 +202,28 @@ impl WingBody {
             mw * arm.iter().sum::<f64>(),
             mw * arm.iter().map(|r| r * r).sum::<f64>(),
         );
+        let wrist = 0.5 * params.semispan();
+        // ρ = r − root of each part's elements, two per lane (a padding lane: ρ = 0 and
+        // weight 0).
+        let (arm_stations, hand_stations) =
+            stations[..params.segments].split_at(params.armwing_segments());
+        let part_lanes = |part: &[f64], root: f64| {
+            let pairs = part.chunks(2);
+            ElementLanes {
+                rho: pairs
+                    .clone()
+                    .map(|c| f64x2::new([c[0] - root, c.get(1).map_or(0.0, |r| r - root)]))
+                    .collect(),
+                weight: pairs
+                    .map(|c| f64x2::new([1.0, if c.len() == 2 { 1.0 } else { 0.0 }]))
+                    .collect(),
+            }
+        };
+        let lanes = [part_lanes(arm_stations, 0.0), part_lanes(hand_stations, wrist)];
         Self {
             element: ElementConstants::new(&params),
             stations,
+            lanes,
             armwing: params.armwing_segments(),
             mass_moments,
             params,
@@ -202,6 +234,7 @@ impl WingBody {
     pub fn params(&self) -> &Params {
         &self.params
     }
+
 
     /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
     /// if `segments` is given, the load on each blade element of the left wing.
@@ -231,8 +264,7 @@ impl WingBody {
         mut segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
         let p = &self.params;
-        let n = p.segments;
-        let pose = &geometry.pose;
+                let pose = &geometry.pose;
         let (arm, hand) = (&geometry.arm, &geometry.hand);
         let (sb, cb) = body.pitch.sin_cos();
         let w = body.pitch_rate;
@@ -244,51 +276,67 @@ impl WingBody {
             0.0,
             cb * body.vz - sb * body.vx,
         );
-        // Segment pitch θ_i = θ_r + i δ, its sine and cosine by the angle-addition
-        // recurrence, carried from the armwing into the handwing.
-        let (sin_step, cos_step) = geometry.pitch_step;
-        let (mut sin_t, mut cos_t) = geometry.root_pitch;
-
         let mut aero = Vector4::zeros();
         let mut fold_moment = 0.0;
-        for (part, range) in [(arm, 0..self.armwing), (hand, self.armwing..n)] {
+        let mut out = segments.as_deref_mut();
+        for (part, lanes, first) in [
+            (arm, &self.lanes[0], 0),
+            (hand, &self.lanes[1], self.armwing),
+        ] {
+            // Element velocity in B along the part, V0 + ρ V1, by its components along
+            // ĉ0 = x̂ and n̂0.
             let fold_rate = if part.folds { pose.fold_rate } else { 0.0 };
-            // Element velocity in B, V0 + ρ V1, and its components along ĉ0 = x̂ and n̂0.
             let v0 = u + pitch_velocity(&part.origin) * w + part.flap_origin * flap_rate;
             let v1 = pitch_velocity(&part.span) * w + part.dspan * (flap_rate + fold_rate);
-            let (vc0, vc1) = (v0.x, v1.x);
-            let (vn0, vn1) = (v0.dot(&part.normal0), v1.dot(&part.normal0));
-            let mut sums = PartSums::default();
-            let first = range.start;
-            for (k, &r) in self.stations[range].iter().enumerate() {
-                let rho = r - part.root;
-                let (s, c) = (sin_t, cos_t);
-                sin_t = s * cos_step + c * sin_step;
-                cos_t = c * cos_step - s * sin_step;
+            let (vc0, vc1) = (f64x2::splat(v0.x), f64x2::splat(v1.x));
+            let (vn0, vn1) = (
+                f64x2::splat(v0.dot(&part.normal0)),
+                f64x2::splat(v1.dot(&part.normal0)),
+            );
+            // The elements two at a time; a padding lane has zero pitch sine and cosine,
+            // so zero wind components and zero force.
+            // The elements two at a time, lanes (2k, 2k + 1) of the part: their pitch
+            // sines and cosines by the recurrence θ → θ + 2δ; a padding lane past the last
+            // element has weight 0.
+            let (sd, cd) = geometry.pitch_step;
+            let (s0, c0) = part.first_pitch;
+            let mut s = f64x2::new([s0, s0 * cd + c0 * sd]);
+            let mut c = f64x2::new([c0, c0 * cd - s0 * sd]);
+            let (s2d, c2d) = (f64x2::splat(2.0 * sd * cd), f64x2::splat(cd * cd - sd * sd));
+            let mut sums = PartSums::<f64x2>::default();
+            for (k, (&rho, &weight)) in lanes.rho.iter().zip(&lanes.weight).enumerate() {
                 let (vc, vn) = (vc0 + rho * vc1, vn0 + rho * vn1);
                 // ĉ = c ĉ0 + s n̂0, n̂ = c n̂0 − s ĉ0; a = w⊥·n̂ = −v·n̂, b = −w⊥·ĉ = v·ĉ.
                 let a = s * vc - c * vn;
                 let b = c * vc + s * vn;
-                let (fc, fn_) = self.element.components(a, b);
-                let (gc, gn) = (c * fc - s * fn_, s * fc + c * fn_);
+                let (fc, fn_) = self.element.components_x2(a, b);
+                // F = ĉ fc + n̂ fn = ĉ0 gc + n̂0 gn.
+                let gc = (c * fc - s * fn_) * weight;
+                let gn = (s * fc + c * fn_) * weight;
                 sums.chord += gc;
                 sums.normal += gn;
                 sums.chord_moment += rho * gc;
                 sums.normal_moment += rho * gn;
-                if let Some(out) = segments.as_deref_mut() {
-                    let force_b = Vector3::new(gc, 0.0, 0.0) + part.normal0 * gn;
-                    out[first + k] = SegmentLoad {
-                        force: rotate(sb, cb, &force_b),
-                        alpha: a.atan2(b),
-                        position: rotate(sb, cb, &(part.origin + part.span * rho)),
-                    };
+                if let Some(out) = out.as_deref_mut() {
+                    let (a, b, gc, gn) = (a.to_array(), b.to_array(), gc.to_array(), gn.to_array());
+                    let rho = rho.to_array();
+                    for j in (0..2).filter(|j| 2 * k + j < part.elements) {
+                        let force = Vector3::new(gc[j], 0.0, 0.0) + part.normal0 * gn[j];
+                        out[first + 2 * k + j] = SegmentLoad {
+                            force: rotate(sb, cb, &force),
+                            alpha: a[j].atan2(b[j]),
+                            position: rotate(sb, cb, &(part.origin + part.span * rho[j])),
+                        };
+                    }
                 }
+                (s, c) = (s * c2d + c * s2d, c * c2d - s * s2d);
             }
             // Σ F and Σ ρ F of the part in B, and the generalised forces they give (both
             // wings: twice the left wing's X, Z, θ, φ and σ parts).
-            let force = Vector3::new(sums.chord, 0.0, 0.0) + part.normal0 * sums.normal;
-            let moment =
-                Vector3::new(sums.chord_moment, 0.0, 0.0) + part.normal0 * sums.normal_moment;
+            let force = Vector3::new(sums.chord.reduce_add(), 0.0, 0.0)
+                + part.normal0 * sums.normal.reduce_add();
+            let moment = Vector3::new(sums.chord_moment.reduce_add(), 0.0, 0.0)
+                + part.normal0 * sums.normal_moment.reduce_add();
             let force_g = rotate(sb, cb, &force);
             aero[0] += 2.0 * force_g.x;
             aero[1] += 2.0 * force_g.z;

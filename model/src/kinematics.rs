@@ -159,6 +159,11 @@ pub struct WingPart {
     pub root: f64,
     /// Whether the part turns with the fold angle σ (the handwing).
     pub folds: bool,
+    /// Number of blade elements on the part (N/2).
+    pub elements: usize,
+    /// (sin θ, cos θ) of the pitch of the part's innermost element (linear twist (3));
+    /// each element further out is pitched by the geometry's `pitch_step` more.
+    pub first_pitch: (f64, f64),
 }
 
 /// Span direction (0, cos a, −sin a) in B and its derivative (0, −sin a, −cos a).
@@ -180,10 +185,8 @@ pub struct WingGeometry {
     pub arm: WingPart,
     /// The handwing, from the wrist to the tip.
     pub hand: WingPart,
-    /// (sin, cos) of the root segment's pitch θ_r.
-    pub root_pitch: (f64, f64),
-    /// (sin, cos) of the pitch increment δ = θ_r (ξ − 1)/(N − 1) from one segment to the
-    /// next, so that θ_i = θ_r + i δ.
+    /// (sin δ, cos δ) of the pitch increment δ = θ_r (ξ − 1)/(N − 1) from one element to
+    /// the next (θ_i = θ_r + i δ).
     pub pitch_step: (f64, f64),
 }
 
@@ -196,11 +199,19 @@ impl WingGeometry {
         let (span_arm, dspan_arm) = span_direction(pose.flap);
         let (span_hand, dspan_hand) = span_direction(pose.flap + pose.fold);
         let normal0 = |s: &Vector3<f64>| Vector3::new(0.0, -s.z, s.y);
+        // θ_i = θ_r + i δ with δ = θ_r (ξ − 1)/(N − 1); the handwing's first element is
+        // reached by the angle-addition recurrence.
         let step = if n > 1 {
             pose.pitch * (pose.twist_ratio - 1.0) / (n - 1) as f64
         } else {
             0.0
         };
+        let (sin_step, cos_step) = step.sin_cos();
+        let arm_elements = params.armwing_segments();
+        let arm_pitch = pose.pitch.sin_cos();
+        let hand_pitch = (0..arm_elements).fold(arm_pitch, |(s, c), _| {
+            (s * cos_step + c * sin_step, c * cos_step - s * sin_step)
+        });
         Self {
             pose: *pose,
             arm: WingPart {
@@ -211,6 +222,8 @@ impl WingGeometry {
                 normal0: normal0(&span_arm),
                 root: 0.0,
                 folds: false,
+                elements: arm_elements,
+                first_pitch: arm_pitch,
             },
             hand: WingPart {
                 origin: shoulder + span_arm * wrist,
@@ -220,9 +233,10 @@ impl WingGeometry {
                 normal0: normal0(&span_hand),
                 root: wrist,
                 folds: true,
+                elements: n - arm_elements,
+                first_pitch: hand_pitch,
             },
-            root_pitch: pose.pitch.sin_cos(),
-            pitch_step: step.sin_cos(),
+            pitch_step: (sin_step, cos_step),
         }
     }
 }
