@@ -116,7 +116,8 @@ impl ElementConstants {
         let u2 = a * a + b * b;
         let lift_u2 = f64x2::splat(self.lift) * f64x2::splat(2.0) * a * b;
         let drag_u2 = f64x2::splat(self.drag_0) * u2 - f64x2::splat(self.drag_2) * (b * b - a * a);
-        let scale = f64x2::splat(self.half_rho_area) / u2.max(f64x2::splat(f64::MIN_POSITIVE)).sqrt();
+        let scale =
+            f64x2::splat(self.half_rho_area) / u2.max(f64x2::splat(f64::MIN_POSITIVE)).sqrt();
         (
             scale * (lift_u2 * a - drag_u2 * b),
             scale * (lift_u2 * b + drag_u2 * a),

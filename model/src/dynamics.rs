@@ -175,17 +175,10 @@ struct PartSums<T> {
     normal_moment: T,
 }
 
-
 /// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
 #[inline]
 fn rotate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z)
-}
-
-/// R'(θ) v, the derivative of the rotation with respect to θ applied to v.
-#[inline]
-fn rotate_rate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(-s * v.x - c * v.z, 0.0, c * v.x - s * v.z)
 }
 
 impl WingBody {
@@ -219,7 +212,10 @@ impl WingBody {
                     .collect(),
             }
         };
-        let lanes = [part_lanes(arm_stations, 0.0), part_lanes(hand_stations, wrist)];
+        let lanes = [
+            part_lanes(arm_stations, 0.0),
+            part_lanes(hand_stations, wrist),
+        ];
         Self {
             element: ElementConstants::new(&params),
             stations,
@@ -234,7 +230,6 @@ impl WingBody {
     pub fn params(&self) -> &Params {
         &self.params
     }
-
 
     /// Computes every term of (9) for body state `body` and wing pose `pose`, and,
     /// if `segments` is given, the load on each blade element of the left wing.
@@ -264,7 +259,7 @@ impl WingBody {
         mut segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
         let p = &self.params;
-                let pose = &geometry.pose;
+        let pose = &geometry.pose;
         let (arm, hand) = (&geometry.arm, &geometry.hand);
         let (sb, cb) = body.pitch.sin_cos();
         let w = body.pitch_rate;
@@ -354,42 +349,49 @@ impl WingBody {
             aero[1] -= k * body.vz;
         }
 
-        // Armwing point masses (both wings), Jacobian J = [x̂, ẑ, A + rB, rC] in G with
-        // A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a; acceleration bias plus gravity J̇q̇ + gẑ = E + rF
-        // from R'' = −R (xz rows) and ŝ'' = −ŝ.
-        let shoulder_g = rotate(sb, cb, &arm.origin);
-        let span_g = rotate(sb, cb, &arm.span);
-        let dspan_rate = rotate_rate(sb, cb, &arm.dspan);
-        let (a, b, c) = (
-            rotate_rate(sb, cb, &arm.origin),
-            rotate_rate(sb, cb, &arm.span),
-            rotate(sb, cb, &arm.dspan),
-        );
+        // Armwing point masses (both wings) at p = p_sh + r ŝ_a, Jacobian J = [x̂, ẑ, A + rB,
+        // rC] in G with A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a. R'v = R⊥(v) with ⊥(v) = (−v_z, 0,
+        // v_x), so every dot product among A, B, C is the B-frame one of ⊥p_sh, ⊥ŝ_a, ŝ'_a.
+        // The velocity-product bias J̇q̇ = R(E_B + r F_B) with E_B = −w² p_sh and
+        // F_B = −w² xz(ŝ_a) + 2wφ̇ ⊥ŝ'_a − φ̇² ŝ_a (from R'' = −R on xz and ŝ'' = −ŝ);
+        // gravity adds g ẑ to each point's acceleration bias.
         let (m0, m1, m2) = self.mass_moments;
-        let xz = |v: Vector3<f64>| Vector3::new(v.x, 0.0, v.z);
-        let e = -xz(shoulder_g) * (w * w) + Vector3::new(0.0, 0.0, p.gravity);
-        let f = -xz(span_g) * (w * w) + dspan_rate * (2.0 * w * flap_rate)
-            - span_g * (flap_rate * flap_rate);
+        let (pa, pb, c_b) = (
+            pitch_velocity(&arm.origin),
+            pitch_velocity(&arm.span),
+            arm.dspan,
+        );
+        let e_b = -arm.origin * (w * w);
+        let f_b = -Vector3::new(arm.span.x, 0.0, arm.span.z) * (w * w)
+            + pitch_velocity(&arm.dspan) * (2.0 * w * flap_rate)
+            - arm.span * (flap_rate * flap_rate);
+        let pitch_column = rotate(sb, cb, &(pa * m0 + pb * m1)); // m0 A + m1 B in G
+        let flap_column = rotate(sb, cb, &(c_b * m1)); // m1 C in G
+        let bias_xz = rotate(sb, cb, &(e_b * m0 + f_b * m1));
+        let g = p.gravity;
         let mut mass = Matrix4::zeros();
         let mb = p.body_mass();
         mass[(0, 0)] = mb + m0;
         mass[(1, 1)] = mb + m0;
         mass[(2, 2)] =
-            p.body_pitch_inertia + m0 * a.dot(&a) + 2.0 * m1 * a.dot(&b) + m2 * b.dot(&b);
-        mass[(3, 3)] = m2 * c.dot(&c);
-        mass[(0, 2)] = m0 * a.x + m1 * b.x;
-        mass[(1, 2)] = m0 * a.z + m1 * b.z;
-        mass[(0, 3)] = m1 * c.x;
-        mass[(1, 3)] = m1 * c.z;
-        mass[(2, 3)] = m1 * a.dot(&c) + m2 * b.dot(&c);
+            p.body_pitch_inertia + m0 * pa.dot(&pa) + 2.0 * m1 * pa.dot(&pb) + m2 * pb.dot(&pb);
+        mass[(3, 3)] = m2 * c_b.dot(&c_b);
+        mass[(0, 2)] = pitch_column.x;
+        mass[(1, 2)] = pitch_column.z;
+        mass[(0, 3)] = flap_column.x;
+        mass[(1, 3)] = flap_column.z;
+        mass[(2, 3)] = m1 * pa.dot(&c_b) + m2 * pb.dot(&c_b);
         for (i, j) in [(0, 2), (1, 2), (0, 3), (1, 3), (2, 3)] {
             mass[(j, i)] = mass[(i, j)];
         }
         let bias = Vector4::new(
-            m0 * e.x + m1 * f.x,
-            mb * p.gravity + m0 * e.z + m1 * f.z,
-            m0 * a.dot(&e) + m1 * (a.dot(&f) + b.dot(&e)) + m2 * b.dot(&f),
-            m1 * c.dot(&e) + m2 * c.dot(&f),
+            bias_xz.x,
+            (mb + m0) * g + bias_xz.z,
+            m0 * pa.dot(&e_b)
+                + m1 * (pa.dot(&f_b) + pb.dot(&e_b))
+                + m2 * pb.dot(&f_b)
+                + g * pitch_column.z,
+            m1 * c_b.dot(&e_b) + m2 * c_b.dot(&f_b) + g * flap_column.z,
         );
         Terms {
             mass,
@@ -502,6 +504,13 @@ fn solve_body_block(d: &Matrix4<f64>, rhs: &Vector3<f64>) -> Vector3<f64> {
 mod tests {
     use super::*;
     use crate::aero::ElementFrame;
+
+    /// R'(θ) v, the derivative of the rotation with respect to θ applied to v.
+    #[inline]
+    fn rotate_rate(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(-s * v.x - c * v.z, 0.0, c * v.x - s * v.z)
+    }
+
     use crate::kinematics::WingCommand;
 
     impl WingBody {
