@@ -754,15 +754,27 @@ struct Continuation {
     path: Vec<(f64, DVector<f64>)>,
 }
 
-/// True when (Θ_p, y) is within 2 % of a point on one of the earlier continuation paths:
-/// the same branch, whose minimum the earlier continuation already located.
+/// True when (Θ_p, y) is within 2 % of one of the earlier continuation paths: of a point
+/// on it, or of the straight line between two neighbouring points whose Θ_p bracket this
+/// one. That is the same branch, whose minimum the earlier continuation already located.
 fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64>) -> bool {
-    seen.iter().flatten().any(|(ph, yy)| {
-        wrap_phase(ph - phase).abs() < 0.02
-            && yy
-                .iter()
-                .zip(y.iter())
-                .all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
+    let close = |yy: &DVector<f64>| {
+        yy.iter()
+            .zip(y.iter())
+            .all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
+    };
+    seen.iter().any(|path| {
+        path.iter()
+            .any(|(ph, yy)| wrap_phase(ph - phase).abs() < 0.02 && close(yy))
+            || path.windows(2).any(|w| {
+                let ((p0, y0), (p1, y1)) = (&w[0], &w[1]);
+                let span = wrap_phase(p1 - p0);
+                let at = wrap_phase(phase - p0);
+                span != 0.0 && (0.0..=1.0).contains(&(at / span)) && {
+                    let u = at / span;
+                    close(&(y0 * (1.0 - u) + y1 * u))
+                }
+            })
     })
 }
 
