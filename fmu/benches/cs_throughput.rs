@@ -1,11 +1,12 @@
 //! Co-Simulation throughput of BatWing.fmu through the `fmi` importer at a 1 ms communication
-//! step, against the model's own `WingBody::advance` of the same run. Prints a table.
+//! step, against the model's own `WingBody::advance_cached` of the same run. Prints a table.
 //! Run: `cargo bench -p batwing-fmu --bench cs_throughput` (needs the built cdylib:
 //! `cargo build --release -p batwing-fmu`).
 
 use std::time::Instant;
 
 use batwing_fmu::variables::by_name;
+use batwing_model::integrate::PoseCache;
 use batwing_model::{BodyState, FlightState, Params, WingBody};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -41,9 +42,12 @@ fn main() {
             phase: 0.0,
             positive_work: 0.0,
         };
+        // The model's own fastest stepping of the same run: one advance per 1 ms, with
+        // the pose-only terms carried from step to step (as the FMU's DoStep does).
+        let mut cache = PoseCache::default();
         let t0 = Instant::now();
         for _ in 0..steps {
-            s = model.advance(&cmd, &s, H, H);
+            s = model.advance_cached(&cmd, &s, H, H, &mut cache);
         }
         best_model = best_model.min(t0.elapsed().as_secs_f64());
         std::hint::black_box(s);

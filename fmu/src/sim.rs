@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 
 use batwing_model::clamped::Mount;
 use batwing_model::dynamics::SegmentLoad;
-use batwing_model::integrate::{substeps, STATE_LEN};
+use batwing_model::integrate::{substeps, PoseCache, STATE_LEN};
 use batwing_model::params::MAX_SEGMENTS;
 use batwing_model::trim::{trim, TrimCase};
 use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand, WingPose};
@@ -259,6 +259,8 @@ pub struct Sim {
     /// End time of the last successful communication step, s.
     pub last_successful_time: f64,
     cache: Option<Outputs>,
+    /// The model's pose-only terms at the end of the last sub-step, for the next one.
+    pose_cache: PoseCache,
 }
 
 /// Which segment sits at a fraction of the semispan: floor(fraction·N), 0-based.
@@ -319,6 +321,7 @@ impl Sim {
             state,
             command,
             cache: None,
+            pose_cache: PoseCache::default(),
         }
     }
 
@@ -352,9 +355,12 @@ impl Sim {
 
     /// One sub-step of length `h` (s): the model's own `advance` in free flight, classical
     /// RK4 on ψ and ∫P⁺dt with the body held in clamped mode.
-    fn substep(&self, state: &FlightState, h: f64) -> FlightState {
+    fn substep(&mut self, state: &FlightState, h: f64) -> FlightState {
         match self.body_mode {
-            BodyMode::Free => self.model.advance(&self.command, state, h, h),
+            BodyMode::Free => {
+                self.model
+                    .advance_cached(&self.command, state, h, h, &mut self.pose_cache)
+            }
             BodyMode::Clamped => {
                 let y0 = state.to_array();
                 let at = |k: &[f64; STATE_LEN], a: f64| {
@@ -454,9 +460,13 @@ impl Sim {
         };
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
-                let terms = self
-                    .model
-                    .terms(&self.state.body, &pose, Some(&mut segs[..n]));
+                // The pose terms of the last sub-step's end are the ones at this state.
+                let pose_terms =
+                    self.pose_cache
+                        .terms(&self.model, &self.command, self.state.phase);
+                let terms =
+                    self.model
+                        .terms_at(&self.state.body, &pose_terms, Some(&mut segs[..n]));
                 let ff = WingBody::solve_free(&terms, pose.flap_accel);
                 (
                     ff.aero_force,
@@ -484,10 +494,10 @@ impl Sim {
         out.thrust = aero_force[0] / weight;
         out.lift_quarter = segs[q].force.z / weight;
         out.thrust_quarter = segs[q].force.x / weight;
-        out.aoa_quarter = segs[q].alpha;
+        out.aoa_quarter = segs[q].alpha();
         out.lift_three_quarter = segs[tq].force.z / weight;
         out.thrust_three_quarter = segs[tq].force.x / weight;
-        out.aoa_three_quarter = segs[tq].alpha;
+        out.aoa_three_quarter = segs[tq].alpha();
         out.flap_torque = flap_torque;
         out.power = power;
         out.fold_power = fold_power;

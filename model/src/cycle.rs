@@ -27,7 +27,7 @@ impl SegmentSample {
         Self {
             lift: load.force.z / weight,
             thrust: load.force.x / weight,
-            alpha: load.alpha,
+            alpha: load.alpha(),
         }
     }
 }

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use wide::f64x2;
 
 use crate::aero::ElementConstants;
-use crate::kinematics::{span_direction, WingGeometry, WingPose};
+use crate::kinematics::{span_direction, WingGeometry, WingPart, WingPose};
 use crate::params::{Params, MAX_SEGMENTS};
 
 /// Body state x = [X_b, Z_b, θ_b, Ẋ_b, Ż_b, θ̇_b] in G: m, m, rad, m/s, m/s, rad/s.
@@ -77,10 +77,19 @@ impl BodyState {
 pub struct SegmentLoad {
     /// Aerodynamic force in G, N (one segment of one wing).
     pub force: Vector3<f64>,
-    /// Effective angle of attack, rad.
-    pub alpha: f64,
+    /// Chordwise relative wind along the upper-surface normal, a = w⊥·n̂, m/s.
+    pub normal_wind: f64,
+    /// Chordwise relative wind from the leading edge, b = −w⊥·ĉ, m/s.
+    pub chord_wind: f64,
     /// Quarter-chord point relative to the body centre of mass, in G, m.
     pub position: Vector3<f64>,
+}
+
+impl SegmentLoad {
+    /// Effective angle of attack α = atan2(a, b) ∈ (−π, π], rad (0 in still air).
+    pub fn alpha(&self) -> f64 {
+        self.normal_wind.atan2(self.chord_wind)
+    }
 }
 
 /// The terms of (9) at one instant, for the coordinates [X_b, Z_b, θ_b, φ_r].
@@ -98,6 +107,50 @@ pub struct Terms {
     pub fold_moment: f64,
     /// Fold rate σ̇, rad/s.
     pub fold_rate: f64,
+}
+
+/// Components (along ĉ0 = x̂, along n̂0) of the velocity directions of one wing part's
+/// points in B: per unit θ̇_b at the part's root (⊥origin) and per metre outboard (⊥ŝ),
+/// per unit φ̇ at the root (∂origin/∂φ) and per metre outboard (ŝ').
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartProjections {
+    /// ⊥origin·(ĉ0, n̂0), m.
+    pub pitch_root: (f64, f64),
+    /// ⊥ŝ·(ĉ0, n̂0).
+    pub pitch_span: (f64, f64),
+    /// ∂origin/∂φ·(ĉ0, n̂0), m.
+    pub flap_root: (f64, f64),
+    /// ŝ'·(ĉ0, n̂0).
+    pub flap_span: (f64, f64),
+    /// z component of n̂0 in B (its x component is zero).
+    pub normal_z: f64,
+}
+
+/// Everything of (9) that depends on the pose only: the wing geometry, its projections,
+/// and the point-mass terms in B as polynomials in the pitch rate w (coefficients of
+/// w², w, 1). One evaluation serves every body state at the same phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseTerms {
+    /// The wing's geometry in B.
+    pub geometry: WingGeometry,
+    /// The armwing's and the handwing's projections.
+    pub parts: [PartProjections; 2],
+    /// D_θθ, kg m².
+    pub pitch_inertia: f64,
+    /// D_φφ, kg m².
+    pub flap_inertia: f64,
+    /// D_θφ, kg m².
+    pub pitch_flap: f64,
+    /// (x, z) in B of D's θ column in its X, Z rows (R of it is in G), kg m.
+    pub pitch_column: (f64, f64),
+    /// (x, z) in B of D's φ column in its X, Z rows, kg m.
+    pub flap_column: (f64, f64),
+    /// (x, z) in B of the X, Z velocity-product bias, by powers of w, N.
+    pub bias_xz: [(f64, f64); 3],
+    /// θ-row velocity-product bias (without gravity) by powers of w, N m.
+    pub bias_pitch: [f64; 3],
+    /// φ-row velocity-product bias (without gravity) by powers of w, N m.
+    pub bias_flap: [f64; 3],
 }
 
 /// Accelerations, torques and powers of free flight at one instant.
@@ -247,49 +300,121 @@ impl WingBody {
         pose: &WingPose,
         segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
-        self.terms_at(body, &WingGeometry::new(&self.params, pose), segments)
+        self.terms_at(body, &self.pose_terms(pose), segments)
     }
 
-    /// [`WingBody::terms`] from a precomputed wing geometry (the same terms, without
+    /// The part of (9) that depends on the pose only, for [`WingBody::terms_at`].
+    pub fn pose_terms(&self, pose: &WingPose) -> PoseTerms {
+        let geometry = WingGeometry::new(&self.params, pose);
+        let (arm, hand) = (&geometry.arm, &geometry.hand);
+        let part = |part: &WingPart| {
+            let n0 = &part.normal0;
+            let along = |v: Vector3<f64>| (v.x, v.dot(n0));
+            PartProjections {
+                pitch_root: along(pitch_velocity(&part.origin)),
+                pitch_span: along(pitch_velocity(&part.span)),
+                flap_root: along(part.flap_origin),
+                flap_span: along(part.dspan),
+                normal_z: n0.z,
+            }
+        };
+        // Armwing point masses (both wings) at p = p_sh + r ŝ_a, Jacobian J = [x̂, ẑ, A + rB,
+        // rC] in G with A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a. R'v = R⊥(v) with ⊥(v) = (−v_z, 0,
+        // v_x), so every dot product among A, B, C is the B-frame one of ⊥p_sh, ⊥ŝ_a, ŝ'_a.
+        // The velocity-product bias is J̇q̇ = R(E + r F) with E = −w² p_sh and
+        // F = −w² xz(ŝ_a) + 2wφ̇ ⊥ŝ'_a − φ̇² ŝ_a (R'' = −R on xz, ŝ'' = −ŝ): polynomials in
+        // the pitch rate w with pose-only coefficients.
+        let (m0, m1, m2) = self.mass_moments;
+        let phi = pose.flap_rate;
+        let (p_sh, s_a, c) = (arm.origin, arm.span, arm.dspan);
+        let (pa, pb) = (pitch_velocity(&p_sh), pitch_velocity(&s_a));
+        let s_xz = Vector3::new(s_a.x, 0.0, s_a.z);
+        let dperp = pitch_velocity(&c);
+        let xz = |v: Vector3<f64>| (v.x, v.z);
+        // Σ m (E + rF) = −w² (m0 p_sh + m1 xz ŝ) + w 2φ̇ m1 ⊥ŝ' − φ̇² m1 ŝ.
+        let bias_xz = [
+            xz(-(p_sh * m0 + s_xz * m1)),
+            xz(dperp * (2.0 * phi * m1)),
+            xz(-s_a * (phi * phi * m1)),
+        ];
+        // (m0 A + m1 B)·(E + rF) summed over the masses, and m1 C·E + m2 C·F, by powers of w.
+        let bias_pitch = [
+            -(m0 * pa.dot(&p_sh) + m1 * (pa.dot(&s_xz) + pb.dot(&p_sh)) + m2 * pb.dot(&s_xz)),
+            2.0 * phi * (m1 * pa.dot(&dperp) + m2 * pb.dot(&dperp)),
+            -phi * phi * (m1 * pa.dot(&s_a) + m2 * pb.dot(&s_a)),
+        ];
+        let bias_flap = [
+            -(m1 * c.dot(&p_sh) + m2 * c.dot(&s_xz)),
+            2.0 * phi * m2 * c.dot(&dperp),
+            -phi * phi * m2 * c.dot(&s_a),
+        ];
+        PoseTerms {
+            parts: [part(arm), part(hand)],
+            pitch_inertia: self.params.body_pitch_inertia
+                + m0 * pa.dot(&pa)
+                + 2.0 * m1 * pa.dot(&pb)
+                + m2 * pb.dot(&pb),
+            flap_inertia: m2 * c.dot(&c),
+            pitch_flap: m1 * pa.dot(&c) + m2 * pb.dot(&c),
+            pitch_column: xz(pa * m0 + pb * m1),
+            flap_column: xz(c * m1),
+            bias_xz,
+            bias_pitch,
+            bias_flap,
+            geometry,
+        }
+    }
+
+    /// [`WingBody::terms`] from the precomputed pose-only part (the same terms, without
     /// recomputing what depends on the pose only).
     pub fn terms_at(
         &self,
         body: &BodyState,
-        geometry: &WingGeometry,
-        mut segments: Option<&mut [SegmentLoad]>,
+        pose_terms: &PoseTerms,
+        segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
         let p = &self.params;
+        let geometry = &pose_terms.geometry;
         let pose = &geometry.pose;
-        let (arm, hand) = (&geometry.arm, &geometry.hand);
         let (sb, cb) = body.pitch.sin_cos();
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
-        let body_velocity = Vector3::new(body.vx, 0.0, body.vz);
         // Body velocity in B: Rᵀ (Ẋ, 0, Ż).
-        let u = Vector3::new(
-            cb * body.vx + sb * body.vz,
-            0.0,
-            cb * body.vz - sb * body.vx,
-        );
+        let (ux, uz) = (cb * body.vx + sb * body.vz, cb * body.vz - sb * body.vx);
+        // The rotation R(θ_b) of a B-frame (x, z) pair into G.
+        let to_g = |(x, z): (f64, f64)| (cb * x - sb * z, sb * x + cb * z);
+
         let mut aero = Vector4::zeros();
         let mut fold_moment = 0.0;
-        let mut out = segments.as_deref_mut();
-        for (part, lanes, first) in [
-            (arm, &self.lanes[0], 0),
-            (hand, &self.lanes[1], self.armwing),
+        let mut out = segments;
+        for (part, proj, lanes, first) in [
+            (&geometry.arm, &pose_terms.parts[0], &self.lanes[0], 0),
+            (
+                &geometry.hand,
+                &pose_terms.parts[1],
+                &self.lanes[1],
+                self.armwing,
+            ),
         ] {
             // Element velocity in B along the part, V0 + ρ V1, by its components along
             // ĉ0 = x̂ and n̂0.
-            let fold_rate = if part.folds { pose.fold_rate } else { 0.0 };
-            let v0 = u + pitch_velocity(&part.origin) * w + part.flap_origin * flap_rate;
-            let v1 = pitch_velocity(&part.span) * w + part.dspan * (flap_rate + fold_rate);
-            let (vc0, vc1) = (f64x2::splat(v0.x), f64x2::splat(v1.x));
-            let (vn0, vn1) = (
-                f64x2::splat(v0.dot(&part.normal0)),
-                f64x2::splat(v1.dot(&part.normal0)),
+            let span_rate = flap_rate + if part.folds { pose.fold_rate } else { 0.0 };
+            let line = |(c_root, n_root): (f64, f64), (c_span, n_span): (f64, f64)| {
+                (c_root * w + c_span, n_root * w + n_span)
+            };
+            let (vc0, vn0) = line(
+                proj.pitch_root,
+                (proj.flap_root.0 * flap_rate, proj.flap_root.1 * flap_rate),
             );
-            // The elements two at a time; a padding lane has zero pitch sine and cosine,
-            // so zero wind components and zero force.
+            let (vc0, vn0) = (
+                f64x2::splat(ux + vc0),
+                f64x2::splat(uz * proj.normal_z + vn0),
+            );
+            let (vc1, vn1) = line(
+                proj.pitch_span,
+                (proj.flap_span.0 * span_rate, proj.flap_span.1 * span_rate),
+            );
+            let (vc1, vn1) = (f64x2::splat(vc1), f64x2::splat(vn1));
             // The elements two at a time, lanes (2k, 2k + 1) of the part: their pitch
             // sines and cosines by the recurrence θ → θ + 2δ; a padding lane past the last
             // element has weight 0.
@@ -319,79 +444,69 @@ impl WingBody {
                         let force = Vector3::new(gc[j], 0.0, 0.0) + part.normal0 * gn[j];
                         out[first + 2 * k + j] = SegmentLoad {
                             force: rotate(sb, cb, &force),
-                            alpha: a[j].atan2(b[j]),
+                            normal_wind: a[j],
+                            chord_wind: b[j],
                             position: rotate(sb, cb, &(part.origin + part.span * rho[j])),
                         };
                     }
                 }
                 (s, c) = (s * c2d + c * s2d, c * c2d - s * s2d);
             }
-            // Σ F and Σ ρ F of the part in B, and the generalised forces they give (both
-            // wings: twice the left wing's X, Z, θ, φ and σ parts).
-            let force = Vector3::new(sums.chord.reduce_add(), 0.0, 0.0)
-                + part.normal0 * sums.normal.reduce_add();
-            let moment = Vector3::new(sums.chord_moment.reduce_add(), 0.0, 0.0)
-                + part.normal0 * sums.normal_moment.reduce_add();
-            let force_g = rotate(sb, cb, &force);
-            aero[0] += 2.0 * force_g.x;
-            aero[1] += 2.0 * force_g.z;
-            aero[2] += 2.0
-                * (force.dot(&pitch_velocity(&part.origin))
-                    + moment.dot(&pitch_velocity(&part.span)));
-            aero[3] += 2.0 * (force.dot(&part.flap_origin) + moment.dot(&part.dspan));
+            // Σ F = ĉ0 S_c + n̂0 S_n and Σ ρ F = ĉ0 T_c + n̂0 T_n of the part, and the
+            // generalised forces they give (both wings: twice the left wing's X, Z, θ, φ
+            // and σ parts).
+            let (sc, sn) = (sums.chord.reduce_add(), sums.normal.reduce_add());
+            let (tc, tn) = (
+                sums.chord_moment.reduce_add(),
+                sums.normal_moment.reduce_add(),
+            );
+            let on = |(x, n): (f64, f64), (cx, cn): (f64, f64)| x * cx + n * cn;
+            let (fx, fz) = to_g((sc, sn * proj.normal_z));
+            aero[0] += 2.0 * fx;
+            aero[1] += 2.0 * fz;
+            aero[2] += 2.0 * (on((sc, sn), proj.pitch_root) + on((tc, tn), proj.pitch_span));
+            let fold = on((tc, tn), proj.flap_span);
+            aero[3] += 2.0 * (on((sc, sn), proj.flap_root) + fold);
             if part.folds {
-                fold_moment += 2.0 * moment.dot(&part.dspan);
+                fold_moment += 2.0 * fold;
             }
         }
         if p.body_drag_area > 0.0 {
-            let k = 0.5 * p.air_density * p.body_drag_area * body_velocity.norm();
+            let k = 0.5 * p.air_density * p.body_drag_area * body.vx.hypot(body.vz);
             aero[0] -= k * body.vx;
             aero[1] -= k * body.vz;
         }
 
-        // Armwing point masses (both wings) at p = p_sh + r ŝ_a, Jacobian J = [x̂, ẑ, A + rB,
-        // rC] in G with A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a. R'v = R⊥(v) with ⊥(v) = (−v_z, 0,
-        // v_x), so every dot product among A, B, C is the B-frame one of ⊥p_sh, ⊥ŝ_a, ŝ'_a.
-        // The velocity-product bias J̇q̇ = R(E_B + r F_B) with E_B = −w² p_sh and
-        // F_B = −w² xz(ŝ_a) + 2wφ̇ ⊥ŝ'_a − φ̇² ŝ_a (from R'' = −R on xz and ŝ'' = −ŝ);
-        // gravity adds g ẑ to each point's acceleration bias.
-        let (m0, m1, m2) = self.mass_moments;
-        let (pa, pb, c_b) = (
-            pitch_velocity(&arm.origin),
-            pitch_velocity(&arm.span),
-            arm.dspan,
-        );
-        let e_b = -arm.origin * (w * w);
-        let f_b = -Vector3::new(arm.span.x, 0.0, arm.span.z) * (w * w)
-            + pitch_velocity(&arm.dspan) * (2.0 * w * flap_rate)
-            - arm.span * (flap_rate * flap_rate);
-        let pitch_column = rotate(sb, cb, &(pa * m0 + pb * m1)); // m0 A + m1 B in G
-        let flap_column = rotate(sb, cb, &(c_b * m1)); // m1 C in G
-        let bias_xz = rotate(sb, cb, &(e_b * m0 + f_b * m1));
-        let g = p.gravity;
-        let mut mass = Matrix4::zeros();
+        // The point masses: the pose-only terms, rotated and weighted by powers of w.
+        let (m0, g) = (self.mass_moments.0, p.gravity);
         let mb = p.body_mass();
+        let pitch_column = to_g(pose_terms.pitch_column);
+        let flap_column = to_g(pose_terms.flap_column);
+        let powers = [w * w, w, 1.0];
+        let poly = |k: &[f64; 3]| k[0] * powers[0] + k[1] * powers[1] + k[2];
+        let [b2, b1, b0] = pose_terms.bias_xz;
+        let bias_xz = to_g((
+            b2.0 * powers[0] + b1.0 * w + b0.0,
+            b2.1 * powers[0] + b1.1 * w + b0.1,
+        ));
+        let mut mass = Matrix4::zeros();
         mass[(0, 0)] = mb + m0;
         mass[(1, 1)] = mb + m0;
-        mass[(2, 2)] =
-            p.body_pitch_inertia + m0 * pa.dot(&pa) + 2.0 * m1 * pa.dot(&pb) + m2 * pb.dot(&pb);
-        mass[(3, 3)] = m2 * c_b.dot(&c_b);
-        mass[(0, 2)] = pitch_column.x;
-        mass[(1, 2)] = pitch_column.z;
-        mass[(0, 3)] = flap_column.x;
-        mass[(1, 3)] = flap_column.z;
-        mass[(2, 3)] = m1 * pa.dot(&c_b) + m2 * pb.dot(&c_b);
+        mass[(2, 2)] = pose_terms.pitch_inertia;
+        mass[(3, 3)] = pose_terms.flap_inertia;
+        mass[(0, 2)] = pitch_column.0;
+        mass[(1, 2)] = pitch_column.1;
+        mass[(0, 3)] = flap_column.0;
+        mass[(1, 3)] = flap_column.1;
+        mass[(2, 3)] = pose_terms.pitch_flap;
         for (i, j) in [(0, 2), (1, 2), (0, 3), (1, 3), (2, 3)] {
             mass[(j, i)] = mass[(i, j)];
         }
         let bias = Vector4::new(
-            bias_xz.x,
-            (mb + m0) * g + bias_xz.z,
-            m0 * pa.dot(&e_b)
-                + m1 * (pa.dot(&f_b) + pb.dot(&e_b))
-                + m2 * pb.dot(&f_b)
-                + g * pitch_column.z,
-            m1 * c_b.dot(&e_b) + m2 * c_b.dot(&f_b) + g * flap_column.z,
+            bias_xz.0,
+            (mb + m0) * g + bias_xz.1,
+            poly(&pose_terms.bias_pitch) + g * pitch_column.1,
+            poly(&pose_terms.bias_flap) + g * flap_column.1,
         );
         Terms {
             mass,
@@ -409,10 +524,10 @@ impl WingBody {
         Self::solve_free(&t, pose.flap_accel)
     }
 
-    /// [`WingBody::free_flight`] from a precomputed wing geometry.
-    pub fn free_flight_at(&self, body: &BodyState, geometry: &WingGeometry) -> FreeFlight {
-        let t = self.terms_at(body, geometry, None);
-        Self::solve_free(&t, geometry.pose.flap_accel)
+    /// [`WingBody::free_flight`] from the precomputed pose-only terms.
+    pub fn free_flight_at(&self, body: &BodyState, pose_terms: &PoseTerms) -> FreeFlight {
+        let t = self.terms_at(body, pose_terms, None);
+        Self::solve_free(&t, pose_terms.geometry.pose.flap_accel)
     }
 
     /// Free-flight solution from precomputed terms and the prescribed φ̈.
@@ -602,7 +717,8 @@ mod tests {
                 if let Some(out) = segments.as_deref_mut() {
                     out[i] = SegmentLoad {
                         force: f,
-                        alpha: load.alpha(),
+                        normal_wind: load.normal_wind,
+                        chord_wind: load.chord_wind,
                         position: rotate(sb, cb, &pos_b),
                     };
                 }
@@ -714,7 +830,7 @@ mod tests {
             for i in 0..10 {
                 assert!((sa[i].force - sb[i].force).amax() < 1e-14);
                 assert!((sa[i].position - sb[i].position).amax() < 1e-15);
-                assert!((sa[i].alpha - sb[i].alpha).abs() < 1e-13);
+                assert!((sa[i].alpha() - sb[i].alpha()).abs() < 1e-13);
             }
         }
     }

@@ -13,8 +13,8 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::{BodyState, WingBody};
-use crate::kinematics::{WingCommand, WingGeometry, WingPose};
+use crate::dynamics::{BodyState, PoseTerms, WingBody};
+use crate::kinematics::{WingCommand, WingPose};
 
 /// Integrated state of a free-flight simulation: the body, the wingbeat phase ψ and the
 /// running integrals of P⁺ = max(P_tot, 0) and of the fold-hinge power.
@@ -66,24 +66,24 @@ impl FlightState {
 impl WingBody {
     /// Time derivative of the flight state under command `cmd` (its frequency sets ψ̇).
     pub fn derivative(&self, cmd: &WingCommand, state: &FlightState) -> [f64; STATE_LEN] {
-        self.derivative_at(cmd, state, &self.geometry_at(cmd, state.phase))
+        self.derivative_at(cmd, state, &self.pose_terms_at(cmd, state.phase))
     }
 
-    /// The wing geometry at phase ψ = `phase` (rad) under command `cmd`.
-    pub fn geometry_at(&self, cmd: &WingCommand, phase: f64) -> WingGeometry {
+    /// The pose-only terms at phase ψ = `phase` (rad) under command `cmd`.
+    pub fn pose_terms_at(&self, cmd: &WingCommand, phase: f64) -> PoseTerms {
         let pose = WingPose::at_phase(self.params(), cmd, phase, TAU * cmd.frequency_hz);
-        WingGeometry::new(self.params(), &pose)
+        self.pose_terms(&pose)
     }
 
-    /// [`WingBody::derivative`] with the wing geometry at the state's phase precomputed.
+    /// [`WingBody::derivative`] with the pose-only terms at the state's phase precomputed.
     fn derivative_at(
         &self,
         cmd: &WingCommand,
         state: &FlightState,
-        geometry: &WingGeometry,
+        pose_terms: &PoseTerms,
     ) -> [f64; STATE_LEN] {
         let phase_rate = TAU * cmd.frequency_hz;
-        let ff = self.free_flight_at(&state.body, geometry);
+        let ff = self.free_flight_at(&state.body, pose_terms);
         let b = &state.body;
         [
             b.vx,
@@ -99,22 +99,22 @@ impl WingBody {
 
     /// One classical RK4 step of length `h` (s).
     pub fn rk4_step(&self, cmd: &WingCommand, state: &FlightState, h: f64) -> FlightState {
-        self.rk4_step_from(cmd, state, h, &self.geometry_at(cmd, state.phase))
+        self.rk4_step_from(cmd, state, h, &self.pose_terms_at(cmd, state.phase))
             .0
     }
 
-    /// One RK4 step from `state`, whose wing geometry is `start`; returns the new state and
-    /// its wing geometry. The phase rate ψ̇ = 2πf is constant over the step, so the two
-    /// middle stages share one phase and one geometry, and the phase is advanced exactly
-    /// as ψ + h ψ̇, which is bit for bit the phase of the last stage: its geometry is the
-    /// next step's first (no pose is computed twice along a run).
+    /// One RK4 step from `state`, whose pose-only terms are `start`; returns the new state
+    /// and its pose-only terms. The phase rate ψ̇ = 2πf is constant over the step, so the
+    /// two middle stages share one phase and one pose, and the phase is advanced exactly
+    /// as ψ + h ψ̇, which is bit for bit the phase of the last stage: its pose terms are the
+    /// next step's first (no pose is evaluated twice along a run).
     fn rk4_step_from(
         &self,
         cmd: &WingCommand,
         state: &FlightState,
         h: f64,
-        start: &WingGeometry,
-    ) -> (FlightState, WingGeometry) {
+        start: &PoseTerms,
+    ) -> (FlightState, PoseTerms) {
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
             let mut y = y0;
@@ -125,13 +125,13 @@ impl WingBody {
         };
         let k1 = self.derivative_at(cmd, state, start);
         let s2 = add(&k1, 0.5 * h);
-        let middle = self.geometry_at(cmd, s2.phase);
+        let middle = self.pose_terms_at(cmd, s2.phase);
         let k2 = self.derivative_at(cmd, &s2, &middle);
         let s3 = add(&k2, 0.5 * h);
         debug_assert_eq!(s3.phase, s2.phase);
         let k3 = self.derivative_at(cmd, &s3, &middle);
         let s4 = add(&k3, h);
-        let end = self.geometry_at(cmd, s4.phase);
+        let end = self.pose_terms_at(cmd, s4.phase);
         let k4 = self.derivative_at(cmd, &s4, &end);
         let mut y = y0;
         for i in 0..STATE_LEN {
@@ -149,16 +149,32 @@ impl WingBody {
         h: f64,
         steps: usize,
     ) -> FlightState {
+        self.integrate_steps_cached(cmd, state, h, steps, &mut PoseCache::default())
+    }
+
+    /// [`WingBody::integrate_steps`] that takes the first pose-only terms from `cache`
+    /// when they were made for this command and phase, and leaves the last ones there:
+    /// a caller that steps on (the FMU, one call per communication step) evaluates no
+    /// pose twice. The result is the same, bit for bit.
+    pub fn integrate_steps_cached(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        h: f64,
+        steps: usize,
+        cache: &mut PoseCache,
+    ) -> FlightState {
         let mut s = *state;
-        let mut geometry = self.geometry_at(cmd, s.phase);
+        let mut pose_terms = cache.terms(self, cmd, s.phase);
         for _ in 0..steps {
-            (s, geometry) = self.rk4_step_from(cmd, &s, h, &geometry);
+            (s, pose_terms) = self.rk4_step_from(cmd, &s, h, &pose_terms);
         }
+        cache.entry = Some((*cmd, s.phase, pose_terms));
         s
     }
 
     /// Advances by `duration` (s) in the fewest equal RK4 sub-steps no longer than
-    /// `max_step` (s), landing exactly on the end time. This is what the FMU's DoStep runs.
+    /// `max_step` (s), landing exactly on the end time.
     pub fn advance(
         &self,
         cmd: &WingCommand,
@@ -166,11 +182,48 @@ impl WingBody {
         duration: f64,
         max_step: f64,
     ) -> FlightState {
+        self.advance_cached(cmd, state, duration, max_step, &mut PoseCache::default())
+    }
+
+    /// [`WingBody::advance`] with a [`PoseCache`] carried from call to call: this is what
+    /// the FMU's DoStep runs.
+    pub fn advance_cached(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        duration: f64,
+        max_step: f64,
+        cache: &mut PoseCache,
+    ) -> FlightState {
         let steps = substeps(duration, max_step);
         if steps == 0 {
             return *state;
         }
-        self.integrate_steps(cmd, state, duration / steps as f64, steps)
+        self.integrate_steps_cached(cmd, state, duration / steps as f64, steps, cache)
+    }
+}
+
+/// The pose-only terms at the end of the last integration, with the command and phase
+/// they were made for. They are a pure function of (parameters, command, phase), so a hit
+/// (the same command and the same phase, bit for bit, on the same model) changes no result.
+#[derive(Debug, Clone, Default)]
+pub struct PoseCache {
+    entry: Option<(WingCommand, f64, PoseTerms)>,
+}
+
+impl PoseCache {
+    /// The pose-only terms of `model` at phase `phase` under `cmd`: the cached ones when
+    /// they match, else freshly evaluated.
+    pub fn terms(&self, model: &WingBody, cmd: &WingCommand, phase: f64) -> PoseTerms {
+        match &self.entry {
+            Some((c, p, terms)) if c == cmd && p.to_bits() == phase.to_bits() => *terms,
+            _ => model.pose_terms_at(cmd, phase),
+        }
+    }
+
+    /// Forgets the cached terms (when the model they were made with changes).
+    pub fn clear(&mut self) {
+        self.entry = None;
     }
 }
 
