@@ -49,7 +49,7 @@ fn reference_run() -> String {
             out,
             "{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}",
             k as f64 * h, b.x, b.z, b.pitch, b.vx, b.vz, b.pitch_rate, s.phase, s.positive_work,
-            ff.power, ff.aero_force[1], ff.aero_force[0], segs[2].alpha, segs[7].alpha
+            ff.power, ff.aero_force[1], ff.aero_force[0], segs[2].alpha(), segs[7].alpha()
         )
         .unwrap();
         s = model.rk4_step(&cmd, &s, h);
