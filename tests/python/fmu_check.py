@@ -40,18 +40,17 @@ probe = simulate_fmu(fmu, fmi_type="CoSimulation", start_values=trim, stop_time=
 f = float(probe["frequency"][0])
 T = 1.0 / f
 check(0.5 < f < 100.0, f"trimmed frequency {f:.6f} Hz")
-n = 240  # the trim's own steps per wingbeat
+# The FMU's internal step at the trim's own step T/N (N = the steps_per_wingbeat parameter),
+# so that it integrates the very discretisation the trim made periodic.
+n = int(float(next(v.start for v in md.modelVariables if v.name == "steps_per_wingbeat")))
 r = simulate_fmu(fmu, fmi_type="CoSimulation", start_values=dict(trim, step_size=T / n),
                  stop_time=T, output_interval=T / n,
                  output=states + ["mean_positive_power", "cost_of_transport"])
 first, last = r[0], r[-1]
-check(abs(last["time"] - T) < 1e-12, f"one wingbeat simulated (t = {last['time']:.9f} s, T = {T:.9f} s)")
+check(abs(last["time"] - T) < 1e-12, f"one wingbeat simulated (t = {last['time']:.9f} s, T = {T:.9f} s, {n} steps)")
 for name in ["z", "pitch", "vx", "vz", "pitch_rate"]:
-    # 1e-6 relative to the value (absolute below 1): the orbit's own shooting residual,
-    # grown over one wingbeat by the unstable pitch mode, is a few 1e-7 relative.
     d = abs(last[name] - first[name])
-    tol = 1e-6 * max(1.0, abs(first[name]))
-    check(d < tol, f"periodic {name}: start {first[name]:.9f}, after one wingbeat {last[name]:.9f} (|Δ| = {d:.2e} < {tol:.1e})")
+    check(d < 1e-6, f"periodic {name}: start {first[name]:.12f}, after one wingbeat {last[name]:.12f} (|Δ| = {d:.2e} < 1e-6)")
 u = (last["x"] - first["x"]) / (last["time"] - first["time"])
 check(abs(u - 5.0) < 1e-4, f"mean forward speed over the first wingbeat {u:.8f} m/s")
 check(last["mean_positive_power"] > 0 and last["cost_of_transport"] > 0,
