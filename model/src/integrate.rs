@@ -115,6 +115,21 @@ impl WingBody {
         h: f64,
         start: &PoseTerms,
     ) -> (FlightState, PoseTerms) {
+        let rate = TAU * cmd.frequency_hz;
+        let middle = self.pose_terms_at(cmd, state.phase + 0.5 * h * rate);
+        let end = self.pose_terms_at(cmd, state.phase + h * rate);
+        (self.rk4_step_on(cmd, state, h, [start, &middle, &end]), end)
+    }
+
+    /// One RK4 step with the pose-only terms of its start, middle and end phases given
+    /// (ψ, ψ + ½hψ̇ and ψ + hψ̇).
+    fn rk4_step_on(
+        &self,
+        cmd: &WingCommand,
+        state: &FlightState,
+        h: f64,
+        [start, middle, end]: [&PoseTerms; 3],
+    ) -> FlightState {
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
             let mut y = y0;
@@ -125,20 +140,55 @@ impl WingBody {
         };
         let k1 = self.derivative_at(cmd, state, start);
         let s2 = add(&k1, 0.5 * h);
-        let middle = self.pose_terms_at(cmd, s2.phase);
-        let k2 = self.derivative_at(cmd, &s2, &middle);
+        let k2 = self.derivative_at(cmd, &s2, middle);
         let s3 = add(&k2, 0.5 * h);
         debug_assert_eq!(s3.phase, s2.phase);
-        let k3 = self.derivative_at(cmd, &s3, &middle);
+        let k3 = self.derivative_at(cmd, &s3, middle);
         let s4 = add(&k3, h);
-        let end = self.pose_terms_at(cmd, s4.phase);
-        let k4 = self.derivative_at(cmd, &s4, &end);
+        let k4 = self.derivative_at(cmd, &s4, end);
         let mut y = y0;
         for i in 0..STATE_LEN {
             y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         }
         y[PHASE_INDEX] = s4.phase;
-        (FlightState::from_array(y), end)
+        FlightState::from_array(y)
+    }
+
+    /// The pose-only terms along `steps` RK4 steps of length `h` (s) from phase `phase`
+    /// (rad) under `cmd`. They depend on the phase only, which moves as ψ + hψ̇ whatever
+    /// the body does, so integrations from different body states at the same start phase
+    /// share them (the trim's finite differences in the node states).
+    pub fn pose_track(&self, cmd: &WingCommand, phase: f64, h: f64, steps: usize) -> PoseTrack {
+        let rate = TAU * cmd.frequency_hz;
+        let mut poses = Vec::with_capacity(2 * steps + 1);
+        let mut psi = phase;
+        poses.push(self.pose_terms_at(cmd, psi));
+        for _ in 0..steps {
+            poses.push(self.pose_terms_at(cmd, psi + 0.5 * h * rate));
+            psi += h * rate;
+            poses.push(self.pose_terms_at(cmd, psi));
+        }
+        PoseTrack {
+            command: *cmd,
+            phase,
+            h,
+            poses,
+        }
+    }
+
+    /// Integrates along `track` from `state` (whose phase must be the track's start):
+    /// the same result as [`WingBody::integrate_steps`], bit for bit.
+    pub fn integrate_on_track(&self, state: &FlightState, track: &PoseTrack) -> FlightState {
+        assert_eq!(
+            state.phase.to_bits(),
+            track.phase.to_bits(),
+            "the state starts at the track's phase"
+        );
+        let mut s = *state;
+        for step in track.poses[..].windows(3).step_by(2) {
+            s = self.rk4_step_on(&track.command, &s, track.h, [&step[0], &step[1], &step[2]]);
+        }
+        s
     }
 
     /// Integrates `steps` equal RK4 steps of length `h` (s).
@@ -203,6 +253,15 @@ impl WingBody {
     }
 }
 
+/// The pose-only terms of a run of RK4 steps: start, middle and end of each step.
+#[derive(Debug, Clone)]
+pub struct PoseTrack {
+    command: WingCommand,
+    phase: f64,
+    h: f64,
+    poses: Vec<PoseTerms>,
+}
+
 /// The pose-only terms at the end of the last integration, with the command and phase
 /// they were made for. They are a pure function of (parameters, command, phase), so a hit
 /// (the same command and the same phase, bit for bit, on the same model) changes no result.
@@ -241,6 +300,41 @@ pub fn substeps(duration: f64, max_step: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use crate::params::Params;
+
+    #[test]
+    fn a_pose_track_and_a_pose_cache_change_no_result() {
+        let model = WingBody::new(Params::default());
+        let cmd = WingCommand {
+            frequency_hz: 9.0,
+            pitch_phase: 0.4,
+            pitch_offset: 0.2,
+            twist_ratio: 2.0,
+            fold_amplitude: 0.8,
+        };
+        let mut start = FlightState::default();
+        start.body.vx = 5.0;
+        start.phase = 1.3;
+        let h = 1.0 / (9.0 * 120.0);
+        let plain = model.integrate_steps(&cmd, &start, h, 30);
+        let track = model.pose_track(&cmd, start.phase, h, 30);
+        assert_eq!(model.integrate_on_track(&start, &track), plain);
+        // One step at a time through a cache equals one call.
+        let mut cache = PoseCache::default();
+        let mut s = start;
+        for _ in 0..30 {
+            s = model.advance_cached(&cmd, &s, h, h, &mut cache);
+        }
+        assert_eq!(s, plain);
+        // Another body state on the same track.
+        let mut other = start;
+        other.body.pitch_rate = 3.0;
+        assert_eq!(
+            model.integrate_on_track(&other, &track),
+            model.integrate_steps(&cmd, &other, h, 30)
+        );
+    }
 
     #[test]
     fn substeps_land_on_the_end() {

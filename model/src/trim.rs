@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{BodyState, WingBody};
 use crate::error::ModelError;
-use crate::integrate::FlightState;
+use crate::integrate::{FlightState, PoseTrack};
 use crate::kinematics::{validate_fold, validate_twist, WingCommand};
 use crate::params::Params;
 
@@ -274,17 +274,47 @@ impl<'a> Shooting<'a> {
 
     /// Integrates interval `j` from reduced state `r`: returns the end state (θ, Ẋ, Ż, θ̇)
     /// and the increments ΔX, ΔZ.
-    fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
-        self.integrated
-            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let steps = self.steps_per_interval;
-        let h = 1.0 / (cmd.frequency_hz * (steps * self.intervals) as f64);
-        let start = FlightState {
+    /// Step length of the RK4 steps at frequency `frequency` (Hz), s.
+    fn step(&self, frequency: f64) -> f64 {
+        1.0 / (frequency * (self.steps_per_interval * self.intervals) as f64)
+    }
+
+    /// Start state of interval `j` from node state `r`.
+    fn interval_start(&self, j: usize, r: &[f64; 4]) -> FlightState {
+        FlightState {
             body: BodyState::from_reduced(r, 0.0, 0.0),
             phase: TAU * j as f64 / self.intervals as f64,
             positive_work: 0.0,
-        };
-        let end = self.model.integrate_steps(cmd, &start, h, steps).body;
+        }
+    }
+
+    /// The end of interval `j` from node state `r`: (θ_b, Ẋ, Ż, θ̇_b, ΔX, ΔZ).
+    fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
+        self.integrated
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let h = self.step(cmd.frequency_hz);
+        let start = self.interval_start(j, r);
+        Self::outcome(
+            &self
+                .model
+                .integrate_steps(cmd, &start, h, self.steps_per_interval),
+        )
+    }
+
+    /// [`Shooting::interval`] along the precomputed pose terms of interval `j` (the same
+    /// result, bit for bit).
+    fn interval_on(&self, j: usize, r: &[f64; 4], track: &PoseTrack) -> [f64; 6] {
+        self.integrated
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        Self::outcome(
+            &self
+                .model
+                .integrate_on_track(&self.interval_start(j, r), track),
+        )
+    }
+
+    fn outcome(end: &FlightState) -> [f64; 6] {
+        let end = &end.body;
         [end.pitch, end.vx, end.vz, end.pitch_rate, end.x, end.z]
     }
 
@@ -325,7 +355,16 @@ impl<'a> Shooting<'a> {
         let m = self.intervals;
         let (offset, f) = (y[4 * m], y[4 * m + 1]);
         let r = Self::node(y, j);
-        let base = self.interval(j, &r, &self.command(phase, offset, f));
+        // The base and the four node-state columns share one pose track (the pose depends
+        // on the phase only); Θ_o, f and Θ_p move it.
+        let cmd = self.command(phase, offset, f);
+        let track = self.model.pose_track(
+            &cmd,
+            self.interval_start(j, &r).phase,
+            self.step(f),
+            self.steps_per_interval,
+        );
+        let base = self.interval_on(j, &r, &track);
         let mut columns = [[0.0; 6]; 7];
         let eps = 1e-7;
         let kinds = if with_phase { 7 } else { 6 };
@@ -351,7 +390,11 @@ impl<'a> Shooting<'a> {
                     eps
                 }
             };
-            let out = self.interval(j, &rr, &self.command(c_phase, c_offset, c_f));
+            let out = if k < 4 {
+                self.interval_on(j, &rr, &track)
+            } else {
+                self.interval(j, &rr, &self.command(c_phase, c_offset, c_f))
+            };
             for i in 0..6 {
                 column[i] = (out[i] - base[i]) / h;
             }
