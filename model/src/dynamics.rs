@@ -397,22 +397,16 @@ impl WingBody {
             ),
         ] {
             // Element velocity in B along the part, V0 + ρ V1, by its components along
-            // ĉ0 = x̂ and n̂0.
+            // ĉ0 = x̂ and n̂0: V0 = u + w ⊥origin + φ̇ ∂origin/∂φ, V1 = w ⊥ŝ + (φ̇ + σ̇) ŝ'.
             let span_rate = flap_rate + if part.folds { pose.fold_rate } else { 0.0 };
-            let line = |(c_root, n_root): (f64, f64), (c_span, n_span): (f64, f64)| {
-                (c_root * w + c_span, n_root * w + n_span)
+            let mix = |(pc, pn): (f64, f64), (fc, fn_): (f64, f64), rate: f64| {
+                (pc * w + fc * rate, pn * w + fn_ * rate)
             };
-            let (vc0, vn0) = line(
-                proj.pitch_root,
-                (proj.flap_root.0 * flap_rate, proj.flap_root.1 * flap_rate),
-            );
+            let (vc0, vn0) = mix(proj.pitch_root, proj.flap_root, flap_rate);
+            let (vc1, vn1) = mix(proj.pitch_span, proj.flap_span, span_rate);
             let (vc0, vn0) = (
                 f64x2::splat(ux + vc0),
                 f64x2::splat(uz * proj.normal_z + vn0),
-            );
-            let (vc1, vn1) = line(
-                proj.pitch_span,
-                (proj.flap_span.0 * span_rate, proj.flap_span.1 * span_rate),
             );
             let (vc1, vn1) = (f64x2::splat(vc1), f64x2::splat(vn1));
             // The elements two at a time, lanes (2k, 2k + 1) of the part: their pitch
