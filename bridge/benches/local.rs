@@ -6,7 +6,8 @@
 //!
 //! Run: `cargo bench -p batwing-bridge --bench local`. `BENCH_SAMPLES` (default 5000) sets the
 //! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
-//! 100 000/s) the throughput run.
+//! 100 000/s) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated) adds arguments
+//! to both logger runs, e.g. `--compression none`.
 
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -171,6 +172,11 @@ impl Logger {
                 prefix,
                 "--json",
             ])
+            .args(
+                std::env::var("BENCH_LOGGER_ARGS")
+                    .unwrap_or_default()
+                    .split_whitespace(),
+            )
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
