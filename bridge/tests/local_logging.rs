@@ -416,12 +416,21 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
     let (p, id, pre, d) = (port(3), "slowlog", prefix("slow"), dir("slow"));
     let file = d.join("slow.mcap");
     let _rig = spawn_rig(p, id);
-    // 3 ms per sample against 1 kHz, with a 64-sample buffer.
+    // A writer that takes 3 ms per sample against 1 kHz, behind a 64-sample queue and a
+    // 64-sample iceoryx2 buffer: the queue fills, the receiving thread waits for room, the
+    // buffer overflows.
     let log = logger(
         &file,
         id,
         &pre,
-        &["--buffer", "64", "--sample-delay-us", "3000"],
+        &[
+            "--buffer",
+            "64",
+            "--queue",
+            "64",
+            "--sample-delay-us",
+            "3000",
+        ],
     );
     let b = summary(&bridge_cmd(p, id, &pre, 4).output().unwrap());
     let l = stop_logger(log);
@@ -447,6 +456,10 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
         received + missing,
         published,
         "every sample either written or counted lost: {l}"
+    );
+    assert!(
+        l["queue_full"].as_u64().unwrap() > 0,
+        "the receiving thread waited for the writer: {l}"
     );
     let info = info_json(&file);
     assert_eq!(

@@ -106,8 +106,12 @@ pub struct RecordArgs {
     /// Telemetry subscriber buffer, samples (at most 16384).
     #[arg(long, default_value_t = batwing_local::TELEMETRY_BUFFER)]
     pub buffer: usize,
-    /// For tests only: sleep this many µs after every telemetry sample, to make a logger
-    /// that cannot keep up (it then records gaps; the bridge is not slowed).
+    /// Samples the receiving thread can queue for the writer thread before it waits for it
+    /// (then the telemetry buffer fills, and what it overflows is recorded as gaps).
+    #[arg(long, default_value_t = record::QUEUE)]
+    pub queue: usize,
+    /// For tests only: the writer sleeps this many µs after every telemetry sample, to make
+    /// a logger that cannot keep up (it then records gaps; the bridge is not slowed).
     #[arg(long, hide = true)]
     pub sample_delay_us: Option<u64>,
     /// Print the summary as JSON on stdout.
@@ -138,6 +142,7 @@ impl RecordArgs {
             CompressionArg::None => None,
         };
         opts.buffer = self.buffer;
+        opts.queue = self.queue.max(1);
         opts.sample_delay = self.sample_delay_us.map(Duration::from_micros);
         let summary = record::record(&opts, stop_on_signals())?;
         crate::cli::print_summary(self.json, &summary)

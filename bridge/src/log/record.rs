@@ -3,16 +3,28 @@
 //! receipt) and publish time (the bridge's), chunked and compressed, with every lost sample
 //! recorded on `/gaps`.
 //!
-//! Crash safety: the writer closes a chunk at least every `flush_every` (default 100 ms) and
-//! whenever it reaches `chunk_size`, and flushes it to the file; a killed logger loses at
-//! most the chunk it was filling. The summary section is written only on a clean stop;
-//! `batwing log info` reads a file without one.
+//! Two threads. The receiving thread (the caller's) sleeps on the bridge's wake event,
+//! takes each sample out of shared memory, stamps it with the wall clock at receipt and
+//! hands a copy (a fixed-size value, no allocation) to a bounded queue. The writer thread
+//! does everything else: sequence checks and `/gaps`, JSON, MCAP framing, compression and
+//! file I/O. The receiving path therefore never waits for the encoder, the compressor or
+//! the disk — only, when the writer has fallen a whole queue behind, for room in the queue
+//! (counted in [`RecordSummary::queue_full`]); the samples that arrive meanwhile wait in
+//! the iceoryx2 buffer, and what that overflows is counted and written as `/gaps`, as
+//! before.
+//!
+//! Crash safety: the writer closes a chunk at most `flush_every` (default 100 ms) after it
+//! put the first message in it, and whenever it reaches `chunk_size`, and flushes it to the
+//! file; a killed logger loses the chunk it was filling and what was still queued for the
+//! writer (nothing, while the writer keeps up). The summary section is written only on a
+//! clean stop; `batwing log info` reads a file without one.
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -30,6 +42,10 @@ use super::schema::{
 };
 use super::LogError;
 
+/// Default length of the queue from the receiving thread to the writer, samples (≈ 2 MB;
+/// 160 ms at 100 000 samples/s).
+pub const QUEUE: usize = 16384;
+
 /// Options of a recording.
 #[derive(Debug, Clone)]
 pub struct RecordOptions {
@@ -41,7 +57,7 @@ pub struct RecordOptions {
     pub id: String,
     /// Stop after this long (None: until `stop`).
     pub duration: Option<Duration>,
-    /// Close and flush a chunk at least this often.
+    /// Close and flush a chunk at most this long after its first message.
     pub flush_every: Duration,
     /// Close a chunk when its uncompressed size reaches this many bytes.
     pub chunk_size: u64,
@@ -49,8 +65,11 @@ pub struct RecordOptions {
     pub compression: Option<Compression>,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
     pub buffer: usize,
-    /// Test only: sleep this long after every telemetry sample, to simulate a logger that
-    /// cannot keep up.
+    /// Samples the receiving thread can hand to the writer thread before it waits for it
+    /// (at least 1; default [`QUEUE`]).
+    pub queue: usize,
+    /// Test only: the writer sleeps this long after every telemetry sample, to simulate a
+    /// logger that cannot keep up.
     pub sample_delay: Option<Duration>,
 }
 
@@ -66,6 +85,7 @@ impl RecordOptions {
             chunk_size: 256 * 1024,
             compression: Some(Compression::Zstd),
             buffer: TELEMETRY_BUFFER,
+            queue: QUEUE,
             sample_delay: None,
         }
     }
@@ -147,7 +167,9 @@ pub struct RecordSummary {
     pub commands: StreamStats,
     /// Status stream.
     pub status: StreamStats,
-    /// Telemetry delivery latency (bridge publish → logger receipt, wall clock).
+    /// Telemetry delivery latency: the bridge's publish time to the logger's receipt (the
+    /// wall clock when the receiving thread took the sample, before it is queued, encoded or
+    /// written).
     pub latency: Latency,
     /// Recording time, s.
     pub duration_s: f64,
@@ -155,6 +177,27 @@ pub struct RecordSummary {
     pub rate_per_s: f64,
     /// Chunks flushed by time (the rest closed by size).
     pub timed_flushes: u64,
+    /// Longest chunk close and flush on the writer thread (compression and I/O), µs; the
+    /// receiving thread goes on meanwhile.
+    pub max_flush_us: u64,
+    /// Times the receiving thread found the writer's queue full and waited for room (0 while
+    /// the writer keeps up).
+    pub queue_full: u64,
+}
+
+/// A sample as the receiving thread took it out of shared memory.
+#[derive(Debug, Clone, Copy)]
+enum Sample {
+    Telemetry(LocalTelemetry),
+    Command(LocalCommand),
+    Status(LocalStatus),
+}
+
+/// A sample and the logger's wall clock when it was received, ns.
+#[derive(Debug, Clone, Copy)]
+struct Receipt {
+    log_time: u64,
+    sample: Sample,
 }
 
 struct Channels {
@@ -168,7 +211,6 @@ struct Out {
     writer: Writer<BufWriter<File>>,
     ch: Channels,
     buf: Vec<u8>,
-    dirty: bool,
     gap_seq: u32,
 }
 
@@ -192,7 +234,6 @@ impl Out {
             },
             &self.buf,
         )?;
-        self.dirty = true;
         Ok(())
     }
 
@@ -239,6 +280,231 @@ fn percentile(sorted: &[u64], p: f64) -> u64 {
     sorted[i]
 }
 
+/// What the writer thread hands back once the queue is closed and the file finished.
+struct Written {
+    telemetry: StreamStats,
+    commands: StreamStats,
+    status: StreamStats,
+    latency: Latency,
+    timed_flushes: u64,
+    max_flush_us: u64,
+}
+
+/// Opens the file and writes the header, schemas, channels and start metadata, flushed, so
+/// that they are on disk before the first sample.
+fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, LogError> {
+    let file =
+        File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
+    let mut writer = WriteOptions::new()
+        .compression(opts.compression)
+        .compression_level(1)
+        // Compress on the writer thread itself: zstd's own worker pool (one per core by
+        // default) would only add threads that compete with the receiving one.
+        .compression_threads(0)
+        .chunk_size(Some(opts.chunk_size))
+        .profile("")
+        .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
+        .create(BufWriter::with_capacity(1 << 20, file))?;
+    let ch = Channels {
+        telemetry: add(&mut writer, TELEMETRY_TOPIC, telemetry_schema(), names)?,
+        commands: add(&mut writer, COMMANDS_TOPIC, command_schema(), names)?,
+        status: add(&mut writer, STATUS_TOPIC, status_schema(), names)?,
+        gaps: add(&mut writer, GAPS_TOPIC, gap_schema(), names)?,
+    };
+    let mut meta = BTreeMap::new();
+    meta.insert("rig_id".to_string(), opts.id.clone());
+    meta.insert("iceoryx2_prefix".to_string(), opts.prefix.clone());
+    meta.insert("started_ns".to_string(), now_ns().to_string());
+    meta.insert(
+        "layout_version".to_string(),
+        batwing_local::LAYOUT_VERSION.to_string(),
+    );
+    meta.insert("telemetry_buffer".to_string(), buffer.to_string());
+    writer.write_metadata(&Metadata {
+        name: "batwing".into(),
+        metadata: meta,
+    })?;
+    writer.flush()?;
+    Ok(Out {
+        writer,
+        ch,
+        buf: Vec::with_capacity(1024),
+        gap_seq: 0,
+    })
+}
+
+/// The writer thread's state: the file and the counters.
+struct WriterState {
+    out: Out,
+    telemetry: StreamStats,
+    commands: StreamStats,
+    status: StreamStats,
+    latencies: Vec<u64>,
+    sample_delay: Option<Duration>,
+}
+
+impl WriterState {
+    /// Checks the sample's sequence number (a gap goes to `/gaps` first) and writes it; a
+    /// stale sample is counted, not written.
+    fn take(&mut self, Receipt { log_time, sample }: Receipt) -> Result<(), LogError> {
+        let out = &mut self.out;
+        match sample {
+            Sample::Telemetry(v) => {
+                let h = v.header;
+                self.latencies
+                    .push(log_time.saturating_sub(h.publish_time_ns));
+                match self.telemetry.observe(&h) {
+                    Err(()) => return Ok(()),
+                    Ok(Some((last, next))) => out.gap("telemetry", last, next, log_time)?,
+                    Ok(None) => {}
+                }
+                let json = TelemetryJson::from(&v);
+                out.write(out.ch.telemetry, h.seq, log_time, h.publish_time_ns, &json)?;
+                if let Some(d) = self.sample_delay {
+                    std::thread::sleep(d);
+                }
+            }
+            Sample::Command(v) => {
+                let h = v.header;
+                match self.commands.observe(&h) {
+                    Err(()) => return Ok(()),
+                    Ok(Some((last, next))) => out.gap("commands", last, next, log_time)?,
+                    Ok(None) => {}
+                }
+                let json = CommandJson::from(&v);
+                out.write(out.ch.commands, h.seq, log_time, h.publish_time_ns, &json)?;
+            }
+            Sample::Status(v) => {
+                let h = v.header;
+                match self.status.observe(&h) {
+                    Err(()) => return Ok(()),
+                    Ok(Some((last, next))) => out.gap("status", last, next, log_time)?,
+                    Ok(None) => {}
+                }
+                let json = StatusJson::from(&v);
+                out.write(out.ch.status, h.seq, log_time, h.publish_time_ns, &json)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes the summary metadata and the summary section.
+    fn finish(
+        mut self,
+        path: &str,
+    ) -> Result<(StreamStats, StreamStats, StreamStats, Latency), LogError> {
+        let latencies = &mut self.latencies;
+        latencies.sort_unstable();
+        let latency = Latency {
+            count: latencies.len() as u64,
+            p50_ns: percentile(latencies, 0.5),
+            p99_ns: percentile(latencies, 0.99),
+            max_ns: latencies.last().copied().unwrap_or(0),
+        };
+        let (ts, cs, ss) = (self.telemetry, self.commands, self.status);
+        let mut meta = BTreeMap::new();
+        for (name, s) in [("telemetry", &ts), ("commands", &cs), ("status", &ss)] {
+            meta.insert(format!("{name}.received"), s.received.to_string());
+            meta.insert(format!("{name}.gaps"), s.gaps.to_string());
+            meta.insert(format!("{name}.missing"), s.missing.to_string());
+            meta.insert(
+                format!("{name}.first_seq"),
+                s.first_seq.map_or(String::new(), |v| v.to_string()),
+            );
+            meta.insert(
+                format!("{name}.last_seq"),
+                s.last_seq.map_or(String::new(), |v| v.to_string()),
+            );
+        }
+        meta.insert("stopped_ns".to_string(), now_ns().to_string());
+        meta.insert("latency_p50_ns".to_string(), latency.p50_ns.to_string());
+        meta.insert("latency_p99_ns".to_string(), latency.p99_ns.to_string());
+        let w = &mut self.out.writer;
+        w.write_metadata(&Metadata {
+            name: "batwing.summary".into(),
+            metadata: meta,
+        })?;
+        w.finish()?;
+        std::io::Write::flush(&mut self.out.writer.into_inner())
+            .map_err(|e| LogError::Io(path.to_string(), e))?;
+        Ok((ts, cs, ss, latency))
+    }
+}
+
+/// The writer thread: takes receipts in order until the queue closes and writes them,
+/// closing a chunk at most `flush_every` after its first message; then finishes the file.
+fn write_all(
+    out: Out,
+    queue: Receiver<Receipt>,
+    flush_every: Duration,
+    sample_delay: Option<Duration>,
+    path: String,
+) -> Result<Written, LogError> {
+    let mut w = WriterState {
+        out,
+        telemetry: StreamStats::default(),
+        commands: StreamStats::default(),
+        status: StreamStats::default(),
+        latencies: Vec::with_capacity(1 << 16),
+        sample_delay,
+    };
+    let (mut timed_flushes, mut max_flush_us) = (0u64, 0u64);
+    // When the open chunk got its first message (None: no open chunk, nothing to flush).
+    let mut chunk_since: Option<Instant> = None;
+    loop {
+        let next = match chunk_since {
+            None => queue.recv().map_err(|_| RecvTimeoutError::Disconnected),
+            Some(t) => {
+                queue.recv_timeout((t + flush_every).saturating_duration_since(Instant::now()))
+            }
+        };
+        match next {
+            Ok(r) => {
+                w.take(r)?;
+                chunk_since.get_or_insert_with(Instant::now);
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        if chunk_since.is_some_and(|t| t.elapsed() >= flush_every) {
+            let t = Instant::now();
+            w.out.writer.flush()?;
+            max_flush_us = max_flush_us.max(t.elapsed().as_micros() as u64);
+            timed_flushes += 1;
+            chunk_since = None;
+        }
+    }
+    let (telemetry, commands, status, latency) = w.finish(&path)?;
+    Ok(Written {
+        telemetry,
+        commands,
+        status,
+        latency,
+        timed_flushes,
+        max_flush_us,
+    })
+}
+
+/// The receiving side's hand-off to the writer: `false` once the writer has gone (it failed;
+/// its error is reported when it is joined).
+struct Handoff {
+    queue: SyncSender<Receipt>,
+    full: u64,
+}
+
+impl Handoff {
+    fn send(&mut self, r: Receipt) -> bool {
+        match self.queue.try_send(r) {
+            Ok(()) => true,
+            Err(TrySendError::Full(r)) => {
+                self.full += 1;
+                self.queue.send(r).is_ok()
+            }
+            Err(TrySendError::Disconnected(_)) => false,
+        }
+    }
+}
+
 /// Records until `stop`, the duration, or an error; writes the summary section and returns
 /// the counters.
 pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSummary, LogError> {
@@ -272,53 +538,17 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
             })
         })?;
 
-    let file =
-        File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
-    let mut writer = WriteOptions::new()
-        .compression(opts.compression)
-        .compression_level(1)
-        .chunk_size(Some(opts.chunk_size))
-        .profile("")
-        .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::with_capacity(1 << 20, file))?;
-    let ch = Channels {
-        telemetry: add(&mut writer, TELEMETRY_TOPIC, telemetry_schema(), &names)?,
-        commands: add(&mut writer, COMMANDS_TOPIC, command_schema(), &names)?,
-        status: add(&mut writer, STATUS_TOPIC, status_schema(), &names)?,
-        gaps: add(&mut writer, GAPS_TOPIC, gap_schema(), &names)?,
-    };
-    let started = now_ns();
-    let mut meta = BTreeMap::new();
-    meta.insert("rig_id".to_string(), opts.id.clone());
-    meta.insert("iceoryx2_prefix".to_string(), opts.prefix.clone());
-    meta.insert("started_ns".to_string(), started.to_string());
-    meta.insert(
-        "layout_version".to_string(),
-        batwing_local::LAYOUT_VERSION.to_string(),
-    );
-    meta.insert("telemetry_buffer".to_string(), buffer.to_string());
-    writer.write_metadata(&Metadata {
-        name: "batwing".into(),
-        metadata: meta,
-    })?;
-    // Header, schemas, channels and the metadata on disk before the first sample.
-    writer.flush()?;
-    let mut out = Out {
-        writer,
-        ch,
-        buf: Vec::with_capacity(1024),
-        dirty: false,
-        gap_seq: 0,
-    };
-    let (mut ts, mut cs, mut ss) = (
-        StreamStats::default(),
-        StreamStats::default(),
-        StreamStats::default(),
-    );
-    let mut latencies: Vec<u64> = Vec::with_capacity(1 << 16);
+    let out = create(opts, &names, buffer)?;
+    let (tx, rx) = mpsc::sync_channel::<Receipt>(opts.queue.max(1));
+    let (flush_every, sample_delay) = (opts.flush_every, opts.sample_delay);
+    let path = opts.out.display().to_string();
+    let writer = std::thread::Builder::new()
+        .name("batwing-log-writer".into())
+        .spawn(move || write_all(out, rx, flush_every, sample_delay, path))
+        .map_err(|e| LogError::Io("starting the writer thread".into(), e))?;
+    let mut handoff = Handoff { queue: tx, full: 0 };
+
     let t0 = Instant::now();
-    let mut last_flush = Instant::now();
-    let mut timed_flushes = 0u64;
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
     let iox = |what: &str| {
         let what = what.to_string();
@@ -329,131 +559,69 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
             })
         }
     };
-    let mut finishing = false;
-    loop {
-        if !finishing
-            && (stop.load(Ordering::Relaxed) || opts.duration.is_some_and(|d| t0.elapsed() >= d))
-        {
-            // One last drain of what is already in the buffers, then stop.
-            finishing = true;
-        } else if !finishing {
-            let _ = wake.timed_wait(|_| {}, WAKE_TIMEOUT);
-        }
-        while let Some(s) = tsub.receive().map_err(iox("receiving telemetry"))? {
-            let log_time = now_ns();
-            let v = *s.payload();
-            drop(s);
-            let h = v.header;
-            latencies.push(log_time.saturating_sub(h.publish_time_ns));
-            match ts.observe(&h) {
-                Err(()) => continue,
-                Ok(Some((last, next))) => out.gap("telemetry", last, next, log_time)?,
-                Ok(None) => {}
+    // The receiving loop: nothing here allocates, formats or writes.
+    let received = (|| -> Result<(), LogError> {
+        let mut finishing = false;
+        loop {
+            if !finishing
+                && (stop.load(Ordering::Relaxed)
+                    || opts.duration.is_some_and(|d| t0.elapsed() >= d))
+            {
+                // One last drain of what is already in the buffers, then stop.
+                finishing = true;
+            } else if !finishing {
+                let _ = wake.timed_wait(|_| {}, WAKE_TIMEOUT);
             }
-            out.write(
-                out.ch.telemetry,
-                h.seq,
-                log_time,
-                h.publish_time_ns,
-                &TelemetryJson::from(&v),
-            )?;
-            if let Some(d) = opts.sample_delay {
-                std::thread::sleep(d);
+            while let Some(s) = tsub.receive().map_err(iox("receiving telemetry"))? {
+                let log_time = now_ns();
+                let sample = Sample::Telemetry(*s.payload());
+                drop(s);
+                if !handoff.send(Receipt { log_time, sample }) {
+                    return Ok(());
+                }
             }
-            if last_flush.elapsed() >= opts.flush_every {
-                out.writer.flush()?;
-                out.dirty = false;
-                timed_flushes += 1;
-                last_flush = Instant::now();
+            while let Some(s) = csub.receive().map_err(iox("receiving commands"))? {
+                let log_time = now_ns();
+                let sample = Sample::Command(*s.payload());
+                drop(s);
+                if !handoff.send(Receipt { log_time, sample }) {
+                    return Ok(());
+                }
+            }
+            while let Some(s) = ssub.receive().map_err(iox("receiving status"))? {
+                let log_time = now_ns();
+                let sample = Sample::Status(*s.payload());
+                drop(s);
+                if !handoff.send(Receipt { log_time, sample }) {
+                    return Ok(());
+                }
+            }
+            if finishing {
+                return Ok(());
             }
         }
-        while let Some(s) = csub.receive().map_err(iox("receiving commands"))? {
-            let log_time = now_ns();
-            let v = *s.payload();
-            drop(s);
-            match cs.observe(&v.header) {
-                Err(()) => continue,
-                Ok(Some((last, next))) => out.gap("commands", last, next, log_time)?,
-                Ok(None) => {}
-            }
-            out.write(
-                out.ch.commands,
-                v.header.seq,
-                log_time,
-                v.header.publish_time_ns,
-                &CommandJson::from(&v),
-            )?;
-        }
-        while let Some(s) = ssub.receive().map_err(iox("receiving status"))? {
-            let log_time = now_ns();
-            let v = *s.payload();
-            drop(s);
-            match ss.observe(&v.header) {
-                Err(()) => continue,
-                Ok(Some((last, next))) => out.gap("status", last, next, log_time)?,
-                Ok(None) => {}
-            }
-            out.write(
-                out.ch.status,
-                v.header.seq,
-                log_time,
-                v.header.publish_time_ns,
-                &StatusJson::from(&v),
-            )?;
-        }
-        if out.dirty && last_flush.elapsed() >= opts.flush_every {
-            out.writer.flush()?;
-            out.dirty = false;
-            timed_flushes += 1;
-            last_flush = Instant::now();
-        }
-        if finishing {
-            break;
-        }
-    }
+    })();
     let elapsed = t0.elapsed().as_secs_f64();
-    latencies.sort_unstable();
-    let latency = Latency {
-        count: latencies.len() as u64,
-        p50_ns: percentile(&latencies, 0.5),
-        p99_ns: percentile(&latencies, 0.99),
-        max_ns: latencies.last().copied().unwrap_or(0),
-    };
-    let total = ts.received + cs.received + ss.received;
+    let queue_full = handoff.full;
+    // Closing the queue lets the writer write what is left, the summary and the end.
+    drop(handoff);
+    let written = writer
+        .join()
+        .map_err(|_| LogError::Format("the writer thread panicked".into()))??;
+    received?;
+    let total = written.telemetry.received + written.commands.received + written.status.received;
     let summary = RecordSummary {
         file: opts.out.display().to_string(),
-        telemetry: ts,
-        commands: cs,
-        status: ss,
-        latency,
+        telemetry: written.telemetry,
+        commands: written.commands,
+        status: written.status,
+        latency: written.latency,
         duration_s: elapsed,
         rate_per_s: total as f64 / elapsed.max(1e-9),
-        timed_flushes,
+        timed_flushes: written.timed_flushes,
+        max_flush_us: written.max_flush_us,
+        queue_full,
     };
-    let mut meta = BTreeMap::new();
-    for (name, s) in [("telemetry", &ts), ("commands", &cs), ("status", &ss)] {
-        meta.insert(format!("{name}.received"), s.received.to_string());
-        meta.insert(format!("{name}.gaps"), s.gaps.to_string());
-        meta.insert(format!("{name}.missing"), s.missing.to_string());
-        meta.insert(
-            format!("{name}.first_seq"),
-            s.first_seq.map_or(String::new(), |v| v.to_string()),
-        );
-        meta.insert(
-            format!("{name}.last_seq"),
-            s.last_seq.map_or(String::new(), |v| v.to_string()),
-        );
-    }
-    meta.insert("stopped_ns".to_string(), now_ns().to_string());
-    meta.insert("latency_p50_ns".to_string(), latency.p50_ns.to_string());
-    meta.insert("latency_p99_ns".to_string(), latency.p99_ns.to_string());
-    out.writer.write_metadata(&Metadata {
-        name: "batwing.summary".into(),
-        metadata: meta,
-    })?;
-    out.writer.finish()?;
-    std::io::Write::flush(&mut out.writer.into_inner())
-        .map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
     tracing::info!(?summary.telemetry, "recording finished");
     Ok(summary)
 }
