@@ -7,7 +7,8 @@
 //! Run: `cargo bench -p batwing-bridge --bench local`. `BENCH_SAMPLES` (default 5000) sets the
 //! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
 //! 100 000/s) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated) adds arguments
-//! to both logger runs, e.g. `--compression none`.
+//! to both logger runs, e.g. `--compression none`; `BENCH_LOGGER` runs another `batwing-log`
+//! binary (an older build, to compare two versions in the same harness).
 
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -161,7 +162,8 @@ struct Logger(Child);
 
 impl Logger {
     fn start(prefix: &str, out: &std::path::Path) -> Self {
-        let c = Command::new(LOGGER)
+        let logger = std::env::var("BENCH_LOGGER").unwrap_or_else(|_| LOGGER.into());
+        let c = Command::new(logger)
             .args([
                 "record",
                 "--out",
