@@ -1,14 +1,19 @@
 //! The local iceoryx2 path: publish-to-logger latency (the bridge's republisher → the
 //! `batwing-log` process writing MCAP) in the same run as a bare iceoryx2 publish-subscribe
 //! ping-pong of the same payload (`LocalTelemetry`, 96 B) across processes, both woken by
-//! an iceoryx2 event after every sample and both paced at 1 kHz; then the logger's sustained
-//! rate writing MCAP at 100 000 samples/s. Prints a table.
+//! an iceoryx2 event after every sample and both paced at 1 kHz, interleaved 0.5 ms apart;
+//! then the logger's sustained rate writing MCAP at 100 000 samples/s. Prints a table.
+//!
+//! Both one-way latencies end where the receiving process takes the sample (the pong before
+//! it echoes, the logger before it queues, encodes or writes it): publish-to-receipt, the
+//! same definition on both paths.
 //!
 //! Run: `cargo bench -p batwing-bridge --bench local`. `BENCH_SAMPLES` (default 5000) sets the
 //! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
 //! 100 000/s) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated) adds arguments
 //! to both logger runs, e.g. `--compression none`; `BENCH_LOGGER` runs another `batwing-log`
-//! binary (an older build, to compare two versions in the same harness).
+//! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
+//! runs the whole bare ping-pong before the logger instead of interleaving them.
 
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -127,35 +132,51 @@ fn pace(next: &mut Instant, period: Duration) {
     }
 }
 
-fn bare(prefix: &str, n: u64) -> (Vec<u64>, [u64; 3]) {
-    let child = Command::new(std::env::current_exe().unwrap())
-        .env("BATWING_IOX_PONG", prefix)
-        .env("BENCH_SAMPLES", n.to_string())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let p = ports(prefix, "ping", "pong");
-    std::thread::sleep(Duration::from_millis(500));
-    let mut rtt = Vec::new();
-    let mut next = Instant::now();
-    for i in 0..n {
-        pace(&mut next, Duration::from_millis(1));
+/// The ping side of the bare ping-pong; the pong is this binary re-run as a child.
+struct Bare {
+    child: Child,
+    p: Ports,
+    rtt: Vec<u64>,
+}
+
+impl Bare {
+    fn start(prefix: &str, n: u64) -> Self {
+        let child = Command::new(std::env::current_exe().unwrap())
+            .env("BATWING_IOX_PONG", prefix)
+            .env("BENCH_SAMPLES", n.to_string())
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let p = ports(prefix, "ping", "pong");
+        std::thread::sleep(Duration::from_millis(500));
+        Bare {
+            child,
+            p,
+            rtt: Vec::with_capacity(n as usize),
+        }
+    }
+
+    /// One round trip of sample `i`.
+    fn ping(&mut self, i: u64) {
         let t0 = Instant::now();
         let mut v = sample(i);
         v.header.publish_time_ns = now_ns();
-        p.publisher.send_copy(v).unwrap();
-        p.notifier.notify().unwrap();
-        let back = recv(&p);
+        self.p.publisher.send_copy(v).unwrap();
+        self.p.notifier.notify().unwrap();
+        let back = recv(&self.p);
         assert_eq!(back.seq, i, "pong out of step");
-        let r = t0.elapsed().as_nanos() as u64;
-        rtt.push(r);
+        self.rtt.push(t0.elapsed().as_nanos() as u64);
     }
-    let out = child.wait_with_output().unwrap();
-    let v: Vec<u64> = String::from_utf8_lossy(&out.stdout)
-        .split_whitespace()
-        .map(|s| s.parse().unwrap())
-        .collect();
-    (rtt, [v[0], v[1], v[2]])
+
+    /// Round trips, and the pong's one-way `p50 p99 max`, ns.
+    fn finish(self) -> (Vec<u64>, [u64; 3]) {
+        let out = self.child.wait_with_output().unwrap();
+        let v: Vec<u64> = String::from_utf8_lossy(&out.stdout)
+            .split_whitespace()
+            .map(|s| s.parse().unwrap())
+            .collect();
+        (self.rtt, [v[0], v[1], v[2]])
+    }
 }
 
 struct Logger(Child);
@@ -212,18 +233,36 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     let prefix = format!("batwing-bench-{}", std::process::id());
 
-    // 1. Bare iceoryx2 ping-pong, same payload, across processes.
-    let (mut rtt, [b50, b99, bmax]) = bare(&format!("{prefix}-bare"), n);
+    let sequential = std::env::var_os("BENCH_SEQUENTIAL").is_some();
 
-    // 2. The republisher → the logger process writing MCAP, one-way (wall clock in the payload).
+    // 1. Bare iceoryx2 ping-pong, same payload, across processes, and 2. the republisher →
+    // the logger process writing MCAP, one way (wall clock in the payload). Interleaved by
+    // default: a ping, 0.5 ms later a sample to the logger, 0.5 ms later the next ping, so
+    // both paths see the same load on a shared machine; BENCH_SEQUENTIAL runs all the pings
+    // first, then the logger.
+    let mut bare = Bare::start(&format!("{prefix}-bare"), n);
+    let mut next = Instant::now();
+    if sequential {
+        for i in 0..n {
+            pace(&mut next, Duration::from_millis(1));
+            bare.ping(i);
+        }
+    }
     let names = Names::new(&prefix, "bench");
     let rp = Republisher::new(names).unwrap();
     let logger = Logger::start(&prefix, &dir.join("latency.mcap"));
     let mut next = Instant::now();
     for i in 0..n {
-        pace(&mut next, Duration::from_millis(1));
+        if !sequential {
+            pace(&mut next, Duration::from_micros(500));
+            bare.ping(i);
+            pace(&mut next, Duration::from_micros(500));
+        } else {
+            pace(&mut next, Duration::from_millis(1));
+        }
         rp.telemetry_record(sample(i));
     }
+    let (mut rtt, [b50, b99, bmax]) = bare.finish();
     let s = logger.stop();
     let lat = &s["latency"];
     assert_eq!(
@@ -265,7 +304,10 @@ fn main() {
         lat["max_ns"].as_u64().unwrap(),
     );
     println!();
-    println!("local iceoryx2 path, {n} samples each at 1 kHz, 96 B payload, event wake-up, across processes");
+    println!(
+        "local iceoryx2 path, {n} samples each at 1 kHz, {}, 96 B payload, event wake-up, across processes",
+        if sequential { "bare then logger" } else { "bare and logger interleaved" }
+    );
     println!("| path | p50 µs | p99 µs | max µs |");
     println!("|---|---|---|---|");
     let (r50, r99) = (pct(&mut rtt, 0.5), pct(&mut rtt, 0.99));
