@@ -122,14 +122,28 @@ fn pong(prefix: &str, n: u64) {
     );
 }
 
-fn pace(next: &mut Instant, period: Duration) {
+/// Waits until `*next + period` (sleeps, then spins the last 200 µs). With `catch_up` a
+/// missed slot is made up at once, so the average rate holds (the throughput run); without,
+/// the schedule restarts from now, so a publisher held up by the machine never sends a
+/// burst of samples back to back (the latency runs: a burst queues up in an open-loop
+/// subscriber such as the logger but never in the closed-loop ping-pong, which would
+/// compare different traffic). Returns whether the slot was missed.
+fn pace(next: &mut Instant, period: Duration, catch_up: bool) -> bool {
     *next += period;
+    let now = Instant::now();
+    if now > *next {
+        if !catch_up {
+            *next = now;
+        }
+        return true;
+    }
     while Instant::now() < *next {
         std::hint::spin_loop();
         if *next - Instant::now() > Duration::from_micros(200) {
             std::thread::sleep(Duration::from_micros(100));
         }
     }
+    false
 }
 
 /// The ping side of the bare ping-pong; the pong is this binary re-run as a child.
@@ -242,9 +256,10 @@ fn main() {
     // first, then the logger.
     let mut bare = Bare::start(&format!("{prefix}-bare"), n);
     let mut next = Instant::now();
+    let mut missed = 0;
     if sequential {
         for i in 0..n {
-            pace(&mut next, Duration::from_millis(1));
+            missed += pace(&mut next, Duration::from_millis(1), false) as u64;
             bare.ping(i);
         }
     }
@@ -254,11 +269,11 @@ fn main() {
     let mut next = Instant::now();
     for i in 0..n {
         if !sequential {
-            pace(&mut next, Duration::from_micros(500));
+            missed += pace(&mut next, Duration::from_micros(500), false) as u64;
             bare.ping(i);
-            pace(&mut next, Duration::from_micros(500));
+            missed += pace(&mut next, Duration::from_micros(500), false) as u64;
         } else {
-            pace(&mut next, Duration::from_millis(1));
+            missed += pace(&mut next, Duration::from_millis(1), false) as u64;
         }
         rp.telemetry_record(sample(i));
     }
@@ -285,7 +300,7 @@ fn main() {
             rp.telemetry_record(sample(i));
             i += 1;
         }
-        pace(&mut next, Duration::from_millis(1));
+        pace(&mut next, Duration::from_millis(1), true);
     }
     let publish_s = t0.elapsed().as_secs_f64();
     let r = logger.stop();
@@ -339,6 +354,12 @@ fn main() {
         l50 as f64 / b50 as f64,
         l99 as f64 / b99 as f64,
         lmax as f64 / bmax as f64
+    );
+    println!(
+        "publisher late for {missed} of {} slots (held up by the machine; not made up with a burst); logger: queue full {}, longest chunk flush {} µs",
+        2 * n,
+        s.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
+        s.get("max_flush_us").map_or("n/a".into(), |v| v.to_string()),
     );
     println!();
     println!(
