@@ -1,19 +1,21 @@
 //! The local iceoryx2 path: publish-to-logger latency (the bridge's republisher → the
-//! `batwing-log` process writing MCAP) in the same run as a bare iceoryx2 publish-subscribe
-//! ping-pong of the same payload (`LocalTelemetry`, 96 B) across processes, both woken by
-//! an iceoryx2 event after every sample and both paced at 1 kHz, interleaved 0.5 ms apart;
-//! then the logger's sustained rate writing MCAP at 100 000 samples/s. Prints a table.
+//! `batwing-log` process writing MCAP) in the same run as two bare iceoryx2 paths with the
+//! same payload (`LocalTelemetry`, 96 B) across processes: a ping-pong (closed loop: the
+//! ping waits for the echo) and a one-way publish to a subscriber that only receives (open
+//! loop, as the bridge publishes to the logger). Every receiver is woken by an iceoryx2 event
+//! after every sample; each path runs at 1 kHz, the three interleaved 1/3 ms apart. Then the
+//! logger's sustained rate writing MCAP at 100 000 samples/s. Prints a table.
 //!
-//! Both one-way latencies end where the receiving process takes the sample (the pong before
+//! Every one-way latency ends where the receiving process takes the sample (the pong before
 //! it echoes, the logger before it queues, encodes or writes it): publish-to-receipt, the
-//! same definition on both paths.
+//! same definition on every path.
 //!
 //! Run: `cargo bench -p batwing-bridge --bench local`. `BENCH_SAMPLES` (default 5000) sets the
 //! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
 //! 100 000/s) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated) adds arguments
 //! to both logger runs, e.g. `--compression none`; `BENCH_LOGGER` runs another `batwing-log`
 //! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
-//! runs the whole bare ping-pong before the logger instead of interleaving them.
+//! runs the three paths one after the other instead of interleaving them.
 
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -122,6 +124,26 @@ fn pong(prefix: &str, n: u64) {
     );
 }
 
+/// The bare one-way subscriber (this binary re-run with BATWING_IOX_SINK=prefix): takes the
+/// samples published on `<p>/sink`, sleeping on `<p>/sink_ev` between them as the logger's
+/// receiving thread does, and measures their one-way latency at receipt; it neither echoes
+/// nor writes, so the publisher never waits for it (open loop, like the logger). Prints
+/// `p50 p99 max` in ns at the end.
+fn sink(prefix: &str, n: u64) {
+    let p = ports(prefix, "sink_unused", "sink");
+    let mut one_way = Vec::with_capacity(n as usize);
+    while (one_way.len() as u64) < n {
+        let v = recv(&p);
+        one_way.push(now_ns().saturating_sub(v.header.publish_time_ns));
+    }
+    let max = *one_way.iter().max().unwrap();
+    println!(
+        "{} {} {max}",
+        pct(&mut one_way, 0.5),
+        pct(&mut one_way, 0.99)
+    );
+}
+
 /// Waits until `*next + period` (sleeps, then spins the last 200 µs). With `catch_up` a
 /// missed slot is made up at once, so the average rate holds (the throughput run); without,
 /// the schedule restarts from now, so a publisher held up by the machine never sends a
@@ -153,14 +175,52 @@ struct Bare {
     rtt: Vec<u64>,
 }
 
+/// This binary re-run as the pong (`role` BATWING_IOX_PONG) or the sink (BATWING_IOX_SINK).
+fn child(role: &str, prefix: &str, n: u64) -> Child {
+    Command::new(std::env::current_exe().unwrap())
+        .env(role, prefix)
+        .env("BENCH_SAMPLES", n.to_string())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// `p50 p99 max` ns as a child printed them.
+fn child_result(c: Child) -> [u64; 3] {
+    let out = c.wait_with_output().unwrap();
+    let v: Vec<u64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    [v[0], v[1], v[2]]
+}
+
+/// The publishing side of the bare one-way path.
+struct Sink {
+    child: Child,
+    p: Ports,
+}
+
+impl Sink {
+    fn start(prefix: &str, n: u64) -> Self {
+        let child = child("BATWING_IOX_SINK", prefix, n);
+        let p = ports(prefix, "sink", "sink_unused");
+        std::thread::sleep(Duration::from_millis(500));
+        Sink { child, p }
+    }
+
+    /// Publishes sample `i` and notifies, without waiting.
+    fn send(&self, i: u64) {
+        let mut v = sample(i);
+        v.header.publish_time_ns = now_ns();
+        self.p.publisher.send_copy(v).unwrap();
+        self.p.notifier.notify().unwrap();
+    }
+}
+
 impl Bare {
     fn start(prefix: &str, n: u64) -> Self {
-        let child = Command::new(std::env::current_exe().unwrap())
-            .env("BATWING_IOX_PONG", prefix)
-            .env("BENCH_SAMPLES", n.to_string())
-            .stdout(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let child = child("BATWING_IOX_PONG", prefix, n);
         let p = ports(prefix, "ping", "pong");
         std::thread::sleep(Duration::from_millis(500));
         Bare {
@@ -184,12 +244,8 @@ impl Bare {
 
     /// Round trips, and the pong's one-way `p50 p99 max`, ns.
     fn finish(self) -> (Vec<u64>, [u64; 3]) {
-        let out = self.child.wait_with_output().unwrap();
-        let v: Vec<u64> = String::from_utf8_lossy(&out.stdout)
-            .split_whitespace()
-            .map(|s| s.parse().unwrap())
-            .collect();
-        (self.rtt, [v[0], v[1], v[2]])
+        let one_way = child_result(self.child);
+        (self.rtt, one_way)
     }
 }
 
@@ -239,6 +295,10 @@ fn main() {
         pong(&prefix, env_or("BENCH_SAMPLES", 5000));
         return;
     }
+    if let Ok(prefix) = std::env::var("BATWING_IOX_SINK") {
+        sink(&prefix, env_or("BENCH_SAMPLES", 5000));
+        return;
+    }
     if std::env::args().any(|a| a == "--list" || a == "--test") {
         return;
     }
@@ -249,35 +309,47 @@ fn main() {
 
     let sequential = std::env::var_os("BENCH_SEQUENTIAL").is_some();
 
-    // 1. Bare iceoryx2 ping-pong, same payload, across processes, and 2. the republisher →
-    // the logger process writing MCAP, one way (wall clock in the payload). Interleaved by
-    // default: a ping, 0.5 ms later a sample to the logger, 0.5 ms later the next ping, so
-    // both paths see the same load on a shared machine; BENCH_SEQUENTIAL runs all the pings
-    // first, then the logger.
+    // The three paths, same payload, across processes: 1. a bare iceoryx2 ping-pong (closed
+    // loop: the ping waits for the echo), 2. bare iceoryx2 one way to a subscriber that only
+    // receives (open loop, as the bridge publishes to the logger), 3. the republisher → the
+    // logger process writing MCAP (open loop). One way = receipt minus the publish time in
+    // the payload. Interleaved by default: a ping, 1/3 ms later a sample to the bare
+    // subscriber, 1/3 ms later one to the logger, each path at 1 kHz, so all three see the
+    // same load on a shared machine; BENCH_SEQUENTIAL runs them one after the other.
     let mut bare = Bare::start(&format!("{prefix}-bare"), n);
+    let sink = Sink::start(&format!("{prefix}-sink"), n);
     let mut next = Instant::now();
     let mut missed = 0;
+    let ms = Duration::from_millis(1);
     if sequential {
         for i in 0..n {
-            missed += pace(&mut next, Duration::from_millis(1), false) as u64;
+            missed += pace(&mut next, ms, false) as u64;
             bare.ping(i);
+        }
+        for i in 0..n {
+            missed += pace(&mut next, ms, false) as u64;
+            sink.send(i);
         }
     }
     let names = Names::new(&prefix, "bench");
     let rp = Republisher::new(names).unwrap();
     let logger = Logger::start(&prefix, &dir.join("latency.mcap"));
     let mut next = Instant::now();
+    let third = ms / 3;
     for i in 0..n {
-        if !sequential {
-            missed += pace(&mut next, Duration::from_micros(500), false) as u64;
-            bare.ping(i);
-            missed += pace(&mut next, Duration::from_micros(500), false) as u64;
+        if sequential {
+            missed += pace(&mut next, ms, false) as u64;
         } else {
-            missed += pace(&mut next, Duration::from_millis(1), false) as u64;
+            missed += pace(&mut next, third, false) as u64;
+            bare.ping(i);
+            missed += pace(&mut next, third, false) as u64;
+            sink.send(i);
+            missed += pace(&mut next, third, false) as u64;
         }
         rp.telemetry_record(sample(i));
     }
     let (mut rtt, [b50, b99, bmax]) = bare.finish();
+    let [o50, o99, omax] = child_result(sink.child);
     let s = logger.stop();
     let lat = &s["latency"];
     assert_eq!(
@@ -321,7 +393,7 @@ fn main() {
     println!();
     println!(
         "local iceoryx2 path, {n} samples each at 1 kHz, {}, 96 B payload, event wake-up, across processes",
-        if sequential { "bare then logger" } else { "bare and logger interleaved" }
+        if sequential { "one path after the other" } else { "the three paths interleaved" }
     );
     println!("| path | p50 µs | p99 µs | max µs |");
     println!("|---|---|---|---|");
@@ -344,20 +416,32 @@ fn main() {
         us(bmax)
     );
     println!(
+        "| bare iceoryx2, one way to a subscriber that only receives | {:.1} | {:.1} | {:.1} |",
+        us(o50),
+        us(o99),
+        us(omax)
+    );
+    println!(
         "| republisher → logger writing MCAP, one way | {:.1} | {:.1} | {:.1} |",
         us(l50),
         us(l99),
         us(lmax)
     );
     println!(
-        "| ratio logger / bare one way | {:.2} | {:.2} | {:.2} |",
+        "| ratio logger / bare one way at the pong side | {:.2} | {:.2} | {:.2} |",
         l50 as f64 / b50 as f64,
         l99 as f64 / b99 as f64,
         lmax as f64 / bmax as f64
     );
     println!(
+        "| ratio logger / bare one way to the subscriber | {:.2} | {:.2} | {:.2} |",
+        l50 as f64 / o50 as f64,
+        l99 as f64 / o99 as f64,
+        lmax as f64 / omax as f64
+    );
+    println!(
         "publisher late for {missed} of {} slots (held up by the machine; not made up with a burst); logger: queue full {}, longest chunk flush {} µs",
-        2 * n,
+        3 * n,
         s.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
         s.get("max_flush_us").map_or("n/a".into(), |v| v.to_string()),
     );
