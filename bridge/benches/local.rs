@@ -447,13 +447,15 @@ fn main() {
     );
     println!();
     println!(
-        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB",
+        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB; queue full {}, longest chunk flush {} µs",
         m as f64 / publish_s,
         ch.messages,
         ch.messages as f64 / span.max(1e-9),
         r["telemetry"]["gaps"],
         r["telemetry"]["missing"],
-        info.bytes as f64 / 1e6
+        info.bytes as f64 / 1e6,
+        r.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
+        r.get("max_flush_us").map_or("n/a".into(), |v| v.to_string()),
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

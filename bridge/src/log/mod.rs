@@ -94,7 +94,8 @@ pub struct RecordArgs {
     /// Stop after this many seconds.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Close and flush a chunk at least this often, ms (a crash loses at most this much).
+    /// Close and flush a chunk at most this long after its first message, ms (a crash loses
+    /// at most this much, plus what is still queued for the writer).
     #[arg(long, default_value_t = 100)]
     pub flush_ms: u64,
     /// Close a chunk at this uncompressed size, KiB.
