@@ -440,14 +440,14 @@ fn main() {
         lmax as f64 / omax as f64
     );
     println!(
-        "publisher late for {missed} of {} slots (held up by the machine; not made up with a burst); logger: queue full {}, longest chunk flush {} µs",
+        "publisher late for {missed} of {} slots (held up by the machine; not made up with a burst); logger: queue full {}, longest writer step {} µs",
         3 * n,
         s.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
-        s.get("max_flush_us").map_or("n/a".into(), |v| v.to_string()),
+        s.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
     );
     println!();
     println!(
-        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB; queue full {}, longest chunk flush {} µs",
+        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB; queue full {}, longest writer step {} µs",
         m as f64 / publish_s,
         ch.messages,
         ch.messages as f64 / span.max(1e-9),
@@ -455,7 +455,7 @@ fn main() {
         r["telemetry"]["missing"],
         info.bytes as f64 / 1e6,
         r.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
-        r.get("max_flush_us").map_or("n/a".into(), |v| v.to_string()),
+        r.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

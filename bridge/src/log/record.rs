@@ -42,9 +42,10 @@ use super::schema::{
 };
 use super::LogError;
 
-/// Default length of the queue from the receiving thread to the writer, samples (≈ 2 MB;
-/// 160 ms at 100 000 samples/s).
-pub const QUEUE: usize = 16384;
+/// Default length of the queue from the receiving thread to the writer, samples (≈ 8 MB;
+/// 0.65 s at 100 000 samples/s, 65 s at 1 kHz): how long the writer may stall on the disk
+/// before the receiving thread waits, on top of the iceoryx2 buffer.
+pub const QUEUE: usize = 65536;
 
 /// Options of a recording.
 #[derive(Debug, Clone)]
@@ -177,9 +178,10 @@ pub struct RecordSummary {
     pub rate_per_s: f64,
     /// Chunks flushed by time (the rest closed by size).
     pub timed_flushes: u64,
-    /// Longest chunk close and flush on the writer thread (compression and I/O), µs; the
-    /// receiving thread goes on meanwhile.
-    pub max_flush_us: u64,
+    /// Longest single step of the writer thread, µs: one message (with the chunk it closes
+    /// when full: compression and I/O) or one timed flush. The receiving thread goes on
+    /// meanwhile.
+    pub max_write_us: u64,
     /// Times the receiving thread found the writer's queue full and waited for room (0 while
     /// the writer keeps up).
     pub queue_full: u64,
@@ -287,7 +289,7 @@ struct Written {
     status: StreamStats,
     latency: Latency,
     timed_flushes: u64,
-    max_flush_us: u64,
+    max_write_us: u64,
 }
 
 /// Opens the file and writes the header, schemas, channels and start metadata, flushed, so
@@ -448,7 +450,8 @@ fn write_all(
         latencies: Vec::with_capacity(1 << 16),
         sample_delay,
     };
-    let (mut timed_flushes, mut max_flush_us) = (0u64, 0u64);
+    let (mut timed_flushes, mut max_write_us) = (0u64, 0u64);
+    let mut timed = |t: Instant| max_write_us = max_write_us.max(t.elapsed().as_micros() as u64);
     // When the open chunk got its first message (None: no open chunk, nothing to flush).
     let mut chunk_since: Option<Instant> = None;
     loop {
@@ -460,8 +463,10 @@ fn write_all(
         };
         match next {
             Ok(r) => {
+                let t = Instant::now();
                 w.take(r)?;
-                chunk_since.get_or_insert_with(Instant::now);
+                timed(t);
+                chunk_since.get_or_insert(t);
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
@@ -469,7 +474,7 @@ fn write_all(
         if chunk_since.is_some_and(|t| t.elapsed() >= flush_every) {
             let t = Instant::now();
             w.out.writer.flush()?;
-            max_flush_us = max_flush_us.max(t.elapsed().as_micros() as u64);
+            timed(t);
             timed_flushes += 1;
             chunk_since = None;
         }
@@ -481,7 +486,7 @@ fn write_all(
         status,
         latency,
         timed_flushes,
-        max_flush_us,
+        max_write_us,
     })
 }
 
@@ -619,7 +624,7 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
         duration_s: elapsed,
         rate_per_s: total as f64 / elapsed.max(1e-9),
         timed_flushes: written.timed_flushes,
-        max_flush_us: written.max_flush_us,
+        max_write_us: written.max_write_us,
         queue_full,
     };
     tracing::info!(?summary.telemetry, "recording finished");
