@@ -630,3 +630,87 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
     tracing::info!(?summary.telemetry, "recording finished");
     Ok(summary)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::log::read::scan;
+
+    fn telemetry(session: u64, seq: u64) -> Receipt {
+        let header = Header {
+            seq,
+            publish_time_ns: 1_000 + seq,
+            session,
+        };
+        Receipt {
+            log_time: 2_000 + seq,
+            sample: Sample::Telemetry(LocalTelemetry {
+                header,
+                seq: 100 + seq,
+                ..LocalTelemetry::default()
+            }),
+        }
+    }
+
+    /// The writer thread on its own: receipts in, a complete file out, with the gaps, the
+    /// stale samples skipped, a publisher restart, and the summary metadata.
+    #[test]
+    fn the_writer_records_gaps_skips_stale_samples_and_finishes_the_file() {
+        let dir = std::env::temp_dir().join(format!("batwing-writer-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("w.mcap");
+        let opts = RecordOptions::new(file.clone(), "unit", "w");
+        let out = create(&opts, &Names::new("unit", "w"), 64).unwrap();
+        // A queue of one: the sender below waits for the writer, as the receiving thread does
+        // when the writer falls behind.
+        let (tx, rx) = mpsc::sync_channel(1);
+        let path = file.display().to_string();
+        let writer =
+            std::thread::spawn(move || write_all(out, rx, Duration::from_millis(100), None, path));
+        for seq in [0, 1, 2, 5, 4, 6] {
+            tx.send(telemetry(7, seq)).unwrap();
+        }
+        // The bridge restarted: a new session starts again at 0; not a gap.
+        tx.send(telemetry(8, 0)).unwrap();
+        tx.send(Receipt {
+            log_time: 3_000,
+            sample: Sample::Command(LocalCommand {
+                header: Header {
+                    seq: 3,
+                    publish_time_ns: 2_999,
+                    session: 7,
+                },
+                ..LocalCommand::default()
+            }),
+        })
+        .unwrap();
+        drop(tx);
+        let w = writer.join().unwrap().unwrap();
+        assert_eq!(w.telemetry.received, 6, "0 1 2 5 6 and the new session's 0");
+        assert_eq!((w.telemetry.gaps, w.telemetry.missing), (1, 2));
+        assert_eq!(w.telemetry.stale, 1, "4 came after 5");
+        assert_eq!(w.telemetry.sessions, 2);
+        assert_eq!(w.commands.received, 1);
+        assert_eq!(w.commands.first_seq, Some(3), "joined late: not a gap");
+        assert_eq!(w.latency.count, 7, "every telemetry receipt is measured");
+        assert_eq!(w.latency.max_ns, 1_000, "log time minus publish time");
+
+        let mut seqs = Vec::new();
+        let info = scan(&file, |m| {
+            if m.channel.topic == TELEMETRY_TOPIC {
+                let t: TelemetryJson = serde_json::from_slice(m.data).unwrap();
+                assert_eq!(m.log_time, 2_000 + t.local_seq, "log time is the receipt");
+                seqs.push(t.local_seq);
+            }
+        })
+        .unwrap();
+        assert!(info.complete, "{info:?}");
+        assert_eq!(seqs, [0, 1, 2, 5, 6, 0]);
+        assert_eq!(info.gaps.get("telemetry"), Some(&(1, 2)));
+        let summary = &info.metadata["batwing.summary"];
+        assert_eq!(summary["telemetry.received"], "6");
+        assert_eq!(summary["telemetry.missing"], "2");
+        assert_eq!(info.metadata["batwing"]["telemetry_buffer"], "64");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
