@@ -555,11 +555,12 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
 
     let t0 = Instant::now();
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
-    let iox = |what: &str| {
-        let what = what.to_string();
+    // Builds the error only when there is one (a `what.to_string()` per receive call would
+    // allocate on every sample).
+    let iox = |what: &'static str| {
         move |e: iceoryx2::port::ReceiveError| {
             LogError::Local(batwing_local::LocalError::Iox {
-                what,
+                what: what.into(),
                 error: format!("{e:?}"),
             })
         }
