@@ -447,8 +447,11 @@ impl Sim {
     fn evaluate(&self) -> Outputs {
         let params = self.model.params();
         let n = params.segments;
-        let rate = TAU * self.command.frequency_hz;
-        let pose = WingPose::at_phase(params, &self.command, self.state.phase, rate);
+        // In free flight these are the pose terms of the last sub-step's end.
+        let pose_terms = self
+            .pose_cache
+            .terms(&self.model, &self.command, self.state.phase);
+        let pose = pose_terms.geometry.pose;
         let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
         let weight = params.weight();
         let (q, tq) = (segment_at(0.25, n), segment_at(0.75, n));
@@ -460,10 +463,6 @@ impl Sim {
         };
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
-                // The pose terms of the last sub-step's end are the ones at this state.
-                let pose_terms =
-                    self.pose_cache
-                        .terms(&self.model, &self.command, self.state.phase);
                 let terms =
                     self.model
                         .terms_at(&self.state.body, &pose_terms, Some(&mut segs[..n]));
@@ -477,9 +476,9 @@ impl Sim {
                 )
             }
             BodyMode::Clamped => {
-                let terms = self
-                    .model
-                    .terms(&self.mount.body(), &pose, Some(&mut segs[..n]));
+                let terms =
+                    self.model
+                        .terms_at(&self.mount.body(), &pose_terms, Some(&mut segs[..n]));
                 let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
                 (
                     cl.aero_force,

@@ -221,11 +221,11 @@ fn pitch_velocity(p: &Vector3<f64>) -> Vector3<f64> {
 /// Sums of one part's element forces, written F_i = ĉ0 G_c,i + n̂0 G_n,i in B
 /// (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n (per lane while accumulating).
 #[derive(Default)]
-struct PartSums<T> {
-    chord: T,
-    normal: T,
-    chord_moment: T,
-    normal_moment: T,
+struct PartSums {
+    chord: f64x2,
+    normal: f64x2,
+    chord_moment: f64x2,
+    normal_moment: f64x2,
 }
 
 /// Rotation R(θ) of a body vector into G: (cθ v_x − sθ v_z, v_y, sθ v_x + cθ v_z).
@@ -417,7 +417,7 @@ impl WingBody {
             let mut s = f64x2::new([s0, s0 * cd + c0 * sd]);
             let mut c = f64x2::new([c0, c0 * cd - s0 * sd]);
             let (s2d, c2d) = (f64x2::splat(2.0 * sd * cd), f64x2::splat(cd * cd - sd * sd));
-            let mut sums = PartSums::<f64x2>::default();
+            let mut sums = PartSums::default();
             for (k, (&rho, &weight)) in lanes.rho.iter().zip(&lanes.weight).enumerate() {
                 let (vc, vn) = (vc0 + rho * vc1, vn0 + rho * vn1);
                 // ĉ = c ĉ0 + s n̂0, n̂ = c n̂0 − s ĉ0; a = w⊥·n̂ = −v·n̂, b = −w⊥·ĉ = v·ĉ.

@@ -279,11 +279,6 @@ impl PoseCache {
             _ => model.pose_terms_at(cmd, phase),
         }
     }
-
-    /// Forgets the cached terms (when the model they were made with changes).
-    pub fn clear(&mut self) {
-        self.entry = None;
-    }
 }
 
 /// The fewest equal sub-steps no longer than `max_step` that cover `duration` (0 for none).

@@ -155,8 +155,6 @@ pub struct WingPart {
     pub dspan: Vector3<f64>,
     /// Zero-pitch upper-surface normal n̂0 = x̂ × ŝ in B.
     pub normal0: Vector3<f64>,
-    /// Spanwise station of the part's root, m (0 for the armwing, R/2 for the handwing).
-    pub root: f64,
     /// Whether the part turns with the fold angle σ (the handwing).
     pub folds: bool,
     /// Number of blade elements on the part (N/2).
@@ -220,7 +218,6 @@ impl WingGeometry {
                 span: span_arm,
                 dspan: dspan_arm,
                 normal0: normal0(&span_arm),
-                root: 0.0,
                 folds: false,
                 elements: arm_elements,
                 first_pitch: arm_pitch,
@@ -231,7 +228,6 @@ impl WingGeometry {
                 span: span_hand,
                 dspan: dspan_hand,
                 normal0: normal0(&span_hand),
-                root: wrist,
                 folds: true,
                 elements: n - arm_elements,
                 first_pitch: hand_pitch,

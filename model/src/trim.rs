@@ -279,11 +279,16 @@ impl<'a> Shooting<'a> {
         1.0 / (frequency * (self.steps_per_interval * self.intervals) as f64)
     }
 
+    /// Wingbeat phase at node `j`, rad.
+    fn node_phase(&self, j: usize) -> f64 {
+        TAU * j as f64 / self.intervals as f64
+    }
+
     /// Start state of interval `j` from node state `r`.
     fn interval_start(&self, j: usize, r: &[f64; 4]) -> FlightState {
         FlightState {
             body: BodyState::from_reduced(r, 0.0, 0.0),
-            phase: TAU * j as f64 / self.intervals as f64,
+            phase: self.node_phase(j),
             positive_work: 0.0,
         }
     }
@@ -360,7 +365,7 @@ impl<'a> Shooting<'a> {
         let cmd = self.command(phase, offset, f);
         let track = self.model.pose_track(
             &cmd,
-            self.interval_start(j, &r).phase,
+            self.node_phase(j),
             self.step(f),
             self.steps_per_interval,
         );

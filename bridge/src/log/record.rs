@@ -29,9 +29,11 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_local::{
-    leaf, now_ns, open_wake, subscriber, Header, LocalCommand, LocalStatus, LocalTelemetry, Names,
-    EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
+    leaf, now_ns, open_wake, subscriber, Header, Ipc, LocalCommand, LocalStatus, LocalTelemetry,
+    Names, EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
 };
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::ZeroCopySend;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
 use serde::Serialize;
@@ -510,6 +512,32 @@ impl Handoff {
     }
 }
 
+/// Moves every sample waiting on `sub` onto the writer's queue, each stamped at its
+/// receipt and wrapped by `wrap`; false once the writer has gone. Allocates nothing unless
+/// iceoryx2 reports an error (`what` names the stream then).
+fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
+    sub: &Subscriber<Ipc, T, ()>,
+    wrap: fn(T) -> Sample,
+    what: &'static str,
+    handoff: &mut Handoff,
+) -> Result<bool, LogError> {
+    let error = |e: iceoryx2::port::ReceiveError| {
+        LogError::Local(batwing_local::LocalError::Iox {
+            what: what.into(),
+            error: format!("{e:?}"),
+        })
+    };
+    while let Some(s) = sub.receive().map_err(error)? {
+        let log_time = now_ns();
+        let sample = wrap(*s.payload());
+        drop(s);
+        if !handoff.send(Receipt { log_time, sample }) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
 /// Records until `stop`, the duration, or an error; writes the summary section and returns
 /// the counters.
 pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSummary, LogError> {
@@ -555,16 +583,6 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
 
     let t0 = Instant::now();
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
-    // Builds the error only when there is one (a `what.to_string()` per receive call would
-    // allocate on every sample).
-    let iox = |what: &'static str| {
-        move |e: iceoryx2::port::ReceiveError| {
-            LogError::Local(batwing_local::LocalError::Iox {
-                what: what.into(),
-                error: format!("{e:?}"),
-            })
-        }
-    };
     // The receiving loop: nothing here allocates, formats or writes.
     let received = (|| -> Result<(), LogError> {
         let mut finishing = false;
@@ -578,31 +596,14 @@ pub fn record(opts: &RecordOptions, stop: Arc<AtomicBool>) -> Result<RecordSumma
             } else if !finishing {
                 let _ = wake.timed_wait(|_| {}, WAKE_TIMEOUT);
             }
-            while let Some(s) = tsub.receive().map_err(iox("receiving telemetry"))? {
-                let log_time = now_ns();
-                let sample = Sample::Telemetry(*s.payload());
-                drop(s);
-                if !handoff.send(Receipt { log_time, sample }) {
-                    return Ok(());
-                }
-            }
-            while let Some(s) = csub.receive().map_err(iox("receiving commands"))? {
-                let log_time = now_ns();
-                let sample = Sample::Command(*s.payload());
-                drop(s);
-                if !handoff.send(Receipt { log_time, sample }) {
-                    return Ok(());
-                }
-            }
-            while let Some(s) = ssub.receive().map_err(iox("receiving status"))? {
-                let log_time = now_ns();
-                let sample = Sample::Status(*s.payload());
-                drop(s);
-                if !handoff.send(Receipt { log_time, sample }) {
-                    return Ok(());
-                }
-            }
-            if finishing {
+            let open = drain(
+                &tsub,
+                Sample::Telemetry,
+                "receiving telemetry",
+                &mut handoff,
+            )? && drain(&csub, Sample::Command, "receiving commands", &mut handoff)?
+                && drain(&ssub, Sample::Status, "receiving status", &mut handoff)?;
+            if !open || finishing {
                 return Ok(());
             }
         }
