@@ -109,21 +109,22 @@ pub struct Terms {
     pub fold_rate: f64,
 }
 
-/// Components (along ĉ0 = x̂, along n̂0) of the velocity directions of one wing part's
-/// points in B: per unit θ̇_b at the part's root (⊥origin) and per metre outboard (⊥ŝ),
-/// per unit φ̇ at the root (∂origin/∂φ) and per metre outboard (ŝ').
+/// Components (along ĉ0 = x̂, along n̂0) of the velocity directions of the wing parts'
+/// points in B, the armwing in lane 0 and the handwing in lane 1: per unit θ̇_b at the
+/// part's root (⊥origin) and per metre outboard (⊥ŝ), per unit φ̇ at the root
+/// (∂origin/∂φ) and per metre outboard (ŝ').
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PartProjections {
     /// ⊥origin·(ĉ0, n̂0), m.
-    pub pitch_root: (f64, f64),
+    pub pitch_root: (f64x2, f64x2),
     /// ⊥ŝ·(ĉ0, n̂0).
-    pub pitch_span: (f64, f64),
+    pub pitch_span: (f64x2, f64x2),
     /// ∂origin/∂φ·(ĉ0, n̂0), m.
-    pub flap_root: (f64, f64),
+    pub flap_root: (f64x2, f64x2),
     /// ŝ'·(ĉ0, n̂0).
-    pub flap_span: (f64, f64),
+    pub flap_span: (f64x2, f64x2),
     /// z component of n̂0 in B (its x component is zero).
-    pub normal_z: f64,
+    pub normal_z: f64x2,
 }
 
 /// Everything of (9) that depends on the pose only: the wing geometry, its projections,
@@ -133,8 +134,8 @@ pub struct PartProjections {
 pub struct PoseTerms {
     /// The wing's geometry in B.
     pub geometry: WingGeometry,
-    /// The armwing's and the handwing's projections.
-    pub parts: [PartProjections; 2],
+    /// The armwing's (lane 0) and the handwing's (lane 1) projections.
+    pub parts: PartProjections,
     /// D_θθ, kg m².
     pub pitch_inertia: f64,
     /// D_φφ, kg m².
@@ -198,17 +199,9 @@ pub struct WingBody {
     armwing: usize,
     /// Moments Σm, Σm r, Σm r² of the armwing point masses of both wings (kg, kg m, kg m²).
     mass_moments: (f64, f64, f64),
-    /// The elements of the armwing and of the handwing, two per lane.
-    lanes: [ElementLanes; 2],
-}
-
-/// The blade elements of one wing part, two per lane.
-#[derive(Debug, Clone)]
-struct ElementLanes {
-    /// Spanwise coordinate ρ of each element from the root of its part, m.
-    rho: Vec<f64x2>,
-    /// 1 for an element, 0 for the padding lane after an odd number of elements.
-    weight: Vec<f64x2>,
+    /// Spanwise coordinate ρ from the root of its part of the k-th armwing element
+    /// (lane 0) and of the k-th handwing element (lane 1), m: each part has N/2.
+    lanes: Vec<f64x2>,
 }
 
 /// B-frame image of a pitch rotation: R(θ)ᵀ R'(θ) p = (−p_z, 0, p_x), the velocity per unit
@@ -218,8 +211,8 @@ fn pitch_velocity(p: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(-p.z, 0.0, p.x)
 }
 
-/// Sums of one part's element forces, written F_i = ĉ0 G_c,i + n̂0 G_n,i in B
-/// (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n (per lane while accumulating).
+/// Sums of the element forces of each part (armwing in lane 0, handwing in lane 1),
+/// written F_i = ĉ0 G_c,i + n̂0 G_n,i in B (ĉ0 = x̂): Σ G_c, Σ G_n, Σ ρ G_c, Σ ρ G_n.
 #[derive(Default)]
 struct PartSums {
     chord: f64x2,
@@ -249,26 +242,11 @@ impl WingBody {
             mw * arm.iter().map(|r| r * r).sum::<f64>(),
         );
         let wrist = 0.5 * params.semispan();
-        // ρ = r − root of each part's elements, two per lane (a padding lane: ρ = 0 and
-        // weight 0).
-        let (arm_stations, hand_stations) =
-            stations[..params.segments].split_at(params.armwing_segments());
-        let part_lanes = |part: &[f64], root: f64| {
-            let pairs = part.chunks(2);
-            ElementLanes {
-                rho: pairs
-                    .clone()
-                    .map(|c| f64x2::new([c[0] - root, c.get(1).map_or(0.0, |r| r - root)]))
-                    .collect(),
-                weight: pairs
-                    .map(|c| f64x2::new([1.0, if c.len() == 2 { 1.0 } else { 0.0 }]))
-                    .collect(),
-            }
-        };
-        let lanes = [
-            part_lanes(arm_stations, 0.0),
-            part_lanes(hand_stations, wrist),
-        ];
+        // ρ = r − root of the k-th element of each part, the two parts side by side.
+        let half = params.armwing_segments();
+        let lanes = (0..half)
+            .map(|k| f64x2::new([stations[k], stations[half + k] - wrist]))
+            .collect();
         Self {
             element: ElementConstants::new(&params),
             stations,
@@ -307,16 +285,17 @@ impl WingBody {
     pub fn pose_terms(&self, pose: &WingPose) -> PoseTerms {
         let geometry = WingGeometry::new(&self.params, pose);
         let (arm, hand) = (&geometry.arm, &geometry.hand);
-        let part = |part: &WingPart| {
-            let n0 = &part.normal0;
-            let along = |v: Vector3<f64>| (v.x, v.dot(n0));
-            PartProjections {
-                pitch_root: along(pitch_velocity(&part.origin)),
-                pitch_span: along(pitch_velocity(&part.span)),
-                flap_root: along(part.flap_origin),
-                flap_span: along(part.dspan),
-                normal_z: n0.z,
-            }
+        let along = |part: &WingPart, v: Vector3<f64>| (v.x, v.dot(&part.normal0));
+        let pair = |v: &dyn Fn(&WingPart) -> Vector3<f64>| {
+            let ((ac, an), (hc, hn)) = (along(arm, v(arm)), along(hand, v(hand)));
+            (f64x2::new([ac, hc]), f64x2::new([an, hn]))
+        };
+        let parts = PartProjections {
+            pitch_root: pair(&|p| pitch_velocity(&p.origin)),
+            pitch_span: pair(&|p| pitch_velocity(&p.span)),
+            flap_root: pair(&|p| p.flap_origin),
+            flap_span: pair(&|p| p.dspan),
+            normal_z: f64x2::new([arm.normal0.z, hand.normal0.z]),
         };
         // Armwing point masses (both wings) at p = p_sh + r ŝ_a, Jacobian J = [x̂, ẑ, A + rB,
         // rC] in G with A = R'p_sh, B = R'ŝ_a, C = Rŝ'_a. R'v = R⊥(v) with ⊥(v) = (−v_z, 0,
@@ -349,7 +328,7 @@ impl WingBody {
             -phi * phi * m2 * c.dot(&s_a),
         ];
         PoseTerms {
-            parts: [part(arm), part(hand)],
+            parts,
             pitch_inertia: self.params.body_pitch_inertia
                 + m0 * pa.dot(&pa)
                 + 2.0 * m1 * pa.dot(&pb)
@@ -376,7 +355,7 @@ impl WingBody {
         let p = &self.params;
         let geometry = &pose_terms.geometry;
         let pose = &geometry.pose;
-        let (sb, cb) = body.pitch.sin_cos();
+        let (sb, cb) = libm::sincos(body.pitch);
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
         // Body velocity in B: Rᵀ (Ẋ, 0, Ż).
@@ -384,87 +363,73 @@ impl WingBody {
         // The rotation R(θ_b) of a B-frame (x, z) pair into G.
         let to_g = |(x, z): (f64, f64)| (cb * x - sb * z, sb * x + cb * z);
 
-        let mut aero = Vector4::zeros();
-        let mut fold_moment = 0.0;
+        // Element velocity in B along each part, V0 + ρ V1, by its components along
+        // ĉ0 = x̂ and n̂0: V0 = u + w ⊥origin + φ̇ ∂origin/∂φ, V1 = w ⊥ŝ + (φ̇ + σ̇) ŝ'.
+        // Lane 0 is the armwing, lane 1 the handwing (which also turns with σ̇).
+        let proj = &pose_terms.parts;
+        let (w2, flap2) = (f64x2::splat(w), f64x2::splat(flap_rate));
+        let span_rate = f64x2::new([flap_rate, flap_rate + pose.fold_rate]);
+        let mix = |(pc, pn): (f64x2, f64x2), (fc, fn_): (f64x2, f64x2), rate: f64x2| {
+            (pc * w2 + fc * rate, pn * w2 + fn_ * rate)
+        };
+        let (vc0, vn0) = mix(proj.pitch_root, proj.flap_root, flap2);
+        let (vc1, vn1) = mix(proj.pitch_span, proj.flap_span, span_rate);
+        let (vc0, vn0) = (
+            f64x2::splat(ux) + vc0,
+            f64x2::splat(uz) * proj.normal_z + vn0,
+        );
+        // The k-th element of both parts at once: their pitch sines and cosines by the
+        // recurrence θ → θ + δ.
+        let (arm, hand) = (&geometry.arm, &geometry.hand);
+        let (sd, cd) = geometry.pitch_step;
+        let (sd, cd) = (f64x2::splat(sd), f64x2::splat(cd));
+        let mut s = f64x2::new([arm.first_pitch.0, hand.first_pitch.0]);
+        let mut c = f64x2::new([arm.first_pitch.1, hand.first_pitch.1]);
+        let mut sums = PartSums::default();
         let mut out = segments;
-        for (part, proj, lanes, first) in [
-            (&geometry.arm, &pose_terms.parts[0], &self.lanes[0], 0),
-            (
-                &geometry.hand,
-                &pose_terms.parts[1],
-                &self.lanes[1],
-                self.armwing,
-            ),
-        ] {
-            // Element velocity in B along the part, V0 + ρ V1, by its components along
-            // ĉ0 = x̂ and n̂0: V0 = u + w ⊥origin + φ̇ ∂origin/∂φ, V1 = w ⊥ŝ + (φ̇ + σ̇) ŝ'.
-            let span_rate = flap_rate + if part.folds { pose.fold_rate } else { 0.0 };
-            let mix = |(pc, pn): (f64, f64), (fc, fn_): (f64, f64), rate: f64| {
-                (pc * w + fc * rate, pn * w + fn_ * rate)
-            };
-            let (vc0, vn0) = mix(proj.pitch_root, proj.flap_root, flap_rate);
-            let (vc1, vn1) = mix(proj.pitch_span, proj.flap_span, span_rate);
-            let (vc0, vn0) = (
-                f64x2::splat(ux + vc0),
-                f64x2::splat(uz * proj.normal_z + vn0),
-            );
-            let (vc1, vn1) = (f64x2::splat(vc1), f64x2::splat(vn1));
-            // The elements two at a time, lanes (2k, 2k + 1) of the part: their pitch
-            // sines and cosines by the recurrence θ → θ + 2δ; a padding lane past the last
-            // element has weight 0.
-            let (sd, cd) = geometry.pitch_step;
-            let (s0, c0) = part.first_pitch;
-            let mut s = f64x2::new([s0, s0 * cd + c0 * sd]);
-            let mut c = f64x2::new([c0, c0 * cd - s0 * sd]);
-            let (s2d, c2d) = (f64x2::splat(2.0 * sd * cd), f64x2::splat(cd * cd - sd * sd));
-            let mut sums = PartSums::default();
-            for (k, (&rho, &weight)) in lanes.rho.iter().zip(&lanes.weight).enumerate() {
-                let (vc, vn) = (vc0 + rho * vc1, vn0 + rho * vn1);
-                // ĉ = c ĉ0 + s n̂0, n̂ = c n̂0 − s ĉ0; a = w⊥·n̂ = −v·n̂, b = −w⊥·ĉ = v·ĉ.
-                let a = s * vc - c * vn;
-                let b = c * vc + s * vn;
-                let (fc, fn_) = self.element.components_x2(a, b);
-                // F = ĉ fc + n̂ fn = ĉ0 gc + n̂0 gn.
-                let gc = (c * fc - s * fn_) * weight;
-                let gn = (s * fc + c * fn_) * weight;
-                sums.chord += gc;
-                sums.normal += gn;
-                sums.chord_moment += rho * gc;
-                sums.normal_moment += rho * gn;
-                if let Some(out) = out.as_deref_mut() {
-                    let (a, b, gc, gn) = (a.to_array(), b.to_array(), gc.to_array(), gn.to_array());
-                    let rho = rho.to_array();
-                    for j in (0..2).filter(|j| 2 * k + j < part.elements) {
-                        let force = Vector3::new(gc[j], 0.0, 0.0) + part.normal0 * gn[j];
-                        out[first + 2 * k + j] = SegmentLoad {
-                            force: rotate(sb, cb, &force),
-                            normal_wind: a[j],
-                            chord_wind: b[j],
-                            position: rotate(sb, cb, &(part.origin + part.span * rho[j])),
-                        };
-                    }
+        for (k, &rho) in self.lanes.iter().enumerate() {
+            let (vc, vn) = (vc0 + rho * vc1, vn0 + rho * vn1);
+            // ĉ = c ĉ0 + s n̂0, n̂ = c n̂0 − s ĉ0; a = w⊥·n̂ = −v·n̂, b = −w⊥·ĉ = v·ĉ.
+            let a = s * vc - c * vn;
+            let b = c * vc + s * vn;
+            let (fc, fn_) = self.element.components_x2(a, b);
+            // F = ĉ fc + n̂ fn = ĉ0 gc + n̂0 gn.
+            let gc = c * fc - s * fn_;
+            let gn = s * fc + c * fn_;
+            sums.chord += gc;
+            sums.normal += gn;
+            sums.chord_moment += rho * gc;
+            sums.normal_moment += rho * gn;
+            if let Some(out) = out.as_deref_mut() {
+                let (a, b, gc, gn) = (a.to_array(), b.to_array(), gc.to_array(), gn.to_array());
+                let rho = rho.to_array();
+                for (j, part) in [arm, hand].into_iter().enumerate() {
+                    let force = Vector3::new(gc[j], 0.0, 0.0) + part.normal0 * gn[j];
+                    out[j * self.armwing + k] = SegmentLoad {
+                        force: rotate(sb, cb, &force),
+                        normal_wind: a[j],
+                        chord_wind: b[j],
+                        position: rotate(sb, cb, &(part.origin + part.span * rho[j])),
+                    };
                 }
-                (s, c) = (s * c2d + c * s2d, c * c2d - s * s2d);
             }
-            // Σ F = ĉ0 S_c + n̂0 S_n and Σ ρ F = ĉ0 T_c + n̂0 T_n of the part, and the
-            // generalised forces they give (both wings: twice the left wing's X, Z, θ, φ
-            // and σ parts).
-            let (sc, sn) = (sums.chord.reduce_add(), sums.normal.reduce_add());
-            let (tc, tn) = (
-                sums.chord_moment.reduce_add(),
-                sums.normal_moment.reduce_add(),
-            );
-            let on = |(x, n): (f64, f64), (cx, cn): (f64, f64)| x * cx + n * cn;
-            let (fx, fz) = to_g((sc, sn * proj.normal_z));
-            aero[0] += 2.0 * fx;
-            aero[1] += 2.0 * fz;
-            aero[2] += 2.0 * (on((sc, sn), proj.pitch_root) + on((tc, tn), proj.pitch_span));
-            let fold = on((tc, tn), proj.flap_span);
-            aero[3] += 2.0 * (on((sc, sn), proj.flap_root) + fold);
-            if part.folds {
-                fold_moment += 2.0 * fold;
-            }
+            (s, c) = (s * cd + c * sd, c * cd - s * sd);
         }
+        // Σ F = ĉ0 S_c + n̂0 S_n and Σ ρ F = ĉ0 T_c + n̂0 T_n of each part, and the
+        // generalised forces they give (both wings: twice the left wing's X, Z, θ, φ and σ
+        // parts).
+        let sum = (sums.chord, sums.normal);
+        let moment = (sums.chord_moment, sums.normal_moment);
+        let on = |(x, n): (f64x2, f64x2), (cx, cn): (f64x2, f64x2)| x * cx + n * cn;
+        let (fx, fz) = to_g((sum.0.reduce_add(), (sum.1 * proj.normal_z).reduce_add()));
+        let fold = on(moment, proj.flap_span);
+        let mut aero = Vector4::new(
+            2.0 * fx,
+            2.0 * fz,
+            2.0 * (on(sum, proj.pitch_root) + on(moment, proj.pitch_span)).reduce_add(),
+            2.0 * (on(sum, proj.flap_root) + fold).reduce_add(),
+        );
+        let fold_moment = 2.0 * fold.to_array()[1];
         if p.body_drag_area > 0.0 {
             let k = 0.5 * p.air_density * p.body_drag_area * body.vx.hypot(body.vz);
             aero[0] -= k * body.vx;

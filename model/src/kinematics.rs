@@ -110,8 +110,8 @@ impl WingPose {
     /// The pose at wingbeat phase `phase` (ψ, rad) moving at `phase_rate` (ψ̇, rad/s),
     /// with ψ̈ = 0, from the prescribed kinematics (1)–(4).
     pub fn at_phase(params: &Params, cmd: &WingCommand, phase: f64, phase_rate: f64) -> Self {
-        let (sin_psi, cos_psi) = phase.sin_cos();
-        let (sin_p, cos_p) = (phase + cmd.pitch_phase).sin_cos();
+        let (sin_psi, cos_psi) = libm::sincos(phase);
+        let (sin_p, cos_p) = libm::sincos(phase + cmd.pitch_phase);
         let flap_amp = params.flap_amplitude;
         let pitch_amp = params.pitch_amplitude;
         let half_fold = 0.5 * cmd.fold_amplitude;
@@ -167,7 +167,7 @@ pub struct WingPart {
 /// Span direction (0, cos a, −sin a) in B and its derivative (0, −sin a, −cos a).
 #[inline]
 pub fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = libm::sincos(angle);
     (Vector3::new(0.0, c, -s), Vector3::new(0.0, -s, -c))
 }
 
@@ -204,9 +204,9 @@ impl WingGeometry {
         } else {
             0.0
         };
-        let (sin_step, cos_step) = step.sin_cos();
+        let (sin_step, cos_step) = libm::sincos(step);
         let arm_elements = params.armwing_segments();
-        let arm_pitch = pose.pitch.sin_cos();
+        let arm_pitch = libm::sincos(pose.pitch);
         let hand_pitch = (0..arm_elements).fold(arm_pitch, |(s, c), _| {
             (s * cos_step + c * sin_step, c * cos_step - s * sin_step)
         });
