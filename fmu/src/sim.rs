@@ -444,7 +444,7 @@ impl Sim {
         o
     }
 
-    fn evaluate(&self) -> Outputs {
+    fn evaluate(&mut self) -> Outputs {
         let params = self.model.params();
         let n = params.segments;
         // In free flight these are the pose terms of the last sub-step's end.
@@ -465,7 +465,7 @@ impl Sim {
             BodyMode::Free => {
                 let terms =
                     self.model
-                        .terms_at(&self.state.body, &pose_terms, Some(&mut segs[..n]));
+                        .terms_at(&self.state.body, pose_terms, Some(&mut segs[..n]));
                 let ff = WingBody::solve_free(&terms, pose.flap_accel);
                 (
                     ff.aero_force,
@@ -478,7 +478,7 @@ impl Sim {
             BodyMode::Clamped => {
                 let terms =
                     self.model
-                        .terms_at(&self.mount.body(), &pose_terms, Some(&mut segs[..n]));
+                        .terms_at(&self.mount.body(), pose_terms, Some(&mut segs[..n]));
                 let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
                 (
                     cl.aero_force,

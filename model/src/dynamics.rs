@@ -113,7 +113,7 @@ pub struct Terms {
 /// points in B, the armwing in lane 0 and the handwing in lane 1: per unit θ̇_b at the
 /// part's root (⊥origin) and per metre outboard (⊥ŝ), per unit φ̇ at the root
 /// (∂origin/∂φ) and per metre outboard (ŝ').
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PartProjections {
     /// ⊥origin·(ĉ0, n̂0), m.
     pub pitch_root: (f64x2, f64x2),
@@ -130,7 +130,7 @@ pub struct PartProjections {
 /// Everything of (9) that depends on the pose only: the wing geometry, its projections,
 /// and the point-mass terms in B as polynomials in the pitch rate w (coefficients of
 /// w², w, 1). One evaluation serves every body state at the same phase.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PoseTerms {
     /// The wing's geometry in B.
     pub geometry: WingGeometry,
@@ -283,7 +283,17 @@ impl WingBody {
 
     /// The part of (9) that depends on the pose only, for [`WingBody::terms_at`].
     pub fn pose_terms(&self, pose: &WingPose) -> PoseTerms {
-        let geometry = WingGeometry::new(&self.params, pose);
+        let mut terms = PoseTerms::default();
+        self.pose_terms_into(pose, &mut terms);
+        terms
+    }
+
+    /// [`WingBody::pose_terms`] written into `out` field by field (the hot path builds
+    /// them in place, with no copy of the whole).
+    #[inline]
+    pub fn pose_terms_into(&self, pose: &WingPose, out: &mut PoseTerms) {
+        out.geometry = WingGeometry::new(&self.params, pose);
+        let geometry = &out.geometry;
         let (arm, hand) = (&geometry.arm, &geometry.hand);
         let along = |part: &WingPart, v: Vector3<f64>| (v.x, v.dot(&part.normal0));
         let pair = |v: &dyn Fn(&WingPart) -> Vector3<f64>| {
@@ -327,21 +337,18 @@ impl WingBody {
             2.0 * phi * m2 * c.dot(&dperp),
             -phi * phi * m2 * c.dot(&s_a),
         ];
-        PoseTerms {
-            parts,
-            pitch_inertia: self.params.body_pitch_inertia
-                + m0 * pa.dot(&pa)
-                + 2.0 * m1 * pa.dot(&pb)
-                + m2 * pb.dot(&pb),
-            flap_inertia: m2 * c.dot(&c),
-            pitch_flap: m1 * pa.dot(&c) + m2 * pb.dot(&c),
-            pitch_column: xz(pa * m0 + pb * m1),
-            flap_column: xz(c * m1),
-            bias_xz,
-            bias_pitch,
-            bias_flap,
-            geometry,
-        }
+        out.pitch_inertia = self.params.body_pitch_inertia
+            + m0 * pa.dot(&pa)
+            + 2.0 * m1 * pa.dot(&pb)
+            + m2 * pb.dot(&pb);
+        out.flap_inertia = m2 * c.dot(&c);
+        out.pitch_flap = m1 * pa.dot(&c) + m2 * pb.dot(&c);
+        out.pitch_column = xz(pa * m0 + pb * m1);
+        out.flap_column = xz(c * m1);
+        out.bias_xz = bias_xz;
+        out.bias_pitch = bias_pitch;
+        out.bias_flap = bias_flap;
+        out.parts = parts;
     }
 
     /// [`WingBody::terms`] from the precomputed pose-only part (the same terms, without

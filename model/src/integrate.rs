@@ -71,8 +71,16 @@ impl WingBody {
 
     /// The pose-only terms at phase ψ = `phase` (rad) under command `cmd`.
     pub fn pose_terms_at(&self, cmd: &WingCommand, phase: f64) -> PoseTerms {
+        let mut terms = PoseTerms::default();
+        self.fill_pose_terms(cmd, phase, &mut terms);
+        terms
+    }
+
+    /// [`WingBody::pose_terms_at`] written into `out`.
+    #[inline]
+    fn fill_pose_terms(&self, cmd: &WingCommand, phase: f64, out: &mut PoseTerms) {
         let pose = WingPose::at_phase(self.params(), cmd, phase, TAU * cmd.frequency_hz);
-        self.pose_terms(&pose)
+        self.pose_terms_into(&pose, out);
     }
 
     /// [`WingBody::derivative`] with the pose-only terms at the state's phase precomputed.
@@ -99,30 +107,14 @@ impl WingBody {
 
     /// One classical RK4 step of length `h` (s).
     pub fn rk4_step(&self, cmd: &WingCommand, state: &FlightState, h: f64) -> FlightState {
-        self.rk4_step_from(cmd, state, h, &self.pose_terms_at(cmd, state.phase))
-            .0
-    }
-
-    /// One RK4 step from `state`, whose pose-only terms are `start`; returns the new state
-    /// and its pose-only terms. The phase rate ψ̇ = 2πf is constant over the step, so the
-    /// two middle stages share one phase and one pose, and the phase is advanced exactly
-    /// as ψ + h ψ̇, which is bit for bit the phase of the last stage: its pose terms are the
-    /// next step's first (no pose is evaluated twice along a run).
-    fn rk4_step_from(
-        &self,
-        cmd: &WingCommand,
-        state: &FlightState,
-        h: f64,
-        start: &PoseTerms,
-    ) -> (FlightState, PoseTerms) {
-        let rate = TAU * cmd.frequency_hz;
-        let middle = self.pose_terms_at(cmd, state.phase + 0.5 * h * rate);
-        let end = self.pose_terms_at(cmd, state.phase + h * rate);
-        (self.rk4_step_on(cmd, state, h, [start, &middle, &end]), end)
+        self.integrate_steps(cmd, state, h, 1)
     }
 
     /// One RK4 step with the pose-only terms of its start, middle and end phases given
-    /// (ψ, ψ + ½hψ̇ and ψ + hψ̇).
+    /// (ψ, ψ + ½hψ̇ and ψ + hψ̇). The phase rate ψ̇ = 2πf is constant over the step, so
+    /// the two middle stages share one phase and one pose, and the phase is advanced
+    /// exactly as ψ + hψ̇, which is bit for bit the phase of the last stage: its pose terms
+    /// are the next step's first.
     fn rk4_step_on(
         &self,
         cmd: &WingCommand,
@@ -214,12 +206,11 @@ impl WingBody {
         steps: usize,
         cache: &mut PoseCache,
     ) -> FlightState {
+        let slots = cache.slots_at(self, cmd, state.phase);
         let mut s = *state;
-        let mut pose_terms = cache.terms(self, cmd, s.phase);
         for _ in 0..steps {
-            (s, pose_terms) = self.rk4_step_from(cmd, &s, h, &pose_terms);
+            s = slots.step(self, &s, h);
         }
-        cache.entry = Some((*cmd, s.phase, pose_terms));
         s
     }
 
@@ -263,21 +254,80 @@ pub struct PoseTrack {
 }
 
 /// The pose-only terms at the end of the last integration, with the command and phase
-/// they were made for. They are a pure function of (parameters, command, phase), so a hit
-/// (the same command and the same phase, bit for bit, on the same model) changes no result.
+/// they were made for, and the buffers an RK4 step fills in place (no pose-only terms
+/// are copied from step to step). They are a pure function of (parameters, command,
+/// phase), so a hit (the same command and the same phase, bit for bit, on the same model)
+/// changes no result.
 #[derive(Debug, Clone, Default)]
 pub struct PoseCache {
-    entry: Option<(WingCommand, f64, PoseTerms)>,
+    slots: Option<Box<PoseSlots>>,
+}
+
+/// The pose-only terms of one RK4 step: its start and end (which become the next step's
+/// start) and its middle.
+#[derive(Debug, Clone)]
+struct PoseSlots {
+    /// The command all three were made for.
+    command: WingCommand,
+    /// Phase ψ of `ends[start]`, rad.
+    phase: f64,
+    /// The start of the next step (`ends[start]`) and the buffer its end goes to.
+    ends: [PoseTerms; 2],
+    /// The middle phase's terms.
+    middle: PoseTerms,
+    /// Which of `ends` is the start.
+    start: usize,
+}
+
+impl PoseSlots {
+    /// One RK4 step from `state`, whose phase is `self.phase`, under `self.command`.
+    fn step(&mut self, model: &WingBody, state: &FlightState, h: f64) -> FlightState {
+        let cmd = self.command;
+        let rate = TAU * cmd.frequency_hz;
+        let end = 1 - self.start;
+        model.fill_pose_terms(&cmd, state.phase + 0.5 * h * rate, &mut self.middle);
+        model.fill_pose_terms(&cmd, state.phase + h * rate, &mut self.ends[end]);
+        let next = model.rk4_step_on(
+            &cmd,
+            state,
+            h,
+            [&self.ends[self.start], &self.middle, &self.ends[end]],
+        );
+        (self.start, self.phase) = (end, next.phase);
+        next
+    }
 }
 
 impl PoseCache {
-    /// The pose-only terms of `model` at phase `phase` under `cmd`: the cached ones when
-    /// they match, else freshly evaluated.
-    pub fn terms(&self, model: &WingBody, cmd: &WingCommand, phase: f64) -> PoseTerms {
-        match &self.entry {
-            Some((c, p, terms)) if c == cmd && p.to_bits() == phase.to_bits() => *terms,
-            _ => model.pose_terms_at(cmd, phase),
+    /// The pose-only terms of `model` at phase `phase` (rad) under `cmd`: the cached ones
+    /// when they match, else freshly evaluated (and kept).
+    pub fn terms(&mut self, model: &WingBody, cmd: &WingCommand, phase: f64) -> &PoseTerms {
+        let slots = self.slots_at(model, cmd, phase);
+        &slots.ends[slots.start]
+    }
+
+    /// The slots whose start is the pose at `phase` under `cmd`, filled if they are not.
+    fn slots_at(&mut self, model: &WingBody, cmd: &WingCommand, phase: f64) -> &mut PoseSlots {
+        let hit = matches!(&self.slots, Some(s) if s.command == *cmd && s.phase.to_bits() == phase.to_bits());
+        if !hit {
+            match &mut self.slots {
+                Some(s) => {
+                    model.fill_pose_terms(cmd, phase, &mut s.ends[s.start]);
+                    (s.command, s.phase) = (*cmd, phase);
+                }
+                None => {
+                    let terms = model.pose_terms_at(cmd, phase);
+                    self.slots = Some(Box::new(PoseSlots {
+                        command: *cmd,
+                        phase,
+                        ends: [terms, terms],
+                        middle: terms,
+                        start: 0,
+                    }));
+                }
+            }
         }
+        self.slots.as_mut().expect("filled above")
     }
 }
 

@@ -109,6 +109,7 @@ pub struct WingPose {
 impl WingPose {
     /// The pose at wingbeat phase `phase` (ψ, rad) moving at `phase_rate` (ψ̇, rad/s),
     /// with ψ̈ = 0, from the prescribed kinematics (1)–(4).
+    #[inline]
     pub fn at_phase(params: &Params, cmd: &WingCommand, phase: f64, phase_rate: f64) -> Self {
         let (sin_psi, cos_psi) = libm::sincos(phase);
         let (sin_p, cos_p) = libm::sincos(phase + cmd.pitch_phase);
@@ -143,7 +144,7 @@ impl WingPose {
 /// part every point is linear in the spanwise coordinate ρ measured from the part's root:
 /// position p(ρ) = `origin` + ρ ŝ, ∂p/∂φ = `flap_origin` + ρ ŝ', and for the handwing
 /// ∂p/∂σ = ρ ŝ'.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WingPart {
     /// Root of the part relative to the body CoM in B, m (the shoulder or the wrist).
     pub origin: Vector3<f64>,
@@ -175,7 +176,7 @@ pub fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
 /// parts and the segment pitch angles. It depends on the pose only, not on the body
 /// state, so one evaluation serves every body state at the same phase (the two middle
 /// stages of an RK4 step).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WingGeometry {
     /// The pose it was built from.
     pub pose: WingPose,
@@ -190,6 +191,7 @@ pub struct WingGeometry {
 
 impl WingGeometry {
     /// The geometry of the wing described by `params` at `pose`.
+    #[inline]
     pub fn new(params: &Params, pose: &WingPose) -> Self {
         let n = params.segments;
         let wrist = 0.5 * params.semispan();
