@@ -463,9 +463,9 @@ impl Sim {
         };
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
-                let terms =
-                    self.model
-                        .terms_at(&self.state.body, pose_terms, Some(&mut segs[..n]));
+                let terms = self
+                    .model
+                    .terms_at(&self.state.body, pose_terms, Some(&mut segs[..n]));
                 let ff = WingBody::solve_free(&terms, pose.flap_accel);
                 (
                     ff.aero_force,

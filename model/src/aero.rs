@@ -95,14 +95,15 @@ impl ElementConstants {
     /// With U² sin 2α = 2ab and U² cos 2α = b² − a², lift along ŝ × ŵ = (a ĉ + b n̂)/U and
     /// drag along ŵ = (−b ĉ + a n̂)/U, the force needs no trigonometry.
     ///
-    /// In still air (a = b = 0) every product vanishes; U² is floored at the smallest
-    /// normal number only so that the 1/U factor stays finite there.
+    /// In still air (a = b = 0) every product vanishes; the smallest normal number is
+    /// added to U² only so that the 1/U factor stays finite there (it changes U² only
+    /// below 1e-292 m²/s², and costs one addition where a NaN-aware max costs five).
     #[inline(always)]
     pub fn components(&self, a: f64, b: f64) -> (f64, f64) {
         let u2 = a * a + b * b;
         let lift_u2 = self.lift * 2.0 * a * b; // U² C_l
         let drag_u2 = self.drag_0 * u2 - self.drag_2 * (b * b - a * a); // U² C_d
-        let scale = self.half_rho_area / u2.max(f64::MIN_POSITIVE).sqrt();
+        let scale = self.half_rho_area / (u2 + f64::MIN_POSITIVE).sqrt();
         (
             scale * (lift_u2 * a - drag_u2 * b),
             scale * (lift_u2 * b + drag_u2 * a),
@@ -117,7 +118,7 @@ impl ElementConstants {
         let lift_u2 = f64x2::splat(self.lift) * f64x2::splat(2.0) * a * b;
         let drag_u2 = f64x2::splat(self.drag_0) * u2 - f64x2::splat(self.drag_2) * (b * b - a * a);
         let scale =
-            f64x2::splat(self.half_rho_area) / u2.max(f64x2::splat(f64::MIN_POSITIVE)).sqrt();
+            f64x2::splat(self.half_rho_area) / (u2 + f64x2::splat(f64::MIN_POSITIVE)).sqrt();
         (
             scale * (lift_u2 * a - drag_u2 * b),
             scale * (lift_u2 * b + drag_u2 * a),

@@ -359,6 +359,19 @@ impl WingBody {
         pose_terms: &PoseTerms,
         segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
+        self.assemble_terms(body, pose_terms, segments)
+    }
+
+    /// The body of [`WingBody::terms_at`], inlined into its callers: in free flight without
+    /// segment loads the compiler drops the per-element output and keeps only the terms
+    /// the solve reads.
+    #[inline(always)]
+    fn assemble_terms(
+        &self,
+        body: &BodyState,
+        pose_terms: &PoseTerms,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> Terms {
         let p = &self.params;
         let geometry = &pose_terms.geometry;
         let pose = &geometry.pose;
@@ -492,11 +505,12 @@ impl WingBody {
 
     /// [`WingBody::free_flight`] from the precomputed pose-only terms.
     pub fn free_flight_at(&self, body: &BodyState, pose_terms: &PoseTerms) -> FreeFlight {
-        let t = self.terms_at(body, pose_terms, None);
+        let t = self.assemble_terms(body, pose_terms, None);
         Self::solve_free(&t, pose_terms.geometry.pose.flap_accel)
     }
 
     /// Free-flight solution from precomputed terms and the prescribed φ̈.
+    #[inline]
     pub fn solve_free(t: &Terms, flap_accel: f64) -> FreeFlight {
         let d = &t.mass;
         let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();

@@ -14,7 +14,7 @@ use std::f64::consts::TAU;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{BodyState, PoseTerms, WingBody};
-use crate::kinematics::{WingCommand, WingPose};
+use crate::kinematics::{PhaseTrig, WingCommand, WingPose};
 
 /// Integrated state of a free-flight simulation: the body, the wingbeat phase ψ and the
 /// running integrals of P⁺ = max(P_tot, 0) and of the fold-hinge power.
@@ -71,15 +71,17 @@ impl WingBody {
 
     /// The pose-only terms at phase ψ = `phase` (rad) under command `cmd`.
     pub fn pose_terms_at(&self, cmd: &WingCommand, phase: f64) -> PoseTerms {
+        let trig = PhaseTrig::at(phase, libm::sincos(cmd.pitch_phase));
         let mut terms = PoseTerms::default();
-        self.fill_pose_terms(cmd, phase, &mut terms);
+        self.fill_pose_terms(cmd, &trig, &mut terms);
         terms
     }
 
-    /// [`WingBody::pose_terms_at`] written into `out`.
+    /// The pose-only terms at the phase whose sines and cosines are `trig`, written into
+    /// `out`.
     #[inline]
-    fn fill_pose_terms(&self, cmd: &WingCommand, phase: f64, out: &mut PoseTerms) {
-        let pose = WingPose::at_phase(self.params(), cmd, phase, TAU * cmd.frequency_hz);
+    fn fill_pose_terms(&self, cmd: &WingCommand, trig: &PhaseTrig, out: &mut PoseTerms) {
+        let pose = WingPose::from_trig(self.params(), cmd, trig, TAU * cmd.frequency_hz);
         self.pose_terms_into(&pose, out);
     }
 
@@ -151,14 +153,13 @@ impl WingBody {
     /// the body does, so integrations from different body states at the same start phase
     /// share them (the trim's finite differences in the node states).
     pub fn pose_track(&self, cmd: &WingCommand, phase: f64, h: f64, steps: usize) -> PoseTrack {
-        let rate = TAU * cmd.frequency_hz;
+        let mut slots = PoseSlots::new(self, cmd, phase);
         let mut poses = Vec::with_capacity(2 * steps + 1);
-        let mut psi = phase;
-        poses.push(self.pose_terms_at(cmd, psi));
+        poses.push(slots.ends[0]);
         for _ in 0..steps {
-            poses.push(self.pose_terms_at(cmd, psi + 0.5 * h * rate));
-            psi += h * rate;
-            poses.push(self.pose_terms_at(cmd, psi));
+            slots.advance_poses(self, h);
+            poses.push(slots.middle);
+            poses.push(slots.ends[slots.start]);
         }
         PoseTrack {
             command: *cmd,
@@ -269,31 +270,78 @@ pub struct PoseCache {
 struct PoseSlots {
     /// The command all three were made for.
     command: WingCommand,
+    /// (sin Θ_p, cos Θ_p) of the command.
+    pitch_phase: (f64, f64),
     /// Phase ψ of `ends[start]`, rad.
     phase: f64,
     /// The start of the next step (`ends[start]`) and the buffer its end goes to.
     ends: [PoseTerms; 2],
+    /// The sines and cosines of the phases of `ends`.
+    trig: [PhaseTrig; 2],
     /// The middle phase's terms.
     middle: PoseTerms,
     /// Which of `ends` is the start.
     start: usize,
+    /// The last half step ½hψ̇ (rad) and its (sin, cos).
+    half_step: (f64, (f64, f64)),
 }
 
 impl PoseSlots {
-    /// One RK4 step from `state`, whose phase is `self.phase`, under `self.command`.
-    fn step(&mut self, model: &WingBody, state: &FlightState, h: f64) -> FlightState {
+    /// Slots that start at `phase` (rad) under `cmd`.
+    fn new(model: &WingBody, cmd: &WingCommand, phase: f64) -> Self {
+        let pitch_phase = libm::sincos(cmd.pitch_phase);
+        let trig = PhaseTrig::at(phase, pitch_phase);
+        let mut terms = PoseTerms::default();
+        model.fill_pose_terms(cmd, &trig, &mut terms);
+        Self {
+            command: *cmd,
+            pitch_phase,
+            phase,
+            ends: [terms; 2],
+            trig: [trig; 2],
+            middle: terms,
+            start: 0,
+            half_step: (0.0, (0.0, 1.0)),
+        }
+    }
+
+    /// Fills the middle and end pose-only terms of an RK4 step of length `h` (s) from
+    /// `self.phase` and makes the end the next start.
+    ///
+    /// The middle phase ψ + ½hψ̇ is reached by rotating the start's (sin, cos) by the
+    /// half step's; the end phase ψ + hψ̇ (the phase the RK4 step lands on, bit for bit)
+    /// is evaluated from itself, so the start of every step is a function of its phase
+    /// alone.
+    #[inline]
+    fn advance_poses(&mut self, model: &WingBody, h: f64) {
         let cmd = self.command;
         let rate = TAU * cmd.frequency_hz;
+        let half = 0.5 * h * rate;
+        if half.to_bits() != self.half_step.0.to_bits() {
+            self.half_step = (half, libm::sincos(half));
+        }
         let end = 1 - self.start;
-        model.fill_pose_terms(&cmd, state.phase + 0.5 * h * rate, &mut self.middle);
-        model.fill_pose_terms(&cmd, state.phase + h * rate, &mut self.ends[end]);
+        let middle = self.trig[self.start].advanced(self.half_step.1);
+        model.fill_pose_terms(&cmd, &middle, &mut self.middle);
+        self.phase += h * rate;
+        self.trig[end] = PhaseTrig::at(self.phase, self.pitch_phase);
+        model.fill_pose_terms(&cmd, &self.trig[end], &mut self.ends[end]);
+        self.start = end;
+    }
+
+    /// One RK4 step from `state`, whose phase is `self.phase`, under `self.command`.
+    #[inline]
+    fn step(&mut self, model: &WingBody, state: &FlightState, h: f64) -> FlightState {
+        debug_assert_eq!(state.phase.to_bits(), self.phase.to_bits());
+        let start = self.start;
+        self.advance_poses(model, h);
         let next = model.rk4_step_on(
-            &cmd,
+            &self.command,
             state,
             h,
-            [&self.ends[self.start], &self.middle, &self.ends[end]],
+            [&self.ends[start], &self.middle, &self.ends[self.start]],
         );
-        (self.start, self.phase) = (end, next.phase);
+        debug_assert_eq!(next.phase.to_bits(), self.phase.to_bits());
         next
     }
 }
@@ -308,26 +356,20 @@ impl PoseCache {
 
     /// The slots whose start is the pose at `phase` under `cmd`, filled if they are not.
     fn slots_at(&mut self, model: &WingBody, cmd: &WingCommand, phase: f64) -> &mut PoseSlots {
-        let hit = matches!(&self.slots, Some(s) if s.command == *cmd && s.phase.to_bits() == phase.to_bits());
-        if !hit {
-            match &mut self.slots {
-                Some(s) => {
-                    model.fill_pose_terms(cmd, phase, &mut s.ends[s.start]);
-                    (s.command, s.phase) = (*cmd, phase);
-                }
-                None => {
-                    let terms = model.pose_terms_at(cmd, phase);
-                    self.slots = Some(Box::new(PoseSlots {
-                        command: *cmd,
-                        phase,
-                        ends: [terms, terms],
-                        middle: terms,
-                        start: 0,
-                    }));
-                }
-            }
+        let slots = self
+            .slots
+            .get_or_insert_with(|| Box::new(PoseSlots::new(model, cmd, phase)));
+        if slots.command != *cmd {
+            slots.command = *cmd;
+            slots.pitch_phase = libm::sincos(cmd.pitch_phase);
+        } else if slots.phase.to_bits() == phase.to_bits() {
+            return slots;
         }
-        self.slots.as_mut().expect("filled above")
+        let start = slots.start;
+        slots.trig[start] = PhaseTrig::at(phase, slots.pitch_phase);
+        model.fill_pose_terms(cmd, &slots.trig[start], &mut slots.ends[start]);
+        slots.phase = phase;
+        slots
     }
 }
 

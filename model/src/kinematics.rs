@@ -109,10 +109,21 @@ pub struct WingPose {
 impl WingPose {
     /// The pose at wingbeat phase `phase` (ψ, rad) moving at `phase_rate` (ψ̇, rad/s),
     /// with ψ̈ = 0, from the prescribed kinematics (1)–(4).
-    #[inline]
     pub fn at_phase(params: &Params, cmd: &WingCommand, phase: f64, phase_rate: f64) -> Self {
-        let (sin_psi, cos_psi) = libm::sincos(phase);
-        let (sin_p, cos_p) = libm::sincos(phase + cmd.pitch_phase);
+        let trig = PhaseTrig::at(phase, libm::sincos(cmd.pitch_phase));
+        Self::from_trig(params, cmd, &trig, phase_rate)
+    }
+
+    /// [`WingPose::at_phase`] from the sines and cosines of the phase.
+    #[inline]
+    pub fn from_trig(
+        params: &Params,
+        cmd: &WingCommand,
+        trig: &PhaseTrig,
+        phase_rate: f64,
+    ) -> Self {
+        let (sin_psi, cos_psi) = trig.phase;
+        let (sin_p, cos_p) = trig.pitch;
         let flap_amp = params.flap_amplitude;
         let pitch_amp = params.pitch_amplitude;
         let half_fold = 0.5 * cmd.fold_amplitude;
@@ -138,6 +149,44 @@ impl WingPose {
     pub fn segment_pitch(&self, i: usize, segments: usize) -> f64 {
         self.pitch * self.twist_factor(i, segments)
     }
+}
+
+/// The sines and cosines the prescribed kinematics need at one phase: (sin ψ, cos ψ) and
+/// (sin(ψ + Θ_p), cos(ψ + Θ_p)). Kept apart from the pose so that an RK4 step can reach
+/// its middle phase by rotating its start (no trigonometry of the large angle ψ).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PhaseTrig {
+    /// (sin ψ, cos ψ).
+    pub phase: (f64, f64),
+    /// (sin(ψ + Θ_p), cos(ψ + Θ_p)).
+    pub pitch: (f64, f64),
+}
+
+impl PhaseTrig {
+    /// At phase ψ = `phase` (rad), with `pitch_phase` = (sin Θ_p, cos Θ_p).
+    #[inline]
+    pub fn at(phase: f64, pitch_phase: (f64, f64)) -> Self {
+        let phase = libm::sincos(phase);
+        Self {
+            phase,
+            pitch: add_angles(phase, pitch_phase),
+        }
+    }
+
+    /// The phase advanced by the angle whose (sin, cos) is `by`.
+    #[inline]
+    pub fn advanced(&self, by: (f64, f64)) -> Self {
+        Self {
+            phase: add_angles(self.phase, by),
+            pitch: add_angles(self.pitch, by),
+        }
+    }
+}
+
+/// (sin(a + b), cos(a + b)) from (sin a, cos a) and (sin b, cos b).
+#[inline]
+pub fn add_angles((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> (f64, f64) {
+    (sa * cb + ca * sb, ca * cb - sa * sb)
 }
 
 /// One wing part (armwing or handwing) of the left wing in the body frame B. Along the
@@ -209,9 +258,8 @@ impl WingGeometry {
         let (sin_step, cos_step) = libm::sincos(step);
         let arm_elements = params.armwing_segments();
         let arm_pitch = libm::sincos(pose.pitch);
-        let hand_pitch = (0..arm_elements).fold(arm_pitch, |(s, c), _| {
-            (s * cos_step + c * sin_step, c * cos_step - s * sin_step)
-        });
+        let hand_pitch =
+            (0..arm_elements).fold(arm_pitch, |p, _| add_angles(p, (sin_step, cos_step)));
         Self {
             pose: *pose,
             arm: WingPart {
