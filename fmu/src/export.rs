@@ -46,7 +46,7 @@ unsafe fn call(
     if inst.magic != INSTANCE_MAGIC {
         return FMI2_ERROR;
     }
-    if inst.logger.enabled("logCalls") {
+    if inst.logger.calls_enabled() {
         inst.logger.log(FMI2_OK, "logCalls", func);
     }
     if inst.mode == Mode::Fatal && func != "fmi2Reset" {

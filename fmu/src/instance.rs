@@ -59,6 +59,9 @@ impl Mode {
     }
 }
 
+/// Index of `logCalls` in [`LOG_CATEGORIES`].
+const LOG_CALLS: usize = 5;
+
 /// Log categories declared in modelDescription.xml, with what each one carries.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
     (
@@ -131,6 +134,11 @@ impl Logger {
             }
         }
         Ok(())
+    }
+
+    /// True when `logCalls` is on (checked on every call, so by index).
+    pub fn calls_enabled(&self) -> bool {
+        self.enabled[LOG_CALLS]
     }
 
     /// True when `category` is on.
@@ -715,4 +723,18 @@ pub unsafe fn c_str(p: fmi2String, what: &'static str) -> Result<String, FmuErro
             value: f64::NAN,
             allowed: "UTF-8".into(),
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_calls_category_is_found_by_index() {
+        assert_eq!(LOG_CATEGORIES[LOG_CALLS].0, "logCalls");
+        let mut logger = Logger::new(None, "t", false);
+        assert!(!logger.calls_enabled());
+        logger.set(true, &["logCalls".to_string()]).unwrap();
+        assert!(logger.calls_enabled() && logger.enabled("logCalls"));
+    }
 }

@@ -7,7 +7,6 @@ use std::f64::consts::TAU;
 use batwing_model::clamped::Mount;
 use batwing_model::dynamics::SegmentLoad;
 use batwing_model::integrate::{substeps, PoseCache, STATE_LEN};
-use batwing_model::params::MAX_SEGMENTS;
 use batwing_model::trim::{trim, TrimCase};
 use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand, WingPose};
 use serde::{Deserialize, Serialize};
@@ -261,6 +260,8 @@ pub struct Sim {
     cache: Option<Outputs>,
     /// The model's pose-only terms at the end of the last sub-step, for the next one.
     pose_cache: PoseCache,
+    /// The left wing's blade-element loads of the last output evaluation.
+    segments: Vec<SegmentLoad>,
 }
 
 /// Which segment sits at a fraction of the semispan: floor(fraction·N), 0-based.
@@ -309,6 +310,7 @@ impl Sim {
         state: FlightState,
         command: WingCommand,
     ) -> Self {
+        let segments = model.params().segments;
         Self {
             model,
             body_mode: config.body_mode,
@@ -322,6 +324,7 @@ impl Sim {
             command,
             cache: None,
             pose_cache: PoseCache::default(),
+            segments: vec![SegmentLoad::default(); segments],
         }
     }
 
@@ -359,7 +362,7 @@ impl Sim {
         match self.body_mode {
             BodyMode::Free => {
                 self.model
-                    .advance_cached(&self.command, state, h, h, &mut self.pose_cache)
+                    .integrate_steps_cached(&self.command, state, h, 1, &mut self.pose_cache)
             }
             BodyMode::Clamped => {
                 let y0 = state.to_array();
@@ -448,11 +451,12 @@ impl Sim {
         let params = self.model.params();
         let n = params.segments;
         // In free flight these are the pose terms of the last sub-step's end.
-        let pose_terms = self
+        let pose = self
             .pose_cache
-            .terms(&self.model, &self.command, self.state.phase);
-        let pose = pose_terms.geometry.pose;
-        let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+            .terms(&self.model, &self.command, self.state.phase)
+            .geometry
+            .pose;
+        let segs = &mut self.segments[..];
         let weight = params.weight();
         let (q, tq) = (segment_at(0.25, n), segment_at(0.75, n));
         let mut out = Outputs {
@@ -463,10 +467,13 @@ impl Sim {
         };
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
-                let terms = self
-                    .model
-                    .terms_at(&self.state.body, pose_terms, Some(&mut segs[..n]));
-                let ff = WingBody::solve_free(&terms, pose.flap_accel);
+                // The next DoStep takes this evaluation as its first RK4 stage.
+                let ff = self.pose_cache.free_flight(
+                    &self.model,
+                    &self.command,
+                    &self.state,
+                    Some(segs),
+                );
                 (
                     ff.aero_force,
                     ff.flap_torque,
@@ -476,9 +483,12 @@ impl Sim {
                 )
             }
             BodyMode::Clamped => {
-                let terms =
-                    self.model
-                        .terms_at(&self.mount.body(), pose_terms, Some(&mut segs[..n]));
+                let pose_terms =
+                    self.pose_cache
+                        .terms(&self.model, &self.command, self.state.phase);
+                let terms = self
+                    .model
+                    .terms_at(&self.mount.body(), pose_terms, Some(segs));
                 let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
                 (
                     cl.aero_force,
@@ -489,6 +499,7 @@ impl Sim {
                 )
             }
         };
+        let segs = &self.segments;
         out.lift = aero_force[1] / weight;
         out.thrust = aero_force[0] / weight;
         out.lift_quarter = segs[q].force.z / weight;

@@ -13,7 +13,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::{BodyState, PoseTerms, WingBody};
+use crate::dynamics::{BodyState, FreeFlight, PoseTerms, SegmentLoad, WingBody};
 use crate::kinematics::{PhaseTrig, WingCommand, WingPose};
 
 /// Integrated state of a free-flight simulation: the body, the wingbeat phase ψ and the
@@ -92,19 +92,8 @@ impl WingBody {
         state: &FlightState,
         pose_terms: &PoseTerms,
     ) -> [f64; STATE_LEN] {
-        let phase_rate = TAU * cmd.frequency_hz;
         let ff = self.free_flight_at(&state.body, pose_terms);
-        let b = &state.body;
-        [
-            b.vx,
-            b.vz,
-            b.pitch_rate,
-            ff.body_accel[0],
-            ff.body_accel[1],
-            ff.body_accel[2],
-            phase_rate,
-            ff.power.max(0.0),
-        ]
+        derivative_from(cmd, state, &ff)
     }
 
     /// One classical RK4 step of length `h` (s).
@@ -123,6 +112,7 @@ impl WingBody {
         state: &FlightState,
         h: f64,
         [start, middle, end]: [&PoseTerms; 3],
+        first_stage: Option<&[f64; STATE_LEN]>,
     ) -> FlightState {
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
@@ -132,7 +122,10 @@ impl WingBody {
             }
             FlightState::from_array(y)
         };
-        let k1 = self.derivative_at(cmd, state, start);
+        let k1 = match first_stage {
+            Some(k1) => *k1,
+            None => self.derivative_at(cmd, state, start),
+        };
         let s2 = add(&k1, 0.5 * h);
         let k2 = self.derivative_at(cmd, &s2, middle);
         let s3 = add(&k2, 0.5 * h);
@@ -179,7 +172,8 @@ impl WingBody {
         );
         let mut s = *state;
         for step in track.poses[..].windows(3).step_by(2) {
-            s = self.rk4_step_on(&track.command, &s, track.h, [&step[0], &step[1], &step[2]]);
+            let poses = [&step[0], &step[1], &step[2]];
+            s = self.rk4_step_on(&track.command, &s, track.h, poses, None);
         }
         s
     }
@@ -245,6 +239,22 @@ impl WingBody {
     }
 }
 
+/// The time derivative of `state` under `cmd` from its free-flight solution `ff`.
+#[inline]
+fn derivative_from(cmd: &WingCommand, state: &FlightState, ff: &FreeFlight) -> [f64; STATE_LEN] {
+    let b = &state.body;
+    [
+        b.vx,
+        b.vz,
+        b.pitch_rate,
+        ff.body_accel[0],
+        ff.body_accel[1],
+        ff.body_accel[2],
+        TAU * cmd.frequency_hz,
+        ff.power.max(0.0),
+    ]
+}
+
 /// The pose-only terms of a run of RK4 steps: start, middle and end of each step.
 #[derive(Debug, Clone)]
 pub struct PoseTrack {
@@ -284,6 +294,9 @@ struct PoseSlots {
     start: usize,
     /// The last half step ½hψ̇ (rad) and its (sin, cos).
     half_step: (f64, (f64, f64)),
+    /// A state at the start phase and its time derivative, when the outputs were
+    /// evaluated there: the next step from that state takes it as its first stage.
+    first_stage: Option<(FlightState, [f64; STATE_LEN])>,
 }
 
 impl PoseSlots {
@@ -302,6 +315,7 @@ impl PoseSlots {
             middle: terms,
             start: 0,
             half_step: (0.0, (0.0, 1.0)),
+            first_stage: None,
         }
     }
 
@@ -334,12 +348,17 @@ impl PoseSlots {
     fn step(&mut self, model: &WingBody, state: &FlightState, h: f64) -> FlightState {
         debug_assert_eq!(state.phase.to_bits(), self.phase.to_bits());
         let start = self.start;
+        let first_stage = match self.first_stage.take() {
+            Some((at, k1)) if same_bits(&at, state) => Some(k1),
+            _ => None,
+        };
         self.advance_poses(model, h);
         let next = model.rk4_step_on(
             &self.command,
             state,
             h,
             [&self.ends[start], &self.middle, &self.ends[self.start]],
+            first_stage.as_ref(),
         );
         debug_assert_eq!(next.phase.to_bits(), self.phase.to_bits());
         next
@@ -354,6 +373,26 @@ impl PoseCache {
         &slots.ends[slots.start]
     }
 
+    /// Free flight at `state` under `cmd`, with the load on each blade element of the left
+    /// wing written to `segments` if given (the FMU's outputs). The pose-only terms come
+    /// from the cache, and the time derivative this gives is kept: the next step from
+    /// `state` takes it as its first stage instead of evaluating it again (the same
+    /// numbers, bit for bit).
+    pub fn free_flight(
+        &mut self,
+        model: &WingBody,
+        cmd: &WingCommand,
+        state: &FlightState,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> FreeFlight {
+        let slots = self.slots_at(model, cmd, state.phase);
+        let pose_terms = &slots.ends[slots.start];
+        let terms = model.terms_at(&state.body, pose_terms, segments);
+        let ff = WingBody::solve_free(&terms, pose_terms.geometry.pose.flap_accel);
+        slots.first_stage = Some((*state, derivative_from(cmd, state, &ff)));
+        ff
+    }
+
     /// The slots whose start is the pose at `phase` under `cmd`, filled if they are not.
     fn slots_at(&mut self, model: &WingBody, cmd: &WingCommand, phase: f64) -> &mut PoseSlots {
         let slots = self
@@ -366,11 +405,20 @@ impl PoseCache {
             return slots;
         }
         let start = slots.start;
+        slots.first_stage = None;
         slots.trig[start] = PhaseTrig::at(phase, slots.pitch_phase);
         model.fill_pose_terms(cmd, &slots.trig[start], &mut slots.ends[start]);
         slots.phase = phase;
         slots
     }
+}
+
+/// True when two states are the same, bit for bit.
+fn same_bits(a: &FlightState, b: &FlightState) -> bool {
+    a.to_array()
+        .iter()
+        .zip(b.to_array())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// The fewest equal sub-steps no longer than `max_step` that cover `duration` (0 for none).
@@ -421,6 +469,45 @@ mod tests {
             model.integrate_on_track(&other, &track),
             model.integrate_steps(&cmd, &other, h, 30)
         );
+    }
+
+    #[test]
+    fn a_first_stage_from_the_outputs_changes_no_result() {
+        let model = WingBody::new(Params::default());
+        let cmd = WingCommand {
+            frequency_hz: 9.0,
+            pitch_phase: 0.4,
+            pitch_offset: 0.2,
+            twist_ratio: 2.0,
+            fold_amplitude: 0.8,
+        };
+        let mut start = FlightState::default();
+        start.body.vx = 5.0;
+        start.phase = 1.3;
+        let h = 1e-3;
+        let plain = model.integrate_steps(&cmd, &start, h, 20);
+        let mut cache = PoseCache::default();
+        let mut segments = [SegmentLoad::default(); 10];
+        let mut s = start;
+        for k in 0..20 {
+            // Outputs at every other step, with and without the segment loads.
+            let segs = (k % 4 == 0).then_some(&mut segments[..]);
+            if k % 2 == 0 {
+                let ff = cache.free_flight(&model, &cmd, &s, segs);
+                assert!(ff.power.is_finite());
+            }
+            s = model.advance_cached(&cmd, &s, h, h, &mut cache);
+        }
+        assert!(same_bits(&s, &plain));
+        // A kept first stage is not used for another state at the same phase.
+        let mut cache = PoseCache::default();
+        cache.free_flight(&model, &cmd, &start, None);
+        let mut other = start;
+        other.body.pitch_rate = 2.0;
+        assert!(same_bits(
+            &model.advance_cached(&cmd, &other, h, h, &mut cache),
+            &model.integrate_steps(&cmd, &other, h, 1)
+        ));
     }
 
     #[test]
