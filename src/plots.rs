@@ -159,7 +159,12 @@ pub fn cycle_plots(path: &Path, title: &str, samples: &[CycleSample]) -> Result<
     let root = root.titled(title, ("sans-serif", 26)).map_err(err)?;
     let panels = root.split_evenly((3, 2));
     type Getter = fn(&CycleSample) -> f64;
-    let series: [(&str, &str, Vec<(&str, Getter, RGBColor)>); 6] = [
+    type Panel = (
+        &'static str,
+        &'static str,
+        Vec<(&'static str, Getter, RGBColor)>,
+    );
+    let series: [Panel; 6] = [
         (
             "lift / weight",
             "",
@@ -217,7 +222,8 @@ pub fn cycle_plots(path: &Path, title: &str, samples: &[CycleSample]) -> Result<
                 hi = hi.max(v);
             }
         }
-        if !(hi > lo) {
+        // A flat (or empty, NaN) series still gets a range.
+        if hi.is_nan() || lo.is_nan() || hi <= lo {
             hi = lo + 1.0;
         }
         let pad = 0.05 * (hi - lo);

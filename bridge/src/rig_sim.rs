@@ -136,7 +136,9 @@ impl FourBar {
             .min(d + c - b)
             .min(b - (d - c).abs())
             .min(b.min(c).min(d));
-        if !(a_max > 0.0) || !(amplitude > 0.0) || swing(a_max) < 2.0 * amplitude {
+        // Refused too when either is NaN.
+        let positive = |v: f64| v > 0.0;
+        if !positive(a_max) || !positive(amplitude) || swing(a_max) < 2.0 * amplitude {
             return None;
         }
         let (mut lo, mut hi) = (0.0, a_max);

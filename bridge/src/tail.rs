@@ -93,7 +93,7 @@ pub fn run_tail(
     let mut last_line = Instant::now() - Duration::from_secs(1);
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    while !stop.load(Ordering::Relaxed) && !opts.duration.is_some_and(|d| start.elapsed() >= d) {
+    while !stop.load(Ordering::Relaxed) && opts.duration.is_none_or(|d| start.elapsed() < d) {
         let Ok((key, encoding, bytes)) = rx.recv_timeout(Duration::from_millis(50)) else {
             continue;
         };

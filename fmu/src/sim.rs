@@ -170,7 +170,8 @@ impl Wingbeat {
     /// linear in t within a sub-step) and closes a wingbeat.
     pub fn observe(&mut self, t0: f64, s0: &FlightState, t1: f64, s1: &FlightState, weight: f64) {
         let (p0, p1) = (s0.phase, s1.phase);
-        if !(p1 > p0) {
+        // Only forward steps count (a NaN phase counts as none).
+        if p0.is_nan() || p1.is_nan() || p1 <= p0 {
             return;
         }
         while p1 >= TAU * self.next - PHASE_TOLERANCE {

@@ -12,8 +12,12 @@ use crate::variables::{
 /// Model identifier: the name of the shared library in `binaries/<platform>/`.
 pub const MODEL_IDENTIFIER: &str = "BatWing";
 
-/// Units: (name, exponents kg, m, s, rad, offset-free), display units (name, factor).
-const UNITS: &[(&str, [i32; 4], &[(&str, f64)])] = &[
+/// A unit: its name, exponents of kg, m, s, rad (offset-free), and its display units
+/// (name, factor).
+type UnitRow = (&'static str, [i32; 4], &'static [(&'static str, f64)]);
+
+/// The units of the variables.
+const UNITS: &[UnitRow] = &[
     ("1", [0, 0, 0, 0], &[]),
     ("m", [0, 1, 0, 0], &[]),
     ("m/s", [0, 1, -1, 0], &[]),

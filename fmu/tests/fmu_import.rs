@@ -334,7 +334,7 @@ fn bad_calls_are_refused_and_the_instance_stays_usable() {
     assert!(v[0] > 0.0);
     // Directional derivatives are not provided.
     assert!(Common::get_directional_derivative(
-        &mut inst,
+        &inst,
         &[vr("x")],
         &[vr("frequency")],
         &[1.0],

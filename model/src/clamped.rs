@@ -143,9 +143,10 @@ mod tests {
     fn inertia_averages_out_of_the_balance_force() {
         // In still air the mean balance force of a periodic flap is zero (momentum is
         // periodic); the instantaneous force is not.
-        let mut p = Params::default();
-        p.air_density = 1e-12;
-        let model = WingBody::new(p);
+        let model = WingBody::new(Params {
+            air_density: 1e-12,
+            ..Params::default()
+        });
         let mount = Mount {
             wind_speed: 0.0,
             pitch: 0.0,

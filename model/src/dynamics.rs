@@ -777,11 +777,12 @@ mod tests {
 
     #[test]
     fn fast_terms_equal_the_per_point_sums() {
-        let mut p = Params::default();
-        p.shoulder_x = 0.012;
-        p.shoulder_z = -0.007;
-        p.body_drag_area = 1e-3;
-        let model = WingBody::new(p);
+        let model = WingBody::new(Params {
+            shoulder_x: 0.012,
+            shoulder_z: -0.007,
+            body_drag_area: 1e-3,
+            ..Params::default()
+        });
         let body = BodyState {
             x: 0.1,
             z: -0.2,

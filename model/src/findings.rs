@@ -71,6 +71,10 @@ pub fn upstroke_extremes(samples: &[CycleSample]) -> (f64, f64, f64) {
     (min_lift, min_thrust, hand_min)
 }
 
+/// A claim about where the best case lies: the speed (m/s), the statement, and the test
+/// the best case at that speed must pass.
+type BestClaim = (f64, &'static str, Box<dyn Fn(&CaseResult) -> bool>);
+
 /// Evaluates the findings of MODEL.md §8 on a sweep (`results`) and on the wingbeats of
 /// the 5 m/s cases (ξ, Σ°) = (1, 0), (1, 45) and (3, 0) given in `cycles_5ms`.
 pub fn evaluate(
@@ -142,7 +146,7 @@ pub fn evaluate(
     });
 
     // 3–5. Where the best case lies at each speed.
-    let best_claims: [(f64, &str, Box<dyn Fn(&CaseResult) -> bool>); 3] = [
+    let best_claims: [BestClaim; 3] = [
         (
             8.0,
             "At 8 m/s the best is Σ ≈ 45° without twist (ξ = 1)",
@@ -172,7 +176,7 @@ pub fn evaluate(
         let best = best_case(results, *u);
         out.push(Finding {
             statement: (*statement).into(),
-            reproduced: best.map(|b| ok(b)),
+            reproduced: best.map(ok),
             evidence: best.map_or("no converged case".into(), |b| {
                 format!("best here: {}", describe(b))
             }),

@@ -563,7 +563,7 @@ impl<'a> Shooting<'a> {
     fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Point> {
         let (res, jac, dphase) = self.linearise(&y, phase, true);
         let residual = res.amax();
-        if !(residual <= tolerance * 10.0) {
+        if residual.is_nan() || residual > tolerance * 10.0 {
             return None;
         }
         Some(Point {

@@ -39,12 +39,13 @@ fn pose(model: &WingBody, cmd: &WingCommand, s: &FlightState) -> WingPose {
 
 #[test]
 fn momentum_is_conserved_without_air_and_gravity() {
-    let mut p = Params::default();
-    p.air_density = 1e-300;
-    p.gravity = 1e-300;
-    p.shoulder_x = 0.01;
-    p.shoulder_z = 0.005;
-    let model = WingBody::new(p);
+    let model = WingBody::new(Params {
+        air_density: 1e-300,
+        gravity: 1e-300,
+        shoulder_x: 0.01,
+        shoulder_z: 0.005,
+        ..Params::default()
+    });
     let cmd = command(45.0, 2.0);
     let mut s = start();
     let p0 = model.linear_momentum(&s.body, &pose(&model, &cmd, &s));
@@ -63,10 +64,11 @@ fn momentum_is_conserved_without_air_and_gravity() {
 
 #[test]
 fn work_of_joint_and_air_equals_energy_change() {
-    let mut p = Params::default();
-    p.shoulder_x = 0.01;
-    p.shoulder_z = -0.004;
-    let model = WingBody::new(p);
+    let model = WingBody::new(Params {
+        shoulder_x: 0.01,
+        shoulder_z: -0.004,
+        ..Params::default()
+    });
     let cmd = command(60.0, 2.5);
     let s0 = start();
     let e0 = model.energy(&s0.body, &pose(&model, &cmd, &s0));

@@ -456,7 +456,7 @@ mod tests {
         Telemetry {
             seq: u64::MAX,
             rig_time_ns: u64::MAX,
-            crank_angle: 6.28,
+            crank_angle: 6.25,
             crank_rate: -1.0,
             flap_angle: 0.7,
             motor_current: 3.0,
