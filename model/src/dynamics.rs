@@ -103,6 +103,11 @@ pub struct Terms {
     pub aero: Vector4<f64>,
     /// Generalised velocities [Ẋ, Ż, θ̇, φ̇].
     pub velocity: Vector4<f64>,
+    /// 1/M, the inverse of the X and Z diagonal of D (body and armwing masses), 1/kg.
+    pub inverse_mass: f64,
+    /// The inverse of the Schur complement D_θθ − (D_Xθ² + D_Zθ²)/M of the body block,
+    /// 1/(kg m²) (see [`PoseTerms::pitch_schur_inverse`]).
+    pub pitch_schur_inverse: f64,
     /// Generalised aerodynamic force on the fold angle σ (both handwings), N m.
     pub fold_moment: f64,
     /// Fold rate σ̇, rad/s.
@@ -142,6 +147,10 @@ pub struct PoseTerms {
     pub flap_inertia: f64,
     /// D_θφ, kg m².
     pub pitch_flap: f64,
+    /// 1/(D_θθ − (D_Xθ² + D_Zθ²)/M), the inverse Schur complement of the body block of D,
+    /// 1/(kg m²). D_Xθ² + D_Zθ² is the squared length of the θ column, which the body
+    /// rotation does not change: it depends on the pose only.
+    pub pitch_schur_inverse: f64,
     /// (x, z) in B of D's θ column in its X, Z rows (R of it is in G), kg m.
     pub pitch_column: (f64, f64),
     /// (x, z) in B of D's φ column in its X, Z rows, kg m.
@@ -199,6 +208,8 @@ pub struct WingBody {
     armwing: usize,
     /// Moments Σm, Σm r, Σm r² of the armwing point masses of both wings (kg, kg m, kg m²).
     mass_moments: (f64, f64, f64),
+    /// 1/M: the inverse of the body mass plus the armwing point masses, 1/kg.
+    inverse_mass: f64,
     /// Spanwise coordinate ρ from the root of its part of the k-th armwing element
     /// (lane 0) and of the k-th handwing element (lane 1), m: each part has N/2.
     lanes: Vec<f64x2>,
@@ -252,6 +263,7 @@ impl WingBody {
             stations,
             lanes,
             armwing: params.armwing_segments(),
+            inverse_mass: 1.0 / (params.body_mass() + mass_moments.0),
             mass_moments,
             params,
         }
@@ -344,6 +356,9 @@ impl WingBody {
         out.flap_inertia = m2 * c.dot(&c);
         out.pitch_flap = m1 * pa.dot(&c) + m2 * pb.dot(&c);
         out.pitch_column = xz(pa * m0 + pb * m1);
+        let (cx, cz) = out.pitch_column;
+        out.pitch_schur_inverse =
+            1.0 / (out.pitch_inertia - (cx * cx + cz * cz) * self.inverse_mass);
         out.flap_column = xz(c * m1);
         out.bias_xz = bias_xz;
         out.bias_pitch = bias_pitch;
@@ -494,6 +509,8 @@ impl WingBody {
             velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
             fold_moment,
             fold_rate: pose.fold_rate,
+            inverse_mass: self.inverse_mass,
+            pitch_schur_inverse: pose_terms.pitch_schur_inverse,
         }
     }
 
@@ -516,7 +533,7 @@ impl WingBody {
         let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();
         let rhs: Vector3<f64> =
             t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
-        let body_accel = solve_body_block(d, &rhs);
+        let body_accel = solve_body_block(d, &rhs, t.inverse_mass, t.pitch_schur_inverse);
         let flap_torque = d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
         let power = flap_torque * t.velocity[3];
         FreeFlight {
@@ -581,16 +598,21 @@ impl WingBody {
 /// mass matrix `d`. Its X and Z columns of the Jacobians are the orthogonal unit vectors
 /// x̂ and ẑ, so D_bb = [[M, 0, d_xθ], [0, M, d_zθ], [d_xθ, d_zθ, d_θθ]]: eliminating X and Z
 /// leaves one scalar equation for θ̈ (the Schur complement, positive since D is).
+/// `inverse_mass` is 1/M and `schur_inverse` the inverse Schur complement, both known
+/// before the state is (so the solve has no division).
 #[inline]
-fn solve_body_block(d: &Matrix4<f64>, rhs: &Vector3<f64>) -> Vector3<f64> {
-    debug_assert!(d[(0, 1)] == 0.0 && d[(1, 0)] == 0.0);
-    let (inv_x, inv_z) = (1.0 / d[(0, 0)], 1.0 / d[(1, 1)]);
+fn solve_body_block(
+    d: &Matrix4<f64>,
+    rhs: &Vector3<f64>,
+    inverse_mass: f64,
+    schur_inverse: f64,
+) -> Vector3<f64> {
+    debug_assert!(d[(0, 1)] == 0.0 && d[(1, 0)] == 0.0 && d[(0, 0)] == d[(1, 1)]);
     let (a, b) = (d[(0, 2)], d[(1, 2)]);
-    let schur = d[(2, 2)] - a * a * inv_x - b * b * inv_z;
-    let pitch = (rhs[2] - a * rhs[0] * inv_x - b * rhs[1] * inv_z) / schur;
+    let pitch = (rhs[2] - (a * rhs[0] + b * rhs[1]) * inverse_mass) * schur_inverse;
     Vector3::new(
-        (rhs[0] - a * pitch) * inv_x,
-        (rhs[1] - b * pitch) * inv_z,
+        (rhs[0] - a * pitch) * inverse_mass,
+        (rhs[1] - b * pitch) * inverse_mass,
         pitch,
     )
 }
@@ -739,6 +761,10 @@ mod tests {
                 aero[0] -= k * body.vx;
                 aero[1] -= k * body.vz;
             }
+            // The body block's inverse mass and Schur complement from D itself.
+            let inverse_mass = 1.0 / mass[(0, 0)];
+            let (a, b) = (mass[(0, 2)], mass[(1, 2)]);
+            let schur = mass[(2, 2)] - (a * a + b * b) * inverse_mass;
             Terms {
                 mass,
                 bias,
@@ -746,6 +772,8 @@ mod tests {
                 velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
                 fold_moment,
                 fold_rate: pose.fold_rate,
+                inverse_mass,
+                pitch_schur_inverse: 1.0 / schur,
             }
         }
     }
@@ -771,7 +799,7 @@ mod tests {
         let rhs = Vector3::new(0.3, -0.2, 1e-3);
         let d_bb = t.mass.fixed_view::<3, 3>(0, 0).into_owned();
         let lu = d_bb.lu().solve(&rhs).unwrap();
-        let fast = solve_body_block(&t.mass, &rhs);
+        let fast = solve_body_block(&t.mass, &rhs, t.inverse_mass, t.pitch_schur_inverse);
         assert!((fast - lu).amax() < 1e-12 * lu.amax(), "{fast} vs {lu}");
     }
 
@@ -808,6 +836,9 @@ mod tests {
             assert!((a.bias - b.bias).amax() < 1e-13, "{} vs {}", a.bias, b.bias);
             assert!((a.aero - b.aero).amax() < 1e-13);
             assert!((a.fold_moment - b.fold_moment).abs() < 1e-14);
+            assert!((a.inverse_mass - b.inverse_mass).abs() < 1e-15 * b.inverse_mass);
+            let schur = (a.pitch_schur_inverse - b.pitch_schur_inverse).abs();
+            assert!(schur < 1e-13 * b.pitch_schur_inverse);
             for i in 0..10 {
                 assert!((sa[i].force - sb[i].force).amax() < 1e-14);
                 assert!((sa[i].position - sb[i].position).amax() < 1e-15);
