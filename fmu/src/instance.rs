@@ -427,6 +427,7 @@ impl Instance {
         Ok(())
     }
 
+    #[inline]
     fn variable(&self, vr: u32, ty: VarType) -> Result<&'static Variable, FmuError> {
         match by_vr(vr) {
             Some(v) if v.ty == ty => Ok(v),
@@ -450,12 +451,13 @@ impl Instance {
         if self.mode == Mode::InitializationMode {
             self.ensure_started()?;
         }
-        for (k, &vr) in vrs.iter().enumerate() {
+        let state = self.sim.state.to_array();
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
             let v = self.variable(vr, ty)?;
-            out[k] = match v.access {
+            *slot = match v.access {
                 Access::Param { get, .. } => get(&self.config),
                 Access::Input { get, .. } => get(&self.sim.command),
-                Access::State(i) => self.sim.state.to_array()[i],
+                Access::State(i) => state[i],
                 Access::Computed(f) => f(&mut self.sim),
             };
         }

@@ -428,6 +428,9 @@ pub fn substeps(duration: f64, max_step: f64) -> usize {
     }
     // A relative tolerance keeps 1e-3/1e-4 from becoming 11 steps through rounding.
     let ratio = duration / max_step;
+    if ratio <= 1.0 {
+        return 1;
+    }
     let n = (ratio * (1.0 - 1e-12)).ceil();
     n.max(1.0) as usize
 }
