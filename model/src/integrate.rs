@@ -441,9 +441,8 @@ mod tests {
 
     use crate::params::Params;
 
-    #[test]
-    fn a_pose_track_and_a_pose_cache_change_no_result() {
-        let model = WingBody::new(Params::default());
+    /// A twisted, folding wing at 9 Hz on a body at 5 m/s, starting mid-wingbeat.
+    fn flapping_case() -> (WingBody, WingCommand, FlightState) {
         let cmd = WingCommand {
             frequency_hz: 9.0,
             pitch_phase: 0.4,
@@ -454,6 +453,12 @@ mod tests {
         let mut start = FlightState::default();
         start.body.vx = 5.0;
         start.phase = 1.3;
+        (WingBody::new(Params::default()), cmd, start)
+    }
+
+    #[test]
+    fn a_pose_track_and_a_pose_cache_change_no_result() {
+        let (model, cmd, start) = flapping_case();
         let h = 1.0 / (9.0 * 120.0);
         let plain = model.integrate_steps(&cmd, &start, h, 30);
         let track = model.pose_track(&cmd, start.phase, h, 30);
@@ -476,17 +481,7 @@ mod tests {
 
     #[test]
     fn a_first_stage_from_the_outputs_changes_no_result() {
-        let model = WingBody::new(Params::default());
-        let cmd = WingCommand {
-            frequency_hz: 9.0,
-            pitch_phase: 0.4,
-            pitch_offset: 0.2,
-            twist_ratio: 2.0,
-            fold_amplitude: 0.8,
-        };
-        let mut start = FlightState::default();
-        start.body.vx = 5.0;
-        start.phase = 1.3;
+        let (model, cmd, start) = flapping_case();
         let h = 1e-3;
         let plain = model.integrate_steps(&cmd, &start, h, 20);
         let mut cache = PoseCache::default();
