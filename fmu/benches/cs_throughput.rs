@@ -5,9 +5,10 @@
 
 use std::time::Instant;
 
+use batwing_fmu::sim::Config;
 use batwing_fmu::variables::by_name;
 use batwing_model::integrate::PoseCache;
-use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand};
+use batwing_model::{Params, WingBody, WingCommand};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiInstance;
@@ -97,14 +98,8 @@ fn main() {
 /// The model's own fastest stepping of the same run, s of wall time: one advance per
 /// 1 ms, with the pose-only terms carried from step to step (as the FMU's DoStep does).
 fn model_run(model: &WingBody, cmd: &WingCommand, steps: usize) -> f64 {
-    let mut s = FlightState {
-        body: BodyState {
-            vx: 5.0,
-            ..BodyState::default()
-        },
-        phase: 0.0,
-        positive_work: 0.0,
-    };
+    // The FMU's default start (5 m/s, ψ = 0), as the FMU runs it.
+    let mut s = Config::default().initial_state();
     let mut cache = PoseCache::default();
     let t0 = Instant::now();
     for _ in 0..steps {

@@ -3,7 +3,8 @@
 
 mod common;
 
-use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand};
+use batwing_fmu::sim::Config;
+use batwing_model::{FlightState, Params, WingBody, WingCommand};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, ModelExchange};
 use fmi::traits::{FmiInstance, FmiStatus};
@@ -83,14 +84,8 @@ fn co_simulation_equals_the_models_own_advance() {
     // Reference: the model's own simulation with the same step (1 ms, sub-step 1 ms default,
     // plus a step that needs several sub-steps).
     let model = WingBody::new(Params::default());
-    let mut s = FlightState {
-        body: BodyState {
-            vx: 5.0,
-            ..BodyState::default()
-        },
-        phase: 0.0,
-        positive_work: 0.0,
-    };
+    // The FMU's default start (5 m/s, ψ = 0), which the instance runs from.
+    let mut s = Config::default().initial_state();
     let mut t = 0.0;
     for k in 0..300 {
         let h = if k % 7 == 3 { 3.5e-3 } else { 1e-3 };

@@ -219,6 +219,27 @@ struct Out {
 }
 
 impl Out {
+    /// Checks a sample's sequence number against its stream's `stats` (a gap goes to
+    /// `/gaps` first) and writes `json()` on `channel`; a stale sample is counted, not
+    /// written (returns false).
+    fn record<T: Serialize>(
+        &mut self,
+        stats: &mut StreamStats,
+        stream: &str,
+        channel: u16,
+        h: &Header,
+        log_time: u64,
+        json: impl FnOnce() -> T,
+    ) -> Result<bool, LogError> {
+        match stats.observe(h) {
+            Err(()) => return Ok(false),
+            Ok(Some((last, next))) => self.gap(stream, last, next, log_time)?,
+            Ok(None) => {}
+        }
+        self.write(channel, h.seq, log_time, h.publish_time_ns, &json())?;
+        Ok(true)
+    }
+
     fn write<T: Serialize>(
         &mut self,
         channel: u16,
@@ -357,36 +378,38 @@ impl WriterState {
                 let h = v.header;
                 self.latencies
                     .push(log_time.saturating_sub(h.publish_time_ns));
-                match self.telemetry.observe(&h) {
-                    Err(()) => return Ok(()),
-                    Ok(Some((last, next))) => out.gap("telemetry", last, next, log_time)?,
-                    Ok(None) => {}
-                }
-                let json = TelemetryJson::from(&v);
-                out.write(out.ch.telemetry, h.seq, log_time, h.publish_time_ns, &json)?;
-                if let Some(d) = self.sample_delay {
-                    std::thread::sleep(d);
+                let channel = out.ch.telemetry;
+                let json = || TelemetryJson::from(&v);
+                let stats = &mut self.telemetry;
+                if out.record(stats, "telemetry", channel, &h, log_time, json)? {
+                    if let Some(d) = self.sample_delay {
+                        std::thread::sleep(d);
+                    }
                 }
             }
             Sample::Command(v) => {
-                let h = v.header;
-                match self.commands.observe(&h) {
-                    Err(()) => return Ok(()),
-                    Ok(Some((last, next))) => out.gap("commands", last, next, log_time)?,
-                    Ok(None) => {}
-                }
-                let json = CommandJson::from(&v);
-                out.write(out.ch.commands, h.seq, log_time, h.publish_time_ns, &json)?;
+                let channel = out.ch.commands;
+                let json = || CommandJson::from(&v);
+                out.record(
+                    &mut self.commands,
+                    "commands",
+                    channel,
+                    &v.header,
+                    log_time,
+                    json,
+                )?;
             }
             Sample::Status(v) => {
-                let h = v.header;
-                match self.status.observe(&h) {
-                    Err(()) => return Ok(()),
-                    Ok(Some((last, next))) => out.gap("status", last, next, log_time)?,
-                    Ok(None) => {}
-                }
-                let json = StatusJson::from(&v);
-                out.write(out.ch.status, h.seq, log_time, h.publish_time_ns, &json)?;
+                let channel = out.ch.status;
+                let json = || StatusJson::from(&v);
+                out.record(
+                    &mut self.status,
+                    "status",
+                    channel,
+                    &v.header,
+                    log_time,
+                    json,
+                )?;
             }
         }
         Ok(())
