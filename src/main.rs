@@ -3,6 +3,8 @@
 
 mod commands;
 mod common;
+#[cfg(test)]
+mod doc_examples;
 mod plots;
 
 use std::process::ExitCode;
@@ -11,7 +13,7 @@ use clap::{Parser, Subcommand};
 
 /// Simulation and test tooling for bat-scale flapping-wing robots with wing twist and fold.
 #[derive(Debug, Parser)]
-#[command(name = "batwing", version, about)]
+#[command(name = "batwing", version, about, after_help = common::EXIT_CODES_HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -47,7 +49,18 @@ fn main() -> ExitCode {
         )
         .with_writer(std::io::stderr)
         .init();
-    let cli = Cli::parse();
+    // Usage errors exit 2 (clap's convention), --help and --version 0.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() {
+                common::EXIT_USAGE
+            } else {
+                common::EXIT_SUCCESS
+            });
+        }
+    };
     let result = match cli.command {
         Command::Trim(a) => a.run(),
         Command::Sweep(a) => a.run(),
@@ -63,7 +76,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("batwing: error: {e:#}");
-            ExitCode::from(1)
+            ExitCode::from(common::exit_code(&e))
         }
     }
 }

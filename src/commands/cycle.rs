@@ -3,15 +3,16 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use batwing_model::cycle::{wingbeat, CycleSample};
+use batwing_model::findings::{case_status, max_body_pitch, CaseStatus, FLYABLE_BODY_PITCH_LIMIT};
 use batwing_model::sweep::{solve_case, CaseResult};
 use batwing_model::trim::TrimOptions;
 use batwing_model::WingBody;
 use clap::Args;
 use serde::Serialize;
 
-use crate::common::{level_case, CaseArgs, ModelArgs};
+use crate::common::{prepare_out_dir, require_flyable, CaseArgs, ModelArgs};
 use crate::plots;
 
 /// Arguments of `batwing cycle`.
@@ -81,61 +82,85 @@ impl Row {
     }
 }
 
-/// Writes `cycle.csv` and the plots of one wingbeat into `out` under the file stem `stem`.
-pub fn write_cycle(out: &Path, stem: &str, title: &str, samples: &[CycleSample]) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let path = out.join(format!("{stem}.csv"));
-    let mut w = csv::Writer::from_path(&path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+/// Writes `{stem}.csv` and the six-panel plot `{stem}.png` of one wingbeat into `out`;
+/// `warning` (an orbit that did not converge or is not flyable) is printed on the plot.
+pub fn write_cycle(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    samples: &[CycleSample],
+    warning: Option<&str>,
+) -> Result<()> {
+    write_cycle_csv(&out.join(format!("{stem}.csv")), samples)?;
+    plots::cycle_plots(&out.join(format!("{stem}.png")), title, samples, warning)?;
+    Ok(())
+}
+
+/// Writes one wingbeat as CSV (angles in degrees, forces normalised by the weight).
+pub fn write_cycle_csv(path: &Path, samples: &[CycleSample]) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     for s in samples {
         w.serialize(Row::new(s))?;
     }
     w.flush()?;
-    plots::cycle_plots(&out.join(format!("{stem}.png")), title, samples)?;
     Ok(())
 }
 
-/// Trims a case and returns it with its wingbeat samples.
-pub fn trimmed_wingbeat(
-    model: &WingBody,
-    speed: f64,
-    twist: f64,
-    fold_deg: f64,
-) -> Result<(CaseResult, Vec<CycleSample>)> {
-    let case = level_case(speed, twist, fold_deg)?;
-    let r = solve_case(model, &case, &TrimOptions::default(), &[])?;
-    let Some(orbit) = r.trim.orbit.as_ref() else {
-        bail!("no periodic flight found at {speed} m/s, ξ = {twist}, Σ = {fold_deg}°");
-    };
-    let samples = wingbeat(model, orbit);
-    Ok((r, samples))
+/// The warning a plot of this case carries, if its orbit (`samples`, one wingbeat) is
+/// not a flyable trim.
+pub fn orbit_warning(
+    r: &CaseResult,
+    status: CaseStatus,
+    samples: &[CycleSample],
+) -> Option<String> {
+    let limit = FLYABLE_BODY_PITCH_LIMIT.to_degrees();
+    let pitch = max_body_pitch(samples).to_degrees();
+    match status {
+        CaseStatus::Flyable => None,
+        CaseStatus::NotConverged => Some(format!(
+            "the trim did not converge ({}): the best orbit found, not a trim{}",
+            r.trim.stop_reason.describe(),
+            if pitch >= limit {
+                format!("; its body pitch reaches {pitch:.0}° (not flyable)")
+            } else {
+                String::new()
+            }
+        )),
+        CaseStatus::Unflyable { .. } => Some(format!(
+            "not flyable: the body pitch reaches {pitch:.0}° (flyable: |θ_b| < {limit:.0}°)"
+        )),
+    }
 }
 
 impl CycleArgs {
-    /// Trims, then writes the wingbeat's CSV and plots.
+    /// Trims, then writes the wingbeat's CSV and plots; a [`crate::common::NoOrbit`]
+    /// error (exit 3) when the orbit is not a flyable trim (the files are still written,
+    /// the plot with a warning, when an orbit was found).
     pub fn run(self) -> Result<ExitCode> {
+        let case = self.case.case()?;
         let model = WingBody::new(self.model.params()?);
-        let c = &self.case;
-        let (r, samples) = trimmed_wingbeat(&model, c.speed, c.twist, c.fold)?;
-        let title = format!(
-            "U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz",
-            c.speed,
-            c.twist,
-            c.fold,
-            r.trim.orbit.as_ref().unwrap().command.frequency_hz
-        );
-        write_cycle(&self.out, "cycle", &title, &samples)?;
-        println!(
-            "wrote {}/cycle.csv and cycle.png ({title})",
-            self.out.display()
-        );
-        if !r.trim.converged {
-            eprintln!(
-                "batwing: the trim did not converge: {}",
-                r.trim.stop_reason.describe()
+        prepare_out_dir(&self.out)?;
+        let r = solve_case(&model, &case, &TrimOptions::default(), &[])?;
+        if let Some(orbit) = r.trim.orbit.as_ref() {
+            let samples = wingbeat(&model, orbit);
+            let c = &self.case;
+            let title = format!(
+                "U = {} m/s, ξ = {}, Σ = {}°, f = {:.3} Hz, Θp = {:.1}°",
+                c.speed,
+                c.twist,
+                c.fold,
+                orbit.command.frequency_hz,
+                orbit.command.pitch_phase.to_degrees()
             );
-            return Ok(ExitCode::from(2));
+            let warning = orbit_warning(&r, case_status(&model, &r), &samples);
+            write_cycle(&self.out, "cycle", &title, &samples, warning.as_deref())?;
+            println!(
+                "wrote {}/cycle.csv and cycle.png ({title})",
+                self.out.display()
+            );
         }
+        require_flyable(&model, &r)?;
         Ok(ExitCode::SUCCESS)
     }
 }

@@ -4,26 +4,27 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use batwing_model::findings::{case_status, CaseStatus, Study};
 use batwing_model::sweep::{sweep, CaseResult, SweepGrid};
 use batwing_model::trim::TrimOptions;
 use batwing_model::WingBody;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::common::{level_case, parse_range, ModelArgs, TrimRecord};
+use crate::common::{level_case, parse_range, prepare_out_dir, ModelArgs, NoOrbit, TrimRecord};
 use crate::plots;
 
 /// Arguments of `batwing sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Forward speeds, m/s: a list "2,5,8" or a range "start:stop:step".
-    #[arg(long, default_value = "2,5,8")]
+    #[arg(long, default_value = "2,5,8", allow_hyphen_values = true)]
     speeds: String,
     /// Twist ratios ξ: a list or "start:stop:step".
-    #[arg(long, default_value = "1:3:0.5")]
+    #[arg(long, default_value = "1:3:0.5", allow_hyphen_values = true)]
     twist: String,
     /// Fold amplitudes Σ in degrees: a list or "start:stop:step".
-    #[arg(long, default_value = "0:90:15")]
+    #[arg(long, default_value = "0:90:15", allow_hyphen_values = true)]
     fold: String,
     /// Output folder for sweep.csv and the COT maps.
     #[arg(long, default_value = "out/sweep")]
@@ -78,36 +79,50 @@ pub fn write_csv(path: &Path, results: &[CaseResult]) -> Result<()> {
     Ok(())
 }
 
-/// Writes sweep.csv and one COT map per speed into `out`; returns the map paths.
-pub fn write_outputs(out: &Path, grid: &SweepGrid, results: &[CaseResult]) -> Result<Vec<PathBuf>> {
+/// Writes sweep.csv and one COT map per speed (PNG and SVG) into `out`; returns the map paths.
+pub fn write_outputs(
+    out: &Path,
+    grid: &SweepGrid,
+    model: &WingBody,
+    results: &[CaseResult],
+) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     write_csv(&out.join("sweep.csv"), results)?;
+    let study = Study::new(model, results);
     let mut maps = Vec::new();
     for &u in &grid.speeds {
         let path = out.join(format!("cot_map_{u}ms.png"));
-        plots::cot_map(&path, u, grid, results)?;
+        plots::cot_map(&path, u, grid, &study)?;
         maps.push(path);
     }
     Ok(maps)
 }
 
 impl SweepArgs {
-    /// Runs the sweep and writes its outputs; exit code 2 when some case did not converge.
+    /// Runs the sweep and writes its outputs; a [`NoOrbit`] error (exit 3) when some case
+    /// has no flyable orbit.
     pub fn run(self) -> Result<ExitCode> {
         let grid = grid(&self.speeds, &self.twist, &self.fold)?;
         let model = WingBody::new(self.model.params()?);
+        prepare_out_dir(&self.out)?;
         let results = run_sweep(&model, &grid)?;
-        write_outputs(&self.out, &grid, &results)?;
-        let failed = results.iter().filter(|r| !r.trim.converged).count();
+        write_outputs(&self.out, &grid, &model, &results)?;
+        let failed = results
+            .iter()
+            .filter(|r| case_status(&model, r) != CaseStatus::Flyable)
+            .count();
         println!(
-            "{} cases, {} converged; wrote {}",
+            "{} cases, {} with a flyable orbit; wrote {}",
             results.len(),
             results.len() - failed,
             self.out.display()
         );
         if failed > 0 {
-            eprintln!("batwing: {failed} cases did not converge (converged = false in sweep.csv)");
-            return Ok(ExitCode::from(2));
+            return Err(NoOrbit(format!(
+                "{failed} of {} cases have no flyable periodic orbit (converged = false in sweep.csv, or |θ_b| ≥ 90°)",
+                results.len()
+            ))
+            .into());
         }
         Ok(ExitCode::SUCCESS)
     }

@@ -23,7 +23,7 @@ pub struct TrimArgs {
 }
 
 impl TrimArgs {
-    /// Trims and prints; exit code 0 when converged, 2 when not.
+    /// Trims and prints; a [`crate::common::NoOrbit`] error (exit 3) when no flyable orbit was found.
     pub fn run(self) -> Result<ExitCode> {
         let case = self.case.case()?;
         let params = self.model.params()?;
@@ -74,14 +74,7 @@ impl TrimArgs {
                 println!("  {k:<24} {v}");
             }
         }
-        if rec.converged {
-            Ok(ExitCode::SUCCESS)
-        } else {
-            eprintln!(
-                "batwing: the trim did not converge: {}",
-                result.trim.stop_reason.describe()
-            );
-            Ok(ExitCode::from(2))
-        }
+        crate::common::require_flyable(&model, &result)?;
+        Ok(ExitCode::SUCCESS)
     }
 }
