@@ -1,4 +1,4 @@
-//! The paper's findings (MODEL.md §8) checked against a sweep of this model: for each a
+//! The paper's findings checked against a sweep of this model: for each a
 //! verdict, the numbers, and a sentence saying why (which quantity moved, on which Θ_p
 //! branch, against which neighbours). Verdicts rest on flyable orbits only.
 
@@ -10,7 +10,7 @@ use crate::cycle::{wingbeat, CycleSample};
 use crate::dynamics::WingBody;
 use crate::sweep::CaseResult;
 
-/// Largest |θ_b| a flyable orbit may reach over its wingbeat, rad (MODEL.md §6: 90°).
+/// Largest |θ_b| a flyable orbit may reach over its wingbeat, rad (90°: the body stays upright).
 pub const FLYABLE_BODY_PITCH_LIMIT: f64 = FRAC_PI_2;
 
 /// What a trimmed case offers the findings.
@@ -332,7 +332,7 @@ fn neighbour_sentence(study: &Study<'_>, best: &StudyCase<'_>) -> String {
 /// case (ξ, Σ°) and the test the best case at that speed must pass.
 type BestClaim = (f64, &'static str, (f64, f64), fn(f64, f64) -> bool);
 
-/// Evaluates the findings of MODEL.md §8 on a study.
+/// Evaluates the paper's findings on a study, in the order of the report.
 pub fn evaluate(study: &Study<'_>) -> Vec<Finding> {
     let mut out = Vec::new();
     upstroke_findings(study, &mut out);
@@ -600,7 +600,7 @@ fn optimal_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         reproduced: Some((c - 1.3).abs() <= 0.3),
         evidence: format!("best at 5 m/s: {} (within ±0.3 of 1.3 counts)", best.describe()),
         why: format!(
-            "COT = P̄ / (m g U) with P̄ = {:.3} W at U = 5 m/s; the power level depends on the mass layout and shoulder position the paper does not state, so this is a magnitude, not a trend (MODEL.md §8)",
+            "COT = P̄ / (m g U) with P̄ = {:.3} W at U = 5 m/s; the power level depends on the mass layout and shoulder position the paper does not state, so this is a magnitude, not a trend",
             best.mean_power()
         ),
     });
@@ -630,12 +630,40 @@ fn peak_power_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             "fold alone (ξ = 1, Σ 0° → 45°): peak P_tot (both wings) {pa:.2} W → {pb:.2} W, a cut of {ratio:.2}× against the paper's 8×"
         ),
         why: format!(
-            "the peak comes at t/T = {ta:.2} on the flat wing and {tb:.2} on the folded one, in the downstroke where the fold angle is small (σ = {sb:.0}° there), so fold changes the peak mainly through f ({:.2} → {:.2} Hz) and the pitch timing ({}); the paper's 80 W is not reachable with these masses (MODEL.md §8)",
+            "the peak comes at t/T = {ta:.2} on the flat wing and {tb:.2} on the folded one, in the downstroke where the fold angle is small (σ = {sb:.0}° there), so fold changes the peak mainly through f ({:.2} → {:.2} Hz) and the pitch timing ({}); the paper's 80 W is not reachable with these masses",
             a.frequency(),
             b.frequency(),
             branch_sentence(a, b)
         ),
     });
+}
+
+/// The flyable cases at `speed` that flap faster than 1.5× the speed's median frequency
+/// (orbits on a far branch of the family), in words.
+fn fast_orbits(study: &Study<'_>, speed: f64) -> String {
+    let fly = study.flyable_at(speed);
+    let mut f: Vec<f64> = fly.iter().map(|c| c.frequency()).collect();
+    if f.is_empty() {
+        return "no flyable case".into();
+    }
+    f.sort_by(f64::total_cmp);
+    let median = f[f.len() / 2];
+    let fast: Vec<String> = fly
+        .iter()
+        .filter(|c| c.frequency() > 1.5 * median)
+        .map(|c| c.describe())
+        .collect();
+    if fast.is_empty() {
+        format!(
+            "no flyable case at {speed} m/s flaps faster than 1.5× the median f ({median:.2} Hz)"
+        )
+    } else {
+        format!(
+            "{} of the flyable cases at {speed} m/s flap faster than 1.5× the median f ({median:.2} Hz), on another branch of the family: {}",
+            fast.len(),
+            fast.join("; ")
+        )
+    }
 }
 
 /// The range of COT at 8 m/s is narrower than at 2 and 5 m/s.
@@ -675,8 +703,14 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             r2.0, r2.1, w(r2), r5.0, r5.1, w(r5), r8.0, r8.1, w(r8)
         ),
         why: format!(
-            "relative to each speed's best COT the range is {:.0} % at 2 m/s, {:.0} % at 5 m/s and {:.0} % at 8 m/s; flyable cases counted: {} at 2 m/s, {} at 5 m/s, {} at 8 m/s ({}, {} and {} without a flyable orbit left out)",
+            "relative to each speed's best COT the range is {:.0} % at 2 m/s, {:.0} % at 5 m/s and {:.0} % at 8 m/s; the top of the 8 m/s range is {}; {}; flyable cases counted: {} at 2 m/s, {} at 5 m/s, {} at 8 m/s ({}, {} and {} without a flyable orbit left out)",
             100.0 * w(r2) / r2.0, 100.0 * w(r5) / r5.0, 100.0 * w(r8) / r8.0,
+            study
+                .flyable_at(8.0)
+                .into_iter()
+                .max_by(|a, b| a.cot().unwrap().total_cmp(&b.cot().unwrap()))
+                .map_or(String::new(), |c| c.describe()),
+            fast_orbits(study, 8.0),
             r2.2, r5.2, r8.2, dropped(2.0), dropped(5.0), dropped(8.0)
         ),
     });

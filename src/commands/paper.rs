@@ -294,12 +294,12 @@ fn report(
     writeln!(md)?;
     for (i, f) in found.iter().enumerate() {
         writeln!(md, "### {}. {}\n", i + 1, f.statement)?;
-        writeln!(
-            md,
-            "**Reproduced: {}.** {}.\n",
-            verdict(f.reproduced),
-            f.evidence
-        )?;
+        let plain = match f.reproduced {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "n/a (no flyable cases for it)",
+        };
+        writeln!(md, "**Reproduced: {plain}.** {}.\n", f.evidence)?;
         writeln!(md, "*Why:* {}.\n", f.why)?;
     }
     writeln!(md, "Magnitudes are not checks: with the Table I masses the power level is lower than the paper's. Where a trend is not reproduced, the numbers above say by how much.\n")?;
