@@ -120,6 +120,12 @@ pub fn level_case(speed: f64, twist: f64, fold_deg: f64) -> Result<TrimCase> {
     Ok(case)
 }
 
+/// An angle in degrees as given at the command line: radians converted and rounded to
+/// 1e-9° (so 30° reads 30, not 29.999999999999996).
+pub fn degrees(rad: f64) -> f64 {
+    (rad.to_degrees() * 1e9).round() / 1e9
+}
+
 /// The trim record of one case as the command line prints it (`--json`, sweep.csv).
 #[derive(Debug, Clone, Serialize)]
 pub struct TrimRecord {
@@ -153,7 +159,7 @@ impl TrimRecord {
         Self {
             speed: c.speed,
             twist: c.twist_ratio,
-            fold_deg: c.fold_amplitude.to_degrees(),
+            fold_deg: degrees(c.fold_amplitude),
             converged: r.trim.converged,
             frequency_hz: o.map_or(nan, |o| o.command.frequency_hz),
             pitch_phase_deg: o.map_or(nan, |o| o.command.pitch_phase.to_degrees()),
@@ -256,7 +262,7 @@ pub fn require_flyable(model: &WingBody, r: &CaseResult) -> Result<()> {
         "{} m/s, ξ = {}, Σ = {}°",
         c.speed,
         c.twist_ratio,
-        c.fold_amplitude.to_degrees()
+        degrees(c.fold_amplitude)
     );
     match case_status(model, r) {
         CaseStatus::Flyable => Ok(()),

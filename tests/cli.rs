@@ -213,6 +213,7 @@ fn negative_numbers_in_lists_are_values_and_refused() {
     let never = dir.join("never");
     for (args, needle) in [
         (vec!["sweep", "--speeds", "-1,5"], "--speed -1"),
+        (vec!["sweep", "--speeds", "-1:5:1"], "--speed -1"),
         (
             vec!["sweep", "--speeds", "5", "--twist", "-1,2"],
             "--twist -1",
@@ -485,4 +486,99 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
     // Every finding explains itself.
     let details = report.matches("*Why:*").count();
     assert_eq!(details, 11, "{report}");
+}
+
+/// Flyability as far as sweep.csv can tell: Some(true) when converged with
+/// |mean θ_b| + range < 90° (so |θ_b| < 90° throughout), Some(false) when not converged
+/// or |mean θ_b| ≥ 90°, None when only the whole wingbeat can tell.
+fn flyable_from_csv(r: &HashMap<String, String>) -> Option<bool> {
+    if r["converged"] != "true" {
+        return Some(false);
+    }
+    let (mean, range) = (
+        num(r, "body_pitch_mean_deg").abs(),
+        num(r, "body_pitch_range_deg"),
+    );
+    if mean >= 90.0 {
+        Some(false)
+    } else if mean + range < 90.0 {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+#[test]
+fn unflyable_orbits_are_named_and_left_out() {
+    // At 12 m/s the warm-started ξ = 2.5 fold row lands on fast orbits; with today's trim
+    // the Σ = 30° one flies with the body upside down.
+    let grid = ["--speeds", "12", "--twist", "2,2.5", "--fold", "0,30,60"];
+    let dir = scratch("unflyable");
+    let mut a = vec!["sweep"];
+    a.extend(grid);
+    a.extend(["--out", dir.to_str().unwrap()]);
+    let o = run(&a);
+    let rows = csv_rows(&dir.join("sweep.csv"));
+    let verdicts: Vec<Option<bool>> = rows.iter().map(flyable_from_csv).collect();
+    let bad = verdicts.iter().filter(|v| **v == Some(false)).count();
+    assert!(
+        bad > 0,
+        "no case without a flyable orbit left in this grid: {rows:?}"
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("have no flyable periodic orbit"),
+        "{}",
+        stderr(&o)
+    );
+
+    let pdir = scratch("unflyable-paper");
+    let mut a = vec!["paper"];
+    a.extend(grid);
+    a.extend(["--out", pdir.to_str().unwrap()]);
+    let o = run(&a);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report = std::fs::read_to_string(pdir.join("report.md")).unwrap();
+    let listed = report
+        .split("## Cases without a flyable orbit")
+        .nth(1)
+        .and_then(|t| t.split("\n## ").next())
+        .unwrap();
+    for (r, v) in rows.iter().zip(&verdicts) {
+        let row = format!("| 12 | {} | {:.0} | ", num(r, "twist"), num(r, "fold_deg"));
+        match v {
+            Some(false) => {
+                let line = listed
+                    .lines()
+                    .find(|l| l.starts_with(&row))
+                    .unwrap_or_else(|| panic!("{row} not listed:\n{listed}"));
+                let want = if r["converged"] == "true" {
+                    "unflyable: \\|θ_b\\| reaches"
+                } else {
+                    "not converged"
+                };
+                assert!(line.contains(want), "{line}");
+            }
+            Some(true) => assert!(!listed.contains(&row), "{row} listed:\n{listed}"),
+            None => {}
+        }
+    }
+    // The best case is a flyable one.
+    let best = rows
+        .iter()
+        .zip(&verdicts)
+        .filter(|(_, v)| **v == Some(true))
+        .min_by(|a, b| num(a.0, "cot").total_cmp(&num(b.0, "cot")))
+        .unwrap()
+        .0;
+    let best_row = format!(
+        "| 12 | {} | {:.0} | {:.3} | ",
+        num(best, "twist"),
+        num(best, "fold_deg"),
+        num(best, "frequency_hz")
+    );
+    assert!(
+        report.contains(&best_row),
+        "{best_row} not the best:\n{report}"
+    );
 }

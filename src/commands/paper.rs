@@ -317,7 +317,9 @@ fn report(
         writeln!(md, "|---|---|---|---|")?;
         for c in &failures {
             let (u, xi, s) = c.key();
-            writeln!(md, "| {u} | {xi} | {s:.0} | {} |", c.failure())?;
+            // A pipe inside a cell would end it.
+            let why = c.failure().replace('|', "\\|");
+            writeln!(md, "| {u} | {xi} | {s:.0} | {why} |")?;
         }
         writeln!(md)?;
     }
