@@ -199,7 +199,8 @@ Exit codes (the same for every command):
   2  usage error: the command line did not parse (clap's convention)
   3  no (flyable) periodic orbit: the trim did not converge, or its orbit turns the
      body over (|θ_b| ≥ 90°); `trim` and `cycle` still print and write what they found,
-     `sweep` writes every case and exits 3 if any case has no flyable orbit";
+     `sweep` writes every case and exits 3 if any case has no flyable orbit, `paper`
+     exits 0 once its report (which lists such cases) is written";
 
 /// The error of a command that found no (flyable) periodic orbit; `main` exits with
 /// [`EXIT_NO_ORBIT`] for it and with [`EXIT_FAILURE`] for every other error.

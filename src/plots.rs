@@ -404,7 +404,7 @@ pub fn cycle_plots(
         ))
         .map_err(err)?;
         head.draw(&Rectangle::new(
-            [(2, 2), (1397, head_h as i32 - 2)],
+            [(2, 2), (1397, head_h - 2)],
             ShapeStyle::from(&WARN).stroke_width(3),
         ))
         .map_err(err)?;
