@@ -715,3 +715,89 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         ),
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::sweep::{sweep, SweepGrid};
+    use crate::trim::TrimOptions;
+
+    fn study_results(model: &WingBody) -> Vec<CaseResult> {
+        let grid = SweepGrid {
+            speeds: vec![5.0],
+            twists: vec![1.0],
+            folds: vec![0.0, 45f64.to_radians()],
+        };
+        sweep(model, &grid, &TrimOptions::default(), &|_| {}).unwrap()
+    }
+
+    #[test]
+    fn status_follows_convergence_and_body_pitch() {
+        let model = WingBody::new(Params::default());
+        let results = study_results(&model);
+        let r = &results[0];
+        let mut samples = wingbeat(&model, r.trim.orbit.as_ref().unwrap());
+        assert_eq!(status_from(r, Some(&samples)), CaseStatus::Flyable);
+        assert_eq!(case_status(&model, r), CaseStatus::Flyable);
+        let mut failed = r.clone();
+        failed.trim.converged = false;
+        assert_eq!(
+            status_from(&failed, Some(&samples)),
+            CaseStatus::NotConverged
+        );
+        assert_eq!(status_from(r, None), CaseStatus::NotConverged);
+        // One sample past the limit, on either side, makes the orbit unflyable.
+        for pitch in [FLYABLE_BODY_PITCH_LIMIT, -1.5 * FLYABLE_BODY_PITCH_LIMIT] {
+            samples[7].state.body.pitch = pitch;
+            assert_eq!(
+                status_from(r, Some(&samples)),
+                CaseStatus::Unflyable {
+                    max_body_pitch: pitch.abs()
+                }
+            );
+        }
+    }
+
+    #[test]
+    fn findings_rest_on_the_cases_they_name() {
+        let model = WingBody::new(Params::default());
+        let results = study_results(&model);
+        let study = Study::new(&model, &results);
+        let found = evaluate(&study);
+        let by = |start: &str| {
+            found
+                .iter()
+                .find(|f| f.statement.starts_with(start))
+                .unwrap()
+        };
+        let (c0, c45) = (results[0].cot().unwrap(), results[1].cot().unwrap());
+        let fold = by("Fold at Σ = 45° lowers COT");
+        assert_eq!(fold.reproduced, Some(c45 < c0));
+        assert!(
+            fold.evidence
+                .contains(&format!("{c0:.3} → Σ = 45° {c45:.3}")),
+            "{fold:?}"
+        );
+        assert!(fold.why.contains("P̄"), "{fold:?}");
+        let (p0, p45) = (
+            results[0].metrics.unwrap().peak_power,
+            results[1].metrics.unwrap().peak_power,
+        );
+        let peak = by("Fold cuts the peak power");
+        assert_eq!(peak.reproduced, Some(p45 < p0));
+        assert!(
+            peak.evidence.contains(&format!("{:.2}×", p0 / p45)),
+            "{peak:?}"
+        );
+        // No 2 or 8 m/s case, and no ξ = 3 case: no verdict.
+        assert_eq!(by("At 8 m/s").reproduced, None);
+        assert_eq!(by("With twist (ξ = 3)").reproduced, None);
+        assert_eq!(by("The range of COT").reproduced, None);
+        assert!(found.iter().all(|f| !f.why.is_empty()));
+        // Neighbours: the only other case at 5 m/s, one fold step away.
+        let n = study.neighbours(&study.cases[0]);
+        assert_eq!(n.len(), 1);
+        assert_eq!(n[0].key(), study.cases[1].key());
+    }
+}
