@@ -7,6 +7,7 @@ mod plots;
 
 use std::process::ExitCode;
 
+use batwing_process::stop_flag;
 use clap::{Parser, Subcommand};
 
 /// Simulation and test tooling for bat-scale flapping-wing robots with wing twist and fold.
@@ -30,23 +31,17 @@ enum Command {
     /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
     Fmu(batwing_fmu::cli::FmuArgs),
     /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
-    Rig(batwing_bridge::cli::RigArgs),
+    Rig(batwing_rig_sim::cli::RigArgs),
     /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.
     Bridge(batwing_bridge::cli::BridgeArgs),
     /// Live telemetry and status of a rig (`--json`: one object per sample).
     Tail(batwing_bridge::cli::TailArgs),
     /// MCAP logging of the bridge's local iceoryx2 streams: `log record|info|export|plot`.
-    Log(batwing_bridge::cli::LogArgs),
+    Log(batwing_log::LogArgs),
 }
 
 fn main() -> ExitCode {
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
-        )
-        .with_writer(std::io::stderr)
-        .init();
+    batwing_process::init_logging();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Trim(a) => a.run(),
@@ -54,10 +49,10 @@ fn main() -> ExitCode {
         Command::Cycle(a) => a.run(),
         Command::Paper(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
-        Command::Rig(a) => a.run().map(|()| ExitCode::SUCCESS),
-        Command::Bridge(a) => a.run().map(|()| ExitCode::SUCCESS),
-        Command::Tail(a) => a.run().map(|()| ExitCode::SUCCESS),
-        Command::Log(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Rig(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
+        Command::Bridge(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
+        Command::Tail(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
+        Command::Log(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,

@@ -11,12 +11,11 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
-use batwing_bridge::protocol::{encode, flags, ServoCommand, Telemetry, MAX_MESSAGE_LEN};
-use batwing_bridge::safety::ServoWave;
-use batwing_bridge::session::{RigKeys, Role, ZenohArgs, COMMAND_QOS, TELEMETRY_ECHO_QOS};
+use batwing_protocol::safety::{Limits, ServoWave};
+use batwing_protocol::{encode, flags, RigState, ServoCommand, Telemetry, MAX_MESSAGE_LEN};
+use batwing_rig_sim::{RigConfig, RigNode, RigParams};
+use batwing_session::{RigKeys, Role, ZenohArgs, COMMAND_QOS, TELEMETRY_ECHO_QOS};
 use zenoh::Wait;
-
-const RIG: &str = env!("CARGO_BIN_EXE_batwing-bridge");
 
 fn sizes() -> (usize, usize) {
     let mut buf = [0u8; MAX_MESSAGE_LEN];
@@ -46,6 +45,20 @@ fn sizes() -> (usize, usize) {
         command_seq: 1000,
     };
     (cmd, encode(&t, &mut buf).unwrap().len())
+}
+
+/// The virtual rig `bench` at 1 kHz on `port` (this binary re-run with BATWING_RIG_PORT),
+/// until killed.
+fn rig(port: u16) {
+    let cfg = RigConfig {
+        id: "bench".into(),
+        rate_hz: 1000.0,
+        params: RigParams::default(),
+        limits: Limits::default(),
+        duration: None,
+    };
+    let node = RigNode::open(&ZenohArgs::loopback(port), &cfg).unwrap();
+    node.run(&AtomicBool::new(false)).unwrap();
 }
 
 /// The pong side of the bare ping-pong (this binary re-run with BATWING_PONG_PORT).
@@ -97,6 +110,10 @@ fn main() {
         pong(p.parse().unwrap());
         return;
     }
+    if let Ok(p) = std::env::var("BATWING_RIG_PORT") {
+        rig(p.parse().unwrap());
+        return;
+    }
     if std::env::args().any(|a| a == "--list") {
         return;
     }
@@ -145,15 +162,8 @@ fn main() {
         .expect("pong process up");
 
     // Our side: the virtual rig process and the bridge client.
-    let mut rig = Command::new(RIG)
-        .args([
-            "rig",
-            "sim",
-            "--id",
-            "bench",
-            "--port",
-            &(base + 1).to_string(),
-        ])
+    let mut rig = Command::new(std::env::current_exe().unwrap())
+        .env("BATWING_RIG_PORT", (base + 1).to_string())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -174,9 +184,7 @@ fn main() {
     };
     client.arm(true).unwrap();
     client
-        .wait_status(Duration::from_secs(5), |s| {
-            s.state == batwing_bridge::protocol::RigState::Armed
-        })
+        .wait_status(Duration::from_secs(5), |s| s.state == RigState::Armed)
         .expect("armed");
 
     let bare_round = |k: usize, out: &mut Vec<f64>| {

@@ -1,127 +1,25 @@
-//! The command-line front ends: `batwing rig sim`, `batwing bridge run|estop`,
-//! `batwing tail`. Each is a clap struct with `run(self) -> anyhow::Result<()>`.
+//! The command-line front ends of the bridge: `batwing bridge run|estop` and `batwing tail`.
+//! Each is a clap struct with `run(self, stop) -> anyhow::Result<()>`; the binary that mounts
+//! them owns Ctrl-C and logging.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::Context;
 use batwing_protocol::{EStopAction, RigState};
+use batwing_session::{RigKeys, Role, ZenohArgs};
 use clap::{Args, Subcommand};
 
-use crate::bridge::{run_bridge, trim_plan, Plan, RunOptions};
 use crate::client::RigClient;
-use crate::local::LocalLink;
-pub use crate::log::LogArgs;
-use crate::rig::{run_rig, RigConfig};
-use crate::rig_sim::RigParams;
-use crate::safety::Limits;
-use crate::session::{RigKeys, Role, ZenohArgs};
+use crate::flight::{run_bridge, RunOptions};
+use crate::local_link::LocalLink;
+use crate::plan::{trim_plan, Plan};
 use crate::tail::{run_tail, TailOptions};
 
 /// Default rig id.
 pub const DEFAULT_ID: &str = "rig1";
-
-fn ctrl_c() -> Arc<AtomicBool> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let s = stop.clone();
-    if let Err(e) = ctrlc::set_handler(move || s.store(true, Ordering::Relaxed)) {
-        tracing::warn!(%e, "no Ctrl-C handler");
-    }
-    stop
-}
-
-/// Initialises tracing to stderr (RUST_LOG, default `info`), once.
-pub fn init_logging() {
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| "info,zenoh=warn".into()),
-        )
-        .with_writer(std::io::stderr)
-        .try_init();
-}
-
-/// `batwing rig ...`: rig controllers.
-#[derive(Debug, Args)]
-pub struct RigArgs {
-    /// What to run.
-    #[command(subcommand)]
-    pub command: RigCommand,
-}
-
-/// Rig subcommands.
-#[derive(Debug, Subcommand)]
-pub enum RigCommand {
-    /// The virtual rig: motor, linkage, servo, balance from the model's clamped mode.
-    Sim(SimArgs),
-}
-
-/// `batwing rig sim`.
-#[derive(Debug, Args)]
-pub struct SimArgs {
-    /// Rig id (the `<id>` of `batwing/rig/<id>/...`).
-    #[arg(long, default_value = DEFAULT_ID)]
-    pub id: String,
-    /// Telemetry rate, Hz.
-    #[arg(long, default_value_t = 1000.0)]
-    pub rate: f64,
-    /// Tunnel wind speed, m/s.
-    #[arg(long, default_value_t = 5.0)]
-    pub wind: f64,
-    /// Amplitude Σ of the passive fold joint, degrees.
-    #[arg(long, default_value_t = 45.0)]
-    pub fold: f64,
-    /// Flap amplitude of the linkage, degrees.
-    #[arg(long, default_value_t = 45.0)]
-    pub flap_amplitude: f64,
-    /// Watchdog time, ms.
-    #[arg(long, default_value_t = 100)]
-    pub watchdog_ms: u64,
-    /// Stop after this many seconds.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Zenoh options.
-    #[command(flatten)]
-    pub zenoh: ZenohArgs,
-}
-
-impl RigArgs {
-    /// Runs the rig command.
-    pub fn run(self) -> anyhow::Result<()> {
-        match self.command {
-            RigCommand::Sim(a) => a.run(),
-        }
-    }
-}
-
-impl SimArgs {
-    /// Runs the virtual rig until Ctrl-C or the duration.
-    pub fn run(self) -> anyhow::Result<()> {
-        init_logging();
-        let params = RigParams {
-            wind_speed: self.wind,
-            fold_amplitude: self.fold.to_radians(),
-            flap_amplitude: self.flap_amplitude.to_radians(),
-            ..RigParams::default()
-        };
-        let limits = Limits {
-            watchdog_ns: self.watchdog_ms * 1_000_000,
-            ..Limits::default()
-        };
-        let cfg = RigConfig {
-            id: self.id,
-            rate_hz: self.rate,
-            params,
-            limits,
-            duration: self.duration.map(Duration::from_secs_f64),
-        };
-        let summary = run_rig(&self.zenoh, &cfg, ctrl_c())?;
-        eprintln!("rig stopped: {}", serde_json::to_string(&summary)?);
-        Ok(())
-    }
-}
 
 /// `batwing bridge ...`.
 #[derive(Debug, Args)]
@@ -141,10 +39,10 @@ pub enum BridgeCommand {
 }
 
 impl BridgeArgs {
-    /// Runs the bridge command.
-    pub fn run(self) -> anyhow::Result<()> {
+    /// Runs the bridge command until `stop` is set.
+    pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
         match self.command {
-            BridgeCommand::Run(a) => a.run(),
+            BridgeCommand::Run(a) => a.run(stop),
             BridgeCommand::Estop(a) => a.run(),
         }
     }
@@ -195,9 +93,8 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// Trims, connects, flies; Ctrl-C disarms the rig before exiting.
-    pub fn run(self) -> anyhow::Result<()> {
-        init_logging();
+    /// Trims, connects, flies; `stop` (Ctrl-C) disarms the rig before exiting.
+    pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
         let plan = match &self.plan {
             Some(p) => Plan::from_file(p)?,
             None => Plan::single(self.speed, self.twist, self.fold, self.ramp),
@@ -215,7 +112,6 @@ impl RunArgs {
                 s.pitch_offset
             );
         }
-        let stop = ctrl_c();
         let session = self.zenoh.open(Role::Connect)?;
         let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?)?);
         // The local side is an add-on: if iceoryx2 cannot start, the bridge flies without it.
@@ -240,18 +136,8 @@ impl RunArgs {
         let result = run_bridge(client.clone(), &steps, &opts, stop);
         client.close();
         let summary = result?;
-        print_summary(self.json, &summary)
+        Ok(batwing_process::print_summary(self.json, &summary)?)
     }
-}
-
-/// Prints a run summary: one JSON line on stdout with `json`, else pretty JSON on stderr.
-pub(crate) fn print_summary<T: serde::Serialize>(json: bool, summary: &T) -> anyhow::Result<()> {
-    if json {
-        println!("{}", serde_json::to_string(summary)?);
-    } else {
-        eprintln!("{}", serde_json::to_string_pretty(summary)?);
-    }
-    Ok(())
 }
 
 /// `batwing bridge estop`.
@@ -271,7 +157,6 @@ pub struct EStopArgs {
 impl EStopArgs {
     /// Sends the e-stop (or reset) and waits for the rig to confirm.
     pub fn run(self) -> anyhow::Result<()> {
-        init_logging();
         let session = self.zenoh.open(Role::Connect)?;
         let client = RigClient::new(session, RigKeys::new(&self.id)?)?;
         client.wait_for_rig(Duration::from_secs(5))?;
@@ -321,16 +206,15 @@ pub struct TailArgs {
 }
 
 impl TailArgs {
-    /// Prints samples until Ctrl-C, the count or the duration.
-    pub fn run(self) -> anyhow::Result<()> {
-        init_logging();
+    /// Prints samples until `stop`, the count or the duration.
+    pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
         let opts = TailOptions {
             id: self.id,
             json: self.json,
             count: self.count,
             duration: self.duration.map(Duration::from_secs_f64),
         };
-        run_tail(&self.zenoh, &opts, ctrl_c())?;
+        run_tail(&self.zenoh, &opts, stop)?;
         Ok(())
     }
 }

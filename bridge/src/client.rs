@@ -7,17 +7,17 @@ use std::sync::mpsc::{sync_channel, Receiver};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
-    decode, encode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat,
-    Message, MotorCommand, RigStatus, ServoCommand, Telemetry, MAX_MESSAGE_LEN,
+    decode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
+    MotorCommand, RigStatus, ServoCommand, Telemetry,
 };
+use batwing_session::{publisher, put, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
 use zenoh::pubsub::Publisher;
 use zenoh::sample::SampleKind;
 use zenoh::{Session, Wait};
 
 use crate::error::BridgeError;
-use crate::safety::ServoWave;
-use crate::session::{publisher, RigKeys, COMMAND_QOS, ESTOP_QOS};
 
 /// Counters of the telemetry link as the client sees it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -40,6 +40,16 @@ pub struct LinkStats {
     pub dropped_trailing: u32,
     /// Samples lost because the local consumer fell behind (queue full).
     pub local_overflow: u64,
+}
+
+impl LinkStats {
+    /// Payloads dropped, all reasons.
+    pub fn dropped_total(&self) -> u32 {
+        self.dropped_empty
+            + self.dropped_wrong_version
+            + self.dropped_malformed
+            + self.dropped_trailing
+    }
 }
 
 #[derive(Default)]
@@ -77,7 +87,7 @@ impl RigClient {
     pub fn new(session: Session, keys: RigKeys) -> Result<Self, BridgeError> {
         let shared = Arc::new(Shared::default());
         let (tx, rx) = sync_channel::<(Instant, Telemetry)>(TELEMETRY_QUEUE);
-        let z = |e: zenoh::Error| BridgeError::Zenoh(e.to_string());
+        let z = |e: zenoh::Error| SessionError::Zenoh(e.to_string());
         let sh = shared.clone();
         let tsub = session
             .declare_subscriber(keys.key(keys::TELEMETRY))
@@ -240,12 +250,7 @@ impl RigClient {
     }
 
     fn send<M: Message>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
-        let mut buf = [0u8; MAX_MESSAGE_LEN];
-        let bytes = encode(msg, &mut buf).map_err(|e| BridgeError::Zenoh(e.to_string()))?;
-        publisher
-            .put(bytes.to_vec())
-            .wait()
-            .map_err(|e| BridgeError::Zenoh(format!("sending {}: {e}", M::TYPE_NAME)))
+        Ok(put(publisher, msg)?)
     }
 
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.

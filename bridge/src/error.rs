@@ -1,24 +1,11 @@
 //! Errors of the bridge crate.
 
-/// What can go wrong in the bridge, the rig or the tail.
+/// What can go wrong in the bridge or the tail.
 #[derive(Debug, thiserror::Error)]
 pub enum BridgeError {
-    /// A Zenoh operation failed (the message says which).
-    #[error("zenoh: {0}")]
-    Zenoh(String),
-    /// A rig id that is not a single key chunk.
-    #[error("rig id {0:?} must be a non-empty key chunk without '/', '*', '$', '?', '#'")]
-    BadId(String),
-    /// An option out of range.
-    #[error("invalid option {name} = {value}: {allowed}")]
-    InvalidOption {
-        /// Option name.
-        name: &'static str,
-        /// Value given.
-        value: f64,
-        /// What is allowed.
-        allowed: &'static str,
-    },
+    /// The Zenoh session, a publication or a key.
+    #[error(transparent)]
+    Session(#[from] batwing_session::SessionError),
     /// The model refused the request or found no trim.
     #[error("model: {0}")]
     Model(#[from] batwing_model::ModelError),

@@ -1,30 +1,25 @@
-//! `batwing-bridge`: the rig bridge over Zenoh and the virtual rig that stands in for the
-//! wind-tunnel hardware.
+//! `batwing-bridge`: the commanding side of a rig over Zenoh.
 //!
-//! - [`session`]: Zenoh options (one clap struct), the embedded default configuration,
-//!   keys and QoS.
-//! - [`safety`]: the rig's safety state machine (pure, no I/O).
-//! - [`rig_sim`]: the virtual rig's physics; [`rig`]: its Zenoh loop.
-//! - [`client`]: the commanding side's connection to a rig; [`bridge`]: the bridge loop.
-//! - [`tail`]: decode and print; [`cli`]: the clap commands the `batwing` CLI mounts.
-//! - [`local`]: the iceoryx2 republisher and local command ingress of the bridge
-//!   (payload types in `batwing-local`, re-exported as [`local_types`]).
-//! - [`log`]: the MCAP logger of the local streams and the tools that read its files.
+//! - [`client`]: the connection to one rig: a publisher per command key, the telemetry and
+//!   status subscriptions with drop and gap counters, the rig's liveliness.
+//! - [`plan`]: the kinematics to fly, trimmed by the model; [`cycle`]: telemetry averaged
+//!   per crank revolution against the model's clamped-body prediction.
+//! - [`flight`]: the flight loop ([`flight::run_bridge`], [`flight::Flight`]).
+//! - [`local_link`]: the bridge's iceoryx2 side (republisher and local command ingress,
+//!   payloads from `batwing-local`).
+//! - [`tail`]: decode and print everything under a rig's keys.
+//! - [`cli`]: `batwing bridge run|estop` and `batwing tail`.
 //!
-//! The message types are in `batwing-protocol` (re-exported as [`protocol`]).
+//! The Zenoh options and keys are `batwing-session`'s; the messages and the safety
+//! contract are `batwing-protocol`'s.
 
-pub mod bridge;
 pub mod cli;
 pub mod client;
+pub mod cycle;
 pub mod error;
-pub mod local;
-pub mod log;
-pub mod rig;
-pub mod rig_sim;
-pub mod safety;
-pub mod session;
+pub mod flight;
+pub mod local_link;
+pub mod plan;
 pub mod tail;
 
-pub use batwing_local as local_types;
-pub use batwing_protocol as protocol;
 pub use error::BridgeError;

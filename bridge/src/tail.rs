@@ -4,8 +4,9 @@
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::channel;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+use batwing_local::TelemetryJson;
 
 use batwing_protocol::{
     decode, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus, ServoCommand,
@@ -13,8 +14,9 @@ use batwing_protocol::{
 };
 use zenoh::Wait;
 
+use batwing_session::{RigKeys, Role, ZenohArgs};
+
 use crate::error::BridgeError;
-use crate::session::{Role, ZenohArgs};
 
 /// One decoded sample of any type.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -22,6 +24,9 @@ use crate::session::{Role, ZenohArgs};
 pub enum AnyMessage {
     /// Telemetry.
     Telemetry(Telemetry),
+    /// Telemetry in its JSON form (what `--json` prints).
+    #[serde(rename = "telemetry")]
+    TelemetryJson(TelemetryJson),
     /// Status.
     Status(RigStatus),
     /// Motor command.
@@ -69,10 +74,10 @@ pub struct TailOptions {
 pub fn run_tail(
     zenoh: &ZenohArgs,
     opts: &TailOptions,
-    stop: Arc<AtomicBool>,
+    stop: &AtomicBool,
 ) -> Result<(), BridgeError> {
     if opts.id != "*" {
-        crate::session::RigKeys::new(&opts.id)?;
+        RigKeys::new(&opts.id)?;
     }
     let session = zenoh.open(Role::Connect)?;
     let (tx, rx) = channel::<(String, String, Vec<u8>)>();
@@ -87,7 +92,9 @@ pub fn run_tail(
             ));
         })
         .wait()
-        .map_err(|e| BridgeError::Zenoh(format!("subscribing {selector}: {e}")))?;
+        .map_err(|e| {
+            batwing_session::SessionError::Zenoh(format!("subscribing {selector}: {e}"))
+        })?;
     let start = Instant::now();
     let mut telemetry = 0u64;
     let mut last_line = Instant::now() - Duration::from_secs(1);
@@ -117,6 +124,12 @@ pub fn run_tail(
                     telemetry += 1;
                 }
                 if opts.json {
+                    let msg = match msg {
+                        AnyMessage::Telemetry(t) => {
+                            AnyMessage::TelemetryJson(TelemetryJson::from_sample(telemetry - 1, &t))
+                        }
+                        other => other,
+                    };
                     let mut v = serde_json::to_value(&msg).unwrap_or_default();
                     v["key"] = key.into();
                     let _ = writeln!(out, "{v}");

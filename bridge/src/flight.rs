@@ -1,0 +1,399 @@
+//! The flight loop: finds the rig by its liveliness token, arms it, commands the model's
+//! trimmed kinematics (one case or a plan over time), sends heartbeats, receives telemetry
+//! and compares its cycle averages with the model's clamped-body prediction.
+//!
+//! [`run_bridge`] owns the run: the heartbeat thread, the [`Flight`] and the safe stop
+//! afterwards. A [`Flight`] is one pass of the loop per [`Flight::tick`]: command the plan
+//! steps that are due, take a telemetry sample, serve local requests, watch the status.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use batwing_model::clamped::ClampedCycle;
+use batwing_protocol::safety::Limits;
+use batwing_protocol::{RigInfo, RigState, RigStatus, Telemetry};
+use serde::Serialize;
+
+use crate::client::{LinkStats, RigClient};
+use crate::cycle::{predict, CycleAverager, MeasuredCycle};
+use crate::error::BridgeError;
+use crate::local_link::{limits_of, LocalLink, LocalSummary};
+use crate::plan::{servo_wave, TrimmedStep};
+
+/// What a bridge run saw, printed as JSON at the end with `--json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct BridgeSummary {
+    /// Telemetry link counters.
+    pub link: LinkStats,
+    /// Commands the rig accepted (its last status).
+    pub rig_accepted: u32,
+    /// Commands the rig refused.
+    pub rig_rejected: u32,
+    /// Payloads the rig dropped.
+    pub rig_dropped: u32,
+    /// Sequence gaps the rig saw on its command keys.
+    pub rig_sequence_gaps: u32,
+    /// Watchdog trips.
+    pub watchdog_trips: u32,
+    /// Completed crank revolutions.
+    pub cycles: u64,
+    /// Last measured cycle.
+    pub last_cycle: Option<MeasuredCycle>,
+    /// Predicted lift for the last step, N.
+    pub predicted_lift: f64,
+    /// Predicted thrust, N.
+    pub predicted_thrust: f64,
+    /// Predicted mean positive power, W.
+    pub predicted_power: f64,
+    /// State the rig was left in.
+    pub final_state: Option<String>,
+    /// The iceoryx2 side (None when it is off).
+    pub local: Option<LocalSummary>,
+}
+
+/// Options of a bridge run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Heartbeat period.
+    pub heartbeat: Duration,
+    /// How long to wait for the rig.
+    pub rig_timeout: Duration,
+    /// Stop after this long (None: until `stop`).
+    pub duration: Option<Duration>,
+    /// Print a live line every this long (None: quiet).
+    pub report: Option<Duration>,
+    /// Republish on the local machine over iceoryx2 and take local requests (None: off).
+    pub local: Option<Arc<LocalLink>>,
+}
+
+/// What the flight measured and predicted.
+#[derive(Debug, Clone, Copy, Default)]
+struct Outcome {
+    cycles: u64,
+    last_cycle: Option<MeasuredCycle>,
+    prediction: Option<ClampedCycle>,
+}
+
+/// Runs the bridge on `client` until `stop`, the duration, or the rig is lost; then stops
+/// the motor and disarms the rig.
+pub fn run_bridge(
+    client: Arc<RigClient>,
+    steps: &[TrimmedStep],
+    opts: &RunOptions,
+    stop: &AtomicBool,
+) -> Result<BridgeSummary, BridgeError> {
+    client.wait_for_rig(opts.rig_timeout)?;
+    tracing::info!(id = %client.keys().id, "rig found");
+    let telemetry = client.take_telemetry().expect("telemetry queue taken once");
+    let heartbeats = Heartbeats::start(client.clone(), opts);
+    let outcome = Flight::start(&client, &telemetry, steps, opts).and_then(|mut f| {
+        f.fly(stop)?;
+        Ok(f.outcome)
+    });
+    let final_state = leave_safe(&client, opts.local.as_deref());
+    heartbeats.stop();
+    let outcome = outcome?;
+    let status = client.status();
+    let p = outcome.prediction;
+    Ok(BridgeSummary {
+        link: client.stats(),
+        rig_accepted: status.map_or(0, |s| s.accepted),
+        rig_rejected: status.map_or(0, |s| s.rejected),
+        rig_dropped: status.map_or(0, |s| s.dropped.total()),
+        rig_sequence_gaps: status.map_or(0, |s| s.sequence_gaps),
+        watchdog_trips: status.map_or(0, |s| s.watchdog_trips),
+        cycles: outcome.cycles,
+        last_cycle: outcome.last_cycle,
+        predicted_lift: p.map_or(f64::NAN, |p| p.mean_balance_z),
+        predicted_thrust: p.map_or(f64::NAN, |p| p.mean_balance_x),
+        predicted_power: p.map_or(f64::NAN, |p| p.mean_positive_power),
+        final_state,
+        local: opts.local.as_ref().map(|l| l.summary()),
+    })
+}
+
+/// Stops the motor and disarms the rig, whatever happened; returns the state it was left
+/// in.
+fn leave_safe(client: &RigClient, local: Option<&LocalLink>) -> Option<String> {
+    let r = client.motor(0.0, 20.0, true);
+    if let Some(l) = local {
+        l.motor_sent(0.0, 20.0, true, &r);
+    }
+    let r = client.arm(false);
+    if let Some(l) = local {
+        l.arm_sent(false, &r);
+    }
+    wait_state(client, RigState::Disarmed, Duration::from_secs(1))
+        .or_else(|| client.status())
+        .map(|s| format!("{:?}", s.state))
+}
+
+fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<RigStatus> {
+    client.wait_status(timeout, |s| s.state == state)
+}
+
+/// Heartbeats from their own thread, so that a slow display never starves the watchdog.
+struct Heartbeats {
+    stop: Arc<AtomicBool>,
+    thread: JoinHandle<()>,
+}
+
+impl Heartbeats {
+    fn start(client: Arc<RigClient>, opts: &RunOptions) -> Self {
+        let stop = Arc::new(AtomicBool::new(false));
+        let (s, period, local) = (stop.clone(), opts.heartbeat, opts.local.clone());
+        let thread = std::thread::spawn(move || {
+            let t0 = Instant::now();
+            while !s.load(Ordering::Relaxed) {
+                let t = t0.elapsed().as_nanos() as u64;
+                let r = client.heartbeat(t);
+                if let Some(l) = &local {
+                    l.heartbeat_sent(t, &r);
+                }
+                if let Err(e) = r {
+                    tracing::warn!(%e, "heartbeat failed");
+                }
+                std::thread::sleep(period);
+            }
+        });
+        Self { stop, thread }
+    }
+
+    fn stop(self) {
+        self.stop.store(true, Ordering::Relaxed);
+        let _ = self.thread.join();
+    }
+}
+
+/// One flight: the armed rig, the plan, and what has been measured.
+pub struct Flight<'a> {
+    client: &'a RigClient,
+    telemetry: &'a Receiver<(Instant, Telemetry)>,
+    steps: &'a [TrimmedStep],
+    opts: &'a RunOptions,
+    info: RigInfo,
+    limits: Limits,
+    /// The status the rig had when the flight started.
+    initial: RigStatus,
+    t0: Instant,
+    next_step: usize,
+    averager: CycleAverager,
+    outcome: Outcome,
+    last_report: Instant,
+    last_rejection: Option<batwing_protocol::Rejection>,
+}
+
+impl<'a> Flight<'a> {
+    /// Reads the rig's status, refuses a latched e-stop, arms the rig and waits for Armed.
+    pub fn start(
+        client: &'a RigClient,
+        telemetry: &'a Receiver<(Instant, Telemetry)>,
+        steps: &'a [TrimmedStep],
+        opts: &'a RunOptions,
+    ) -> Result<Self, BridgeError> {
+        let status = client
+            .wait_status(Duration::from_secs(2), |_| true)
+            .ok_or_else(|| BridgeError::RigNotFound(client.keys().id.clone()))?;
+        if status.state == RigState::EStopped {
+            return Err(BridgeError::Refused(
+                "the rig's e-stop is latched; reset it first (batwing bridge estop --reset)".into(),
+            ));
+        }
+        let local = opts.local.as_deref();
+        if let Some(l) = local {
+            l.status(&status);
+        }
+        let r = client.arm(true);
+        if let Some(l) = local {
+            l.arm_sent(true, &r);
+        }
+        r?;
+        if wait_state(client, RigState::Armed, Duration::from_secs(2)).is_none() {
+            return Err(BridgeError::Refused(format!(
+                "arming: {:?}",
+                client.status().and_then(|s| s.last_rejection)
+            )));
+        }
+        tracing::info!("rig armed");
+        Ok(Self {
+            client,
+            telemetry,
+            steps,
+            opts,
+            info: status.info,
+            limits: limits_of(&status.info),
+            initial: status,
+            t0: Instant::now(),
+            next_step: 0,
+            averager: CycleAverager::new(status.info.crank_torque_per_amp as f64),
+            outcome: Outcome::default(),
+            last_report: Instant::now(),
+            last_rejection: status.last_rejection,
+        })
+    }
+
+    /// Flies until `stop`, the duration, a lost rig, an e-stop or a watchdog trip.
+    pub fn fly(&mut self, stop: &AtomicBool) -> Result<(), BridgeError> {
+        while !stop.load(Ordering::Relaxed)
+            && self.opts.duration.is_none_or(|d| self.t0.elapsed() < d)
+        {
+            if !self.tick()? {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// One pass of the loop; false when the telemetry queue has closed.
+    fn tick(&mut self) -> Result<bool, BridgeError> {
+        if !self.client.rig_alive() {
+            return Err(BridgeError::RigLost(self.client.keys().id.clone()));
+        }
+        self.command_due_steps()?;
+        let open = self.receive();
+        if let Some(l) = self.local() {
+            // Local requests only while the bridge flies the rig (armed), through the
+            // same validation the rig applies.
+            l.serve(self.client, &self.limits);
+        }
+        self.watch_status()?;
+        self.report();
+        Ok(open)
+    }
+
+    fn local(&self) -> Option<&'a LocalLink> {
+        self.opts.local.as_deref()
+    }
+
+    /// Sends the servo and motor commands of every plan step whose time has come.
+    fn command_due_steps(&mut self) -> Result<(), BridgeError> {
+        let elapsed = self.t0.elapsed().as_secs_f64();
+        while let Some(s) = self
+            .steps
+            .get(self.next_step)
+            .filter(|s| elapsed >= s.step.at)
+        {
+            self.warn_on_mismatch(s);
+            let wave = servo_wave(&s.command);
+            let r = self.client.servo(wave);
+            if let Some(l) = self.local() {
+                l.servo_sent(&wave, &r);
+            }
+            r?;
+            let (hz, ramp) = (s.frequency_hz as f32, s.step.ramp as f32);
+            let r = self.client.motor(hz, ramp, false);
+            if let Some(l) = self.local() {
+                l.motor_sent(hz, ramp, false, &r);
+            }
+            r?;
+            self.outcome.prediction = Some(predict(self.info.wind_speed as f64, &s.command)?);
+            tracing::info!(
+                f = s.frequency_hz,
+                theta_p = s.pitch_phase,
+                theta_o = s.pitch_offset,
+                "step {} commanded",
+                self.next_step
+            );
+            self.next_step += 1;
+        }
+        Ok(())
+    }
+
+    /// Warns when the rig's fixed fold or wind differ from the step's trim.
+    fn warn_on_mismatch(&self, s: &TrimmedStep) {
+        let wind = self.info.wind_speed as f64;
+        if (s.step.fold.to_radians() - self.info.fold_amplitude as f64).abs() > 1e-3 {
+            tracing::warn!(
+                plan_fold_deg = s.step.fold,
+                rig_fold_deg = (self.info.fold_amplitude as f64).to_degrees(),
+                "the rig's passive fold differs from the plan's"
+            );
+        }
+        if (s.step.speed - wind).abs() > 1e-6 {
+            tracing::warn!(
+                speed = s.step.speed,
+                wind,
+                "tunnel wind differs from the trim speed; predicting at the wind speed"
+            );
+        }
+    }
+
+    /// Takes one telemetry sample (waits up to 20 ms); false when the queue has closed.
+    fn receive(&mut self) -> bool {
+        match self.telemetry.recv_timeout(Duration::from_millis(20)) {
+            Ok((_, t)) => {
+                if let Some(l) = self.local() {
+                    l.telemetry(&t);
+                }
+                if let Some(c) = self.averager.push(&t) {
+                    self.outcome.cycles += 1;
+                    self.outcome.last_cycle = Some(c);
+                }
+                true
+            }
+            Err(RecvTimeoutError::Timeout) => true,
+            Err(RecvTimeoutError::Disconnected) => false,
+        }
+    }
+
+    /// Republishes the latest status, prints new refusals, and ends the flight on an
+    /// e-stop or a watchdog trip.
+    fn watch_status(&mut self) -> Result<(), BridgeError> {
+        let Some(s) = self.client.status() else {
+            return Ok(());
+        };
+        if let Some(l) = self.local() {
+            l.status(&s);
+        }
+        if s.last_rejection != self.last_rejection {
+            if let Some(r) = s.last_rejection {
+                eprintln!("rig refused {:?} #{}: {}", r.kind, r.seq, r.reason);
+            }
+            self.last_rejection = s.last_rejection;
+        }
+        if s.state == RigState::EStopped {
+            return Err(BridgeError::Refused("e-stop pressed".into()));
+        }
+        if s.state == RigState::Disarmed && s.watchdog_trips > self.initial.watchdog_trips {
+            return Err(BridgeError::Refused("the rig's watchdog tripped".into()));
+        }
+        Ok(())
+    }
+
+    /// Prints the live line when one is due.
+    fn report(&mut self) {
+        let Some(period) = self.opts.report else {
+            return;
+        };
+        if self.last_report.elapsed() < period {
+            return;
+        }
+        self.last_report = Instant::now();
+        let l = self.client.stats();
+        let st = self.client.status();
+        let (c, p) = (
+            self.outcome.last_cycle.unwrap_or_default(),
+            self.outcome.prediction,
+        );
+        let model = |f: fn(&ClampedCycle) -> f64| p.as_ref().map_or(f64::NAN, f);
+        eprintln!(
+            "{:>6.1}s f {:5.2} Hz | lift {:+.4} N (model {:+.4}) | thrust {:+.4} N (model {:+.4}) | power {:.3} W (model {:.3}) | rx {} gaps {} dropped {} | rejected {} | {:?}",
+            self.t0.elapsed().as_secs_f64(),
+            c.frequency_hz,
+            c.mean_lift,
+            model(|p| p.mean_balance_z),
+            c.mean_thrust,
+            model(|p| p.mean_balance_x),
+            c.mean_positive_power,
+            model(|p| p.mean_positive_power),
+            l.received,
+            l.gaps,
+            l.dropped_total(),
+            st.map_or(0, |s| s.rejected),
+            st.map(|s| s.state),
+        );
+    }
+}

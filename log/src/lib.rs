@@ -1,0 +1,212 @@
+//! `batwing-log`: the MCAP logger of a bridge's local iceoryx2 streams and the tools that
+//! read its files. It depends on `batwing-local` and `mcap`, not on Zenoh or the model.
+//!
+//! - [`record`]: `batwing log record` (subscribe, detect gaps, write chunked MCAP).
+//! - [`read`]: read a file, complete or cut short; `batwing log info`.
+//! - [`export`]: `batwing log export --csv`; [`plot`]: `batwing log plot`.
+//! - [`schema`]: the JSON messages and their JSON Schemas, one channel per stream.
+
+pub mod export;
+pub mod plot;
+pub mod read;
+pub mod record;
+pub mod schema;
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use clap::{Args, Subcommand, ValueEnum};
+
+/// What can go wrong while logging or reading a log.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    /// The iceoryx2 side.
+    #[error(transparent)]
+    Local(#[from] batwing_local::LocalError),
+    /// The MCAP library.
+    #[error("mcap: {0}")]
+    Mcap(#[from] mcap::McapError),
+    /// A file (path, error).
+    #[error("{0}: {1}")]
+    Io(String, std::io::Error),
+    /// Bad content or a failed encoding.
+    #[error("{0}")]
+    Format(String),
+}
+
+/// `batwing log ...`: record the bridge's local streams to MCAP and read the files.
+#[derive(Debug, Args)]
+pub struct LogArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: LogCommand,
+}
+
+/// Log subcommands.
+#[derive(Debug, Subcommand)]
+pub enum LogCommand {
+    /// Subscribe to a bridge over iceoryx2 and write MCAP until Ctrl-C or --duration.
+    Record(RecordArgs),
+    /// Channels, message counts, time span and gaps of a file (a truncated one too).
+    Info(InfoArgs),
+    /// One CSV per channel.
+    Export(ExportArgs),
+    /// Balance forces and crank rate over time as PNG.
+    Plot(PlotArgs),
+}
+
+impl LogArgs {
+    /// Runs the log command (`stop`, e.g. Ctrl-C, ends a recording).
+    pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
+        match self.command {
+            LogCommand::Record(a) => a.run(stop),
+            LogCommand::Info(a) => a.run(),
+            LogCommand::Export(a) => a.run(),
+            LogCommand::Plot(a) => a.run(),
+        }
+    }
+}
+
+/// Chunk compression.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompressionArg {
+    /// Zstandard (level 1).
+    Zstd,
+    /// LZ4.
+    Lz4,
+    /// None.
+    None,
+}
+
+/// `batwing log record`.
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// Output MCAP file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Rig id.
+    #[arg(long, default_value = "rig1")]
+    pub id: String,
+    /// iceoryx2 service prefix (the bridge's --iox-prefix).
+    #[arg(long, default_value = batwing_local::DEFAULT_PREFIX)]
+    pub iox_prefix: String,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Close and flush a chunk at most this long after its first message, ms (a crash loses
+    /// at most this much, plus what is still queued for the writer).
+    #[arg(long, default_value_t = 100)]
+    pub flush_ms: u64,
+    /// Close a chunk at this uncompressed size, KiB.
+    #[arg(long, default_value_t = 256)]
+    pub chunk_kib: u64,
+    /// Chunk compression.
+    #[arg(long, value_enum, default_value = "zstd")]
+    pub compression: CompressionArg,
+    /// Telemetry subscriber buffer, samples (at most 16384).
+    #[arg(long, default_value_t = batwing_local::TELEMETRY_BUFFER)]
+    pub buffer: usize,
+    /// Samples the receiving thread can queue for the writer thread before it waits for it
+    /// (then the telemetry buffer fills, and what it overflows is recorded as gaps).
+    #[arg(long, default_value_t = record::QUEUE)]
+    pub queue: usize,
+    /// For tests only: the writer sleeps this many µs after every telemetry sample, to make
+    /// a logger that cannot keep up (it then records gaps; the bridge is not slowed).
+    #[arg(long, hide = true)]
+    pub sample_delay_us: Option<u64>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl RecordArgs {
+    /// Records until `stop` (Ctrl-C) or the duration, then finishes the file.
+    pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
+        let mut opts = record::RecordOptions::new(self.out.clone(), &self.iox_prefix, &self.id);
+        opts.duration = self.duration.map(Duration::from_secs_f64);
+        opts.flush_every = Duration::from_millis(self.flush_ms.max(1));
+        opts.chunk_size = self.chunk_kib.max(1) * 1024;
+        opts.compression = match self.compression {
+            CompressionArg::Zstd => Some(mcap::Compression::Zstd),
+            CompressionArg::Lz4 => Some(mcap::Compression::Lz4),
+            CompressionArg::None => None,
+        };
+        opts.buffer = self.buffer;
+        opts.queue = self.queue.max(1);
+        opts.sample_delay = self.sample_delay_us.map(Duration::from_micros);
+        let summary = record::record(&opts, stop)?;
+        Ok(batwing_process::print_summary(self.json, &summary)?)
+    }
+}
+
+/// `batwing log info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// The MCAP file.
+    pub file: PathBuf,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl InfoArgs {
+    /// Prints the file's summary.
+    pub fn run(self) -> anyhow::Result<()> {
+        let info = read::scan(&self.file, |_| {})?;
+        if self.json {
+            println!("{}", serde_json::to_string(&info)?);
+        } else {
+            print!("{}", info.report());
+        }
+        Ok(())
+    }
+}
+
+/// `batwing log export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The MCAP file.
+    pub file: PathBuf,
+    /// Directory for the CSV files (one per channel).
+    #[arg(long)]
+    pub csv: PathBuf,
+}
+
+impl ExportArgs {
+    /// Writes the CSV files.
+    pub fn run(self) -> anyhow::Result<()> {
+        let (files, info) = export::export_csv(&self.file, &self.csv)?;
+        if let Some(t) = &info.truncated {
+            eprintln!("NOTE: {t}");
+        }
+        for (path, rows) in files {
+            println!("{} ({rows} rows)", path.display());
+        }
+        Ok(())
+    }
+}
+
+/// `batwing log plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// The MCAP file.
+    pub file: PathBuf,
+    /// Directory for the PNG files.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+impl PlotArgs {
+    /// Draws the plots.
+    pub fn run(self) -> anyhow::Result<()> {
+        let (files, info) = plot::plot(&self.file, &self.out)?;
+        if let Some(t) = &info.truncated {
+            eprintln!("NOTE: {t}");
+        }
+        for path in files {
+            println!("{}", path.display());
+        }
+        Ok(())
+    }
+}

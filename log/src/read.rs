@@ -1,0 +1,245 @@
+//! Reading a recorded MCAP file, complete or cut short: every record up to the first
+//! damaged one is read (chunks decompressed), and a file without its summary and end
+//! magic — a killed logger, a full disk — is reported as truncated rather than refused.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use mcap::read::{ChunkFlattener, Options};
+use mcap::records::Record;
+use serde::Serialize;
+
+use crate::schema::{GapJson, GAPS_TOPIC};
+use crate::LogError;
+
+/// One channel of a file.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct ChannelInfo {
+    /// Channel id.
+    pub id: u16,
+    /// Topic, e.g. `/telemetry`.
+    pub topic: String,
+    /// Message encoding (`json`).
+    pub encoding: String,
+    /// Schema name.
+    pub schema: String,
+    /// Schema encoding (`jsonschema`).
+    pub schema_encoding: String,
+    /// Messages read.
+    pub messages: u64,
+    /// First log time, ns since the Unix epoch.
+    pub first_log_time_ns: Option<u64>,
+    /// Last log time, ns.
+    pub last_log_time_ns: Option<u64>,
+}
+
+/// What a message visitor gets.
+pub struct Msg<'a> {
+    /// Its channel.
+    pub channel: &'a ChannelInfo,
+    /// Log time, ns.
+    pub log_time: u64,
+    /// Publish time, ns.
+    pub publish_time: u64,
+    /// Sequence number of the record.
+    pub sequence: u32,
+    /// The payload (JSON).
+    pub data: &'a [u8],
+}
+
+/// A file's contents in summary.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct FileInfo {
+    /// Path.
+    pub file: String,
+    /// Size, bytes.
+    pub bytes: u64,
+    /// Channels by topic.
+    pub channels: Vec<ChannelInfo>,
+    /// All messages.
+    pub messages: u64,
+    /// First log time of any message, ns.
+    pub start_ns: Option<u64>,
+    /// Last log time, ns.
+    pub end_ns: Option<u64>,
+    /// Time span, s.
+    pub duration_s: f64,
+    /// Gaps recorded on `/gaps`, by stream: (gaps, samples lost).
+    pub gaps: BTreeMap<String, (u64, u64)>,
+    /// Metadata records, by name.
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// True when the file ends properly (summary and end magic).
+    pub complete: bool,
+    /// Why reading stopped early, when it did.
+    pub truncated: Option<String>,
+}
+
+/// Reads `path`, calling `visit` for every message in file order; returns the summary.
+pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, LogError> {
+    let buf = std::fs::read(path).map_err(|e| LogError::Io(path.display().to_string(), e))?;
+    let mut info = FileInfo {
+        file: path.display().to_string(),
+        bytes: buf.len() as u64,
+        ..FileInfo::default()
+    };
+    if buf.len() < 8 || &buf[..8] != mcap::MAGIC {
+        return Err(LogError::Format(format!(
+            "{} is not an MCAP file (no magic)",
+            path.display()
+        )));
+    }
+    let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
+    let mut channels: BTreeMap<u16, ChannelInfo> = BTreeMap::new();
+    let mut saw_footer = false;
+    let mut in_data = true;
+    let reader = ChunkFlattener::new_with_options(&buf, Options::IgnoreEndMagic.into())?;
+    for rec in reader {
+        let rec = match rec {
+            Ok(r) => r,
+            Err(e) => {
+                info.truncated = Some(format!(
+                    "the file is cut short ({e}); every complete chunk before the damage was read — \
+                     the logger was probably killed or the disk filled up"
+                ));
+                break;
+            }
+        };
+        match rec {
+            Record::Schema { header, .. } => {
+                schemas.insert(header.id, (header.name.clone(), header.encoding.clone()));
+            }
+            Record::Channel(c) => {
+                let (schema, schema_encoding) =
+                    schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                channels.entry(c.id).or_insert(ChannelInfo {
+                    id: c.id,
+                    topic: c.topic.clone(),
+                    encoding: c.message_encoding.clone(),
+                    schema,
+                    schema_encoding,
+                    ..ChannelInfo::default()
+                });
+            }
+            Record::Message { header, data } if in_data => {
+                let Some(ch) = channels.get_mut(&header.channel_id) else {
+                    info.truncated =
+                        Some(format!("message on unknown channel {}", header.channel_id));
+                    break;
+                };
+                ch.messages += 1;
+                ch.first_log_time_ns = Some(
+                    ch.first_log_time_ns
+                        .map_or(header.log_time, |t| t.min(header.log_time)),
+                );
+                ch.last_log_time_ns = Some(
+                    ch.last_log_time_ns
+                        .map_or(header.log_time, |t| t.max(header.log_time)),
+                );
+                if ch.topic == GAPS_TOPIC {
+                    if let Ok(g) = serde_json::from_slice::<GapJson>(&data) {
+                        let e = info.gaps.entry(g.stream).or_default();
+                        e.0 += 1;
+                        e.1 += g.missing;
+                    }
+                }
+                let ch = &channels[&header.channel_id];
+                visit(&Msg {
+                    channel: ch,
+                    log_time: header.log_time,
+                    publish_time: header.publish_time,
+                    sequence: header.sequence,
+                    data: &data,
+                });
+            }
+            Record::Metadata(m) => {
+                info.metadata.insert(m.name.clone(), m.metadata.clone());
+            }
+            Record::MessageIndex(_) => {}
+            Record::DataEnd(_) => in_data = false,
+            Record::Footer(_) => saw_footer = true,
+            _ => {}
+        }
+    }
+    info.complete = saw_footer && info.truncated.is_none() && buf.ends_with(mcap::MAGIC);
+    if !info.complete && info.truncated.is_none() {
+        info.truncated = Some(
+            "the file has no summary or end magic (the logger did not finish it); \
+             every complete chunk was read"
+                .into(),
+        );
+    }
+    info.channels = channels.into_values().collect();
+    info.messages = info.channels.iter().map(|c| c.messages).sum();
+    info.start_ns = info
+        .channels
+        .iter()
+        .filter_map(|c| c.first_log_time_ns)
+        .min();
+    info.end_ns = info
+        .channels
+        .iter()
+        .filter_map(|c| c.last_log_time_ns)
+        .max();
+    info.duration_s = match (info.start_ns, info.end_ns) {
+        (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
+        _ => 0.0,
+    };
+    Ok(info)
+}
+
+impl FileInfo {
+    /// Human-readable report.
+    pub fn report(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let _ = writeln!(s, "{} ({} bytes)", self.file, self.bytes);
+        if let Some(t) = &self.truncated {
+            let _ = writeln!(s, "NOTE: {t}");
+        }
+        let _ = writeln!(
+            s,
+            "{} messages over {:.3} s{}",
+            self.messages,
+            self.duration_s,
+            if self.complete {
+                ""
+            } else {
+                " (incomplete file)"
+            }
+        );
+        let _ = writeln!(
+            s,
+            "{:<12} {:>10} {:>10}  {:<20} encoding",
+            "topic", "messages", "span s", "schema"
+        );
+        for c in &self.channels {
+            let span = match (c.first_log_time_ns, c.last_log_time_ns) {
+                (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
+                _ => 0.0,
+            };
+            let _ = writeln!(
+                s,
+                "{:<12} {:>10} {:>10.3}  {:<20} {}",
+                c.topic, c.messages, span, c.schema, c.encoding
+            );
+        }
+        if self.gaps.is_empty() {
+            let _ = writeln!(s, "gaps: none");
+        } else {
+            for (stream, (n, missing)) in &self.gaps {
+                let _ = writeln!(s, "gaps: {stream}: {n} gaps, {missing} samples lost");
+            }
+        }
+        for (name, m) in &self.metadata {
+            let _ = writeln!(
+                s,
+                "metadata {name}: {}",
+                m.iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+        }
+        s
+    }
+}

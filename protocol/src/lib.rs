@@ -1,0 +1,692 @@
+//! The BatWing rig protocol: the messages exchanged between a rig controller (the virtual
+//! rig here, Rust firmware on a microcontroller with zenoh-pico on the real rig), the
+//! bridge, the tail and the logger.
+//!
+//! `#![no_std]`, serde + postcard only, and nothing allocates: [`encode`] writes into a
+//! caller's buffer (`postcard::to_slice`), [`decode`] reads from a borrowed slice.
+//!
+//! # Wire format
+//!
+//! Every payload is one byte of schema version ([`SCHEMA_VERSION`]) followed by the postcard
+//! encoding of the message. Postcard: integers `u16`/`u32`/`u64` are LEB128 varints
+//! (7 bits a byte, low first), `u8` and `bool` one byte, `f32` four bytes little-endian,
+//! `Option` a 0/1 byte then the value, an enum a varint variant index then its fields,
+//! structs and arrays their fields in declaration order with no length prefix.
+//! A payload of another version, one that does not decode, or one with bytes left over is
+//! rejected by [`decode`] with a [`DecodeError`]; receivers count it and drop it.
+//!
+//! Each message type names itself through [`Message::TYPE_NAME`]; the Zenoh encoding of
+//! a sample is `application/octet-stream;batwing/<type>/v<version>` (see [`Message::SCHEMA`]).
+//!
+//! The rig's side of the contract, the state machine every rig controller runs (arming,
+//! limits, watchdog, e-stop), is [`safety`].
+//!
+//! The enums that travel as one-byte codes outside postcard (the iceoryx2 payloads of
+//! `batwing-local`) convert with `TryFrom<u8>` and [`code`](CommandKind::code), and name
+//! themselves with `Display`, so a code, a name and a meaning cannot drift apart.
+//!
+//! Angles are in rad, angular rates in rad/s, frequencies in Hz, times in ns, forces in N,
+//! moments in N m, currents in A, voltages in V.
+#![no_std]
+#![forbid(unsafe_code)]
+
+pub mod safety;
+
+use serde::{Deserialize, Serialize};
+
+/// A byte that names no variant of a wire-code enum (the byte found).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnknownCode(pub u8);
+
+impl core::fmt::Display for UnknownCode {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "unknown code {}", self.0)
+    }
+}
+
+/// Gives a fieldless enum its one-byte code (the declaration order), `TryFrom<u8>` and a
+/// `Display` name: `wire_code!(Kind { A => "a", B => "b" });` after `enum Kind { A, B }`.
+#[macro_export]
+macro_rules! wire_code {
+    ($t:ident { $($v:ident => $name:literal),+ $(,)? }) => {
+        impl $t {
+            /// Every variant, in code order.
+            pub const ALL: &'static [$t] = &[$($t::$v),+];
+
+            /// The one-byte code (declaration order, from 0).
+            pub const fn code(self) -> u8 {
+                self as u8
+            }
+
+            /// The name `Display` prints.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $($t::$v => $name),+
+                }
+            }
+        }
+
+        impl TryFrom<u8> for $t {
+            type Error = $crate::UnknownCode;
+            fn try_from(code: u8) -> Result<Self, $crate::UnknownCode> {
+                Self::ALL
+                    .get(code as usize)
+                    .copied()
+                    .ok_or($crate::UnknownCode(code))
+            }
+        }
+
+        impl core::fmt::Display for $t {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    };
+}
+
+/// Version of this schema, the first byte of every payload.
+pub const SCHEMA_VERSION: u8 = 1;
+
+/// Upper bound on the encoded size of any message of this version, bytes (with the version
+/// byte). Buffers of this size never overflow.
+pub const MAX_MESSAGE_LEN: usize = 160;
+
+/// Key prefix of every rig: `batwing/rig/<id>/...`.
+pub const KEY_ROOT: &str = "batwing/rig";
+
+/// Bit flags of [`Telemetry::flags`].
+pub mod flags {
+    /// The rig is armed (Armed or Running).
+    pub const ARMED: u16 = 1 << 0;
+    /// The motor is commanded to a frequency above zero (Running).
+    pub const RUNNING: u16 = 1 << 1;
+    /// The e-stop is latched; only a reset clears it.
+    pub const ESTOP_LATCHED: u16 = 1 << 2;
+    /// The watchdog tripped since the last arm.
+    pub const WATCHDOG_TRIPPED: u16 = 1 << 3;
+    /// The motor speed set point is ramping towards its target.
+    pub const RAMPING: u16 = 1 << 4;
+    /// The servo is at its slew-rate limit.
+    pub const SERVO_SATURATED: u16 = 1 << 5;
+    /// This sample was published right after a command was handled, out of the periodic
+    /// schedule (its `command_seq` names that command).
+    pub const COMMAND_ECHO: u16 = 1 << 6;
+    /// The motor current is at its limit.
+    pub const CURRENT_LIMIT: u16 = 1 << 7;
+}
+
+/// A message type of the protocol.
+pub trait Message: Serialize + for<'de> Deserialize<'de> {
+    /// Short name of the type, e.g. `"telemetry"`.
+    const TYPE_NAME: &'static str;
+    /// The Zenoh encoding schema: `batwing/<type>/v<version>`.
+    const SCHEMA: &'static str;
+}
+
+macro_rules! message {
+    ($t:ty, $name:literal) => {
+        impl Message for $t {
+            const TYPE_NAME: &'static str = $name;
+            const SCHEMA: &'static str = concat!("batwing/", $name, "/v1");
+        }
+    };
+}
+
+/// Motor command, key `batwing/rig/<id>/cmd/motor`: the flapping frequency set point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotorCommand {
+    /// Sender's sequence number on this key (gaps are counted by the rig).
+    pub seq: u32,
+    /// Target flapping (crank) frequency, Hz, 0…20.
+    pub target_hz: f32,
+    /// Ramp rate of the frequency set point, Hz/s, > 0 and at most the rig's limit.
+    pub ramp_hz_per_s: f32,
+    /// Stop: ramp to zero at `ramp_hz_per_s` (the target is then ignored).
+    pub stop: bool,
+}
+message!(MotorCommand, "motor");
+
+/// Servo command, key `batwing/rig/<id>/cmd/servo`: the root pitch waveform relative to
+/// the crank phase ψ (ψ = 0 at the top of the stroke):
+/// θ_r(ψ) = −Θ_r sin(ψ + Θ_p) + Θ_o, and the twist ratio ξ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ServoCommand {
+    /// Sender's sequence number on this key.
+    pub seq: u32,
+    /// Pitch amplitude Θ_r, rad, ≥ 0.
+    pub amplitude: f32,
+    /// Pitch phase Θ_p, rad, finite (any value; wrapped by the rig).
+    pub phase: f32,
+    /// Pitch offset Θ_o, rad.
+    pub offset: f32,
+    /// Twist ratio ξ = tip/root pitch, dimensionless.
+    pub twist_ratio: f32,
+}
+message!(ServoCommand, "servo");
+
+/// Arm or disarm, key `batwing/rig/<id>/arm`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ArmCommand {
+    /// Sender's sequence number on this key.
+    pub seq: u32,
+    /// True to arm, false to disarm (the motor ramps down, the servo centres).
+    pub arm: bool,
+}
+message!(ArmCommand, "arm");
+
+/// What an [`EStop`] message asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EStopAction {
+    /// Stop at once and latch.
+    Stop,
+    /// Clear the latch; the rig goes to Disarmed.
+    Reset,
+}
+
+/// E-stop and reset, key `batwing/rig/<id>/estop`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EStop {
+    /// Sender's sequence number on this key.
+    pub seq: u32,
+    /// Stop or reset.
+    pub action: EStopAction,
+}
+message!(EStop, "estop");
+
+/// Heartbeat of the commanding side, key `batwing/rig/<id>/heartbeat`; feeds the rig's
+/// watchdog.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Heartbeat {
+    /// Sender's sequence number on this key.
+    pub seq: u32,
+    /// Sender's monotonic clock, ns (for information; the rig uses its own clock).
+    pub sender_time_ns: u64,
+}
+message!(Heartbeat, "heartbeat");
+
+/// Which command a [`Rejection`] or a [`Telemetry::command_seq`] refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CommandKind {
+    /// [`MotorCommand`].
+    Motor,
+    /// [`ServoCommand`].
+    Servo,
+    /// [`ArmCommand`].
+    Arm,
+    /// [`EStop`].
+    EStop,
+    /// [`Heartbeat`].
+    Heartbeat,
+}
+wire_code!(CommandKind { Motor => "motor", Servo => "servo", Arm => "arm", EStop => "estop", Heartbeat => "heartbeat" });
+
+/// Which field of a command was out of range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Field {
+    /// `MotorCommand::target_hz`.
+    TargetHz,
+    /// `MotorCommand::ramp_hz_per_s`.
+    Ramp,
+    /// `ServoCommand::amplitude`.
+    Amplitude,
+    /// `ServoCommand::phase`.
+    Phase,
+    /// `ServoCommand::offset`, or the extreme root pitch |Θ_o| + Θ_r.
+    Offset,
+    /// `ServoCommand::twist_ratio`, or the extreme tip pitch ξ(|Θ_o| + Θ_r).
+    TwistRatio,
+}
+wire_code!(Field { TargetHz => "target_hz", Ramp => "ramp", Amplitude => "amplitude", Phase => "phase", Offset => "offset", TwistRatio => "twist_ratio" });
+
+/// Why the rig refused a command.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum RejectReason {
+    /// Motor and servo commands need the rig armed.
+    NotArmed,
+    /// The e-stop is latched; only `EStop { Reset }` is accepted.
+    EStopLatched,
+    /// A reset was sent while no e-stop was latched.
+    NotLatched,
+    /// A value was NaN or infinite.
+    NotFinite(Field),
+    /// A value outside its allowed range `min…max` (units of the field).
+    OutOfRange {
+        /// Which field.
+        field: Field,
+        /// The value sent.
+        value: f32,
+        /// Smallest allowed value.
+        min: f32,
+        /// Largest allowed value.
+        max: f32,
+    },
+}
+
+impl RejectReason {
+    /// The field at fault, when the reason names one.
+    pub fn field(&self) -> Option<Field> {
+        match self {
+            RejectReason::NotFinite(f) => Some(*f),
+            RejectReason::OutOfRange { field, .. } => Some(*field),
+            _ => None,
+        }
+    }
+}
+
+impl core::fmt::Display for RejectReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            RejectReason::NotArmed => write!(f, "not armed"),
+            RejectReason::EStopLatched => write!(f, "e-stop latched (reset first)"),
+            RejectReason::NotLatched => write!(f, "reset without a latched e-stop"),
+            RejectReason::NotFinite(field) => write!(f, "{field} is not finite"),
+            RejectReason::OutOfRange {
+                field,
+                value,
+                min,
+                max,
+            } => write!(f, "{field} = {value} outside {min}…{max}"),
+        }
+    }
+}
+
+/// The last refused command.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rejection {
+    /// Which command.
+    pub kind: CommandKind,
+    /// Its sequence number.
+    pub seq: u32,
+    /// Why.
+    pub reason: RejectReason,
+    /// Rig time of the refusal, ns.
+    pub rig_time_ns: u64,
+}
+
+/// The rig's state machine state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RigState {
+    /// Safe: motor set point zero, servo centred, commands refused.
+    Disarmed,
+    /// Armed, motor set point zero; motor and servo commands accepted.
+    Armed,
+    /// Armed with a motor set point above zero.
+    Running,
+    /// E-stop latched: drive braked, everything but a reset refused.
+    EStopped,
+}
+wire_code!(RigState { Disarmed => "Disarmed", Armed => "Armed", Running => "Running", EStopped => "EStopped" });
+
+/// Telemetry, key `batwing/rig/<id>/telemetry`, at the rig's rate (default 1 kHz) plus one
+/// echo sample per handled command (flag [`flags::COMMAND_ECHO`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Telemetry {
+    /// Sequence number, +1 per sample, from 0 at rig start.
+    pub seq: u64,
+    /// Rig monotonic time, ns since rig start.
+    pub rig_time_ns: u64,
+    /// Crank angle from the encoder, rad, in [0, 2π), 0 at the top of the stroke
+    /// (the crank phase ψ).
+    pub crank_angle: f32,
+    /// Crank rate, rad/s.
+    pub crank_rate: f32,
+    /// Flap angle φ_r at the wing root from the linkage, rad, positive wing down.
+    pub flap_angle: f32,
+    /// Motor current, A.
+    pub motor_current: f32,
+    /// Bus voltage at the drive, V.
+    pub bus_voltage: f32,
+    /// Servo (root pitch) angle θ_r, rad, positive leading edge up.
+    pub servo_angle: f32,
+    /// Balance channels in the balance frame (x downstream-to-upstream = forward, y left,
+    /// z up): `[Fx, Fy, Fz]` N, then `[Mx, My, Mz]` N m, My positive nose-up.
+    pub balance: [f32; 6],
+    /// State flags, see [`flags`].
+    pub flags: u16,
+    /// Sequence number of the last command handled (any key), for round-trip timing.
+    pub command_seq: u32,
+}
+message!(Telemetry, "telemetry");
+
+/// Counters of payloads a receiver dropped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct DropCounters {
+    /// Empty payloads.
+    pub empty: u32,
+    /// Payloads of another schema version.
+    pub wrong_version: u32,
+    /// Payloads that did not decode (garbage or truncated).
+    pub malformed: u32,
+    /// Payloads with bytes left over after the message.
+    pub trailing: u32,
+}
+
+impl DropCounters {
+    /// Counts one dropped payload by its reason.
+    pub fn count(&mut self, e: &DecodeError) {
+        match e {
+            DecodeError::Empty => self.empty += 1,
+            DecodeError::WrongVersion(_) => self.wrong_version += 1,
+            DecodeError::Malformed => self.malformed += 1,
+            DecodeError::TrailingBytes(_) => self.trailing += 1,
+        }
+    }
+
+    /// All dropped payloads.
+    pub fn total(&self) -> u32 {
+        self.empty + self.wrong_version + self.malformed + self.trailing
+    }
+}
+
+/// Rig status, key `batwing/rig/<id>/status`: published on every change and at 10 Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RigStatus {
+    /// Sequence number, +1 per status.
+    pub seq: u64,
+    /// Rig time, ns.
+    pub rig_time_ns: u64,
+    /// State machine state.
+    pub state: RigState,
+    /// Last refused command.
+    pub last_rejection: Option<Rejection>,
+    /// Commands accepted since start.
+    pub accepted: u32,
+    /// Commands refused since start.
+    pub rejected: u32,
+    /// Payloads dropped since start, by reason.
+    pub dropped: DropCounters,
+    /// Sequence gaps seen on incoming command and heartbeat keys (missing numbers).
+    pub sequence_gaps: u32,
+    /// Watchdog trips since start.
+    pub watchdog_trips: u32,
+    /// Rig time of the last valid heartbeat or command, ns.
+    pub last_contact_ns: u64,
+    /// Watchdog time, ns.
+    pub watchdog_ns: u64,
+    /// The rig's fixed configuration.
+    pub info: RigInfo,
+}
+message!(RigStatus, "status");
+
+/// The rig's fixed configuration, reported in every status.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RigInfo {
+    /// Telemetry rate, Hz.
+    pub telemetry_hz: f32,
+    /// Tunnel wind speed, m/s.
+    pub wind_speed: f32,
+    /// Flap amplitude of the linkage, rad.
+    pub flap_amplitude: f32,
+    /// Amplitude Σ of the passive fold, rad.
+    pub fold_amplitude: f32,
+    /// Crank torque per motor amp (motor constant × gear ratio), N m/A.
+    pub crank_torque_per_amp: f32,
+    /// Largest accepted frequency, Hz.
+    pub max_frequency_hz: f32,
+    /// Largest accepted ramp, Hz/s.
+    pub max_ramp_hz_per_s: f32,
+    /// Servo travel, ± rad.
+    pub servo_travel: f32,
+}
+
+/// Why a payload was refused by [`decode`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DecodeError {
+    /// No bytes at all.
+    Empty,
+    /// The leading schema version is not [`SCHEMA_VERSION`] (the version found).
+    WrongVersion(u8),
+    /// Postcard could not decode the message (garbage or truncated).
+    Malformed,
+    /// The message decoded but this many bytes were left over.
+    TrailingBytes(usize),
+}
+
+impl core::fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            DecodeError::Empty => write!(f, "empty payload"),
+            DecodeError::WrongVersion(v) => {
+                write!(f, "schema version {v}, expected {SCHEMA_VERSION}")
+            }
+            DecodeError::Malformed => write!(f, "payload does not decode (garbage or truncated)"),
+            DecodeError::TrailingBytes(n) => write!(f, "{n} bytes left over after the message"),
+        }
+    }
+}
+
+/// Why [`encode`] failed: the buffer is too small.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EncodeError;
+
+impl core::fmt::Display for EncodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "buffer too small for the message")
+    }
+}
+
+/// Encodes `msg` into `buf`: the version byte then postcard. Returns the bytes written.
+pub fn encode<'b, M: Message>(msg: &M, buf: &'b mut [u8]) -> Result<&'b mut [u8], EncodeError> {
+    let (head, rest) = buf.split_first_mut().ok_or(EncodeError)?;
+    *head = SCHEMA_VERSION;
+    let n = postcard::to_slice(msg, rest)
+        .map_err(|_| EncodeError)?
+        .len();
+    Ok(&mut buf[..n + 1])
+}
+
+/// Decodes a payload: checks the version byte, decodes the message and refuses leftovers.
+pub fn decode<M: Message>(payload: &[u8]) -> Result<M, DecodeError> {
+    let (&version, body) = payload.split_first().ok_or(DecodeError::Empty)?;
+    if version != SCHEMA_VERSION {
+        return Err(DecodeError::WrongVersion(version));
+    }
+    let (msg, rest) = postcard::take_from_bytes::<M>(body).map_err(|_| DecodeError::Malformed)?;
+    if !rest.is_empty() {
+        return Err(DecodeError::TrailingBytes(rest.len()));
+    }
+    Ok(msg)
+}
+
+/// Keys of one rig: `batwing/rig/<id>/<suffix>`. The suffixes are the constants below.
+pub mod keys {
+    /// Motor commands.
+    pub const MOTOR: &str = "cmd/motor";
+    /// Servo commands.
+    pub const SERVO: &str = "cmd/servo";
+    /// Arm/disarm.
+    pub const ARM: &str = "arm";
+    /// E-stop and reset.
+    pub const ESTOP: &str = "estop";
+    /// Heartbeats.
+    pub const HEARTBEAT: &str = "heartbeat";
+    /// Telemetry.
+    pub const TELEMETRY: &str = "telemetry";
+    /// Status.
+    pub const STATUS: &str = "status";
+    /// Liveliness token of the rig controller (`batwing/rig/<id>/alive/rig`).
+    pub const ALIVE_RIG: &str = "alive/rig";
+    /// Liveliness token of a bridge (`batwing/rig/<id>/alive/bridge/<zid>`).
+    pub const ALIVE_BRIDGE: &str = "alive/bridge";
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::string::ToString;
+
+    fn telemetry() -> Telemetry {
+        Telemetry {
+            seq: u64::MAX,
+            rig_time_ns: u64::MAX,
+            crank_angle: 6.25,
+            crank_rate: -1.0,
+            flap_angle: 0.7,
+            motor_current: 3.0,
+            bus_voltage: 12.0,
+            servo_angle: -0.3,
+            balance: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            flags: u16::MAX,
+            command_seq: u32::MAX,
+        }
+    }
+
+    fn status() -> RigStatus {
+        RigStatus {
+            seq: u64::MAX,
+            rig_time_ns: u64::MAX,
+            state: RigState::EStopped,
+            last_rejection: Some(Rejection {
+                kind: CommandKind::Heartbeat,
+                seq: u32::MAX,
+                reason: RejectReason::OutOfRange {
+                    field: Field::TwistRatio,
+                    value: 1.0,
+                    min: 2.0,
+                    max: 3.0,
+                },
+                rig_time_ns: u64::MAX,
+            }),
+            accepted: u32::MAX,
+            rejected: u32::MAX,
+            dropped: DropCounters {
+                empty: u32::MAX,
+                wrong_version: u32::MAX,
+                malformed: u32::MAX,
+                trailing: u32::MAX,
+            },
+            sequence_gaps: u32::MAX,
+            watchdog_trips: u32::MAX,
+            last_contact_ns: u64::MAX,
+            watchdog_ns: u64::MAX,
+            info: RigInfo {
+                telemetry_hz: 1.0,
+                wind_speed: 1.0,
+                flap_amplitude: 1.0,
+                fold_amplitude: 1.0,
+                crank_torque_per_amp: 1.0,
+                max_frequency_hz: 1.0,
+                max_ramp_hz_per_s: 1.0,
+                servo_travel: 1.0,
+            },
+        }
+    }
+
+    #[test]
+    fn round_trip_and_worst_case_fits() {
+        let mut buf = [0u8; MAX_MESSAGE_LEN];
+        let t = telemetry();
+        let n = encode(&t, &mut buf).unwrap().len();
+        assert!(n <= MAX_MESSAGE_LEN);
+        assert_eq!(buf[0], SCHEMA_VERSION);
+        assert_eq!(decode::<Telemetry>(&buf[..n]).unwrap(), t);
+        let s = status();
+        let n = encode(&s, &mut buf).unwrap().len();
+        assert!(n <= MAX_MESSAGE_LEN, "status worst case {n} bytes");
+        assert_eq!(decode::<RigStatus>(&buf[..n]).unwrap(), s);
+        let m = MotorCommand {
+            seq: 7,
+            target_hz: 8.5,
+            ramp_hz_per_s: 10.0,
+            stop: false,
+        };
+        let n = encode(&m, &mut buf).unwrap().len();
+        assert_eq!(decode::<MotorCommand>(&buf[..n]).unwrap(), m);
+    }
+
+    #[test]
+    fn layout_is_as_documented() {
+        // Heartbeat { seq: 300, sender_time_ns: 1 }: version, varint 300 = AC 02, varint 1.
+        let mut buf = [0u8; 16];
+        let b = encode(
+            &Heartbeat {
+                seq: 300,
+                sender_time_ns: 1,
+            },
+            &mut buf,
+        )
+        .unwrap();
+        assert_eq!(b, &[1, 0xAC, 0x02, 0x01]);
+        // EStop { seq: 0, action: Reset }: version, seq 0, variant index 1.
+        let b = encode(
+            &EStop {
+                seq: 0,
+                action: EStopAction::Reset,
+            },
+            &mut buf,
+        )
+        .unwrap();
+        assert_eq!(b, &[1, 0, 1]);
+        // f32 little-endian.
+        let b = encode(
+            &MotorCommand {
+                seq: 1,
+                target_hz: 1.0,
+                ramp_hz_per_s: 2.0,
+                stop: true,
+            },
+            &mut buf,
+        )
+        .unwrap();
+        assert_eq!(b, &[1, 1, 0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]);
+    }
+
+    #[test]
+    fn bad_payloads_are_refused_with_their_reason() {
+        let mut buf = [0u8; MAX_MESSAGE_LEN];
+        let n = encode(&telemetry(), &mut buf).unwrap().len();
+        assert_eq!(decode::<Telemetry>(&[]), Err(DecodeError::Empty));
+        let mut wrong = buf;
+        wrong[0] = 2;
+        assert_eq!(
+            decode::<Telemetry>(&wrong[..n]),
+            Err(DecodeError::WrongVersion(2))
+        );
+        for cut in 1..n {
+            assert_eq!(
+                decode::<Telemetry>(&buf[..cut]),
+                Err(DecodeError::Malformed),
+                "truncated to {cut}"
+            );
+        }
+        assert_eq!(
+            decode::<Telemetry>(&buf[..n + 2]),
+            Err(DecodeError::TrailingBytes(2))
+        );
+        // A bad enum index does not decode.
+        assert_eq!(decode::<EStop>(&[1, 0, 9]), Err(DecodeError::Malformed));
+        let mut c = DropCounters::default();
+        c.count(&DecodeError::Malformed);
+        c.count(&DecodeError::WrongVersion(3));
+        assert_eq!(c.total(), 2);
+    }
+
+    #[test]
+    fn small_buffer_is_an_error() {
+        let mut buf = [0u8; 8];
+        assert_eq!(encode(&telemetry(), &mut buf), Err(EncodeError));
+        assert_eq!(encode(&telemetry(), &mut []), Err(EncodeError));
+    }
+
+    #[test]
+    fn wire_codes_round_trip_and_name_themselves() {
+        for (i, k) in CommandKind::ALL.iter().enumerate() {
+            assert_eq!(k.code() as usize, i);
+            assert_eq!(CommandKind::try_from(k.code()), Ok(*k));
+        }
+        assert_eq!(CommandKind::EStop.to_string(), "estop");
+        assert_eq!(RigState::try_from(3), Ok(RigState::EStopped));
+        assert_eq!(RigState::try_from(4), Err(UnknownCode(4)));
+        assert_eq!(Field::try_from(5).unwrap().to_string(), "twist_ratio");
+        let r = RejectReason::NotFinite(Field::TargetHz);
+        assert_eq!(r.to_string(), "target_hz is not finite");
+    }
+
+    #[test]
+    fn schemas_name_type_and_version() {
+        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v1");
+        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v1");
+        assert_eq!(RigStatus::TYPE_NAME, "status");
+    }
+}

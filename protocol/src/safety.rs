@@ -1,0 +1,568 @@
+//! The rig's safety logic as a pure state machine, separate from all I/O: the contract a
+//! rig controller (this virtual rig, or the real one's firmware) must meet.
+//!
+//! - Disarmed → (arm) → Armed → (motor command above 0 Hz) → Running → (stop) → Armed.
+//! - Motor and servo commands are refused while not armed.
+//! - Out-of-range commands are refused with the reason, never clamped: frequency outside
+//!   0…[`Limits::max_frequency_hz`], ramp outside (0, [`Limits::max_ramp_hz_per_s`]],
+//!   servo waveform beyond the travel, twist ratio outside 0…[`Limits::max_twist_ratio`],
+//!   any NaN or infinity.
+//! - No valid heartbeat or command for [`Limits::watchdog_ns`] while armed: the motor
+//!   ramps down at [`Limits::safe_ramp_hz_per_s`], the servo centres, the rig disarms and
+//!   reports the trip (flag and counter), until the next arm.
+//! - E-stop: the drive brakes at once, the state latches in EStopped and every command but
+//!   a reset is refused; a reset returns to Disarmed.
+//!
+//! Times are in ns of the rig's monotonic clock.
+
+use crate::{
+    ArmCommand, CommandKind, EStop, EStopAction, Field, Heartbeat, MotorCommand, RejectReason,
+    Rejection, RigState, ServoCommand,
+};
+
+/// The rig's limits. Angles in rad, frequencies in Hz, ramps in Hz/s, times in ns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest accepted target frequency, Hz.
+    pub max_frequency_hz: f32,
+    /// Steepest accepted ramp, Hz/s.
+    pub max_ramp_hz_per_s: f32,
+    /// Servo travel: |Θ_o| + Θ_r must stay within ± this, rad.
+    pub servo_travel: f32,
+    /// Largest accepted twist ratio ξ.
+    pub max_twist_ratio: f32,
+    /// Watchdog time, ns.
+    pub watchdog_ns: u64,
+    /// Ramp of a watchdog or disarm stop, Hz/s.
+    pub safe_ramp_hz_per_s: f32,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_frequency_hz: 20.0,
+            max_ramp_hz_per_s: 50.0,
+            servo_travel: 60f32.to_radians(),
+            max_twist_ratio: 4.0,
+            watchdog_ns: 100_000_000,
+            safe_ramp_hz_per_s: 400.0,
+        }
+    }
+}
+
+/// The servo waveform θ_r(ψ) = −Θ_r sin(ψ + Θ_p) + Θ_o with twist ratio ξ (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ServoWave {
+    /// Θ_r, rad.
+    pub amplitude: f32,
+    /// Θ_p, rad.
+    pub phase: f32,
+    /// Θ_o, rad.
+    pub offset: f32,
+    /// ξ.
+    pub twist_ratio: f32,
+}
+
+impl ServoWave {
+    /// The centred servo: zero pitch, flat wing (ξ = 1).
+    pub const CENTRED: ServoWave = ServoWave {
+        amplitude: 0.0,
+        phase: 0.0,
+        offset: 0.0,
+        twist_ratio: 1.0,
+    };
+}
+
+/// What the drive and the servo are told to do.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setpoints {
+    /// Motor frequency target, Hz.
+    pub motor_target_hz: f32,
+    /// Ramp of the motor set point towards the target, Hz/s.
+    pub ramp_hz_per_s: f32,
+    /// Servo waveform.
+    pub servo: ServoWave,
+    /// Brake at once (e-stop): the speed loop is overridden.
+    pub brake: bool,
+}
+
+impl Setpoints {
+    /// Everything stopped: target 0 Hz at `ramp`, servo centred.
+    pub fn safe(ramp: f32) -> Self {
+        Self {
+            motor_target_hz: 0.0,
+            ramp_hz_per_s: ramp,
+            servo: ServoWave::CENTRED,
+            brake: false,
+        }
+    }
+}
+
+/// An incoming message the state machine acts on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Input {
+    /// Motor command.
+    Motor(MotorCommand),
+    /// Servo command.
+    Servo(ServoCommand),
+    /// Arm/disarm.
+    Arm(ArmCommand),
+    /// E-stop or reset.
+    EStop(EStop),
+    /// Heartbeat.
+    Heartbeat(Heartbeat),
+}
+
+impl Input {
+    /// Kind and sequence number.
+    pub fn kind_seq(&self) -> (CommandKind, u32) {
+        match self {
+            Input::Motor(c) => (CommandKind::Motor, c.seq),
+            Input::Servo(c) => (CommandKind::Servo, c.seq),
+            Input::Arm(c) => (CommandKind::Arm, c.seq),
+            Input::EStop(c) => (CommandKind::EStop, c.seq),
+            Input::Heartbeat(c) => (CommandKind::Heartbeat, c.seq),
+        }
+    }
+}
+
+/// Counts missing sequence numbers on one key. A number at or below the last one (a
+/// restarted sender) starts over without counting.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SeqTracker {
+    last: Option<u32>,
+}
+
+impl SeqTracker {
+    /// Records `seq` and returns how many numbers were skipped before it.
+    pub fn observe(&mut self, seq: u32) -> u32 {
+        let gap = match self.last {
+            Some(l) if seq > l => seq - l - 1,
+            _ => 0,
+        };
+        self.last = Some(seq);
+        gap
+    }
+}
+
+/// The safety state machine.
+#[derive(Debug, Clone)]
+pub struct Safety {
+    limits: Limits,
+    state: RigState,
+    setpoints: Setpoints,
+    last_contact_ns: u64,
+    watchdog_tripped: bool,
+    /// Watchdog trips since start.
+    pub watchdog_trips: u32,
+    /// Commands accepted since start.
+    pub accepted: u32,
+    /// Commands refused since start.
+    pub rejected: u32,
+    /// Last refusal.
+    pub last_rejection: Option<Rejection>,
+    /// Missing sequence numbers on the command and heartbeat keys.
+    pub sequence_gaps: u32,
+    trackers: [SeqTracker; 5],
+    revision: u64,
+}
+
+impl Safety {
+    /// A rig that starts Disarmed at time `now_ns`.
+    pub fn new(limits: Limits, now_ns: u64) -> Self {
+        Self {
+            limits,
+            state: RigState::Disarmed,
+            setpoints: Setpoints::safe(limits.safe_ramp_hz_per_s),
+            last_contact_ns: now_ns,
+            watchdog_tripped: false,
+            watchdog_trips: 0,
+            accepted: 0,
+            rejected: 0,
+            last_rejection: None,
+            sequence_gaps: 0,
+            trackers: [SeqTracker::default(); 5],
+            revision: 0,
+        }
+    }
+
+    /// The limits.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// Current state.
+    pub fn state(&self) -> RigState {
+        self.state
+    }
+
+    /// Current set points for the drive and the servo.
+    pub fn setpoints(&self) -> &Setpoints {
+        &self.setpoints
+    }
+
+    /// Rig time of the last valid heartbeat or command, ns.
+    pub fn last_contact_ns(&self) -> u64 {
+        self.last_contact_ns
+    }
+
+    /// True when the watchdog tripped since the last arm.
+    pub fn watchdog_tripped(&self) -> bool {
+        self.watchdog_tripped
+    }
+
+    /// Increases on every change a status should report (state, counters, rejection).
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Acts on one decoded message received at `now_ns`. `Err` carries the reason of a
+    /// refusal (also kept in [`Safety::last_rejection`]).
+    pub fn handle(&mut self, now_ns: u64, input: Input) -> Result<(), RejectReason> {
+        let (kind, seq) = input.kind_seq();
+        self.sequence_gaps += self.trackers[kind as usize].observe(seq);
+        self.revision += 1;
+        let result = self.apply(input);
+        match result {
+            Ok(()) => {
+                self.accepted += 1;
+                self.last_contact_ns = now_ns;
+            }
+            Err(reason) => {
+                self.rejected += 1;
+                self.last_rejection = Some(Rejection {
+                    kind,
+                    seq,
+                    reason,
+                    rig_time_ns: now_ns,
+                });
+            }
+        }
+        result
+    }
+
+    fn apply(&mut self, input: Input) -> Result<(), RejectReason> {
+        let l = self.limits;
+        if self.state == RigState::EStopped {
+            return match input {
+                Input::EStop(EStop {
+                    action: EStopAction::Reset,
+                    ..
+                }) => {
+                    self.state = RigState::Disarmed;
+                    self.setpoints = Setpoints::safe(l.safe_ramp_hz_per_s);
+                    Ok(())
+                }
+                Input::EStop(EStop {
+                    action: EStopAction::Stop,
+                    ..
+                }) => Ok(()),
+                // Heartbeats keep the link observed but act on nothing.
+                Input::Heartbeat(_) => Ok(()),
+                _ => Err(RejectReason::EStopLatched),
+            };
+        }
+        match input {
+            Input::Heartbeat(_) => Ok(()),
+            Input::EStop(e) => match e.action {
+                EStopAction::Stop => {
+                    self.state = RigState::EStopped;
+                    self.setpoints = Setpoints {
+                        brake: true,
+                        ..Setpoints::safe(l.safe_ramp_hz_per_s)
+                    };
+                    Ok(())
+                }
+                EStopAction::Reset => Err(RejectReason::NotLatched),
+            },
+            Input::Arm(a) => {
+                if a.arm {
+                    if self.state == RigState::Disarmed {
+                        self.state = RigState::Armed;
+                        self.watchdog_tripped = false;
+                    }
+                } else {
+                    self.disarm();
+                }
+                Ok(())
+            }
+            Input::Motor(m) => {
+                self.require_armed()?;
+                let target = if m.stop { 0.0 } else { m.target_hz };
+                check(Field::TargetHz, target, 0.0, l.max_frequency_hz)?;
+                if !m.ramp_hz_per_s.is_finite() {
+                    return Err(RejectReason::NotFinite(Field::Ramp));
+                }
+                if !(m.ramp_hz_per_s > 0.0 && m.ramp_hz_per_s <= l.max_ramp_hz_per_s) {
+                    return Err(RejectReason::OutOfRange {
+                        field: Field::Ramp,
+                        value: m.ramp_hz_per_s,
+                        min: 0.0,
+                        max: l.max_ramp_hz_per_s,
+                    });
+                }
+                self.setpoints.motor_target_hz = target;
+                self.setpoints.ramp_hz_per_s = m.ramp_hz_per_s;
+                self.state = if target > 0.0 {
+                    RigState::Running
+                } else {
+                    RigState::Armed
+                };
+                Ok(())
+            }
+            Input::Servo(s) => {
+                self.require_armed()?;
+                check(Field::Amplitude, s.amplitude, 0.0, l.servo_travel)?;
+                if !s.phase.is_finite() {
+                    return Err(RejectReason::NotFinite(Field::Phase));
+                }
+                check(Field::Offset, s.offset, -l.servo_travel, l.servo_travel)?;
+                // The extreme root pitch of the waveform must stay within the travel.
+                check(
+                    Field::Offset,
+                    s.offset.abs() + s.amplitude,
+                    0.0,
+                    l.servo_travel,
+                )?;
+                check(Field::TwistRatio, s.twist_ratio, 0.0, l.max_twist_ratio)?;
+                self.setpoints.servo = ServoWave {
+                    amplitude: s.amplitude,
+                    phase: s.phase,
+                    offset: s.offset,
+                    twist_ratio: s.twist_ratio,
+                };
+                Ok(())
+            }
+        }
+    }
+
+    fn require_armed(&self) -> Result<(), RejectReason> {
+        match self.state {
+            RigState::Armed | RigState::Running => Ok(()),
+            _ => Err(RejectReason::NotArmed),
+        }
+    }
+
+    fn disarm(&mut self) {
+        self.state = RigState::Disarmed;
+        self.setpoints = Setpoints::safe(self.limits.safe_ramp_hz_per_s);
+    }
+
+    /// Runs the watchdog at `now_ns`; returns true when it tripped now.
+    pub fn tick(&mut self, now_ns: u64) -> bool {
+        let armed = matches!(self.state, RigState::Armed | RigState::Running);
+        if armed && now_ns.saturating_sub(self.last_contact_ns) > self.limits.watchdog_ns {
+            self.disarm();
+            self.watchdog_tripped = true;
+            self.watchdog_trips += 1;
+            self.revision += 1;
+            return true;
+        }
+        false
+    }
+}
+
+fn check(field: Field, value: f32, min: f32, max: f32) -> Result<(), RejectReason> {
+    if !value.is_finite() {
+        return Err(RejectReason::NotFinite(field));
+    }
+    if value < min || value > max {
+        return Err(RejectReason::OutOfRange {
+            field,
+            value,
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MS: u64 = 1_000_000;
+
+    fn arm(seq: u32, arm: bool) -> Input {
+        Input::Arm(ArmCommand { seq, arm })
+    }
+    fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
+        Input::Motor(MotorCommand {
+            seq,
+            target_hz: hz,
+            ramp_hz_per_s: ramp,
+            stop: false,
+        })
+    }
+    fn servo(seq: u32, amp: f32, off: f32, xi: f32) -> Input {
+        Input::Servo(ServoCommand {
+            seq,
+            amplitude: amp,
+            phase: 0.3,
+            offset: off,
+            twist_ratio: xi,
+        })
+    }
+    fn estop(seq: u32, action: EStopAction) -> Input {
+        Input::EStop(EStop { seq, action })
+    }
+
+    #[test]
+    fn disarmed_refuses_motion_and_arming_enables_it() {
+        let mut s = Safety::new(Limits::default(), 0);
+        assert_eq!(
+            s.handle(1, motor(0, 5.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
+        assert_eq!(
+            s.handle(1, servo(0, 0.2, 0.0, 2.0)),
+            Err(RejectReason::NotArmed)
+        );
+        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        assert_eq!(s.state(), RigState::Disarmed);
+        s.handle(2, arm(0, true)).unwrap();
+        assert_eq!(s.state(), RigState::Armed);
+        s.handle(3, servo(1, 0.2, 0.1, 2.0)).unwrap();
+        s.handle(3, motor(1, 8.0, 10.0)).unwrap();
+        assert_eq!(s.state(), RigState::Running);
+        assert_eq!(s.setpoints().motor_target_hz, 8.0);
+        assert_eq!(s.setpoints().servo.twist_ratio, 2.0);
+        s.handle(4, motor(2, 0.0, 10.0)).unwrap();
+        assert_eq!(s.state(), RigState::Armed);
+        s.handle(5, arm(1, false)).unwrap();
+        assert_eq!(s.state(), RigState::Disarmed);
+        assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
+        assert_eq!((s.accepted, s.rejected), (5, 2));
+    }
+
+    #[test]
+    fn out_of_range_is_refused_not_clamped() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(0, true)).unwrap();
+        s.handle(0, motor(1, 5.0, 10.0)).unwrap();
+        let cases = [
+            (motor(2, 20.5, 10.0), Field::TargetHz),
+            (motor(3, -1.0, 10.0), Field::TargetHz),
+            (motor(4, 10.0, 51.0), Field::Ramp),
+            (motor(5, 10.0, 0.0), Field::Ramp),
+            (servo(6, 1.2, 0.0, 1.0), Field::Amplitude),
+            (servo(7, 0.5, 0.6, 1.0), Field::Offset),
+            (servo(8, 0.2, 0.0, 4.5), Field::TwistRatio),
+        ];
+        for (input, field) in cases {
+            match s.handle(1, input) {
+                Err(RejectReason::OutOfRange { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{input:?} gave {other:?}"),
+            }
+            assert_eq!(s.last_rejection.unwrap().reason.field(), Some(field));
+        }
+        assert_eq!(
+            s.handle(1, motor(9, f32::NAN, 10.0)),
+            Err(RejectReason::NotFinite(Field::TargetHz))
+        );
+        // Nothing moved.
+        assert_eq!(s.setpoints().motor_target_hz, 5.0);
+        assert_eq!(s.setpoints().ramp_hz_per_s, 10.0);
+        assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
+        assert_eq!(s.state(), RigState::Running);
+    }
+
+    #[test]
+    fn watchdog_ramps_down_centres_and_reports() {
+        let l = Limits::default();
+        let mut s = Safety::new(l, 0);
+        s.handle(0, arm(0, true)).unwrap();
+        s.handle(0, servo(1, 0.2, 0.1, 2.0)).unwrap();
+        s.handle(0, motor(1, 8.0, 10.0)).unwrap();
+        for t in (10..=100).step_by(10) {
+            s.handle(
+                t * MS,
+                Input::Heartbeat(Heartbeat {
+                    seq: t as u32,
+                    sender_time_ns: 0,
+                }),
+            )
+            .unwrap();
+            assert!(!s.tick(t * MS + MS / 2));
+        }
+        // Heartbeats skipped 9 numbers between each (10, 20, ...).
+        assert_eq!(s.sequence_gaps, 81);
+        assert!(!s.tick(200 * MS));
+        assert_eq!(s.state(), RigState::Running);
+        assert!(s.tick(200 * MS + 1));
+        assert_eq!(s.state(), RigState::Disarmed);
+        assert!(s.watchdog_tripped());
+        assert_eq!(s.watchdog_trips, 1);
+        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        assert_eq!(s.setpoints().ramp_hz_per_s, l.safe_ramp_hz_per_s);
+        assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
+        assert!(!s.tick(300 * MS), "trips once");
+        assert_eq!(
+            s.handle(300 * MS, motor(2, 8.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
+        s.handle(301 * MS, arm(1, true)).unwrap();
+        assert!(!s.watchdog_tripped());
+    }
+
+    #[test]
+    fn watchdog_sleeps_while_disarmed() {
+        let mut s = Safety::new(Limits::default(), 0);
+        assert!(!s.tick(10_000 * MS));
+        assert_eq!(s.watchdog_trips, 0);
+    }
+
+    #[test]
+    fn estop_latches_until_reset() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(0, true)).unwrap();
+        s.handle(0, motor(1, 8.0, 10.0)).unwrap();
+        s.handle(1, estop(0, EStopAction::Stop)).unwrap();
+        assert_eq!(s.state(), RigState::EStopped);
+        assert!(s.setpoints().brake);
+        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        for input in [
+            arm(1, true),
+            arm(2, false),
+            motor(2, 5.0, 10.0),
+            servo(3, 0.1, 0.0, 1.0),
+        ] {
+            assert_eq!(s.handle(2, input), Err(RejectReason::EStopLatched));
+            assert_eq!(s.state(), RigState::EStopped);
+        }
+        // No watchdog business while latched, heartbeats are harmless.
+        assert!(!s.tick(10_000 * MS));
+        s.handle(
+            3,
+            Input::Heartbeat(Heartbeat {
+                seq: 0,
+                sender_time_ns: 0,
+            }),
+        )
+        .unwrap();
+        s.handle(4, estop(1, EStopAction::Reset)).unwrap();
+        assert_eq!(s.state(), RigState::Disarmed);
+        assert!(!s.setpoints().brake);
+        assert_eq!(
+            s.handle(5, estop(2, EStopAction::Reset)),
+            Err(RejectReason::NotLatched)
+        );
+        assert_eq!(
+            s.handle(5, motor(3, 5.0, 10.0)),
+            Err(RejectReason::NotArmed)
+        );
+        s.handle(6, arm(3, true)).unwrap();
+        s.handle(6, motor(4, 5.0, 10.0)).unwrap();
+        assert_eq!(s.state(), RigState::Running);
+    }
+
+    #[test]
+    fn sequence_gaps_per_key_and_restarts() {
+        let mut t = SeqTracker::default();
+        assert_eq!(t.observe(5), 0);
+        assert_eq!(t.observe(6), 0);
+        assert_eq!(t.observe(9), 2);
+        assert_eq!(t.observe(0), 0, "a restarted sender is not a gap");
+        assert_eq!(t.observe(1), 0);
+    }
+}

@@ -1,0 +1,22 @@
+//! Errors of the virtual rig.
+
+/// What can stop the virtual rig from starting or running.
+#[derive(Debug, thiserror::Error)]
+pub enum RigError {
+    /// The Zenoh session or a key.
+    #[error(transparent)]
+    Session(#[from] batwing_session::SessionError),
+    /// An option out of range.
+    #[error("invalid option {name} = {value}: {allowed}")]
+    InvalidOption {
+        /// Option name.
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The model refused the mount.
+    #[error("model: {0}")]
+    Model(#[from] batwing_model::ModelError),
+}

@@ -1,0 +1,427 @@
+//! The virtual rig as a Zenoh node: subscribers feed the safety state machine, the physics
+//! advances on the rig's own monotonic clock, telemetry goes out at the rig's rate (plus one
+//! echo sample per handled command) and the status on every change and at 10 Hz.
+//!
+//! One tick of the loop is [`RigNode::step`]: wait for a message until the next period, then
+//! either handle the message ([`RigNode::on_message`]) or run the period
+//! ([`RigNode::on_period`]); both advance the physics to now first.
+//!
+//! The loop never blocks on the network: telemetry and status are published with
+//! congestion control Drop, so a frozen subscriber cannot stall the control loop.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
+use std::time::{Duration, Instant};
+
+use batwing_protocol::safety::{Input, Limits, Safety};
+use batwing_protocol::{
+    decode, flags, keys, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, Heartbeat,
+    MotorCommand, RigInfo, RigState, RigStatus, ServoCommand, Telemetry,
+};
+use batwing_session::{
+    publisher, put, RigKeys, Role, SessionError, ZenohArgs, TELEMETRY_ECHO_QOS, TELEMETRY_QOS,
+};
+use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::{Session, Wait};
+
+use crate::error::RigError;
+use crate::physics::{Measurements, RigParams, VirtualRig};
+
+/// Physics step of the virtual rig, s.
+pub const PHYSICS_STEP: f64 = 2.5e-4;
+
+/// Period of the status when nothing changes, ns (10 Hz).
+pub const STATUS_PERIOD_NS: u64 = 100_000_000;
+
+/// Configuration of a virtual rig run.
+#[derive(Debug, Clone)]
+pub struct RigConfig {
+    /// Rig id (key chunk).
+    pub id: String,
+    /// Telemetry rate, Hz.
+    pub rate_hz: f64,
+    /// Physical parameters.
+    pub params: RigParams,
+    /// Safety limits.
+    pub limits: Limits,
+    /// Stop after this long (None: until `stop`).
+    pub duration: Option<Duration>,
+}
+
+/// What a rig run did.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RigSummary {
+    /// Telemetry samples published.
+    pub telemetry: u64,
+    /// Commands accepted.
+    pub accepted: u32,
+    /// Commands refused.
+    pub rejected: u32,
+    /// Payloads dropped, all reasons.
+    pub dropped: u32,
+    /// Watchdog trips.
+    pub watchdog_trips: u32,
+    /// Ticks the loop ran late by more than 100 periods and re-anchored its schedule.
+    pub schedule_resets: u32,
+}
+
+/// A received payload and the command key it came on.
+type Inbound = (CommandKind, Vec<u8>);
+
+fn decode_input(kind: CommandKind, bytes: &[u8]) -> Result<Input, DecodeError> {
+    Ok(match kind {
+        CommandKind::Motor => Input::Motor(decode::<MotorCommand>(bytes)?),
+        CommandKind::Servo => Input::Servo(decode::<ServoCommand>(bytes)?),
+        CommandKind::Arm => Input::Arm(decode::<ArmCommand>(bytes)?),
+        CommandKind::EStop => Input::EStop(decode::<EStop>(bytes)?),
+        CommandKind::Heartbeat => Input::Heartbeat(decode::<Heartbeat>(bytes)?),
+    })
+}
+
+/// The key suffix each command kind arrives on.
+fn command_key(kind: CommandKind) -> &'static str {
+    match kind {
+        CommandKind::Motor => keys::MOTOR,
+        CommandKind::Servo => keys::SERVO,
+        CommandKind::Arm => keys::ARM,
+        CommandKind::EStop => keys::ESTOP,
+        CommandKind::Heartbeat => keys::HEARTBEAT,
+    }
+}
+
+/// The rig's Zenoh side: the session, its command subscribers (feeding `inbox`), the
+/// telemetry and status publishers and the liveliness token.
+struct Links {
+    session: Session,
+    inbox: Receiver<Inbound>,
+    telemetry: Publisher<'static>,
+    echo: Publisher<'static>,
+    status: Publisher<'static>,
+    _subscribers: Vec<Subscriber<()>>,
+    _token: zenoh::liveliness::LivelinessToken,
+}
+
+impl Links {
+    fn open(zenoh: &ZenohArgs, keys: &RigKeys) -> Result<Self, SessionError> {
+        let z = |what: String| move |e: zenoh::Error| SessionError::Zenoh(format!("{what}: {e}"));
+        let session = zenoh.open(Role::Listen)?;
+        let (tx, inbox) = channel::<Inbound>();
+        let mut subscribers = Vec::new();
+        for &kind in CommandKind::ALL {
+            let tx = tx.clone();
+            let key = keys.key(command_key(kind));
+            let sub = session
+                .declare_subscriber(key.clone())
+                .callback(move |sample| {
+                    let _ = tx.send((kind, sample.payload().to_bytes().into_owned()));
+                })
+                .wait()
+                .map_err(z(format!("subscribing {key}")))?;
+            subscribers.push(sub);
+        }
+        let telemetry_key = keys.key(keys::TELEMETRY);
+        Ok(Self {
+            telemetry: publisher::<Telemetry>(&session, telemetry_key.clone(), TELEMETRY_QOS)?,
+            echo: publisher::<Telemetry>(&session, telemetry_key, TELEMETRY_ECHO_QOS)?,
+            status: publisher::<RigStatus>(&session, keys.key(keys::STATUS), TELEMETRY_QOS)?,
+            _token: session
+                .liveliness()
+                .declare_token(keys.alive_rig())
+                .wait()
+                .map_err(z("liveliness token".into()))?,
+            _subscribers: subscribers,
+            inbox,
+            session,
+        })
+    }
+}
+
+/// The rig's clock and schedule: ns since start, the next periodic tick.
+struct Clock {
+    start: Instant,
+    period: Duration,
+    next_tick: Instant,
+    schedule_resets: u32,
+}
+
+impl Clock {
+    fn ns(&self, t: Instant) -> u64 {
+        t.duration_since(self.start).as_nanos() as u64
+    }
+
+    /// Moves the schedule one period on; re-anchors it when the loop is more than 100
+    /// periods late.
+    fn advance(&mut self) {
+        self.next_tick += self.period;
+        let now = Instant::now();
+        if now > self.next_tick + self.period * 100 {
+            self.schedule_resets += 1;
+            tracing::warn!("rig loop fell behind; re-anchoring its schedule");
+            self.next_tick = now + self.period;
+        }
+    }
+}
+
+/// Sequence numbers and what the last status reported.
+#[derive(Default)]
+struct Counters {
+    telemetry_seq: u64,
+    status_seq: u64,
+    last_command_seq: u32,
+    /// Safety revision of the last status (None: a status is due).
+    published_revision: Option<u64>,
+    last_status_ns: u64,
+}
+
+/// The virtual rig on a Zenoh session: physics, safety contract, links, clock.
+pub struct RigNode {
+    rig: VirtualRig,
+    safety: Safety,
+    dropped: DropCounters,
+    info: RigInfo,
+    links: Links,
+    clock: Clock,
+    counters: Counters,
+    /// Rig time up to which the physics has run, ns.
+    sim_ns: u64,
+    duration: Option<Duration>,
+}
+
+impl RigNode {
+    /// Checks the configuration, builds the physics and opens the Zenoh side.
+    pub fn open(zenoh: &ZenohArgs, cfg: &RigConfig) -> Result<Self, RigError> {
+        if !(cfg.rate_hz.is_finite() && (1.0..=10_000.0).contains(&cfg.rate_hz)) {
+            return Err(RigError::InvalidOption {
+                name: "rate",
+                value: cfg.rate_hz,
+                allowed: "1 to 10000 Hz",
+            });
+        }
+        let keys = RigKeys::new(&cfg.id)?;
+        let rig = VirtualRig::new(cfg.params)?;
+        let links = Links::open(zenoh, &keys)?;
+        tracing::info!(id = %cfg.id, rate = cfg.rate_hz, "virtual rig up");
+        let period = Duration::from_secs_f64(1.0 / cfg.rate_hz);
+        let start = Instant::now();
+        Ok(Self {
+            rig,
+            safety: Safety::new(cfg.limits, 0),
+            dropped: DropCounters::default(),
+            info: rig_info(cfg),
+            links,
+            clock: Clock {
+                start,
+                period,
+                next_tick: start + period,
+                schedule_resets: 0,
+            },
+            counters: Counters::default(),
+            sim_ns: 0,
+            duration: cfg.duration,
+        })
+    }
+
+    /// Runs until `stop` is set or the duration ends; closes the session.
+    pub fn run(mut self, stop: &AtomicBool) -> Result<RigSummary, RigError> {
+        while !stop.load(Ordering::Relaxed)
+            && self.duration.is_none_or(|d| self.clock.start.elapsed() < d)
+        {
+            if !self.step()? {
+                break;
+            }
+        }
+        let summary = self.summary();
+        let _ = self.links.session.close().wait();
+        Ok(summary)
+    }
+
+    /// One tick: waits for a command until the next period, then handles it or runs the
+    /// period. False when the subscribers are gone.
+    pub fn step(&mut self) -> Result<bool, RigError> {
+        let timeout = self
+            .clock
+            .next_tick
+            .saturating_duration_since(Instant::now());
+        match self.links.inbox.recv_timeout(timeout) {
+            Ok((kind, bytes)) => self.on_message(kind, &bytes)?,
+            Err(RecvTimeoutError::Timeout) => self.on_period()?,
+            Err(RecvTimeoutError::Disconnected) => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    /// Advances the physics to rig time `to_ns` under the current set points.
+    fn advance_to(&mut self, to_ns: u64) {
+        while self.sim_ns < to_ns {
+            let step_ns = (to_ns - self.sim_ns).min((PHYSICS_STEP * 1e9) as u64);
+            self.rig
+                .step(step_ns as f64 * 1e-9, self.safety.setpoints());
+            self.sim_ns += step_ns;
+        }
+    }
+
+    /// A payload on a command key: decode it and hand it to the safety contract. A command
+    /// is answered by an echo sample; a heartbeat or a dropped payload runs the watchdog.
+    fn on_message(&mut self, kind: CommandKind, bytes: &[u8]) -> Result<(), RigError> {
+        let now = self.clock.ns(Instant::now()).max(self.sim_ns);
+        self.advance_to(now);
+        let echo = match decode_input(kind, bytes) {
+            Ok(input) => self.handle(now, input),
+            Err(e) => {
+                self.drop_payload(kind, bytes.len(), &e);
+                false
+            }
+        };
+        if echo {
+            self.publish_sample(now, true)?;
+        } else {
+            self.safety.tick(now);
+        }
+        self.maybe_status(now)
+    }
+
+    /// Applies a decoded message; true when it was a command (not a heartbeat).
+    fn handle(&mut self, now: u64, input: Input) -> bool {
+        let (kind, seq) = input.kind_seq();
+        if let Err(reason) = self.safety.handle(now, input) {
+            tracing::warn!(%kind, seq, %reason, "command refused");
+        }
+        if matches!(input, Input::Heartbeat(_)) {
+            return false;
+        }
+        self.counters.last_command_seq = seq;
+        true
+    }
+
+    fn drop_payload(&mut self, kind: CommandKind, len: usize, e: &DecodeError) {
+        self.dropped.count(e);
+        self.counters.published_revision = None;
+        let total = self.dropped.total();
+        if total <= 20 || total % 1000 == 0 {
+            tracing::warn!(%kind, len, reason = %e, total, "payload dropped");
+        }
+    }
+
+    /// The periodic tick: physics to the tick's time, the watchdog, a telemetry sample.
+    fn on_period(&mut self) -> Result<(), RigError> {
+        let t = self.clock.ns(self.clock.next_tick).max(self.sim_ns);
+        self.advance_to(t);
+        if self.safety.tick(t) {
+            tracing::warn!(
+                last_contact_ns = self.safety.last_contact_ns(),
+                "watchdog tripped: ramping down, servo centred, disarmed"
+            );
+        }
+        self.clock.advance();
+        self.publish_sample(t, false)?;
+        self.maybe_status(t)
+    }
+
+    /// Publishes the telemetry sample at rig time `t_ns` (an echo of the last command, or
+    /// periodic).
+    fn publish_sample(&mut self, t_ns: u64, echo: bool) -> Result<(), RigError> {
+        let m = self.rig.measure();
+        let sample = Telemetry {
+            seq: self.counters.telemetry_seq,
+            rig_time_ns: t_ns,
+            crank_angle: m.crank_angle as f32,
+            crank_rate: m.crank_rate as f32,
+            flap_angle: m.flap_angle as f32,
+            motor_current: m.motor_current as f32,
+            bus_voltage: m.bus_voltage as f32,
+            servo_angle: m.servo_angle as f32,
+            balance: m.balance.map(|x| x as f32),
+            flags: self.flags(&m, echo),
+            command_seq: self.counters.last_command_seq,
+        };
+        let publisher = if echo {
+            &self.links.echo
+        } else {
+            &self.links.telemetry
+        };
+        put(publisher, &sample)?;
+        self.counters.telemetry_seq += 1;
+        Ok(())
+    }
+
+    /// The telemetry flags of the state now.
+    fn flags(&self, m: &Measurements, echo: bool) -> u16 {
+        let state = self.safety.state();
+        [
+            (
+                matches!(state, RigState::Armed | RigState::Running),
+                flags::ARMED,
+            ),
+            (state == RigState::Running, flags::RUNNING),
+            (state == RigState::EStopped, flags::ESTOP_LATCHED),
+            (self.safety.watchdog_tripped(), flags::WATCHDOG_TRIPPED),
+            (m.ramping, flags::RAMPING),
+            (m.servo_saturated, flags::SERVO_SATURATED),
+            (m.current_limited, flags::CURRENT_LIMIT),
+            (echo, flags::COMMAND_ECHO),
+        ]
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .fold(0, |f, (_, bit)| f | bit)
+    }
+
+    /// Publishes a status when something changed or the status period has passed.
+    fn maybe_status(&mut self, now_ns: u64) -> Result<(), RigError> {
+        let c = &self.counters;
+        let changed = c.published_revision != Some(self.safety.revision());
+        if !changed && now_ns < c.last_status_ns + STATUS_PERIOD_NS {
+            return Ok(());
+        }
+        put(&self.links.status, &self.status(now_ns))?;
+        let c = &mut self.counters;
+        c.status_seq += 1;
+        c.published_revision = Some(self.safety.revision());
+        c.last_status_ns = now_ns;
+        Ok(())
+    }
+
+    /// The status at rig time `now_ns`.
+    fn status(&self, now_ns: u64) -> RigStatus {
+        let s = &self.safety;
+        RigStatus {
+            seq: self.counters.status_seq,
+            rig_time_ns: now_ns,
+            state: s.state(),
+            last_rejection: s.last_rejection,
+            accepted: s.accepted,
+            rejected: s.rejected,
+            dropped: self.dropped,
+            sequence_gaps: s.sequence_gaps,
+            watchdog_trips: s.watchdog_trips,
+            last_contact_ns: s.last_contact_ns(),
+            watchdog_ns: s.limits().watchdog_ns,
+            info: self.info,
+        }
+    }
+
+    /// What the run did so far.
+    pub fn summary(&self) -> RigSummary {
+        RigSummary {
+            telemetry: self.counters.telemetry_seq,
+            accepted: self.safety.accepted,
+            rejected: self.safety.rejected,
+            dropped: self.dropped.total(),
+            watchdog_trips: self.safety.watchdog_trips,
+            schedule_resets: self.clock.schedule_resets,
+        }
+    }
+}
+
+/// The fixed configuration a rig reports in every status.
+fn rig_info(cfg: &RigConfig) -> RigInfo {
+    RigInfo {
+        telemetry_hz: cfg.rate_hz as f32,
+        wind_speed: cfg.params.wind_speed as f32,
+        flap_amplitude: cfg.params.flap_amplitude as f32,
+        fold_amplitude: cfg.params.fold_amplitude as f32,
+        crank_torque_per_amp: cfg.params.torque_per_amp as f32,
+        max_frequency_hz: cfg.limits.max_frequency_hz,
+        max_ramp_hz_per_s: cfg.limits.max_ramp_hz_per_s,
+        servo_travel: cfg.limits.servo_travel,
+    }
+}

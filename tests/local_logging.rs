@@ -1,0 +1,605 @@
+//! The local iceoryx2 path with real processes: the virtual rig and the bridge over Zenoh
+//! on loopback, the logger (`batwing log record`) over iceoryx2, a unique service prefix per
+//! test. Gap-free recording of 10 s at 1 kHz (read back by the Python `mcap` package too),
+//! a killed and restarted logger, a logger that cannot keep up, a file cut short, and local
+//! commands validated and forwarded by the bridge.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use batwing_local::{self as local, leaf, LocalCommand, LocalTelemetry, Names};
+use batwing_log::read::scan;
+use batwing_log::schema::{CommandJson, TelemetryJson};
+use serde_json::Value;
+
+const EXE: &str = env!("CARGO_BIN_EXE_batwing");
+
+/// `batwing log ...`.
+fn log_command() -> Command {
+    let mut c = Command::new(EXE);
+    c.arg("log");
+    c
+}
+
+/// One rig process at a time (2-core CI: parallel 1 kHz loops would test the machine).
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn port(test: u16) -> u16 {
+    40_000 + (std::process::id() % 2000) as u16 * 10 + test
+}
+
+fn prefix(test: &str) -> String {
+    format!("bwtest-{}-{test}", std::process::id())
+}
+
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("batwing-local-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+struct Proc(Option<Child>);
+
+impl Proc {
+    fn child(&mut self) -> &mut Child {
+        self.0.as_mut().expect("running")
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        if let Some(c) = self.0.as_mut() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+/// A virtual rig whose watchdog is 500 ms: these tests are about telemetry, commands and
+/// logging, not the watchdog, and a 2-core machine running rig, bridge, logger and the test
+/// harness can delay a 25 ms heartbeat past the default 100 ms (seen: "the rig's watchdog
+/// tripped"). The watchdog itself is tested with its default in `rig_process.rs`.
+fn spawn_rig(port: u16, id: &str) -> Proc {
+    spawn_rig_with_watchdog(port, id, &["--watchdog-ms", "500"])
+}
+
+/// A virtual rig with extra watchdog arguments (none: the default 100 ms).
+fn spawn_rig_with_watchdog(port: u16, id: &str, watchdog: &[&str]) -> Proc {
+    Proc(Some(
+        Command::new(EXE)
+            .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
+            .args(watchdog)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn rig"),
+    ))
+}
+
+fn bridge_cmd(port: u16, id: &str, prefix: &str, secs: u32) -> Command {
+    let mut c = Command::new(EXE);
+    c.args([
+        "bridge",
+        "run",
+        "--id",
+        id,
+        "--port",
+        &port.to_string(),
+        "--duration",
+        &secs.to_string(),
+        "--json",
+        "--rig-timeout",
+        "20",
+        "--iox-prefix",
+        prefix,
+    ])
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
+    c
+}
+
+fn summary(out: &Output) -> Value {
+    assert!(out.status.success(), "process failed: {out:?}");
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("summary JSON ({e}): {out:?}"))
+}
+
+fn logger(file: &Path, id: &str, prefix: &str, extra: &[&str]) -> Proc {
+    let p = Proc(Some(
+        log_command()
+            .args([
+                "record",
+                "--out",
+                file.to_str().unwrap(),
+                "--id",
+                id,
+                "--iox-prefix",
+                prefix,
+                "--json",
+            ])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn logger"),
+    ));
+    // Until the file has its header, channels and metadata, the logger is not subscribed.
+    let t0 = Instant::now();
+    while std::fs::metadata(file).map_or(0, |m| m.len()) < 100 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "logger never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    p
+}
+
+/// SIGINT (the logger finishes its file), then its summary.
+fn stop_logger(mut p: Proc) -> Value {
+    let pid = p.child().id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let child = p.0.take().expect("running");
+    summary(&child.wait_with_output().unwrap())
+}
+
+fn info_json(file: &Path) -> Value {
+    let out = log_command()
+        .args(["info", file.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    summary(&out)
+}
+
+/// Telemetry and commands of a file, in file order.
+fn contents(file: &Path) -> (Vec<TelemetryJson>, Vec<CommandJson>) {
+    let (mut t, mut c) = (Vec::new(), Vec::new());
+    scan(file, |m| match m.channel.topic.as_str() {
+        "/telemetry" => t.push(serde_json::from_slice(m.data).unwrap()),
+        "/commands" => c.push(serde_json::from_slice(m.data).unwrap()),
+        _ => {}
+    })
+    .unwrap();
+    (t, c)
+}
+
+/// Asserts the local sequence is gap-free; returns the rig samples missing between the
+/// recorded ones (lost on the Zenoh link before the bridge, counted there as `link.gaps`).
+fn assert_contiguous(t: &[TelemetryJson], what: &str) -> u64 {
+    let mut rig_missing = 0;
+    for w in t.windows(2) {
+        assert_eq!(
+            w[1].local_seq,
+            w[0].local_seq + 1,
+            "{what}: local gap after {}",
+            w[0].local_seq
+        );
+        assert!(
+            w[1].seq > w[0].seq,
+            "{what}: rig sequence out of order at {}",
+            w[0].seq
+        );
+        rig_missing += w[1].seq - w[0].seq - 1;
+    }
+    rig_missing
+}
+
+fn python() -> PathBuf {
+    if let Ok(p) = std::env::var("BATWING_PYTHON") {
+        return p.into();
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let p = root.join(".venv/bin/python");
+    assert!(
+        p.exists(),
+        "no Python with the mcap package: set BATWING_PYTHON or run scripts/setup.sh"
+    );
+    p
+}
+
+const PY_READ: &str = r#"
+import json, sys
+from mcap.reader import make_reader
+with open(sys.argv[1], "rb") as f:
+    r = make_reader(f)
+    s = r.get_summary()
+    chans = {}
+    for c in s.channels.values():
+        sc = s.schemas[c.schema_id]
+        json.loads(sc.data)
+        chans[c.topic] = {"encoding": c.message_encoding, "schema": sc.name, "schema_encoding": sc.encoding}
+    stats = {s.channels[k].topic: v for k, v in s.statistics.channel_message_counts.items()}
+    counts = {}
+    for schema, channel, message in r.iter_messages():
+        json.loads(message.data)
+        counts[channel.topic] = counts.get(channel.topic, 0) + 1
+print(json.dumps({"channels": chans, "statistics": stats, "counts": counts,
+                  "compression": sorted({ci.compression for ci in s.chunk_indexes}),
+                  "chunks": len(s.chunk_indexes)}))
+"#;
+
+#[test]
+fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
+    let _s = serial();
+    let (p, id, pre, d) = (port(1), "logged", prefix("gapless"), dir("gapless"));
+    let file = d.join("run.mcap");
+    let _rig = spawn_rig(p, id);
+    let log = logger(&file, id, &pre, &[]);
+    // 11 s of flight: the count starts at arming, so 10 s at 1 kHz fit with a margin.
+    let b = summary(&bridge_cmd(p, id, &pre, 11).output().unwrap());
+    let l = stop_logger(log);
+    let published = b["local"]["telemetry"].as_u64().unwrap();
+    // (Zenoh link gaps are issue 4's test; under a loaded machine telemetry may drop there,
+    // by design. What reaches the bridge must reach the file.)
+    assert_eq!(b["watchdog_trips"], 0, "{b}");
+    assert_eq!(b["link"]["local_overflow"], 0, "{b}");
+    assert_eq!(b["local"]["failures"], 0, "{b}");
+    assert!(published >= 10_000, "10 s at 1 kHz: {published}");
+    let lt = &l["telemetry"];
+    assert_eq!(
+        lt["received"].as_u64(),
+        Some(published),
+        "every sample: {l}"
+    );
+    assert_eq!(
+        (lt["gaps"].as_u64(), lt["missing"].as_u64()),
+        (Some(0), Some(0)),
+        "{l}"
+    );
+    assert_eq!(
+        (lt["first_seq"].as_u64(), lt["last_seq"].as_u64()),
+        (Some(0), Some(published - 1))
+    );
+    assert_eq!(l["commands"]["received"], b["local"]["commands"], "{l} {b}");
+    assert_eq!(l["status"]["received"], b["local"]["status"], "{l} {b}");
+
+    let (t, c) = contents(&file);
+    assert_eq!(t.len() as u64, published);
+    let rig_missing = assert_contiguous(&t, "file");
+    assert!(
+        rig_missing <= b["link"]["gaps"].as_u64().unwrap(),
+        "only what Zenoh dropped: {rig_missing} {b}"
+    );
+    assert!(
+        t.iter().any(|s| s.running && s.crank_hz > 3.0),
+        "the rig flapped"
+    );
+    for kind in ["arm", "servo", "motor", "heartbeat"] {
+        assert!(
+            c.iter().any(|c| c.kind == kind && c.outcome == "sent"),
+            "{kind} recorded"
+        );
+    }
+    let info = info_json(&file);
+    assert_eq!(info["complete"], true, "{info}");
+    assert!(info["truncated"].is_null(), "{info}");
+    assert!(info["gaps"].as_object().unwrap().is_empty(), "{info}");
+    assert!(info["duration_s"].as_f64().unwrap() > 9.0, "{info}");
+
+    // A reader other than ours.
+    let out = Command::new(python())
+        .args(["-c", PY_READ, file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let py = summary(&out);
+    for (topic, schema) in [
+        ("/telemetry", "batwing.Telemetry"),
+        ("/commands", "batwing.Command"),
+        ("/status", "batwing.Status"),
+        ("/gaps", "batwing.Gap"),
+    ] {
+        let ch = &py["channels"][topic];
+        assert_eq!(ch["encoding"], "json", "{py}");
+        assert_eq!(ch["schema"], schema, "{py}");
+        assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
+    }
+    assert_eq!(py["counts"]["/telemetry"].as_u64(), Some(published), "{py}");
+    assert_eq!(
+        py["statistics"]["/telemetry"].as_u64(),
+        Some(published),
+        "{py}"
+    );
+    assert_eq!(py["counts"]["/commands"], l["commands"]["received"], "{py}");
+    assert_eq!(py["compression"], serde_json::json!(["zstd"]), "{py}");
+    assert!(
+        py["chunks"].as_u64().unwrap() >= 50,
+        "small chunks (≤100 ms each): {py}"
+    );
+
+    // Export and plot the same file.
+    let out = log_command()
+        .args([
+            "export",
+            file.to_str().unwrap(),
+            "--csv",
+            d.join("csv").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let csv = std::fs::read_to_string(d.join("csv/telemetry.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("log_time_ns,publish_time_ns,sequence,")
+            && header.contains("balance.fz"),
+        "{header}"
+    );
+    assert_eq!(lines.count() as u64, published);
+    assert!(d.join("csv/commands.csv").exists());
+    let out = log_command()
+        .args([
+            "plot",
+            file.to_str().unwrap(),
+            "--out",
+            d.join("png").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    for png in ["balance.png", "crank_rate.png"] {
+        let bytes = std::fs::read(d.join("png").join(png)).unwrap();
+        assert!(
+            bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"),
+            "{png}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_starts() {
+    let _s = serial();
+    let (p, id, pre, d) = (port(2), "relog", prefix("restart"), dir("restart"));
+    let (first, second) = (d.join("first.mcap"), d.join("second.mcap"));
+    let _rig = spawn_rig(p, id);
+    let mut a = logger(&first, id, &pre, &[]);
+    let bridge = bridge_cmd(p, id, &pre, 8).spawn().unwrap();
+    std::thread::sleep(Duration::from_secs(4));
+    a.child().kill().unwrap(); // SIGKILL: no summary, no end magic
+    let _ = a.child().wait();
+    std::thread::sleep(Duration::from_millis(500));
+    let b_log = logger(&second, id, &pre, &[]);
+    let b = summary(&bridge.wait_with_output().unwrap());
+    let l2 = stop_logger(b_log);
+    // The bridge and the rig never noticed.
+    assert_eq!(b["link"]["local_overflow"], 0, "{b}");
+    assert_eq!(b["watchdog_trips"], 0, "{b}");
+    assert_eq!(b["rig_sequence_gaps"], 0, "{b}");
+    assert_eq!(b["final_state"], "Disarmed", "{b}");
+    assert_eq!(b["local"]["failures"], 0, "{b}");
+    let published = b["local"]["telemetry"].as_u64().unwrap();
+
+    // The first file: cut short but readable, gap-free from the start.
+    let info = info_json(&first);
+    assert_eq!(info["complete"], false, "{info}");
+    assert!(info["truncated"].as_str().is_some(), "{info}");
+    let (t1, _) = contents(&first);
+    assert!(
+        t1.len() > 1000,
+        "the first ~3 s are in the killed file: {}",
+        t1.len()
+    );
+    assert_eq!(t1[0].local_seq, 0);
+    assert_contiguous(&t1, "first file");
+    let text = log_command()
+        .args(["info", first.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(text.status.success());
+    assert!(
+        String::from_utf8_lossy(&text.stdout).contains("NOTE:"),
+        "a clear note"
+    );
+
+    // The second file starts where it joined and has no gap up to the end.
+    let (t2, _) = contents(&second);
+    assert!(t2.len() > 1000, "{}", t2.len());
+    assert!(
+        t2[0].local_seq > t1.last().unwrap().local_seq,
+        "joined after the first ended"
+    );
+    assert_contiguous(&t2, "second file");
+    assert_eq!(t2.last().unwrap().local_seq, published - 1);
+    assert_eq!(l2["telemetry"]["gaps"], 0, "{l2}");
+    assert_eq!(l2["telemetry"]["first_seq"].as_u64(), Some(t2[0].local_seq));
+    assert_eq!(info_json(&second)["complete"], true);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() {
+    let _s = serial();
+    let (p, id, pre, d) = (port(3), "slowlog", prefix("slow"), dir("slow"));
+    let file = d.join("slow.mcap");
+    let _rig = spawn_rig(p, id);
+    // A writer that takes 3 ms per sample against 1 kHz, behind a 64-sample queue and a
+    // 64-sample iceoryx2 buffer: the queue fills, the receiving thread waits for room, the
+    // buffer overflows.
+    let log = logger(
+        &file,
+        id,
+        &pre,
+        &[
+            "--buffer",
+            "64",
+            "--queue",
+            "64",
+            "--sample-delay-us",
+            "3000",
+        ],
+    );
+    let b = summary(&bridge_cmd(p, id, &pre, 4).output().unwrap());
+    let l = stop_logger(log);
+    assert_eq!(
+        b["link"]["local_overflow"], 0,
+        "the bridge loop kept up: {b}"
+    );
+    assert_eq!(b["watchdog_trips"], 0, "{b}");
+    assert_eq!(b["final_state"], "Disarmed", "{b}");
+    assert!(b["cycles"].as_u64().unwrap() > 10, "{b}");
+    let published = b["local"]["telemetry"].as_u64().unwrap();
+    assert!(published >= 3500, "{b}");
+    let lt = &l["telemetry"];
+    let (received, missing) = (
+        lt["received"].as_u64().unwrap(),
+        lt["missing"].as_u64().unwrap(),
+    );
+    assert!(
+        lt["gaps"].as_u64().unwrap() > 0 && missing > published / 2,
+        "gaps recorded: {l}"
+    );
+    assert_eq!(
+        received + missing,
+        published,
+        "every sample either written or counted lost: {l}"
+    );
+    assert!(
+        l["queue_full"].as_u64().unwrap() > 0,
+        "the receiving thread waited for the writer: {l}"
+    );
+    let info = info_json(&file);
+    assert_eq!(
+        info["gaps"]["telemetry"][1].as_u64(),
+        Some(missing),
+        "the file's /gaps: {info}"
+    );
+    assert_eq!(info["gaps"]["telemetry"][0], lt["gaps"], "{info}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_file_cut_short_is_read_with_a_clear_note() {
+    let (pre, d) = (prefix("cut"), dir("cut"));
+    let file = d.join("full.mcap");
+    let log = logger(&file, "cut", &pre, &["--flush-ms", "20"]);
+    let rp = local::Republisher::new(Names::new(&pre, "cut")).unwrap();
+    for i in 0..3000u64 {
+        rp.telemetry_record(LocalTelemetry {
+            seq: i,
+            rig_time_ns: i * 1_000_000,
+            ..LocalTelemetry::default()
+        });
+        if i % 10 == 0 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    let l = stop_logger(log);
+    assert_eq!(l["telemetry"]["received"], 3000, "{l}");
+    let bytes = std::fs::read(&file).unwrap();
+    let cut = d.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
+    let info = info_json(&cut);
+    assert_eq!(info["complete"], false, "{info}");
+    assert!(
+        info["truncated"].as_str().unwrap().contains("cut short"),
+        "{info}"
+    );
+    let n = info["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["topic"] == "/telemetry")
+        .unwrap()["messages"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        n > 500 && n < 3000,
+        "the complete chunks before the cut: {n}"
+    );
+    let text = log_command()
+        .args(["info", cut.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(text.status.success(), "{text:?}");
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("NOTE: the file is cut short"), "{text}");
+    let (t, _) = contents(&cut);
+    assert_eq!(t.len() as u64, n);
+    assert_contiguous(&t, "cut file");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn local_commands_are_validated_and_forwarded_by_the_bridge() {
+    let _s = serial();
+    let (p, id, pre) = (port(5), "localctl", prefix("ctl"));
+    let _rig = spawn_rig(p, id);
+    let names = Names::new(&pre, id);
+    let node = local::node("ctl-test").unwrap();
+    let commands =
+        local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)
+            .unwrap();
+    let telemetry = local::subscriber::<LocalTelemetry>(
+        &node,
+        &names,
+        leaf::TELEMETRY,
+        local::TELEMETRY_BUFFER,
+    )
+    .unwrap();
+    let mut ctl = local::Controller::new(&names).unwrap();
+    let bridge = bridge_cmd(p, id, &pre, 7).spawn().unwrap();
+    let mut seen: Vec<LocalCommand> = Vec::new();
+    let drain = |seen: &mut Vec<LocalCommand>| {
+        while let Some(s) = commands.receive().unwrap() {
+            seen.push(*s.payload());
+        }
+    };
+    // Wait until the bridge flies the rig (its own motor command went out).
+    let t0 = Instant::now();
+    while !seen
+        .iter()
+        .any(|c| c.kind == 0 && c.source == local::Source::Bridge.code())
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "the bridge never commanded the motor"
+        );
+        drain(&mut seen);
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let (ok_seq, delivered) = ctl.motor(6.0, 40.0, false).unwrap();
+    assert_eq!(delivered, 1, "the bridge subscribes to cmd/motor");
+    let (bad_seq, _) = ctl.motor(30.0, 10.0, false).unwrap();
+    let (servo_seq, _) = ctl.servo(0.2, 0.4, 0.05, 1.5).unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    drain(&mut seen);
+    let find = |seq: u64| {
+        *seen
+            .iter()
+            .find(|c| c.source == local::Source::Local.code() && c.request_seq == seq)
+            .unwrap_or_else(|| panic!("request {seq} not on the command stream"))
+    };
+    let ok = find(ok_seq);
+    assert_eq!(ok.outcome, local::Outcome::Sent.code());
+    assert!(ok.wire_seq > 0);
+    let bad = find(bad_seq);
+    assert_eq!(bad.outcome, local::Outcome::Refused.code());
+    assert_eq!(bad.reason.text(), "target_hz = 30 outside 0…20");
+    assert_eq!(find(servo_seq).outcome, local::Outcome::Sent.code());
+    // The rig follows the local request: 6 Hz after a 40 Hz/s ramp.
+    let mut last = None;
+    while let Some(s) = telemetry.receive().unwrap() {
+        last = Some(*s.payload());
+    }
+    let t = last.expect("telemetry over iceoryx2");
+    let hz = t.crank_rate / std::f32::consts::TAU;
+    assert!((hz - 6.0).abs() < 0.5, "crank at {hz} Hz");
+    let b = summary(&bridge.wait_with_output().unwrap());
+    assert_eq!(b["local"]["requests"], 3, "{b}");
+    assert_eq!(b["local"]["refused"], 1, "{b}");
+    assert_eq!(
+        b["rig_rejected"], 0,
+        "the refused request never reached the rig: {b}"
+    );
+}

@@ -1,0 +1,415 @@
+//! The virtual rig in its own process, real Zenoh sessions on loopback, a unique port per
+//! test: gap-free telemetry, the watchdog after a killed bridge, the e-stop latch, bad
+//! payloads and out-of-range commands.
+
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use batwing_bridge::client::RigClient;
+use batwing_protocol::safety::ServoWave;
+use batwing_protocol::{
+    encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason, RigState,
+    RigStatus, MAX_MESSAGE_LEN,
+};
+use batwing_session::{RigKeys, Role, ZenohArgs};
+use zenoh::Wait;
+
+const EXE: &str = env!("CARGO_BIN_EXE_batwing");
+const WAIT: Duration = Duration::from_secs(20);
+
+/// One rig process at a time: on a 2-core CI machine five rigs and their bridges in
+/// parallel starve each other's 1 kHz loops, which would test the machine, not the rig.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A port per test and per test-binary process.
+fn port(test: u16) -> u16 {
+    20_000 + (std::process::id() % 2000) as u16 * 10 + test
+}
+
+struct Proc(Child);
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A virtual rig whose watchdog is 500 ms: these tests are about telemetry, commands and
+/// logging, not the watchdog, and a 2-core machine running rig, bridge, logger and the test
+/// harness can delay a 25 ms heartbeat past the default 100 ms (seen: "the rig's watchdog
+/// tripped"). The watchdog itself is tested with its default in `rig_process.rs`.
+fn spawn_rig(port: u16, id: &str) -> Proc {
+    spawn_rig_with_watchdog(port, id, &["--watchdog-ms", "500"])
+}
+
+/// A virtual rig with extra watchdog arguments (none: the default 100 ms).
+fn spawn_rig_with_watchdog(port: u16, id: &str, watchdog: &[&str]) -> Proc {
+    Proc(
+        Command::new(EXE)
+            .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
+            .args(watchdog)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn rig"),
+    )
+}
+
+fn client(port: u16, id: &str) -> RigClient {
+    let session = ZenohArgs::loopback(port).open(Role::Connect).unwrap();
+    let c = RigClient::new(session, RigKeys::new(id).unwrap()).unwrap();
+    c.wait_for_rig(WAIT).unwrap();
+    c.wait_status(WAIT, |_| true).expect("a status");
+    c
+}
+
+/// Heartbeats from a thread until dropped.
+struct Heartbeats(Arc<AtomicBool>, Option<std::thread::JoinHandle<()>>);
+
+impl Heartbeats {
+    fn start(c: Arc<RigClient>) -> Self {
+        let stop = Arc::new(AtomicBool::new(false));
+        let s = stop.clone();
+        let h = std::thread::spawn(move || {
+            while !s.load(Ordering::Relaxed) {
+                c.heartbeat(0).unwrap();
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        Self(stop, Some(h))
+    }
+}
+
+impl Drop for Heartbeats {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+        if let Some(h) = self.1.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+fn state_is(c: &RigClient, state: RigState) -> RigStatus {
+    c.wait_status(WAIT, |s| s.state == state)
+        .unwrap_or_else(|| panic!("rig never reached {state:?}: {:?}", c.status()))
+}
+
+fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RejectReason {
+    c.wait_status(WAIT, |s| {
+        s.last_rejection
+            .is_some_and(|r| r.kind == kind && r.seq == seq)
+    })
+    .unwrap_or_else(|| panic!("{kind:?} #{seq} not refused: {:?}", c.status()))
+    .last_rejection
+    .unwrap()
+    .reason
+}
+
+fn arm_and_run(c: &Arc<RigClient>, hz: f32) -> Heartbeats {
+    let hb = Heartbeats::start(c.clone());
+    c.arm(true).unwrap();
+    state_is(c, RigState::Armed);
+    c.servo(ServoWave {
+        amplitude: 0.26,
+        phase: 0.5,
+        offset: 0.05,
+        twist_ratio: 2.0,
+    })
+    .unwrap();
+    c.motor(hz, 40.0, false).unwrap();
+    state_is(c, RigState::Running);
+    hb
+}
+
+#[test]
+fn ten_seconds_at_1khz_without_a_gap() {
+    let _serial = serial();
+    let p = port(1);
+    let _rig = spawn_rig(p, "gapless");
+    let out = Command::new(EXE)
+        .args([
+            "bridge",
+            "run",
+            "--id",
+            "gapless",
+            "--port",
+            &p.to_string(),
+            "--duration",
+            "10",
+            "--json",
+            "--rig-timeout",
+            "20",
+        ])
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run bridge");
+    assert!(out.status.success(), "bridge failed: {out:?}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("summary JSON");
+    let link = &v["link"];
+    let received = link["received"].as_u64().unwrap();
+    let first = link["first_seq"].as_u64().unwrap();
+    let last = link["last_seq"].as_u64().unwrap();
+    assert_eq!(link["gaps"], 0, "{v}");
+    assert_eq!(received, last - first + 1, "every sample arrived once: {v}");
+    assert!(received >= 10_000, "10 s at 1 kHz: {received}");
+    for k in [
+        "dropped_empty",
+        "dropped_wrong_version",
+        "dropped_malformed",
+        "dropped_trailing",
+        "local_overflow",
+    ] {
+        assert_eq!(link[k], 0, "{k}: {v}");
+    }
+    assert_eq!(v["rig_rejected"], 0, "{v}");
+    assert_eq!(v["rig_sequence_gaps"], 0, "{v}");
+    assert_eq!(v["watchdog_trips"], 0, "{v}");
+    assert_eq!(
+        v["final_state"], "Disarmed",
+        "the bridge disarms before it exits"
+    );
+    assert!(v["cycles"].as_u64().unwrap() > 50, "{v}");
+}
+
+#[test]
+fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
+    let _serial = serial();
+    let p = port(2);
+    let _rig = spawn_rig_with_watchdog(p, "orphan", &[]);
+    let observer = client(p, "orphan");
+    let telemetry = observer.take_telemetry().unwrap();
+    let mut bridge = Proc(
+        Command::new(EXE)
+            .args([
+                "bridge",
+                "run",
+                "--id",
+                "orphan",
+                "--port",
+                &p.to_string(),
+                "--duration",
+                "120",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    // Wait until the rig flaps at speed.
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
+        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "rig never ran");
+    }
+    bridge.0.kill().unwrap();
+    let _ = bridge.0.wait();
+    let stopped = loop {
+        let (_, t) = telemetry
+            .recv_timeout(WAIT)
+            .expect("telemetry after the kill");
+        if t.crank_rate == 0.0 {
+            break t;
+        }
+    };
+    assert_ne!(stopped.flags & flags::WATCHDOG_TRIPPED, 0, "{stopped:?}");
+    assert_eq!(stopped.flags & flags::ARMED, 0);
+    let s = observer
+        .wait_status(WAIT, |s| s.watchdog_trips >= 1)
+        .expect("trip reported");
+    assert_eq!(s.state, RigState::Disarmed);
+    assert_eq!(s.watchdog_trips, 1);
+    let since_contact = stopped.rig_time_ns - s.last_contact_ns;
+    assert!(
+        since_contact <= 2 * s.watchdog_ns,
+        "stopped {} ms after the last heartbeat (watchdog {} ms)",
+        since_contact / 1_000_000,
+        s.watchdog_ns / 1_000_000
+    );
+}
+
+#[test]
+fn estop_latches_and_refuses_until_reset() {
+    let _serial = serial();
+    let p = port(3);
+    let _rig = spawn_rig(p, "estop");
+    let c = Arc::new(client(p, "estop"));
+    let telemetry = c.take_telemetry().unwrap();
+    let hb = arm_and_run(&c, 8.0);
+    std::thread::sleep(Duration::from_millis(500));
+    c.estop(EStopAction::Stop).unwrap();
+    state_is(&c, RigState::EStopped);
+    // The crank stops and stays stopped with the latch shown in the telemetry.
+    let deadline = Instant::now() + WAIT;
+    loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).unwrap();
+        if t.flags & flags::ESTOP_LATCHED != 0 && t.crank_rate == 0.0 {
+            break;
+        }
+        assert!(Instant::now() < deadline);
+    }
+    let seq = c.arm(true).unwrap();
+    assert_eq!(
+        rejected(&c, CommandKind::Arm, seq),
+        RejectReason::EStopLatched
+    );
+    let seq = c.motor(5.0, 10.0, false).unwrap();
+    assert_eq!(
+        rejected(&c, CommandKind::Motor, seq),
+        RejectReason::EStopLatched
+    );
+    let seq = c.arm(false).unwrap();
+    assert_eq!(
+        rejected(&c, CommandKind::Arm, seq),
+        RejectReason::EStopLatched
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(
+        c.status().unwrap().state,
+        RigState::EStopped,
+        "still latched"
+    );
+    while let Ok((_, t)) = telemetry.try_recv() {
+        assert_eq!(t.crank_rate, 0.0, "never moved while latched");
+    }
+    c.estop(EStopAction::Reset).unwrap();
+    state_is(&c, RigState::Disarmed);
+    c.arm(true).unwrap();
+    state_is(&c, RigState::Armed);
+    drop(hb);
+}
+
+#[test]
+fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
+    let _serial = serial();
+    let p = port(4);
+    let _rig = spawn_rig(p, "garbage");
+    let c = Arc::new(client(p, "garbage"));
+    let telemetry = c.take_telemetry().unwrap();
+    let hb = arm_and_run(&c, 6.0);
+    let before = c.status().unwrap();
+    let raw = ZenohArgs::loopback(p).open(Role::Connect).unwrap();
+    let keys = RigKeys::new("garbage").unwrap();
+    let mut buf = [0u8; MAX_MESSAGE_LEN];
+    let good = encode(
+        &MotorCommand {
+            seq: 9999,
+            target_hz: 19.0,
+            ramp_hz_per_s: 40.0,
+            stop: false,
+        },
+        &mut buf,
+    )
+    .unwrap()
+    .to_vec();
+    let mut wrong_version = good.clone();
+    wrong_version[0] = 2;
+    let mut trailing = good.clone();
+    trailing.extend_from_slice(&[0, 0]);
+    let truncated = good[..good.len() - 1].to_vec();
+    let garbage = vec![1u8, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff];
+    let bad: [(&str, Vec<u8>); 6] = [
+        (keys::MOTOR, wrong_version),
+        (keys::MOTOR, trailing),
+        (keys::MOTOR, truncated),
+        (keys::SERVO, garbage.clone()),
+        (keys::ARM, garbage),
+        (keys::ESTOP, vec![]),
+    ];
+    for (suffix, payload) in bad {
+        raw.put(keys.key(suffix), payload).wait().unwrap();
+    }
+    let s = c
+        .wait_status(WAIT, |s| s.dropped.total() >= before.dropped.total() + 6)
+        .unwrap_or_else(|| panic!("drops not counted: {:?}", c.status()));
+    assert_eq!(s.dropped.wrong_version, 1);
+    assert_eq!(s.dropped.trailing, 1);
+    assert_eq!(s.dropped.malformed, 3);
+    assert_eq!(s.dropped.empty, 1);
+    // Nothing was acted on: still running at the old target, e-stop not pressed.
+    assert_eq!(s.state, RigState::Running);
+    assert_eq!(
+        s.rejected, before.rejected,
+        "dropped payloads are not commands"
+    );
+    std::thread::sleep(Duration::from_millis(1500));
+    let mut last = None;
+    while let Ok((_, t)) = telemetry.try_recv() {
+        last = Some(t);
+    }
+    let t = last.expect("telemetry keeps flowing");
+    let f = t.crank_rate / std::f32::consts::TAU;
+    assert!((f - 6.0).abs() < 1.5, "still near 6 Hz, not 19: {f}");
+    // (Telemetry gaps are checked by the 10 s test; here a second peer joins mid-run.)
+    assert!(
+        t.rig_time_ns > s.rig_time_ns + 1_000_000_000,
+        "the rig's clock runs on"
+    );
+    assert_eq!(c.status().unwrap().state, RigState::Running);
+    drop(hb);
+}
+
+#[test]
+fn out_of_range_commands_are_refused_with_their_reason() {
+    let _serial = serial();
+    let p = port(5);
+    let _rig = spawn_rig(p, "limits");
+    let c = Arc::new(client(p, "limits"));
+    let seq = c.motor(5.0, 10.0, false).unwrap();
+    assert_eq!(
+        rejected(&c, CommandKind::Motor, seq),
+        RejectReason::NotArmed
+    );
+    let hb = Heartbeats::start(c.clone());
+    c.arm(true).unwrap();
+    state_is(&c, RigState::Armed);
+    let field_of = |r: RejectReason| match r {
+        RejectReason::OutOfRange { field, .. } => field,
+        other => panic!("expected out of range, got {other:?}"),
+    };
+    let seq = c.motor(25.0, 10.0, false).unwrap();
+    let r = rejected(&c, CommandKind::Motor, seq);
+    assert_eq!(field_of(r), Field::TargetHz);
+    if let RejectReason::OutOfRange { value, max, .. } = r {
+        assert_eq!((value, max), (25.0, 20.0));
+    }
+    let seq = c.motor(10.0, 1000.0, false).unwrap();
+    assert_eq!(field_of(rejected(&c, CommandKind::Motor, seq)), Field::Ramp);
+    let seq = c
+        .servo(ServoWave {
+            amplitude: 0.2,
+            phase: 0.0,
+            offset: 70f32.to_radians(),
+            twist_ratio: 1.0,
+        })
+        .unwrap();
+    assert_eq!(
+        field_of(rejected(&c, CommandKind::Servo, seq)),
+        Field::Offset
+    );
+    let seq = c
+        .servo(ServoWave {
+            amplitude: 0.2,
+            phase: f32::NAN,
+            offset: 0.0,
+            twist_ratio: 1.0,
+        })
+        .unwrap();
+    assert_eq!(
+        rejected(&c, CommandKind::Servo, seq),
+        RejectReason::NotFinite(Field::Phase)
+    );
+    let s = c.status().unwrap();
+    assert_eq!(s.state, RigState::Armed, "nothing was clamped into motion");
+    assert_eq!(s.rejected, 5);
+    drop(hb);
+}
