@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BatWing" guid="{65434658-dd7e-04be-2f48-a099138bd6bc}" description="Bat-scale flapping-wing robot with wing twist and fold: two prescribed wings (flap, pitch, linear twist, handwing fold), quasi-steady blade elements, free longitudinal body (or clamped in a wind tunnel)" author="BatWing" version="0.1.0" generationTool="batwing-fmu 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BatWing" guid="{95bbdc5b-585d-b6dc-72b1-016e6701b9e5}" description="Bat-scale flapping-wing robot with wing twist and fold: two prescribed wings (flap, pitch, linear twist, handwing fold), quasi-steady blade elements, free longitudinal body (or clamped in a wind tunnel)" author="BatWing" version="0.1.0" generationTool="batwing-fmu 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BatWing" completedIntegratorStepNotNeeded="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="BatWing" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -201,23 +201,23 @@
     </ScalarVariable>
     <!-- 35 -->
     <ScalarVariable name="total_mass" valueReference="34" description="Total mass m (body and both wings)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0" start="0.034"/>
+      <Real unit="kg" min="0.0001" start="0.034"/>
     </ScalarVariable>
     <!-- 36 -->
     <ScalarVariable name="wing_mass" valueReference="35" description="Mass of both wings m_w, carried by the armwing" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0" start="0.006"/>
+      <Real unit="kg" min="1e-6" start="0.006"/>
     </ScalarVariable>
     <!-- 37 -->
     <ScalarVariable name="body_pitch_inertia" valueReference="36" description="Body pitch inertia I_b about the body centre of mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0.0" start="6e-6"/>
+      <Real unit="kg.m2" min="1e-10" start="6e-6"/>
     </ScalarVariable>
     <!-- 38 -->
     <ScalarVariable name="span" valueReference="37" description="Wing span b, tip to tip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.36"/>
+      <Real unit="m" min="0.001" start="0.36"/>
     </ScalarVariable>
     <!-- 39 -->
     <ScalarVariable name="aspect_ratio" valueReference="38" description="Aspect ratio AR (chord c = b/AR)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="6.0"/>
+      <Real min="0.1" start="6.0"/>
     </ScalarVariable>
     <!-- 40 -->
     <ScalarVariable name="segments" valueReference="39" description="Blade elements per wing N (even, 2…64)" causality="parameter" variability="fixed" initial="exact">
@@ -225,11 +225,11 @@
     </ScalarVariable>
     <!-- 41 -->
     <ScalarVariable name="flap_amplitude" valueReference="40" description="Root flapping amplitude Φr" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
+      <Real unit="rad" displayUnit="deg" min="0.001" max="1.5533430342749532" start="0.7853981633974483"/>
     </ScalarVariable>
     <!-- 42 -->
     <ScalarVariable name="pitch_amplitude" valueReference="41" description="Root pitching amplitude Θr" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5707963267948966" start="0.2617993877991494"/>
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5533430342749532" start="0.2617993877991494"/>
     </ScalarVariable>
     <!-- 43 -->
     <ScalarVariable name="shoulder_x" valueReference="42" description="Shoulder (wing root) position in the body frame, x towards the head" causality="parameter" variability="fixed" initial="exact">
@@ -241,11 +241,11 @@
     </ScalarVariable>
     <!-- 45 -->
     <ScalarVariable name="air_density" valueReference="44" description="Air density ρ" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0.0" start="1.225"/>
+      <Real unit="kg/m3" min="0.001" start="1.225"/>
     </ScalarVariable>
     <!-- 46 -->
     <ScalarVariable name="gravity" valueReference="45" description="Gravitational acceleration g (along −Z)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+      <Real unit="m/s2" min="0.001" start="9.81"/>
     </ScalarVariable>
     <!-- 47 -->
     <ScalarVariable name="lift_coefficient" valueReference="46" description="k_l in C_l = k_l sin 2α" causality="parameter" variability="fixed" initial="exact">
@@ -265,7 +265,7 @@
     </ScalarVariable>
     <!-- 51 -->
     <ScalarVariable name="steps_per_wingbeat" valueReference="50" description="RK4 steps per wingbeat used by the trim" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="8" max="1000000" start="120"/>
+      <Integer min="8" max="10000" start="120"/>
     </ScalarVariable>
     <!-- 52 -->
     <ScalarVariable name="shooting_intervals" valueReference="51" description="Multiple-shooting intervals per wingbeat in the trim (divides steps_per_wingbeat)" causality="parameter" variability="fixed" initial="exact">
@@ -297,10 +297,10 @@
     </ScalarVariable>
     <!-- 59 -->
     <ScalarVariable name="phase0" valueReference="58" description="Initial wingbeat phase ψ (0 = top of the stroke)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="0.0"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="step_size" valueReference="59" description="Largest internal RK4 sub-step of a co-simulation step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="step_size" valueReference="59" description="Largest internal RK4 sub-step of a co-simulation step (a DoStep may take at most MAX_SUBSTEPS = 1000000 of them)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-7" max="0.1" start="0.001"/>
     </ScalarVariable>
     <!-- 61 -->
@@ -321,7 +321,7 @@
     </ScalarVariable>
     <!-- 65 -->
     <ScalarVariable name="trim_speed" valueReference="64" description="Trim: mean forward speed U_x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" max="40.0" start="5.0"/>
+      <Real unit="m/s" min="0.1" max="40.0" start="5.0"/>
     </ScalarVariable>
     <!-- 66 -->
     <ScalarVariable name="trim_twist" valueReference="65" description="Trim: twist ratio ξ" causality="parameter" variability="fixed" initial="exact">

@@ -11,6 +11,8 @@ dpkg -s libclang-dev >/dev/null 2>&1 || need_apt+=(libclang-dev)
 dpkg -s libfontconfig1-dev >/dev/null 2>&1 || need_apt+=(libfontconfig1-dev)
 dpkg -s fonts-dejavu-core >/dev/null 2>&1 || need_apt+=(fonts-dejavu-core)
 dpkg -s binutils >/dev/null 2>&1 || need_apt+=(binutils)
+# The FMU's portability check (scripts/fmu_portable_check.sh) builds a Debian 11 root.
+dpkg -s debootstrap >/dev/null 2>&1 || need_apt+=(debootstrap)
 if [ ${#need_apt[@]} -gt 0 ]; then
   echo "setup: installing ${need_apt[*]}"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
@@ -18,8 +20,9 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need_apt[@]}"
 fi
 
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, mcap" >/dev/null 2>&1; then
-  echo "setup: creating .venv with FMPy and mcap"
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, mcap, ziglang" >/dev/null 2>&1 \
+  || [ ! -x .venv/bin/cargo-zigbuild ]; then
+  echo "setup: creating .venv with FMPy, mcap, cargo-zigbuild and ziglang"
   python3 -m venv .venv
   .venv/bin/pip install -q --upgrade pip
   .venv/bin/pip install -q -r scripts/requirements.txt

@@ -6,3 +6,5 @@ bash scripts/setup.sh
 export BATWING_PYTHON="$PWD/.venv/bin/python"
 cargo build --release --workspace --bins
 cargo test --release --workspace --no-fail-fast
+# The shipped FMU: portable build, glibc 2.17 floor, a trimmed wingbeat in a Debian 11 root.
+bash scripts/fmu_portable_check.sh

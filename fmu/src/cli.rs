@@ -15,7 +15,8 @@ pub struct FmuArgs {
 /// Subcommands of `batwing fmu`.
 #[derive(Debug, Clone, Subcommand)]
 pub enum FmuCommand {
-    /// Pack target/fmu/BatWing.fmu from the built library (`cargo build --release -p batwing-fmu`).
+    /// Build the portable library (cargo zigbuild, glibc 2.17 floor, stripped; debug info
+    /// in target/fmu/BatWing.so.debug) and pack target/fmu/BatWing.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -31,24 +32,31 @@ pub struct BuildArgs {
     /// Where to write the FMU (default: target/fmu/BatWing.fmu).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// The built shared library to pack (default: searched next to this executable and in
-    /// target/release).
-    #[arg(long)]
+    /// Pack this built shared library instead of building the portable one.
+    #[arg(long, conflicts_with = "native")]
     pub lib: Option<PathBuf>,
+    /// Pack the library of the host build (`cargo build --release -p batwing-fmu`, searched
+    /// next to this executable and in target/release) instead of building the portable one:
+    /// it loads only where glibc is as new as this machine's.
+    #[arg(long)]
+    pub native: bool,
 }
 
 impl BuildArgs {
     /// Packs the FMU and returns its path.
     pub fn run(&self) -> anyhow::Result<PathBuf> {
-        let lib = match &self.lib {
-            Some(l) => l.clone(),
-            None => crate::package::find_library()?,
+        use crate::package::{build_portable, default_output, find_library, pack, target_dir};
+        let lib = match (&self.lib, self.native) {
+            (Some(l), _) => l.clone(),
+            (None, true) => find_library()?,
+            (None, false) => build_portable(&target_dir().join("fmu"))?,
         };
-        let out = self
-            .out
-            .clone()
-            .unwrap_or_else(|| crate::package::default_output(&lib));
-        Ok(crate::package::pack(&lib, &out)?)
+        let out = match (&self.out, self.native || self.lib.is_some()) {
+            (Some(o), _) => o.clone(),
+            (None, true) => default_output(&lib),
+            (None, false) => target_dir().join("fmu").join("BatWing.fmu"),
+        };
+        Ok(pack(&lib, &out)?)
     }
 }
 

@@ -17,6 +17,13 @@ pub enum FmuError {
         /// The state the instance was in.
         state: &'static str,
     },
+    /// The function belongs to the other interface type (a Co-Simulation call on a Model
+    /// Exchange instance or the reverse).
+    #[error("not a function of a {kind} instance")]
+    WrongInterface {
+        /// The instance's interface type.
+        kind: &'static str,
+    },
     /// No variable of that type has this value reference.
     #[error("unknown value reference {vr} for a {kind} variable")]
     UnknownValueReference {
@@ -62,6 +69,18 @@ pub enum FmuError {
     Diverged {
         /// Simulated time reached before the failure, s.
         time: f64,
+    },
+    /// A co-simulation step would need more internal sub-steps than one call may take.
+    #[error("a step of {step} s needs {needed} sub-steps of at most step_size = {step_size} s; one fmi2DoStep takes at most {max}: call it with shorter steps")]
+    TooManySubsteps {
+        /// The communication step asked for, s.
+        step: f64,
+        /// The instance's largest sub-step, s.
+        step_size: f64,
+        /// Sub-steps the step would need.
+        needed: usize,
+        /// The bound.
+        max: usize,
     },
     /// A Rust panic was caught at the C boundary (a bug in the FMU).
     #[error("internal error (panic caught): {0}")]

@@ -7,6 +7,7 @@ use std::os::raw::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
+use crate::calls::Func;
 use crate::error::FmuError;
 use crate::ffi::*;
 use crate::instance::{c_str, Instance, Kind, Logger, Mode, Snapshot, INSTANCE_MAGIC};
@@ -29,11 +30,15 @@ fn category(status: fmi2Status) -> &'static str {
     }
 }
 
-/// Runs `f` on the instance behind `c`: NULL or foreign pointers give fmi2Error, a panic
-/// fmi2Fatal (and the Fatal state), an [`FmuError`] its status and a log message.
+/// Runs `f` on the instance behind `c`: NULL or foreign pointers give fmi2Error; a call
+/// the FMI 2.0 call sequence does not allow in the instance's interface type or state
+/// ([`Func::allowed`], checked here and nowhere else) gives fmi2Error and changes nothing
+/// (fmi2Fatal in the Fatal state); a panic gives fmi2Fatal (and the Fatal state), an
+/// [`FmuError`] its status and a log message.
 unsafe fn call(
     c: fmi2Component,
-    func: &'static str,
+    name: &'static str,
+    func: Func,
     f: impl FnOnce(&mut Instance) -> Result<fmi2Status, FmuError>,
 ) -> fmi2Status {
     if c.is_null() {
@@ -47,29 +52,46 @@ unsafe fn call(
         return FMI2_ERROR;
     }
     if inst.logger.calls_enabled() {
-        inst.logger.log(FMI2_OK, "logCalls", func);
+        inst.logger.log(FMI2_OK, "logCalls", name);
     }
-    if inst.mode == Mode::Fatal && func != "fmi2Reset" {
-        inst.logger.log(
-            FMI2_FATAL,
-            "logStatusFatal",
-            &format!("{func}: the instance is in the Fatal state"),
-        );
-        return FMI2_FATAL;
+    let (kinds, modes) = func.allowed();
+    if !modes.contains(inst.mode) {
+        if inst.mode == Mode::Fatal {
+            inst.logger.log(
+                FMI2_FATAL,
+                "logStatusFatal",
+                &format!("{name}: the instance is in the Fatal state"),
+            );
+            return FMI2_FATAL;
+        }
+        let e = FmuError::IllegalCall {
+            state: inst.mode.name(),
+        };
+        inst.logger
+            .log(FMI2_ERROR, "logStatusError", &format!("{name}: {e}"));
+        return FMI2_ERROR;
+    }
+    if !kinds.contains(inst.kind) {
+        let e = FmuError::WrongInterface {
+            kind: inst.kind.name(),
+        };
+        inst.logger
+            .log(FMI2_ERROR, "logStatusError", &format!("{name}: {e}"));
+        return FMI2_ERROR;
     }
     match catch_unwind(AssertUnwindSafe(|| f(inst))) {
         Ok(Ok(status)) => status,
         Ok(Err(e)) => {
             let status = e.status();
             inst.logger
-                .log(status, category(status), &format!("{func}: {e}"));
+                .log(status, category(status), &format!("{name}: {e}"));
             status
         }
         Err(p) => {
             let e = FmuError::Panic(panic_text(p));
             inst.mode = Mode::Fatal;
             inst.logger
-                .log(FMI2_FATAL, "logStatusFatal", &format!("{func}: {e}"));
+                .log(FMI2_FATAL, "logStatusFatal", &format!("{name}: {e}"));
             FMI2_FATAL
         }
     }
@@ -125,7 +147,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call(c, "fmi2SetDebugLogging", |inst| {
+    call(c, "fmi2SetDebugLogging", Func::SetDebugLogging, |inst| {
         let cats = slice(categories, nCategories, "categories")?;
         let mut names = Vec::with_capacity(cats.len());
         for &p in cats {
@@ -210,33 +232,41 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2SetupExperiment", |inst| {
+    call(c, "fmi2SetupExperiment", Func::SetupExperiment, |inst| {
         ok(inst.setup_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime)))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2EnterInitializationMode", |inst| {
-        ok(inst.enter_initialization())
-    })
+    call(
+        c,
+        "fmi2EnterInitializationMode",
+        Func::EnterInitializationMode,
+        |inst| ok(inst.enter_initialization()),
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2ExitInitializationMode", |inst| {
-        ok(inst.exit_initialization())
-    })
+    call(
+        c,
+        "fmi2ExitInitializationMode",
+        Func::ExitInitializationMode,
+        |inst| ok(inst.exit_initialization()),
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2Terminate", |inst| ok(inst.terminate()))
+    call(c, "fmi2Terminate", Func::Terminate, |inst| {
+        ok(inst.terminate())
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2Reset", |inst| {
+    call(c, "fmi2Reset", Func::Reset, |inst| {
         inst.reset();
         Ok(FMI2_OK)
     })
@@ -251,7 +281,7 @@ unsafe fn get_as<T: Copy>(
     value: *mut T,
     conv: fn(f64) -> T,
 ) -> fmi2Status {
-    call(c, func, |inst| {
+    call(c, func, Func::GetValues, |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
         let mut tmp = vec![0.0; nvr];
@@ -272,7 +302,7 @@ unsafe fn set_as<T: Copy>(
     value: *const T,
     conv: fn(T) -> f64,
 ) -> fmi2Status {
-    call(c, func, |inst| {
+    call(c, func, Func::SetValues, |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals: Vec<f64> = slice(value, nvr, "value")?
             .iter()
@@ -289,7 +319,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetReal", |inst| {
+    call(c, "fmi2GetReal", Func::GetValues, |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
         ok(inst.get(VarType::Real, vrs, out))
@@ -327,7 +357,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    call(c, "fmi2GetString", |_inst| {
+    call(c, "fmi2GetString", Func::GetValues, |_inst| {
         let vrs = slice(vr, nvr, "vr")?;
         match vrs.first() {
             None => Ok(FMI2_OK),
@@ -380,7 +410,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     _value: *const fmi2String,
 ) -> fmi2Status {
-    call(c, "fmi2SetString", |_inst| {
+    call(c, "fmi2SetString", Func::SetValues, |_inst| {
         let vrs = slice(vr, nvr, "vr")?;
         match vrs.first() {
             None => Ok(FMI2_OK),
@@ -394,7 +424,7 @@ pub unsafe extern "C" fn fmi2SetString(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2GetFMUstate", |inst| {
+    call(c, "fmi2GetFMUstate", Func::FmuState, |inst| {
         if state.is_null() {
             return Err(FmuError::NullPointer("FMUstate"));
         }
@@ -429,7 +459,7 @@ fn own_state(inst: &Instance, s: fmi2FMUstate) -> Result<*mut Snapshot, FmuError
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2SetFMUstate", |inst| {
+    call(c, "fmi2SetFMUstate", Func::FmuState, |inst| {
         let p = own_state(inst, state)?;
         // SAFETY: a live state of this instance.
         let snap = unsafe { (*p).clone() };
@@ -444,7 +474,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, "fmi2FreeFMUstate", |inst| {
+    call(c, "fmi2FreeFMUstate", Func::FmuState, |inst| {
         if state.is_null() {
             return Err(FmuError::NullPointer("FMUstate"));
         }
@@ -468,7 +498,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    call(c, "fmi2SerializedFMUstateSize", |inst| {
+    call(c, "fmi2SerializedFMUstateSize", Func::FmuState, |inst| {
         let p = own_state(inst, state)?;
         if size.is_null() {
             return Err(FmuError::NullPointer("size"));
@@ -486,7 +516,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    call(c, "fmi2SerializeFMUstate", |inst| {
+    call(c, "fmi2SerializeFMUstate", Func::FmuState, |inst| {
         let p = own_state(inst, state)?;
         // SAFETY: live state.
         let bytes = unsafe { (*p).to_bytes() };
@@ -510,12 +540,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, "fmi2DeSerializeFMUstate", |inst| {
+    call(c, "fmi2DeSerializeFMUstate", Func::FmuState, |inst| {
         if state.is_null() {
             return Err(FmuError::NullPointer("FMUstate"));
         }
         let bytes = slice(serializedState as *const u8, size, "serializedState")?;
         let snap = Snapshot::from_bytes(bytes)?;
+        snap.validate(inst.kind)?;
         let p = Box::into_raw(Box::new(snap));
         inst.states.push(p);
         // SAFETY: valid out-pointer.
@@ -534,23 +565,23 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", |_| {
-        Err(FmuError::Unsupported(
-            "fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")",
-        ))
-    })
+    call(
+        c,
+        "fmi2GetDirectionalDerivative",
+        Func::GetDirectionalDerivative,
+        |_| {
+            Err(FmuError::Unsupported(
+                "fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")",
+            ))
+        },
+    )
 }
 
 // ---------------------------------------------------------------- Model Exchange
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2EnterEventMode", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2EnterEventMode on a Co-Simulation instance",
-        )?;
-        inst.require(&[Mode::EventMode, Mode::ContinuousTimeMode])?;
+    call(c, "fmi2EnterEventMode", Func::EnterEventMode, |inst| {
         inst.mode = Mode::EventMode;
         Ok(FMI2_OK)
     })
@@ -561,12 +592,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
     c: fmi2Component,
     info: *mut fmi2EventInfo,
 ) -> fmi2Status {
-    call(c, "fmi2NewDiscreteStates", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2NewDiscreteStates on a Co-Simulation instance",
-        )?;
-        inst.require(&[Mode::EventMode])?;
+    call(c, "fmi2NewDiscreteStates", Func::NewDiscreteStates, |_| {
         if info.is_null() {
             return Err(FmuError::NullPointer("fmi2EventInfo"));
         }
@@ -587,15 +613,15 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2EnterContinuousTimeMode", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2EnterContinuousTimeMode on a Co-Simulation instance",
-        )?;
-        inst.require(&[Mode::EventMode])?;
-        inst.mode = Mode::ContinuousTimeMode;
-        Ok(FMI2_OK)
-    })
+    call(
+        c,
+        "fmi2EnterContinuousTimeMode",
+        Func::EnterContinuousTimeMode,
+        |inst| {
+            inst.mode = Mode::ContinuousTimeMode;
+            Ok(FMI2_OK)
+        },
+    )
 }
 
 #[no_mangle]
@@ -605,34 +631,30 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     enterEventMode: *mut fmi2Boolean,
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call(c, "fmi2CompletedIntegratorStep", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2CompletedIntegratorStep on a Co-Simulation instance",
-        )?;
-        inst.require(&[Mode::ContinuousTimeMode])?;
-        if enterEventMode.is_null() || terminateSimulation.is_null() {
-            return Err(FmuError::NullPointer(
-                "enterEventMode or terminateSimulation",
-            ));
-        }
-        inst.sim.completed_integrator_step();
-        // SAFETY: valid out-pointers.
-        unsafe {
-            *enterEventMode = FMI2_FALSE;
-            *terminateSimulation = FMI2_FALSE;
-        }
-        Ok(FMI2_OK)
-    })
+    call(
+        c,
+        "fmi2CompletedIntegratorStep",
+        Func::CompletedIntegratorStep,
+        |inst| {
+            if enterEventMode.is_null() || terminateSimulation.is_null() {
+                return Err(FmuError::NullPointer(
+                    "enterEventMode or terminateSimulation",
+                ));
+            }
+            inst.sim.completed_integrator_step();
+            // SAFETY: valid out-pointers.
+            unsafe {
+                *enterEventMode = FMI2_FALSE;
+                *terminateSimulation = FMI2_FALSE;
+            }
+            Ok(FMI2_OK)
+        },
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetTime", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2SetTime on a Co-Simulation instance",
-        )?;
+    call(c, "fmi2SetTime", Func::SetTime, |inst| {
         ok(inst.set_time(time))
     })
 }
@@ -643,14 +665,15 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
     x: *const fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    call(c, "fmi2SetContinuousStates", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2SetContinuousStates on a Co-Simulation instance",
-        )?;
-        let x = slice(x, nx, "x")?;
-        ok(inst.set_states(x))
-    })
+    call(
+        c,
+        "fmi2SetContinuousStates",
+        Func::SetContinuousStates,
+        |inst| {
+            let x = slice(x, nx, "x")?;
+            ok(inst.set_states(x))
+        },
+    )
 }
 
 #[no_mangle]
@@ -659,14 +682,15 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     derivatives: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    call(c, "fmi2GetDerivatives", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2GetDerivatives on a Co-Simulation instance",
-        )?;
-        let dx = slice_mut(derivatives, nx, "derivatives")?;
-        ok(inst.get_derivatives(dx))
-    })
+    call(
+        c,
+        "fmi2GetDerivatives",
+        Func::GetStatesAndDerivatives,
+        |inst| {
+            let dx = slice_mut(derivatives, nx, "derivatives")?;
+            ok(inst.get_derivatives(dx))
+        },
+    )
 }
 
 #[no_mangle]
@@ -675,20 +699,21 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     _eventIndicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    call(c, "fmi2GetEventIndicators", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2GetEventIndicators on a Co-Simulation instance",
-        )?;
-        if ni != 0 {
-            return Err(FmuError::OutOfRange {
-                name: "ni".into(),
-                value: ni as f64,
-                allowed: "0 (numberOfEventIndicators=\"0\")".into(),
-            });
-        }
-        Ok(FMI2_OK)
-    })
+    call(
+        c,
+        "fmi2GetEventIndicators",
+        Func::GetStatesAndDerivatives,
+        |_| {
+            if ni != 0 {
+                return Err(FmuError::OutOfRange {
+                    name: "ni".into(),
+                    value: ni as f64,
+                    allowed: "0 (numberOfEventIndicators=\"0\")".into(),
+                });
+            }
+            Ok(FMI2_OK)
+        },
+    )
 }
 
 #[no_mangle]
@@ -697,14 +722,15 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
     x: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    call(c, "fmi2GetContinuousStates", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2GetContinuousStates on a Co-Simulation instance",
-        )?;
-        let x = slice_mut(x, nx, "x")?;
-        ok(inst.get_states(x))
-    })
+    call(
+        c,
+        "fmi2GetContinuousStates",
+        Func::GetStatesAndDerivatives,
+        |inst| {
+            let x = slice_mut(x, nx, "x")?;
+            ok(inst.get_states(x))
+        },
+    )
 }
 
 #[no_mangle]
@@ -713,22 +739,23 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     x_nominal: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    call(c, "fmi2GetNominalsOfContinuousStates", |inst| {
-        inst.require_kind(
-            Kind::ModelExchange,
-            "fmi2GetNominalsOfContinuousStates on a Co-Simulation instance",
-        )?;
-        let x = slice_mut(x_nominal, nx, "x_nominal")?;
-        if nx != batwing_model::integrate::STATE_LEN {
-            return Err(FmuError::OutOfRange {
-                name: "nx".into(),
-                value: nx as f64,
-                allowed: format!("{}", batwing_model::integrate::STATE_LEN),
-            });
-        }
-        x.fill(1.0);
-        Ok(FMI2_OK)
-    })
+    call(
+        c,
+        "fmi2GetNominalsOfContinuousStates",
+        Func::GetNominalsOfContinuousStates,
+        |_| {
+            let x = slice_mut(x_nominal, nx, "x_nominal")?;
+            if nx != batwing_model::integrate::STATE_LEN {
+                return Err(FmuError::OutOfRange {
+                    name: "nx".into(),
+                    value: nx as f64,
+                    allowed: format!("{}", batwing_model::integrate::STATE_LEN),
+                });
+            }
+            x.fill(1.0);
+            Ok(FMI2_OK)
+        },
+    )
 }
 
 // ---------------------------------------------------------------- Co-Simulation
@@ -741,11 +768,16 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", |_| {
-        Err(FmuError::Unsupported(
-            "fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")",
-        ))
-    })
+    call(
+        c,
+        "fmi2SetRealInputDerivatives",
+        Func::SetRealInputDerivatives,
+        |_| {
+            Err(FmuError::Unsupported(
+                "fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")",
+            ))
+        },
+    )
 }
 
 #[no_mangle]
@@ -756,11 +788,16 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetRealOutputDerivatives", |_| {
-        Err(FmuError::Unsupported(
-            "fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")",
-        ))
-    })
+    call(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        Func::GetRealOutputDerivatives,
+        |_| {
+            Err(FmuError::Unsupported(
+                "fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")",
+            ))
+        },
+    )
 }
 
 #[no_mangle]
@@ -770,30 +807,18 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    call(c, "fmi2DoStep", |inst| {
-        inst.require_kind(
-            Kind::CoSimulation,
-            "fmi2DoStep on a Model Exchange instance",
-        )?;
+    call(c, "fmi2DoStep", Func::DoStep, |inst| {
         ok(inst.do_step(currentCommunicationPoint, communicationStepSize))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2CancelStep", |_| {
+    call(c, "fmi2CancelStep", Func::CancelStep, |_| {
         Err(FmuError::Unsupported(
             "fmi2CancelStep (fmi2DoStep never returns fmi2Pending)",
         ))
     })
-}
-
-fn cs_status(inst: &Instance) -> Result<(), FmuError> {
-    inst.require_kind(
-        Kind::CoSimulation,
-        "status query on a Model Exchange instance",
-    )?;
-    inst.require(&[Mode::StepComplete, Mode::StepFailed, Mode::Terminated])
 }
 
 #[no_mangle]
@@ -802,8 +827,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     _s: c_int,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    call(c, "fmi2GetStatus", |inst| {
-        cs_status(inst)?;
+    call(c, "fmi2GetStatus", Func::GetStatus, |_| {
         if value.is_null() {
             return Err(FmuError::NullPointer("value"));
         }
@@ -818,8 +842,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: c_int,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetRealStatus", |inst| {
-        cs_status(inst)?;
+    call(c, "fmi2GetRealStatus", Func::GetStatus, |inst| {
         if value.is_null() {
             return Err(FmuError::NullPointer("value"));
         }
@@ -839,8 +862,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     _s: c_int,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call(c, "fmi2GetIntegerStatus", |inst| {
-        cs_status(inst)?;
+    call(c, "fmi2GetIntegerStatus", Func::GetStatus, |_| {
         if value.is_null() {
             return Err(FmuError::NullPointer("value"));
         }
@@ -854,8 +876,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: c_int,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call(c, "fmi2GetBooleanStatus", |inst| {
-        cs_status(inst)?;
+    call(c, "fmi2GetBooleanStatus", Func::GetStatus, |_| {
         if value.is_null() {
             return Err(FmuError::NullPointer("value"));
         }
@@ -875,8 +896,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _s: c_int,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    call(c, "fmi2GetStringStatus", |inst| {
-        cs_status(inst)?;
+    call(c, "fmi2GetStringStatus", Func::GetStatus, |_| {
         if value.is_null() {
             return Err(FmuError::NullPointer("value"));
         }

@@ -2,6 +2,7 @@
 //! table, and the FMU state snapshots. Holds no raw FMI pointers except the host's
 //! callbacks; the C exports in [`crate::export`] translate pointers into calls on it.
 
+use std::f64::consts::TAU;
 use std::ffi::{CStr, CString};
 
 use batwing_model::integrate::STATE_LEN;
@@ -10,8 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FmuError;
 use crate::ffi::*;
-use crate::sim::{default_command, Config, Sim, Wingbeat};
-use crate::variables::{by_vr, Access, Causality, VarType, Variable};
+use crate::sim::{default_command, next_boundary, Config, Sim, Wingbeat};
+use crate::variables::{by_vr, Access, Causality, VarType, Variable, STATE_NAMES};
 
 /// The interface type an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -20,6 +21,16 @@ pub enum Kind {
     ModelExchange,
     /// Co-Simulation: the FMU integrates between communication points.
     CoSimulation,
+}
+
+impl Kind {
+    /// The interface type's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::ModelExchange => "Model Exchange",
+            Kind::CoSimulation => "Co-Simulation",
+        }
+    }
 }
 
 /// The FMI 2.0 state of an instance.
@@ -190,6 +201,124 @@ pub struct Snapshot {
     last_successful_time: f64,
 }
 
+/// Refuses a field of a saved state.
+fn bad(field: &str, why: impl std::fmt::Display) -> FmuError {
+    FmuError::BadState(format!("{field}: {why}"))
+}
+
+/// Checks that `value`, the field `field` of a saved state, is finite.
+fn finite(field: &str, value: f64) -> Result<(), FmuError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(bad(field, format_args!("{value} is not finite")))
+    }
+}
+
+/// Checks a saved wing command: every input against its row of the variable table, then
+/// the model's own check.
+fn check_command(field: &str, c: &WingCommand) -> Result<(), FmuError> {
+    for v in crate::variables::variables() {
+        if let Access::Input { get, .. } = v.access {
+            v.check_value(get(c))
+                .map_err(|e| bad(&format!("{field}.{}", v.name), e))?;
+        }
+    }
+    c.validate().map_err(|e| bad(field, e))
+}
+
+/// Checks a saved flight state: every component finite.
+fn check_flight_state(field: &str, s: &FlightState) -> Result<(), FmuError> {
+    for (name, v) in STATE_NAMES.iter().zip(s.to_array()) {
+        finite(&format!("{field}.{name}"), v)?;
+    }
+    Ok(())
+}
+
+impl Snapshot {
+    /// Checks every field of a state before an instance of `kind` takes it: the settings as
+    /// fmi2SetReal and initialisation check them, the inputs, finite times and states, a
+    /// mode this interface type has, and the wingbeat tracker consistent with the phase.
+    /// The error names the first field refused.
+    pub fn validate(&self, kind: Kind) -> Result<(), FmuError> {
+        let kind_ok = match self.mode {
+            Mode::Fatal => return Err(bad("mode", "the state was saved in Fatal")),
+            Mode::StepComplete | Mode::StepFailed => kind == Kind::CoSimulation,
+            Mode::EventMode | Mode::ContinuousTimeMode => kind == Kind::ModelExchange,
+            _ => true,
+        };
+        if !kind_ok {
+            return Err(bad(
+                "mode",
+                format_args!(
+                    "saved in {} by an instance of the other interface type",
+                    self.mode.name()
+                ),
+            ));
+        }
+        self.config.validate().map_err(|e| bad("config", e))?;
+        check_command("inputs", &self.inputs)?;
+        check_command("command", &self.command)?;
+        finite("start_time", self.start_time)?;
+        if let Some(stop) = self.stop_time {
+            if !(stop.is_finite() && stop >= self.start_time) {
+                return Err(bad(
+                    "stop_time",
+                    format_args!("{stop} is not finite and ≥ start_time"),
+                ));
+            }
+        }
+        let before_start = matches!(self.mode, Mode::Instantiated | Mode::InitializationMode);
+        if !before_start && !self.started {
+            return Err(bad(
+                "started",
+                format_args!("false in {}", self.mode.name()),
+            ));
+        }
+        finite("time", self.time)?;
+        finite("last_successful_time", self.last_successful_time)?;
+        check_flight_state("state", &self.state)?;
+        finite("last_step.time", self.last_step.0)?;
+        check_flight_state("last_step.state", &self.last_step.1)?;
+        if kind == Kind::CoSimulation && self.state.phase.abs() > 2.0 * TAU {
+            return Err(bad(
+                "state.phase",
+                format_args!(
+                    "{} rad; Co-Simulation keeps ψ within a wingbeat of [0, 2π)",
+                    self.state.phase
+                ),
+            ));
+        }
+        let w = &self.wingbeat;
+        if let Some((t, x, work)) = w.start {
+            finite("wingbeat.start.time", t)?;
+            finite("wingbeat.start.x", x)?;
+            finite("wingbeat.start.work", work)?;
+        }
+        for (name, v) in [
+            ("wingbeat.mean_positive_power", w.mean_positive_power),
+            ("wingbeat.cost_of_transport", w.cost_of_transport),
+            ("wingbeat.period", w.period),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(name, format_args!("{v} is not finite and ≥ 0")));
+            }
+        }
+        finite("wingbeat.mean_speed", w.mean_speed)?;
+        let expected = next_boundary(self.state.phase);
+        if w.next.abs_diff(expected) > 1 {
+            return Err(bad(
+                "wingbeat.next",
+                format_args!(
+                    "{} for a phase of {} rad (expected {expected} ± 1)",
+                    w.next, self.state.phase
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// First bytes of a serialised state.
 pub const STATE_MAGIC: &[u8; 8] = b"BATWING\0";
 /// Version of the serialised state's layout.
@@ -298,30 +427,6 @@ impl Instance {
         self.logger.log(FMI2_OK, "logEvents", message);
     }
 
-    /// Refuses the call unless the instance is in one of `allowed`.
-    pub fn require(&self, allowed: &[Mode]) -> Result<(), FmuError> {
-        if allowed.contains(&self.mode) {
-            Ok(())
-        } else {
-            Err(FmuError::IllegalCall {
-                state: self.mode.name(),
-            })
-        }
-    }
-
-    /// Refuses the call unless the instance is of `kind`.
-    pub fn require_kind(&self, kind: Kind, func: &'static str) -> Result<(), FmuError> {
-        if self.kind == kind {
-            Ok(())
-        } else {
-            Err(FmuError::Unsupported(match kind {
-                Kind::ModelExchange if func.is_empty() => "this call on a Co-Simulation instance",
-                Kind::ModelExchange => func,
-                Kind::CoSimulation => func,
-            }))
-        }
-    }
-
     fn go(&mut self, mode: Mode) {
         if self.mode != mode {
             self.event(&format!("{} -> {}", self.mode.name(), mode.name()));
@@ -342,7 +447,6 @@ impl Instance {
 
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
-        self.require(&[Mode::Instantiated])?;
         if !start.is_finite() {
             return Err(FmuError::OutOfRange {
                 name: "startTime".into(),
@@ -368,7 +472,6 @@ impl Instance {
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization(&mut self) -> Result<(), FmuError> {
-        self.require(&[Mode::Instantiated])?;
         self.go(Mode::InitializationMode);
         Ok(())
     }
@@ -406,7 +509,6 @@ impl Instance {
 
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization(&mut self) -> Result<(), FmuError> {
-        self.require(&[Mode::InitializationMode])?;
         self.ensure_started()?;
         self.go(match self.kind {
             Kind::CoSimulation => Mode::StepComplete,
@@ -417,12 +519,6 @@ impl Instance {
 
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> Result<(), FmuError> {
-        self.require(&[
-            Mode::StepComplete,
-            Mode::StepFailed,
-            Mode::EventMode,
-            Mode::ContinuousTimeMode,
-        ])?;
         self.go(Mode::Terminated);
         Ok(())
     }
@@ -440,14 +536,6 @@ impl Instance {
 
     /// Reads variables of type `ty` (values as f64).
     pub fn get(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> Result<(), FmuError> {
-        self.require(&[
-            Mode::InitializationMode,
-            Mode::StepComplete,
-            Mode::StepFailed,
-            Mode::EventMode,
-            Mode::ContinuousTimeMode,
-            Mode::Terminated,
-        ])?;
         if self.mode == Mode::InitializationMode {
             self.ensure_started()?;
         }
@@ -467,13 +555,6 @@ impl Instance {
     /// Writes variables of type `ty`; checks every value first, so that a refused call
     /// changes nothing.
     pub fn set(&mut self, ty: VarType, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
-        self.require(&[
-            Mode::Instantiated,
-            Mode::InitializationMode,
-            Mode::StepComplete,
-            Mode::EventMode,
-            Mode::ContinuousTimeMode,
-        ])?;
         let before_start = matches!(self.mode, Mode::Instantiated | Mode::InitializationMode);
         let mut checked = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -498,18 +579,7 @@ impl Instance {
                 }
                 _ => {}
             }
-            v.check(value).map_err(|allowed| FmuError::OutOfRange {
-                name: v.name.to_string(),
-                value,
-                allowed,
-            })?;
-            if v.ty == VarType::Integer && value.fract() != 0.0 {
-                return Err(FmuError::OutOfRange {
-                    name: v.name.to_string(),
-                    value,
-                    allowed: "an integer".into(),
-                });
-            }
+            v.check_value(value)?;
             checked.push((v, value));
         }
         // Inputs after the start must keep the wing command valid.
@@ -548,7 +618,6 @@ impl Instance {
 
     /// fmi2DoStep.
     pub fn do_step(&mut self, current: f64, h: f64) -> Result<(), FmuError> {
-        self.require(&[Mode::StepComplete])?;
         if !(h.is_finite() && h > 0.0) {
             return Err(FmuError::OutOfRange {
                 name: "communicationStepSize".into(),
@@ -573,18 +642,15 @@ impl Instance {
                 });
             }
         }
-        match self.sim.do_step(h) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                self.go(Mode::StepFailed);
-                Err(e)
-            }
+        let r = self.sim.do_step(h);
+        if let Err(FmuError::Diverged { .. }) = r {
+            self.go(Mode::StepFailed);
         }
+        r
     }
 
     /// Model Exchange: fmi2SetTime.
     pub fn set_time(&mut self, time: f64) -> Result<(), FmuError> {
-        self.require(&[Mode::EventMode, Mode::ContinuousTimeMode])?;
         if !time.is_finite() {
             return Err(FmuError::OutOfRange {
                 name: "time".into(),
@@ -599,7 +665,6 @@ impl Instance {
 
     /// Model Exchange: fmi2SetContinuousStates.
     pub fn set_states(&mut self, x: &[f64]) -> Result<(), FmuError> {
-        self.require(&[Mode::ContinuousTimeMode])?;
         check_len(x.len())?;
         if let Some(k) = x.iter().position(|v| !v.is_finite()) {
             return Err(FmuError::OutOfRange {
@@ -615,19 +680,9 @@ impl Instance {
         Ok(())
     }
 
-    fn require_states_readable(&mut self) -> Result<(), FmuError> {
-        self.require(&[
-            Mode::InitializationMode,
-            Mode::EventMode,
-            Mode::ContinuousTimeMode,
-            Mode::Terminated,
-        ])?;
-        self.ensure_started()
-    }
-
     /// Model Exchange: fmi2GetContinuousStates.
     pub fn get_states(&mut self, x: &mut [f64]) -> Result<(), FmuError> {
-        self.require_states_readable()?;
+        self.ensure_started()?;
         check_len(x.len())?;
         x.copy_from_slice(&self.sim.state.to_array());
         Ok(())
@@ -635,7 +690,7 @@ impl Instance {
 
     /// Model Exchange: fmi2GetDerivatives; fmi2Discard when they are not finite.
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), FmuError> {
-        self.require_states_readable()?;
+        self.ensure_started()?;
         check_len(dx.len())?;
         let d = self.sim.derivative_at(&self.sim.state);
         dx.copy_from_slice(&d);
@@ -665,22 +720,10 @@ impl Instance {
         }
     }
 
-    /// Restores a snapshot exactly.
+    /// Restores a snapshot exactly, after [`Snapshot::validate`]: a refused snapshot
+    /// changes nothing.
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), FmuError> {
-        if s.mode == Mode::Fatal {
-            return Err(FmuError::BadState("the state was saved in Fatal".into()));
-        }
-        let kind_ok = match s.mode {
-            Mode::StepComplete | Mode::StepFailed => self.kind == Kind::CoSimulation,
-            Mode::EventMode | Mode::ContinuousTimeMode => self.kind == Kind::ModelExchange,
-            _ => true,
-        };
-        if !kind_ok {
-            return Err(FmuError::BadState(format!(
-                "saved in {} by an instance of the other interface type",
-                s.mode.name()
-            )));
-        }
+        s.validate(self.kind)?;
         self.config = s.config.clone();
         self.inputs = s.inputs;
         self.start_time = s.start_time;
@@ -730,6 +773,50 @@ pub unsafe fn c_str(p: fmi2String, what: &'static str) -> Result<String, FmuErro
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn refusal(edit: impl FnOnce(&mut Snapshot)) -> String {
+        let mut inst = Instance::new(Kind::CoSimulation, Logger::new(None, "t", false));
+        inst.mode = Mode::InitializationMode;
+        inst.exit_initialization().unwrap();
+        let mut snap = inst.snapshot();
+        snap.validate(Kind::CoSimulation)
+            .expect("a state the FMU saved is valid");
+        edit(&mut snap);
+        let bytes = snap.to_bytes();
+        let back = Snapshot::from_bytes(&bytes).unwrap();
+        let before = inst.snapshot();
+        let e = inst.restore(&back).unwrap_err().to_string();
+        assert_eq!(
+            inst.snapshot(),
+            before,
+            "a refused state changed the instance"
+        );
+        e
+    }
+
+    #[test]
+    fn a_refused_state_names_the_field() {
+        for bad in [0.0, 1e-300, 2.9e-42] {
+            let e = refusal(|s| s.config.step_size = bad);
+            assert!(e.contains("config") && e.contains("step_size"), "{e}");
+        }
+        for bad in [0, 1, 3, 66, 200, 1 << 40] {
+            let e = refusal(|s| s.config.params.segments = bad);
+            assert!(e.contains("segments"), "{e}");
+        }
+        let e = refusal(|s| s.state.body.vx = f64::NAN);
+        assert!(e.contains("state.vx"), "{e}");
+        let e = refusal(|s| s.command.frequency_hz = 1e3);
+        assert!(e.contains("command.frequency"), "{e}");
+        let e = refusal(|s| s.wingbeat.next = 1 << 50);
+        assert!(e.contains("wingbeat.next"), "{e}");
+        let e = refusal(|s| s.state.phase = 6e16);
+        assert!(e.contains("state.phase"), "{e}");
+        let e = refusal(|s| s.mode = Mode::EventMode);
+        assert!(e.contains("mode"), "{e}");
+        let e = refusal(|s| s.time = f64::INFINITY);
+        assert!(e.contains("time"), "{e}");
+    }
 
     #[test]
     fn the_calls_category_is_found_by_index() {

@@ -14,6 +14,7 @@
 //!
 //! SI units inside; degrees only as display units.
 
+pub mod calls;
 pub mod cli;
 pub mod doc;
 pub mod error;

@@ -8,10 +8,15 @@ use batwing_model::clamped::Mount;
 use batwing_model::dynamics::SegmentLoad;
 use batwing_model::integrate::{substeps, PoseCache, STATE_LEN};
 use batwing_model::trim::{trim, TrimCase};
-use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand, WingPose};
+use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand};
 use serde::{Deserialize, Serialize};
 
 use crate::error::FmuError;
+use crate::variables::{variables, Access};
+
+/// The most RK4 sub-steps one fmi2DoStep may take (about a second of work): a longer step
+/// is refused with fmi2Error before it starts, and the instance stays as it was.
+pub const MAX_SUBSTEPS: usize = 1_000_000;
 
 /// How the body moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -85,24 +90,18 @@ pub fn default_command() -> WingCommand {
 }
 
 impl Config {
-    /// Checks the parameters, the initial state, the step and the mount.
+    /// Checks every setting: each parameter against its row of the variable table (finite,
+    /// min/max, whole numbers for Integers; the same check as fmi2SetReal), then what one
+    /// row cannot say (the model's cross-checks, such as wing mass below total mass, and
+    /// the trim case when `start_on_trim` is set). The error names the field.
     pub fn validate(&self) -> Result<(), FmuError> {
+        for v in variables() {
+            if let Access::Param { get, .. } = v.access {
+                v.check_value(get(self))?;
+            }
+        }
         self.params.validate()?;
         self.mount.validate()?;
-        if !self.initial_body.is_finite() || !self.initial_phase.is_finite() {
-            return Err(FmuError::OutOfRange {
-                name: "initial body state".into(),
-                value: f64::NAN,
-                allowed: "finite values".into(),
-            });
-        }
-        if !(self.step_size.is_finite() && self.step_size > 0.0 && self.step_size <= 0.1) {
-            return Err(FmuError::OutOfRange {
-                name: "step_size".into(),
-                value: self.step_size,
-                allowed: "a finite step > 0 and ≤ 0.1 s".into(),
-            });
-        }
         if self.start_on_trim {
             TrimCase::level(self.trim_speed, self.trim_twist, self.trim_fold).validate()?;
         }
@@ -124,7 +123,8 @@ impl Config {
 }
 
 /// Mean positive power and cost of transport over the last complete wingbeat, found from the
-/// crossings of ψ through multiples of 2π.
+/// crossings of ψ through multiples of 2π. The boundaries are counted in integers and each
+/// observed move costs O(1), however many wingbeats it spans and however large ψ is.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Wingbeat {
     /// (time s, X m, ∫P⁺dt J) at the start of the current wingbeat, once one has started.
@@ -140,49 +140,70 @@ pub struct Wingbeat {
     pub mean_speed: f64,
     /// Duration of the last complete wingbeat, s.
     pub period: f64,
-    /// The multiple k of 2π that ψ crosses next.
-    pub next: f64,
+    /// The index k of the boundary 2πk that ψ crosses next.
+    pub next: i64,
 }
 
 /// Phase tolerance of a wingbeat boundary, rad: ψ integrated over a wingbeat lands within
 /// rounding of 2πk, on either side.
 pub const PHASE_TOLERANCE: f64 = 1e-9;
 
+/// The index of the first boundary 2πk above `phase` (rad), with a phase within
+/// [`PHASE_TOLERANCE`] of a boundary counted as on it (saturating for huge phases).
+pub fn next_boundary(phase: f64) -> i64 {
+    ((phase + PHASE_TOLERANCE) / TAU).floor() as i64 + 1
+}
+
 impl Wingbeat {
     /// A tracker that counts a wingbeat as started when ψ(0) is a multiple of 2π.
     pub fn new(time: f64, state: &FlightState) -> Self {
         let k = (state.phase / TAU).round();
         let on_boundary = (state.phase - TAU * k).abs() <= PHASE_TOLERANCE;
-        let next = if on_boundary {
-            k + 1.0
-        } else {
-            (state.phase / TAU).floor() + 1.0
-        };
         Self {
             start: on_boundary.then_some((time, state.body.x, state.positive_work)),
-            next,
+            next: next_boundary(state.phase),
             ..Self::default()
         }
     }
 
     /// Records the move from (t0, s0) to (t1, s1): at every multiple of 2π that ψ reaches
     /// (within [`PHASE_TOLERANCE`]) in the move, interpolates t, X and ∫P⁺dt linearly (ψ is
-    /// linear in t within a sub-step) and closes a wingbeat.
+    /// linear in t within a sub-step) and closes a wingbeat. Only the last two boundaries
+    /// of a move can set the averages; the ones before are counted without being visited.
     pub fn observe(&mut self, t0: f64, s0: &FlightState, t1: f64, s1: &FlightState, weight: f64) {
         let (p0, p1) = (s0.phase, s1.phase);
         // Only forward steps count (a NaN phase counts as none).
         if p0.is_nan() || p1.is_nan() || p1 <= p0 {
             return;
         }
-        while p1 >= TAU * self.next - PHASE_TOLERANCE {
-            let a = ((TAU * self.next - p0) / (p1 - p0)).clamp(0.0, 1.0);
-            let t = t0 + a * (t1 - t0);
-            let x = s0.body.x + a * (s1.body.x - s0.body.x);
-            let w = s0.positive_work + a * (s1.positive_work - s0.positive_work);
+        let last = next_boundary(p1) - 1;
+        if last < self.next {
+            return;
+        }
+        let at = |k: i64| {
+            let a = ((TAU * k as f64 - p0) / (p1 - p0)).clamp(0.0, 1.0);
+            (
+                t0 + a * (t1 - t0),
+                s0.body.x + a * (s1.body.x - s0.body.x),
+                s0.positive_work + a * (s1.positive_work - s0.positive_work),
+            )
+        };
+        let first = self.next.max(last - 1);
+        if first > self.next {
+            // Boundaries next ..= first − 1 fall inside this move: each closes a wingbeat
+            // (but the first, when none had started); the averages come from the last two.
+            let skipped = first.abs_diff(self.next);
+            self.completed = self
+                .completed
+                .saturating_add(skipped - u64::from(self.start.is_none()));
+            self.start = Some(at(first - 1));
+        }
+        for k in first..=last {
+            let (t, x, w) = at(k);
             if let Some((ts, xs, ws)) = self.start {
                 let dt = t - ts;
                 if dt > 0.0 {
-                    self.completed += 1;
+                    self.completed = self.completed.saturating_add(1);
                     self.period = dt;
                     self.mean_positive_power = (w - ws) / dt;
                     self.mean_speed = (x - xs) / dt;
@@ -194,7 +215,18 @@ impl Wingbeat {
                 }
             }
             self.start = Some((t, x, w));
-            self.next += 1.0;
+        }
+        self.next = last.saturating_add(1);
+    }
+
+    /// Wraps `phase` by the whole wingbeats it has passed in this tracker's frame (ψ − 2πm,
+    /// m = next − 1), so that the integrated phase stays within a turn of [0, 2π) and keeps
+    /// its precision at any time; the tracker's next boundary becomes 2π.
+    pub fn wrap(&mut self, phase: &mut f64) {
+        let m = self.next - 1;
+        if m != 0 {
+            *phase -= TAU * m as f64;
+            self.next = 1;
         }
     }
 }
@@ -334,71 +366,51 @@ impl Sim {
         self.cache = None;
     }
 
-    /// Derivative of [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt] at `state`.
-    pub fn derivative_at(&self, state: &FlightState) -> [f64; STATE_LEN] {
+    /// The mount that holds the body in clamped mode (none in free flight).
+    fn held(&self) -> Option<&Mount> {
         match self.body_mode {
-            BodyMode::Free => self.model.derivative(&self.command, state),
-            BodyMode::Clamped => {
-                let rate = TAU * self.command.frequency_hz;
-                let pose =
-                    WingPose::at_phase(self.model.params(), &self.command, state.phase, rate);
-                let loads = self.model.clamped(&self.mount.body(), &pose);
-                [
-                    self.mount.wind_speed,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    rate,
-                    loads.power.max(0.0),
-                ]
-            }
+            BodyMode::Free => None,
+            BodyMode::Clamped => Some(&self.mount),
         }
     }
 
-    /// One sub-step of length `h` (s): the model's own `advance` in free flight, classical
-    /// RK4 on ψ and ∫P⁺dt with the body held in clamped mode.
-    fn substep(&mut self, state: &FlightState, h: f64) -> FlightState {
-        match self.body_mode {
-            BodyMode::Free => {
-                self.model
-                    .integrate_steps_cached(&self.command, state, h, 1, &mut self.pose_cache)
-            }
-            BodyMode::Clamped => {
-                let y0 = state.to_array();
-                let at = |k: &[f64; STATE_LEN], a: f64| {
-                    let mut y = y0;
-                    for (yi, ki) in y.iter_mut().zip(k) {
-                        *yi += a * ki;
-                    }
-                    FlightState::from_array(y)
-                };
-                let k1 = self.derivative_at(state);
-                let k2 = self.derivative_at(&at(&k1, 0.5 * h));
-                let k3 = self.derivative_at(&at(&k2, 0.5 * h));
-                let k4 = self.derivative_at(&at(&k3, h));
-                let mut y = y0;
-                for i in 0..STATE_LEN {
-                    y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-                }
-                let mut s = FlightState::from_array(y);
-                // The mount holds the body: only X moves, at exactly the wind speed.
-                s.body = BodyState {
-                    x: state.body.x + self.mount.wind_speed * h,
-                    ..self.mount.body()
-                };
-                s
-            }
+    /// Derivative of [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt] at `state`.
+    pub fn derivative_at(&self, state: &FlightState) -> [f64; STATE_LEN] {
+        match self.held() {
+            None => self.model.derivative(&self.command, state),
+            Some(mount) => self.model.held_derivative(&self.command, mount, state),
         }
+    }
+
+    /// One RK4 sub-step of length `h` (s): the model's own integrator, with the body free
+    /// or held on the mount.
+    fn substep(&mut self, state: &FlightState, h: f64) -> FlightState {
+        let held = self.held().copied();
+        self.model.integrate_steps_held(
+            &self.command,
+            held.as_ref(),
+            state,
+            h,
+            1,
+            &mut self.pose_cache,
+        )
     }
 
     /// Co-simulation step of length `h` (s): the fewest equal sub-steps no longer than the
-    /// step size, landing exactly on t + h (the same sub-steps as `WingBody::advance(h,
-    /// step_size)`, bit for bit). On a non-finite state keeps the last finite sub-step and
-    /// returns [`FmuError::Diverged`].
+    /// step size, landing exactly on t + h (the sub-steps of `WingBody::advance(h,
+    /// step_size)`), with ψ wrapped by whole wingbeats after each. Refuses a step that would
+    /// need more than [`MAX_SUBSTEPS`] (nothing changes). On a non-finite state keeps the
+    /// last finite sub-step and returns [`FmuError::Diverged`].
     pub fn do_step(&mut self, h: f64) -> Result<(), FmuError> {
         let n = substeps(h, self.step_size);
+        if n > MAX_SUBSTEPS {
+            return Err(FmuError::TooManySubsteps {
+                step: h,
+                step_size: self.step_size,
+                needed: n,
+                max: MAX_SUBSTEPS,
+            });
+        }
         let t0 = self.time;
         let weight = self.model.params().weight();
         if n > 0 {
@@ -406,7 +418,7 @@ impl Sim {
             let mut s = self.state;
             let mut t = t0;
             for i in 1..=n {
-                let next = self.substep(&s, hs);
+                let mut next = self.substep(&s, hs);
                 let t_next = if i == n { t0 + h } else { t0 + hs * i as f64 };
                 if !next.is_finite() {
                     self.state = s;
@@ -416,6 +428,7 @@ impl Sim {
                     return Err(FmuError::Diverged { time: t });
                 }
                 self.wingbeat.observe(t, &s, t_next, &next, weight);
+                self.wingbeat.wrap(&mut next.phase);
                 s = next;
                 t = t_next;
             }

@@ -9,7 +9,36 @@ use std::sync::LazyLock;
 use batwing_model::integrate::STATE_LEN;
 use batwing_model::WingCommand;
 
+use crate::error::FmuError;
 use crate::sim::{BodyMode, Config, Sim};
+
+/// Smallest total mass the FMU accepts, kg (the model needs m > 0).
+pub const MIN_MASS: f64 = 1e-4;
+/// Smallest mass of both wings, kg (the model needs m_w > 0).
+pub const MIN_WING_MASS: f64 = 1e-6;
+/// Smallest body pitch inertia, kg m² (the model needs I_b > 0).
+pub const MIN_INERTIA: f64 = 1e-10;
+/// Smallest span, m.
+pub const MIN_SPAN: f64 = 1e-3;
+/// Smallest aspect ratio.
+pub const MIN_ASPECT_RATIO: f64 = 0.1;
+/// Smallest flapping amplitude, rad (the model needs Φ_r > 0).
+pub const MIN_FLAP_AMPLITUDE: f64 = 1e-3;
+/// Largest flapping and pitching amplitude, rad: 89°, short of the model's limit π/2.
+pub const MAX_STROKE_AMPLITUDE: f64 = 1.5533430342749532;
+/// Smallest air density, kg/m³.
+pub const MIN_AIR_DENSITY: f64 = 1e-3;
+/// Smallest gravitational acceleration, m/s².
+pub const MIN_GRAVITY: f64 = 1e-3;
+/// Smallest internal step, s.
+pub const MIN_STEP_SIZE: f64 = 1e-7;
+/// Largest internal step, s.
+pub const MAX_STEP_SIZE: f64 = 0.1;
+/// Smallest trim speed, m/s (the trim needs U > 0).
+pub const MIN_TRIM_SPEED: f64 = 0.1;
+/// Largest number of RK4 steps per wingbeat the trim may take in the FMU: bounds the work
+/// of the initialisation that `start_on_trim` asks for.
+pub const MAX_STEPS_PER_WINGBEAT: f64 = 10_000.0;
 
 /// FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -172,6 +201,21 @@ impl Variable {
         }
         if self.min.is_some_and(|m| value < m) || self.max.is_some_and(|m| value > m) {
             return Err(range());
+        }
+        Ok(())
+    }
+
+    /// Checks a value the host or a saved state gives this variable: finite, within
+    /// min/max, and a whole number for an Integer. The error names the variable.
+    pub fn check_value(&self, value: f64) -> Result<(), FmuError> {
+        let refuse = |allowed: String| FmuError::OutOfRange {
+            name: self.name.to_string(),
+            value,
+            allowed,
+        };
+        self.check(value).map_err(refuse)?;
+        if self.ty == VarType::Integer && value.fract() != 0.0 {
+            return Err(refuse("an integer".into()));
         }
         Ok(())
     }
@@ -341,23 +385,23 @@ fn build() -> Vec<Variable> {
         local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.command.frequency_hz).unit("rad/s").der("phase"),
         local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work"),
         // Parameters: morphology and aerodynamics (MODEL.md §2, Table I).
-        param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(0.0),
-        param("wing_mass", "Mass of both wings m_w, carried by the armwing", |c| c.params.wing_mass, |c, v| c.params.wing_mass = v).unit("kg").min(0.0),
-        param("body_pitch_inertia", "Body pitch inertia I_b about the body centre of mass", |c| c.params.body_pitch_inertia, |c, v| c.params.body_pitch_inertia = v).unit("kg.m2").min(0.0),
-        param("span", "Wing span b, tip to tip", |c| c.params.span, |c, v| c.params.span = v).unit("m").min(0.0),
-        param("aspect_ratio", "Aspect ratio AR (chord c = b/AR)", |c| c.params.aspect_ratio, |c, v| c.params.aspect_ratio = v).min(0.0),
+        param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(MIN_MASS),
+        param("wing_mass", "Mass of both wings m_w, carried by the armwing", |c| c.params.wing_mass, |c, v| c.params.wing_mass = v).unit("kg").min(MIN_WING_MASS),
+        param("body_pitch_inertia", "Body pitch inertia I_b about the body centre of mass", |c| c.params.body_pitch_inertia, |c, v| c.params.body_pitch_inertia = v).unit("kg.m2").min(MIN_INERTIA),
+        param("span", "Wing span b, tip to tip", |c| c.params.span, |c, v| c.params.span = v).unit("m").min(MIN_SPAN),
+        param("aspect_ratio", "Aspect ratio AR (chord c = b/AR)", |c| c.params.aspect_ratio, |c, v| c.params.aspect_ratio = v).min(MIN_ASPECT_RATIO),
         param("segments", "Blade elements per wing N (even, 2…64)", |c| c.params.segments as f64, |c, v| c.params.segments = v as usize).ty(i).min(2.0).max(64.0),
-        param("flap_amplitude", "Root flapping amplitude Φr", |c| c.params.flap_amplitude, |c, v| c.params.flap_amplitude = v).unit("rad").min(0.0).max(FRAC_PI_2),
-        param("pitch_amplitude", "Root pitching amplitude Θr", |c| c.params.pitch_amplitude, |c, v| c.params.pitch_amplitude = v).unit("rad").min(0.0).max(FRAC_PI_2),
+        param("flap_amplitude", "Root flapping amplitude Φr", |c| c.params.flap_amplitude, |c, v| c.params.flap_amplitude = v).unit("rad").min(MIN_FLAP_AMPLITUDE).max(MAX_STROKE_AMPLITUDE),
+        param("pitch_amplitude", "Root pitching amplitude Θr", |c| c.params.pitch_amplitude, |c, v| c.params.pitch_amplitude = v).unit("rad").min(0.0).max(MAX_STROKE_AMPLITUDE),
         param("shoulder_x", "Shoulder (wing root) position in the body frame, x towards the head", |c| c.params.shoulder_x, |c, v| c.params.shoulder_x = v).unit("m"),
         param("shoulder_z", "Shoulder position in the body frame, z dorsal", |c| c.params.shoulder_z, |c, v| c.params.shoulder_z = v).unit("m"),
-        param("air_density", "Air density ρ", |c| c.params.air_density, |c, v| c.params.air_density = v).unit("kg/m3").min(0.0),
-        param("gravity", "Gravitational acceleration g (along −Z)", |c| c.params.gravity, |c, v| c.params.gravity = v).unit("m/s2").min(0.0),
+        param("air_density", "Air density ρ", |c| c.params.air_density, |c, v| c.params.air_density = v).unit("kg/m3").min(MIN_AIR_DENSITY),
+        param("gravity", "Gravitational acceleration g (along −Z)", |c| c.params.gravity, |c, v| c.params.gravity = v).unit("m/s2").min(MIN_GRAVITY),
         param("lift_coefficient", "k_l in C_l = k_l sin 2α", |c| c.params.lift_coefficient, |c, v| c.params.lift_coefficient = v).min(0.0),
         param("drag_coefficient_0", "d0 in C_d = d0 − d2 cos 2α", |c| c.params.drag_coefficient_0, |c, v| c.params.drag_coefficient_0 = v).min(0.0),
         param("drag_coefficient_2", "d2 in C_d = d0 − d2 cos 2α", |c| c.params.drag_coefficient_2, |c, v| c.params.drag_coefficient_2 = v).min(0.0),
         param("body_drag_area", "Body parasite drag area C_D S", |c| c.params.body_drag_area, |c, v| c.params.body_drag_area = v).unit("m2").min(0.0),
-        param("steps_per_wingbeat", "RK4 steps per wingbeat used by the trim", |c| c.params.steps_per_wingbeat as f64, |c, v| c.params.steps_per_wingbeat = v as usize).ty(i).min(8.0).max(1.0e6),
+        param("steps_per_wingbeat", "RK4 steps per wingbeat used by the trim", |c| c.params.steps_per_wingbeat as f64, |c, v| c.params.steps_per_wingbeat = v as usize).ty(i).min(8.0).max(MAX_STEPS_PER_WINGBEAT),
         param("shooting_intervals", "Multiple-shooting intervals per wingbeat in the trim (divides steps_per_wingbeat)", |c| c.params.shooting_intervals as f64, |c, v| c.params.shooting_intervals = v as usize).ty(i).min(2.0).max(64.0),
         // Initial body state (free flight, start_on_trim false).
         param("x0", "Initial X_b", |c| c.initial_body.x, |c, v| c.initial_body.x = v).unit("m"),
@@ -366,15 +410,15 @@ fn build() -> Vec<Variable> {
         param("vx0", "Initial forward velocity", |c| c.initial_body.vx, |c, v| c.initial_body.vx = v).unit("m/s"),
         param("vz0", "Initial vertical velocity", |c| c.initial_body.vz, |c, v| c.initial_body.vz = v).unit("m/s"),
         param("pitch_rate0", "Initial body pitch rate", |c| c.initial_body.pitch_rate, |c, v| c.initial_body.pitch_rate = v).unit("rad/s"),
-        param("phase0", "Initial wingbeat phase ψ (0 = top of the stroke)", |c| c.initial_phase, |c, v| c.initial_phase = v).unit("rad"),
+        param("phase0", "Initial wingbeat phase ψ (0 = top of the stroke)", |c| c.initial_phase, |c, v| c.initial_phase = v).unit("rad").min(-TAU).max(TAU),
         // Numerics and body mode.
-        param("step_size", "Largest internal RK4 sub-step of a co-simulation step", |c| c.step_size, |c, v| c.step_size = v).unit("s").min(1e-7).max(0.1),
+        param("step_size", "Largest internal RK4 sub-step of a co-simulation step (a DoStep may take at most MAX_SUBSTEPS = 1000000 of them)", |c| c.step_size, |c, v| c.step_size = v).unit("s").min(MIN_STEP_SIZE).max(MAX_STEP_SIZE),
         param("body_mode", "Body mode: 0 = free flight, 1 = clamped on a balance in a wind tunnel", |c| c.body_mode as i32 as f64, |c, v| c.body_mode = if v == 1.0 { BodyMode::Clamped } else { BodyMode::Free }).ty(i).min(0.0).max(1.0),
         param("wind_speed", "Clamped mode: wind speed U (the body moves at U through still air)", |c| c.mount.wind_speed, |c, v| c.mount.wind_speed = v).unit("m/s").min(0.0).max(40.0),
         param("mount_pitch", "Clamped mode: body pitch on the mount", |c| c.mount.pitch, |c, v| c.mount.pitch = v).unit("rad").min(-FRAC_PI_2).max(FRAC_PI_2),
         // Start on the trimmed periodic orbit.
         param("start_on_trim", "At initialisation, trim level flight (minimum frequency) and start on the periodic orbit; the trimmed f, Θp, Θo, ξ, Σ replace the inputs", |c| c.start_on_trim as i32 as f64, |c, v| c.start_on_trim = v != 0.0).ty(VarType::Boolean),
-        param("trim_speed", "Trim: mean forward speed U_x", |c| c.trim_speed, |c, v| c.trim_speed = v).unit("m/s").min(0.0).max(40.0),
+        param("trim_speed", "Trim: mean forward speed U_x", |c| c.trim_speed, |c, v| c.trim_speed = v).unit("m/s").min(MIN_TRIM_SPEED).max(40.0),
         param("trim_twist", "Trim: twist ratio ξ", |c| c.trim_twist, |c, v| c.trim_twist = v).min(0.0).max(10.0),
         param("trim_fold", "Trim: fold amplitude Σ", |c| c.trim_fold, |c, v| c.trim_fold = v).unit("rad").min(0.0).max(PI),
     ];

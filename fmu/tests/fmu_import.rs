@@ -3,7 +3,10 @@
 
 mod common;
 
-use batwing_fmu::sim::Config;
+use std::f64::consts::TAU;
+
+use batwing_fmu::sim::{Config, PHASE_TOLERANCE};
+use batwing_model::integrate::substeps;
 use batwing_model::{FlightState, Params, WingBody, WingCommand};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, ModelExchange};
@@ -72,6 +75,13 @@ fn started_cs(imp: &Fmi2Import, name: &str, c: &WingCommand) -> InstanceCS {
     inst
 }
 
+/// True when two phases differ by a whole number of wingbeats, to `tol` rad.
+fn same_phase(a: f64, b: f64, tol: f64) -> bool {
+    let d = a - b;
+    let turns = (d / std::f64::consts::TAU).round();
+    (d - turns * std::f64::consts::TAU).abs() <= tol * b.abs().max(1.0)
+}
+
 fn rel_close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * a.abs().max(b.abs()).max(1e-300) || a == b
 }
@@ -90,7 +100,15 @@ fn co_simulation_equals_the_models_own_advance() {
     for k in 0..300 {
         let h = if k % 7 == 3 { 3.5e-3 } else { 1e-3 };
         inst.do_step(t, h, true).expect("do_step");
-        s = model.advance(&c, &s, h, 1e-3);
+        // The model's own RK4 sub-steps, with ψ wrapped by a whole wingbeat when it
+        // reaches 2π (as the FMU keeps it).
+        let n = substeps(h, 1e-3);
+        for _ in 0..n {
+            s = model.integrate_steps(&c, &s, h / n as f64, 1);
+            if s.phase >= TAU - PHASE_TOLERANCE {
+                s.phase -= TAU;
+            }
+        }
         t += h;
         let got = get_state(&mut inst);
         let want = s.to_array();
@@ -161,10 +179,10 @@ fn state_get_set_and_serialise_round_trip_exactly() {
     let restored = other.deserialize_fmu_state(&bytes).unwrap();
     assert!(!other.set_fmu_state(&restored).is_error());
     assert_eq!(get_state(&mut other), at_save);
-    assert_eq!(run(&mut other), first);
-    // Re-serialising gives the same bytes.
+    // Re-serialising the restored instance gives the same bytes.
     let again = other.get_fmu_state().unwrap();
-    let _ = again;
+    assert_eq!(other.serialize_fmu_state(&again).unwrap(), bytes);
+    assert_eq!(run(&mut other), first);
     // A wrong tag, version or length is refused and the instance stays usable.
     let mut bad = bytes.clone();
     bad[0] ^= 0xff;
@@ -276,7 +294,7 @@ fn model_exchange_derivatives_are_the_models() {
     let mut dv = [0.0; 8];
     inst.get_real(&dvrs, &mut dv).unwrap();
     assert_eq!(dx, dv);
-    // A CS-only call on an ME instance is refused.
+    // The nominals of the states.
     let mut nominal = [0.0; 8];
     ModelExchange::get_nominals_of_continuous_states(&mut inst, &mut nominal).unwrap();
     assert_eq!(nominal, [1.0; 8]);
@@ -319,7 +337,7 @@ fn bad_calls_are_refused_and_the_instance_stays_usable() {
     assert!(inst.do_step(0.5, 1e-3, true).is_err());
     assert!(inst.do_step(0.0, -1e-3, true).is_err());
     assert!(inst.do_step(0.0, f64::NAN, true).is_err());
-    // ME calls on a CS instance.
+    // An unknown log category.
     assert!(FmiInstance::set_debug_logging(&mut inst, true, &["noSuchCategory"]).is_err());
     FmiInstance::set_debug_logging(&mut inst, true, &["logEvents", "logStatusError"]).unwrap();
     // Still usable.
@@ -370,7 +388,12 @@ fn clamped_body_stays_on_the_mount() {
         "x moves at the wind speed: {s:?}"
     );
     assert_eq!(&s[1..6], &[0.0, 0.1, 4.0, 0.0, 0.0]);
-    assert!((s[6] - std::f64::consts::TAU * 8.0 * t).abs() < 1e-9);
+    assert!(same_phase(s[6], std::f64::consts::TAU * 8.0 * t, 1e-9));
+    assert!(
+        (0.0..std::f64::consts::TAU).contains(&s[6]),
+        "ψ is wrapped: {}",
+        s[6]
+    );
     let mut p = [0.0; 2];
     inst.get_real(
         &[vr("mean_positive_power"), vr("cost_of_transport")],
@@ -378,4 +401,84 @@ fn clamped_body_stays_on_the_mount() {
     )
     .unwrap();
     assert!(p[0] > 0.0 && p[1] > 0.0, "{p:?}");
+}
+
+/// The C functions of the built library, for calls the typed importer cannot make (a
+/// Co-Simulation call on a Model Exchange instance and the reverse).
+mod raw {
+    use std::ffi::{c_char, c_int, c_void};
+
+    pub type Instantiate = unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const batwing_fmu::ffi::fmi2CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> *mut c_void;
+    pub type NoArg = unsafe extern "C" fn(*mut c_void) -> c_int;
+    pub type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
+    pub type SetTime = unsafe extern "C" fn(*mut c_void, f64) -> c_int;
+    pub type Vector = unsafe extern "C" fn(*mut c_void, *mut f64, usize) -> c_int;
+    pub type Free = unsafe extern "C" fn(*mut c_void);
+}
+
+#[test]
+fn calls_of_the_other_interface_type_are_refused() {
+    use batwing_fmu::ffi::{
+        fmi2CallbackFunctions, FMI2_CO_SIMULATION, FMI2_ERROR, FMI2_MODEL_EXCHANGE, FMI2_OK,
+    };
+    let lib = unsafe { libloading::Library::new(common::library()) }.expect("load the library");
+    let sym = |name: &[u8]| unsafe { *lib.get::<*const ()>(name).expect("symbol") };
+    unsafe {
+        let instantiate: raw::Instantiate = std::mem::transmute(sym(b"fmi2Instantiate"));
+        let enter: raw::NoArg = std::mem::transmute(sym(b"fmi2EnterInitializationMode"));
+        let exit: raw::NoArg = std::mem::transmute(sym(b"fmi2ExitInitializationMode"));
+        let do_step: raw::DoStep = std::mem::transmute(sym(b"fmi2DoStep"));
+        let set_time: raw::SetTime = std::mem::transmute(sym(b"fmi2SetTime"));
+        let derivatives: raw::Vector = std::mem::transmute(sym(b"fmi2GetDerivatives"));
+        let states: raw::Vector = std::mem::transmute(sym(b"fmi2GetContinuousStates"));
+        let enter_event: raw::NoArg = std::mem::transmute(sym(b"fmi2EnterEventMode"));
+        let free: raw::Free = std::mem::transmute(sym(b"fmi2FreeInstance"));
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let guid = std::ffi::CString::new(batwing_fmu::xml::guid()).unwrap();
+        let make = |kind| {
+            let c = instantiate(
+                c"raw".as_ptr(),
+                kind,
+                guid.as_ptr(),
+                c"".as_ptr(),
+                &cb,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(enter(c), FMI2_OK);
+            assert_eq!(exit(c), FMI2_OK);
+            c
+        };
+        let me = make(FMI2_MODEL_EXCHANGE);
+        let cs = make(FMI2_CO_SIMULATION);
+        let mut x = [0.0; 8];
+        // A Co-Simulation call on a Model Exchange instance.
+        assert_eq!(do_step(me, 0.0, 1e-3, 1), FMI2_ERROR);
+        // Model Exchange calls on a Co-Simulation instance.
+        assert_eq!(set_time(cs, 0.0), FMI2_ERROR);
+        assert_eq!(derivatives(cs, x.as_mut_ptr(), 8), FMI2_ERROR);
+        assert_eq!(states(cs, x.as_mut_ptr(), 8), FMI2_ERROR);
+        assert_eq!(enter_event(cs), FMI2_ERROR);
+        // Both stay usable for their own calls.
+        assert_eq!(do_step(cs, 0.0, 1e-3, 1), FMI2_OK);
+        assert_eq!(set_time(me, 1e-3), FMI2_OK);
+        assert_eq!(derivatives(me, x.as_mut_ptr(), 8), FMI2_OK);
+        free(me);
+        free(cs);
+    }
 }

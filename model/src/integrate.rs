@@ -13,6 +13,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
+use crate::clamped::Mount;
 use crate::dynamics::{BodyState, FreeFlight, PoseTerms, SegmentLoad, WingBody};
 use crate::kinematics::{PhaseTrig, WingCommand, WingPose};
 
@@ -96,6 +97,38 @@ impl WingBody {
         derivative_from(cmd, state, &ff)
     }
 
+    /// Time derivative of the flight state with the body held on `mount` (the clamped
+    /// mode): Ẋ = U, the rest of the body fixed, ψ̇ = 2πf, and P⁺ of the clamped wing.
+    pub fn held_derivative(
+        &self,
+        cmd: &WingCommand,
+        mount: &Mount,
+        state: &FlightState,
+    ) -> [f64; STATE_LEN] {
+        self.held_derivative_at(cmd, mount, &self.pose_terms_at(cmd, state.phase))
+    }
+
+    /// [`WingBody::held_derivative`] with the pose-only terms at the state's phase given.
+    fn held_derivative_at(
+        &self,
+        cmd: &WingCommand,
+        mount: &Mount,
+        pose_terms: &PoseTerms,
+    ) -> [f64; STATE_LEN] {
+        let terms = self.terms_at(&mount.body(), pose_terms, None);
+        let loads = Self::solve_clamped(self.params(), &terms, pose_terms.geometry.pose.flap_accel);
+        [
+            mount.wind_speed,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            TAU * cmd.frequency_hz,
+            loads.power.max(0.0),
+        ]
+    }
+
     /// One classical RK4 step of length `h` (s).
     pub fn rk4_step(&self, cmd: &WingCommand, state: &FlightState, h: f64) -> FlightState {
         self.integrate_steps(cmd, state, h, 1)
@@ -105,7 +138,8 @@ impl WingBody {
     /// (ψ, ψ + ½hψ̇ and ψ + hψ̇). The phase rate ψ̇ = 2πf is constant over the step, so
     /// the two middle stages share one phase and one pose, and the phase is advanced
     /// exactly as ψ + hψ̇, which is bit for bit the phase of the last stage: its pose terms
-    /// are the next step's first.
+    /// are the next step's first. With `held` the body is held on that mount (the clamped
+    /// mode's right-hand side), else it flies free.
     fn rk4_step_on(
         &self,
         cmd: &WingCommand,
@@ -113,7 +147,12 @@ impl WingBody {
         h: f64,
         [start, middle, end]: [&PoseTerms; 3],
         first_stage: Option<&[f64; STATE_LEN]>,
+        held: Option<&Mount>,
     ) -> FlightState {
+        let derivative = |s: &FlightState, pose: &PoseTerms| match held {
+            None => self.derivative_at(cmd, s, pose),
+            Some(mount) => self.held_derivative_at(cmd, mount, pose),
+        };
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
             let mut y = y0;
@@ -122,17 +161,17 @@ impl WingBody {
             }
             FlightState::from_array(y)
         };
-        let k1 = match first_stage {
-            Some(k1) => *k1,
-            None => self.derivative_at(cmd, state, start),
+        let k1 = match (first_stage, held) {
+            (Some(k1), None) => *k1,
+            _ => derivative(state, start),
         };
         let s2 = add(&k1, 0.5 * h);
-        let k2 = self.derivative_at(cmd, &s2, middle);
+        let k2 = derivative(&s2, middle);
         let s3 = add(&k2, 0.5 * h);
         debug_assert_eq!(s3.phase, s2.phase);
-        let k3 = self.derivative_at(cmd, &s3, middle);
+        let k3 = derivative(&s3, middle);
         let s4 = add(&k3, h);
-        let k4 = self.derivative_at(cmd, &s4, end);
+        let k4 = derivative(&s4, end);
         let mut y = y0;
         for i in 0..STATE_LEN {
             y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
@@ -173,7 +212,7 @@ impl WingBody {
         let mut s = *state;
         for step in track.poses[..].windows(3).step_by(2) {
             let poses = [&step[0], &step[1], &step[2]];
-            s = self.rk4_step_on(&track.command, &s, track.h, poses, None);
+            s = self.rk4_step_on(&track.command, &s, track.h, poses, None, None);
         }
         s
     }
@@ -201,10 +240,24 @@ impl WingBody {
         steps: usize,
         cache: &mut PoseCache,
     ) -> FlightState {
+        self.integrate_steps_held(cmd, None, state, h, steps, cache)
+    }
+
+    /// [`WingBody::integrate_steps_cached`] with the body held on `held` when given (the
+    /// clamped mode: the same RK4 on the clamped right-hand side), free otherwise.
+    pub fn integrate_steps_held(
+        &self,
+        cmd: &WingCommand,
+        held: Option<&Mount>,
+        state: &FlightState,
+        h: f64,
+        steps: usize,
+        cache: &mut PoseCache,
+    ) -> FlightState {
         let slots = cache.slots_at(self, cmd, state.phase);
         let mut s = *state;
         for _ in 0..steps {
-            s = slots.step(self, &s, h);
+            s = slots.step(self, &s, h, held);
         }
         s
     }
@@ -345,7 +398,13 @@ impl PoseSlots {
 
     /// One RK4 step from `state`, whose phase is `self.phase`, under `self.command`.
     #[inline]
-    fn step(&mut self, model: &WingBody, state: &FlightState, h: f64) -> FlightState {
+    fn step(
+        &mut self,
+        model: &WingBody,
+        state: &FlightState,
+        h: f64,
+        held: Option<&Mount>,
+    ) -> FlightState {
         debug_assert_eq!(state.phase.to_bits(), self.phase.to_bits());
         let start = self.start;
         let first_stage = match self.first_stage.take() {
@@ -359,6 +418,7 @@ impl PoseSlots {
             h,
             [&self.ends[start], &self.middle, &self.ends[self.start]],
             first_stage.as_ref(),
+            held,
         );
         debug_assert_eq!(next.phase.to_bits(), self.phase.to_bits());
         next

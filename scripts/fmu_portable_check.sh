@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Portability check of the shipped BatWing.fmu, as a fresh clone makes it:
+#  1. `batwing fmu build` builds the portable library itself (cargo zigbuild, glibc 2.17 floor),
+#     strips it and packs it; the FMU is at most 1.5 MB and its binary carries no debug info;
+#  2. no symbol of the packed binary needs a GLIBC version above 2.17;
+#  3. in a Debian 11 root (glibc 2.31, `debootstrap --variant=minbase bullseye`), the dynamic
+#     loader finds every symbol version, and a small C host (built with zig cc for glibc 2.17)
+#     loads the FMU, resolves its 44 functions, trims and flies one wingbeat, with the same
+#     result as on this machine.
+# Runs as root (chroot). The Debian root is made once and cached in $BATWING_DEBIAN11_ROOT
+# (default /var/cache/batwing/debian11-root); making it takes about two minutes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+passed=0
+ok() { echo "ok   $*"; passed=$((passed + 1)); }
+fail() { echo "FAIL $*"; echo "fmu portable check: $passed passed, 1 failed"; exit 1; }
+
+bash scripts/setup.sh >/dev/null
+batwing=${BATWING:-target/release/batwing}
+[ -x "$batwing" ] || cargo build --release -p batwing
+work=target/fmu-portable
+rm -rf "$work" && mkdir -p "$work"
+
+"$batwing" fmu build --out "$work/BatWing.fmu"
+size=$(stat -c %s "$work/BatWing.fmu")
+[ "$size" -le 1572864 ] || fail "BatWing.fmu is $size bytes, more than 1.5 MB"
+python3 - "$work" <<'PY'
+import sys, zipfile
+work = sys.argv[1]
+with zipfile.ZipFile(f"{work}/BatWing.fmu") as z:
+    z.extract("binaries/linux64/BatWing.so", work)
+    z.extract("modelDescription.xml", work)
+PY
+so="$work/binaries/linux64/BatWing.so"
+if readelf -S "$so" | grep -q '\.debug_'; then fail "the packed binary carries debug info"; fi
+[ -s target/fmu/BatWing.so.debug ] || fail "no debug info beside the FMU (target/fmu/BatWing.so.debug)"
+ok "BatWing.fmu is $size bytes; packed binary $(stat -c %s "$so") bytes, stripped; debug info in target/fmu/BatWing.so.debug"
+
+highest=$(objdump -T "$so" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+[ -n "$highest" ] || fail "no GLIBC symbol versions found in $so"
+[ "$(printf '%s\n2.17\n' "$highest" | sort -V | tail -1)" = "2.17" ] \
+  || fail "the packed binary needs GLIBC_$highest, above the 2.17 floor"
+ok "highest GLIBC symbol version of the packed binary: $highest (floor 2.17)"
+
+root=${BATWING_DEBIAN11_ROOT:-/var/cache/batwing/debian11-root}
+if [ ! -f "$root/.batwing-debian11" ]; then
+  echo "fmu portable check: making the Debian 11 root $root (debootstrap, about two minutes)"
+  command -v debootstrap >/dev/null || { apt-get update -qq && apt-get install -y -qq debootstrap; }
+  rm -rf "$root.tmp" && mkdir -p "$(dirname "$root")"
+  debootstrap --variant=minbase bullseye "$root.tmp" http://deb.debian.org/debian >"$work/debootstrap.log" 2>&1 \
+    || { tail -20 "$work/debootstrap.log"; fail "debootstrap"; }
+  rm -rf "$root" && mv "$root.tmp" "$root" && touch "$root/.batwing-debian11"
+fi
+glibc=$(chroot "$root" ldd --version | sed -n 1p)
+case "$glibc" in *2.31*) ;; *) fail "the Debian 11 root has $glibc, not glibc 2.31" ;; esac
+
+.venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader" fmu/tests/portable/loader.c
+inside=/tmp/batwing-portable
+rm -rf "$root$inside" && mkdir -p "$root$inside"
+cp "$so" "$work/loader" "$root$inside/"
+# ld.so --list exits 0 even when a version is missing: read what it prints.
+list=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing.so" 2>&1 || true)
+if echo "$list" | grep -q "not found"; then echo "$list"; fail "missing symbols in the Debian 11 root"; fi
+ok "ld.so of the Debian 11 root ($glibc) resolves every symbol of BatWing.so"
+
+args=$(python3 - "$work/modelDescription.xml" <<'PY'
+import sys, xml.etree.ElementTree as ET
+md = ET.parse(sys.argv[1]).getroot()
+vr = {v.get("name"): v.get("valueReference") for v in md.iter("ScalarVariable")}
+print(md.get("guid"), *(vr[n] for n in ["start_on_trim", "trim_fold", "frequency", "x", "cost_of_transport"]))
+PY
+)
+# shellcheck disable=SC2086
+there=$(chroot "$root" "$inside/loader" "$inside/BatWing.so" $args) || fail "the C host in the Debian 11 root: $there"
+# shellcheck disable=SC2086
+here=$("$work/loader" "$so" $args) || fail "the C host on this machine: $here"
+python3 - "$there" "$here" <<'PY' || fail "Debian 11 and this machine disagree: $there / $here"
+import sys
+a, b = ([float(w) for w in s.replace(",", " ").split() if w[0].isdigit() or w[0] == "-"] for s in sys.argv[1:])
+assert len(a) == 3 and all(abs(x - y) <= 1e-9 * max(abs(x), abs(y)) for x, y in zip(a, b)), (a, b)
+PY
+ok "one trimmed wingbeat in the Debian 11 root: $there (this machine: $here)"
+echo "fmu portable check: $passed passed, 0 failed"
