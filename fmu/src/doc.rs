@@ -70,7 +70,7 @@ pub const REFUSALS: &[(&str, &str)] = &[
         "The trim asked for found no orbit; `fmi2ExitInitializationMode` (or a `fmi2Get*` in initialisation mode) fails and the instance stays in initialisation mode.",
     ),
     (
-        "`a step of h s needs n sub-steps …; one fmi2DoStep takes at most 1000000`",
+        "`a step of h s needs n sub-steps …; one fmi2DoStep takes at most 100000`",
         "The sub-step bound above.",
     ),
     (
@@ -118,7 +118,7 @@ pub fn platforms() -> String {
 /// The sub-step bound, one sentence (HTML-free).
 pub fn substep_bound() -> String {
     format!(
-        "One fmi2DoStep takes at most {MAX_SUBSTEPS} RK4 sub-steps of at most step_size (about a second of work); a longer step is refused with fmi2Error and a message, and the instance stays as it was."
+        "One fmi2DoStep takes at most {MAX_SUBSTEPS} RK4 sub-steps of at most step_size (about 0.05 s of work in a release build); a longer step is refused with fmi2Error and a message, and the instance stays as it was."
     )
 }
 

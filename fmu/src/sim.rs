@@ -14,9 +14,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::FmuError;
 use crate::variables::{variables, Access};
 
-/// The most RK4 sub-steps one fmi2DoStep may take (about a second of work): a longer step
+/// The most RK4 sub-steps one fmi2DoStep may take (≈0.4 µs each: about 0.05 s of work in a
+/// release build, a few seconds under a sanitizer): a longer step
 /// is refused with fmi2Error before it starts, and the instance stays as it was.
-pub const MAX_SUBSTEPS: usize = 1_000_000;
+pub const MAX_SUBSTEPS: usize = 100_000;
 
 /// How the body moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

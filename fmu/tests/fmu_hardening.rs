@@ -126,11 +126,16 @@ fn a_step_beyond_the_substep_bound_is_refused_and_the_instance_goes_on() {
             before,
             "the refused step changed the state"
         );
-        // The bound itself (1e6 sub-steps) is allowed, and the instance steps on.
+        // The instance steps on; a step of exactly the bound is taken, one sub-step more
+        // is refused.
         inst.do_step(0.0, 1e-3, true)
             .expect("usable after the refusal");
-        inst.do_step(1e-3, 1000.0 * 1e-3, true)
-            .expect("1000 sub-steps");
+        let max = batwing_fmu::sim::MAX_SUBSTEPS as f64;
+        inst.do_step(1e-3, max * 1e-3, true)
+            .expect("a step of MAX_SUBSTEPS sub-steps");
+        let t = 1e-3 + max * 1e-3;
+        assert!(inst.do_step(t, (max + 1.0) * 1e-3, true).is_err());
+        inst.do_step(t, 1e-3, true).expect("usable");
     });
 }
 
