@@ -180,9 +180,9 @@ pub fn index_html() -> String {
     write!(s, "<h2>Sub-step bound</h2>\n<p>{} In Co-Simulation the wingbeat phase ψ is kept within a wingbeat of [0, 2π) (the <code>phase</code> variable reads the wrapped value) and whole wingbeats are counted in integers, so the phase keeps its precision at any time.</p>\n", esc(&substep_bound())).unwrap();
     s.push_str("<h2>Refusals</h2>\n<p>Each refusal returns fmi2Error (fmi2Discard or fmi2Fatal where noted) with a message through the host's logger under logStatusError; the instance is left as it was.</p>\n<table>\n<tr><th>message</th><th>meaning</th></tr>\n");
     for (m, meaning) in REFUSALS {
-        write!(
+        writeln!(
             s,
-            "<tr><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td>{}</td><td>{}</td></tr>",
             inline_html(m),
             inline_html(meaning)
         )
