@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BatWing" guid="{95bbdc5b-585d-b6dc-72b1-016e6701b9e5}" description="Bat-scale flapping-wing robot with wing twist and fold: two prescribed wings (flap, pitch, linear twist, handwing fold), quasi-steady blade elements, free longitudinal body (or clamped in a wind tunnel)" author="BatWing" version="0.1.0" generationTool="batwing-fmu 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BatWing" guid="{b2f82e36-02fc-4273-fa22-76d2f4e6ac86}" description="Bat-scale flapping-wing robot with wing twist and fold: two prescribed wings (flap, pitch, linear twist, handwing fold), quasi-steady blade elements, free longitudinal body (or clamped in a wind tunnel)" author="BatWing" version="0.1.0" generationTool="batwing-fmu 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BatWing" completedIntegratorStepNotNeeded="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="BatWing" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -265,7 +265,7 @@
     </ScalarVariable>
     <!-- 51 -->
     <ScalarVariable name="steps_per_wingbeat" valueReference="50" description="RK4 steps per wingbeat used by the trim" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="8" max="10000" start="120"/>
+      <Integer min="8" max="2000" start="120"/>
     </ScalarVariable>
     <!-- 52 -->
     <ScalarVariable name="shooting_intervals" valueReference="51" description="Multiple-shooting intervals per wingbeat in the trim (divides steps_per_wingbeat)" causality="parameter" variability="fixed" initial="exact">
@@ -300,7 +300,7 @@
       <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="0.0"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="step_size" valueReference="59" description="Largest internal RK4 sub-step of a co-simulation step (a DoStep may take at most MAX_SUBSTEPS = 1000000 of them)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="step_size" valueReference="59" description="Largest internal RK4 sub-step of a co-simulation step (a DoStep may take at most MAX_SUBSTEPS = 100000 of them)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-7" max="0.1" start="0.001"/>
     </ScalarVariable>
     <!-- 61 -->
