@@ -37,7 +37,7 @@ pub const MAX_STEP_SIZE: f64 = 0.1;
 /// Smallest trim speed, m/s (the trim needs U > 0).
 pub const MIN_TRIM_SPEED: f64 = 0.1;
 /// Largest number of RK4 steps per wingbeat the trim may take in the FMU: bounds the work
-/// of the initialisation that `start_on_trim` asks for (a trim at 2000 steps takes about 2 s
+/// of the initialisation that `start_on_trim` asks for (a trim at 2000 steps takes 2–3 s
 /// in a release build; the model itself allows up to 1e6).
 pub const MAX_STEPS_PER_WINGBEAT: f64 = 2_000.0;
 
