@@ -117,6 +117,13 @@ pub fn level_case(speed: f64, twist: f64, fold_deg: f64) -> Result<TrimCase> {
     Ok(case)
 }
 
+/// The `k`-th Floquet multiplier of `orbit` as (modulus, argument in degrees); NaN if none.
+fn multiplier(orbit: Option<&batwing_model::trim::Orbit>, k: usize) -> (f64, f64) {
+    orbit
+        .and_then(|o| o.multipliers.get(k))
+        .map_or((f64::NAN, f64::NAN), |m| (m.modulus, m.argument.to_degrees()))
+}
+
 /// The trim record of one case as the command line prints it (`--json`, sweep.csv).
 #[derive(Debug, Clone, Serialize)]
 pub struct TrimRecord {
@@ -138,6 +145,36 @@ pub struct TrimRecord {
     pub starts: usize,
     pub starts_converged: usize,
     pub wall_s: f64,
+    /// The search that ran: "atlas" or "local".
+    pub method: &'static str,
+    /// Exact Θ_p and Θ_o (rad) and the reduced state at ψ = 0 (rad, m/s, m/s, rad/s),
+    /// enough to re-integrate the orbit.
+    pub pitch_phase_rad: f64,
+    pub pitch_offset_rad: f64,
+    pub initial_body_pitch_rad: f64,
+    pub initial_vx_m_s: f64,
+    pub initial_vz_m_s: f64,
+    pub initial_pitch_rate_rad_s: f64,
+    pub body_pitch_min_deg: f64,
+    pub body_pitch_max_deg: f64,
+    pub branches: usize,
+    pub minima: usize,
+    pub runner_up_frequency_hz: f64,
+    pub runner_up_pitch_phase_deg: f64,
+    pub lowest_unflyable_frequency_hz: f64,
+    pub lowest_unflyable_pitch_phase_deg: f64,
+    pub lowest_unflyable_max_abs_body_pitch_deg: f64,
+    /// Floquet multipliers by falling modulus: modulus and argument (degrees).
+    pub mu1_modulus: f64,
+    pub mu1_argument_deg: f64,
+    pub mu2_modulus: f64,
+    pub mu2_argument_deg: f64,
+    pub mu3_modulus: f64,
+    pub mu3_argument_deg: f64,
+    pub mu4_modulus: f64,
+    pub mu4_argument_deg: f64,
+    pub max_multiplier: f64,
+    pub wingbeats: f64,
 }
 
 impl TrimRecord {
@@ -166,6 +203,41 @@ impl TrimRecord {
             starts: r.trim.starts,
             starts_converged: r.trim.starts_converged,
             wall_s: r.wall_s,
+            method: match r.trim.method {
+                batwing_model::trim::TrimMethod::Atlas => "atlas",
+                batwing_model::trim::TrimMethod::Local => "local",
+            },
+            pitch_phase_rad: o.map_or(nan, |o| o.command.pitch_phase),
+            pitch_offset_rad: o.map_or(nan, |o| o.command.pitch_offset),
+            initial_body_pitch_rad: o.map_or(nan, |o| o.initial_reduced()[0]),
+            initial_vx_m_s: o.map_or(nan, |o| o.initial_reduced()[1]),
+            initial_vz_m_s: o.map_or(nan, |o| o.initial_reduced()[2]),
+            initial_pitch_rate_rad_s: o.map_or(nan, |o| o.initial_reduced()[3]),
+            body_pitch_min_deg: r.trim.profile.map_or(nan, |p| p.body_pitch_min.to_degrees()),
+            body_pitch_max_deg: r.trim.profile.map_or(nan, |p| p.body_pitch_max.to_degrees()),
+            branches: r.trim.branches,
+            minima: r.trim.minima,
+            runner_up_frequency_hz: r.trim.runner_up.map_or(nan, |m| m.frequency_hz),
+            runner_up_pitch_phase_deg: r.trim.runner_up.map_or(nan, |m| m.pitch_phase.to_degrees()),
+            lowest_unflyable_frequency_hz: r.trim.lowest_unflyable.map_or(nan, |m| m.frequency_hz),
+            lowest_unflyable_pitch_phase_deg: r
+                .trim
+                .lowest_unflyable
+                .map_or(nan, |m| m.pitch_phase.to_degrees()),
+            lowest_unflyable_max_abs_body_pitch_deg: r
+                .trim
+                .lowest_unflyable
+                .map_or(nan, |m| m.max_abs_body_pitch.to_degrees()),
+            mu1_modulus: multiplier(o, 0).0,
+            mu1_argument_deg: multiplier(o, 0).1,
+            mu2_modulus: multiplier(o, 1).0,
+            mu2_argument_deg: multiplier(o, 1).1,
+            mu3_modulus: multiplier(o, 2).0,
+            mu3_argument_deg: multiplier(o, 2).1,
+            mu4_modulus: multiplier(o, 3).0,
+            mu4_argument_deg: multiplier(o, 3).1,
+            max_multiplier: o.map_or(nan, |o| o.max_multiplier()),
+            wingbeats: r.trim.wingbeats.total(),
         }
     }
 }

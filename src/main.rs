@@ -23,6 +23,8 @@ enum Command {
     Trim(commands::trim::TrimArgs),
     /// Trim a grid of speeds × twists × folds in parallel; CSV and COT maps.
     Sweep(commands::sweep::SweepArgs),
+    /// Every periodic-orbit branch of one case, its minima and the trim's choice (CSV, JSON, PNG).
+    Atlas(commands::atlas::AtlasArgs),
     /// One trimmed wingbeat's time series as CSV and plots.
     Cycle(commands::cycle::CycleArgs),
     /// The paper's study: maps, time-series plots and a findings report.
@@ -51,6 +53,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Trim(a) => a.run(),
         Command::Sweep(a) => a.run(),
+        Command::Atlas(a) => a.run(),
         Command::Cycle(a) => a.run(),
         Command::Paper(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),

@@ -9,7 +9,7 @@ use crate::cycle::wingbeat;
 use crate::dynamics::WingBody;
 use crate::error::ModelError;
 use crate::power::{cycle_metrics, CycleMetrics};
-use crate::trim::{trim_with, Orbit, TrimCase, TrimOptions, TrimResult};
+use crate::trim::{trim_with, Orbit, TrimCase, TrimMethod, TrimOptions, TrimResult};
 
 /// A trimmed case: the trim and, when an orbit was found, its cycle figures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,7 +33,7 @@ impl CaseResult {
     }
 }
 
-/// Trims `case` (multi-start plus `warm` orbits) and computes its cycle figures.
+/// Trims `case` ([`trim_with`], `warm` orbits as extra seeds) and computes its cycle figures.
 pub fn solve_case(
     model: &WingBody,
     case: &TrimCase,
@@ -86,9 +86,11 @@ impl SweepGrid {
     }
 }
 
-/// Runs every case of `grid`. Rows of constant speed and twist run in parallel (rayon);
-/// along a row the folds are trimmed in order, each warm-started from the previous fold's
-/// orbit as well as the default starts. `progress` is called after every case.
+/// Runs every case of `grid`. Rows of constant speed and twist run in parallel (rayon),
+/// the folds of a row in order. The atlas trim takes no warm starts here, so every case
+/// gets exactly the answer `trim` gives it; the local trim warm-starts each fold from the
+/// previous fold's orbit as well as its default starts. `progress` is called after every
+/// case.
 pub fn sweep(
     model: &WingBody,
     grid: &SweepGrid,
@@ -108,7 +110,9 @@ pub fn sweep(
             let mut warm: Vec<Orbit> = Vec::new();
             for &fold in &grid.folds {
                 let r = solve_case(model, &TrimCase::level(u, xi, fold), opts, &warm)?;
-                warm = r.trim.orbit.iter().cloned().collect();
+                if opts.method == TrimMethod::Local {
+                    warm = r.trim.orbit.iter().cloned().collect();
+                }
                 progress(&r);
                 row.push(r);
             }

@@ -130,18 +130,173 @@ fn both_wings_give_twice_the_left_wing() {
 }
 
 #[test]
-fn symmetric_flight_keeps_the_body_in_its_plane() {
-    // Left/right symmetry means only X, Z and pitch respond: the model carries no Y state,
-    // and the generalised forces are exactly twice the left wing's — a wingbeat with the
-    // pitch phase shifted by 2π gives the same motion (a periodicity check on ψ).
-    let model = WingBody::new(Params::default());
-    let cmd = command(45.0, 1.0);
-    let mut shifted = cmd;
-    shifted.pitch_phase += TAU;
-    let a = model.integrate_steps(&cmd, &start(), 1e-4, 500);
-    let b = model.integrate_steps(&shifted, &start(), 1e-4, 500);
-    for (x, y) in a.to_array().iter().zip(b.to_array()) {
-        assert!((x - y).abs() <= 1e-9 * (1.0 + x.abs()));
+fn pitch_moment_is_twice_the_left_wings_moment_about_the_centre_of_mass() {
+    // The right wing mirrors the left, so its Y force cancels and its X, Z forces and
+    // nose-up moment equal the left wing's: the generalised pitch force is
+    // 2 Σ (x F_z − z F_x) over the left wing's segments (positions from the body centre of
+    // mass in G; nose-up is a rotation about −Y). An offset shoulder and a pitched, moving
+    // body make every term count.
+    let model = WingBody::new(Params {
+        shoulder_x: 0.012,
+        shoulder_z: -0.006,
+        ..Params::default()
+    });
+    for (fold_deg, twist, phase) in [(45.0, 1.0, 0.3), (80.0, 2.5, 2.0), (0.0, 3.0, 4.4)] {
+        let cmd = command(fold_deg, twist);
+        let mut s = start();
+        s.phase = phase;
+        let pz = pose(&model, &cmd, &s);
+        let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+        let t = model.terms(&s.body, &pz, Some(&mut segs[..]));
+        let n = model.params().segments;
+        let moment: f64 = segs[..n]
+            .iter()
+            .map(|l| l.position.x * l.force.z - l.position.z * l.force.x)
+            .sum();
+        assert!(moment.abs() > 1e-6, "a moment to test: {moment}");
+        assert!(
+            (t.aero[2] - 2.0 * moment).abs() <= 1e-12 * moment.abs().max(1e-3),
+            "pitch force {} vs 2 Σ (x F_z − z F_x) = {}",
+            t.aero[2],
+            2.0 * moment
+        );
+    }
+}
+
+/// Parameters with `segments` blade elements per wing and non-default masses when `heavy`.
+fn params_with(segments: usize, heavy: bool) -> Params {
+    let mut p = Params {
+        segments,
+        ..Params::default()
+    };
+    if heavy {
+        p.total_mass = 0.05;
+        p.wing_mass = 0.012;
+        p.body_pitch_inertia = 1.1e-5;
+    }
+    p.validate().unwrap();
+    p
+}
+
+const SEGMENT_COUNTS: [usize; 4] = [2, 4, 20, 64];
+
+#[test]
+fn force_sums_hold_for_every_segment_count_and_mass() {
+    for heavy in [false, true] {
+        for n in SEGMENT_COUNTS {
+            let model = WingBody::new(params_with(n, heavy));
+            let cmd = command(60.0, 2.0);
+            let s = start();
+            let pz = pose(&model, &cmd, &s);
+            let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
+            let t = model.terms(&s.body, &pz, Some(&mut segs[..]));
+            let fx: f64 = segs[..n].iter().map(|l| l.force.x).sum();
+            let fz: f64 = segs[..n].iter().map(|l| l.force.z).sum();
+            assert!(
+                (t.aero[0] - 2.0 * fx).abs() < 1e-12 && (t.aero[1] - 2.0 * fz).abs() < 1e-12,
+                "N = {n}: body force {:?} vs twice the left wing ({fx}, {fz})",
+                (t.aero[0], t.aero[1])
+            );
+            // Segments beyond N carry nothing.
+            assert!(segs[n..].iter().all(|l| l.force == Default::default()));
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_matches_its_closed_form_for_every_segment_count_and_mass() {
+    // Shoulder at the centre of mass: the armwing point masses m_w/N (per wing, N/2 of
+    // them) sit at r_i = (i − ½)Δr along the span ŝ = (0, cos φ, −sin φ) in B. Then
+    // D_XX = D_ZZ = m, D_XZ = 0, D_φφ = 2 (m_w/N) Σ r_i², and with the body level
+    // D_θθ = I_b + 2 (m_w/N) Σ r_i² sin²φ (distance from the pitch axis r |sin φ|).
+    for heavy in [false, true] {
+        for n in SEGMENT_COUNTS {
+            let p = params_with(n, heavy);
+            let model = WingBody::new(p.clone());
+            let cmd = command(30.0, 1.5);
+            let mut s = start();
+            s.body.pitch = 0.0;
+            s.phase = 0.9;
+            let pz = pose(&model, &cmd, &s);
+            let t = model.terms(&s.body, &pz, None);
+            let d = t.mass;
+            for i in 0..4 {
+                for k in 0..4 {
+                    assert!(
+                        (d[(i, k)] - d[(k, i)]).abs() <= 1e-15 * d.amax(),
+                        "N = {n}: D not symmetric at ({i}, {k})"
+                    );
+                }
+            }
+            assert!(d.cholesky().is_some(), "N = {n}: D not positive definite");
+            let dr = p.semispan() / n as f64;
+            let sum_r2: f64 = (0..n / 2).map(|i| ((i as f64 + 0.5) * dr).powi(2)).sum();
+            let m_k = p.wing_mass / n as f64;
+            let close = |a: f64, b: f64, what: &str| {
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs().max(1e-12),
+                    "N = {n}, heavy {heavy}: {what} {a} vs closed form {b}"
+                );
+            };
+            close(d[(0, 0)], p.total_mass, "D_XX");
+            close(d[(1, 1)], p.total_mass, "D_ZZ");
+            assert_eq!(d[(0, 1)], 0.0);
+            close(d[(3, 3)], 2.0 * m_k * sum_r2, "D_φφ");
+            close(
+                d[(2, 2)],
+                p.body_pitch_inertia + 2.0 * m_k * sum_r2 * pz.flap.sin().powi(2),
+                "D_θθ",
+            );
+        }
+    }
+}
+
+#[test]
+fn energy_changes_by_the_joint_work_without_air_for_every_segment_count_and_mass() {
+    // No air (ρ → 0): the only work on the system is the flapping joint's, so
+    // E(T) − E(0) = ∫ P_tot dt, integrated with the same RK4 stages as the state.
+    for heavy in [false, true] {
+        for n in SEGMENT_COUNTS {
+            let mut p = params_with(n, heavy);
+            p.air_density = 1e-300;
+            p.shoulder_x = 0.008;
+            p.shoulder_z = 0.003;
+            let model = WingBody::new(p);
+            let cmd = command(50.0, 2.0);
+            let s0 = start();
+            let e0 = model.energy(&s0.body, &pose(&model, &cmd, &s0));
+            let steps = 1000;
+            let h = 1.0 / (cmd.frequency_hz * steps as f64);
+            let power = |s: &FlightState| model.free_flight(&s.body, &pose(&model, &cmd, s)).power;
+            let mut s = s0;
+            let mut work = 0.0;
+            for _ in 0..steps {
+                let k1 = model.derivative(&cmd, &s);
+                let add = |k: &[f64; 8], a: f64| {
+                    let mut y = s.to_array();
+                    for i in 0..8 {
+                        y[i] += a * k[i];
+                    }
+                    FlightState::from_array(y)
+                };
+                let s2 = add(&k1, 0.5 * h);
+                let k2 = model.derivative(&cmd, &s2);
+                let s3 = add(&k2, 0.5 * h);
+                let k3 = model.derivative(&cmd, &s3);
+                let s4 = add(&k3, h);
+                work += h / 6.0 * (power(&s) + 2.0 * power(&s2) + 2.0 * power(&s3) + power(&s4));
+                s = model.rk4_step(&cmd, &s, h);
+            }
+            let e1 = model.energy(&s.body, &pose(&model, &cmd, &s));
+            let scale = work.abs().max((e1 - e0).abs());
+            assert!(scale > 1e-6, "N = {n}: something to compare ({scale})");
+            let rel = ((e1 - e0) - work).abs() / scale;
+            assert!(
+                rel <= 1e-8,
+                "N = {n}, heavy {heavy}: ΔE = {}, W = {work}, relative error {rel:e}",
+                e1 - e0
+            );
+        }
     }
 }
 

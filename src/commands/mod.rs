@@ -1,5 +1,6 @@
 //! One file per command.
 
+pub mod atlas;
 pub mod cycle;
 pub mod paper;
 pub mod sweep;

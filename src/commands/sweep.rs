@@ -10,6 +10,7 @@ use batwing_model::WingBody;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::commands::trim::SearchArgs;
 use crate::common::{level_case, parse_range, ModelArgs, TrimRecord};
 use crate::plots;
 
@@ -28,6 +29,8 @@ pub struct SweepArgs {
     /// Output folder for sweep.csv and the COT maps.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
+    #[command(flatten)]
+    search: SearchArgs,
     #[command(flatten)]
     model: ModelArgs,
 }
@@ -51,8 +54,17 @@ pub fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
     })
 }
 
-/// Runs a sweep with a progress bar.
+/// Runs a sweep with the default (atlas) trim and a progress bar.
 pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> {
+    run_sweep_with(model, grid, &TrimOptions::default())
+}
+
+/// Runs a sweep with trim options `opts` and a progress bar.
+pub fn run_sweep_with(
+    model: &WingBody,
+    grid: &SweepGrid,
+    opts: &TrimOptions,
+) -> Result<Vec<CaseResult>> {
     let bar = ProgressBar::new(grid.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -62,12 +74,12 @@ pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> 
         .progress_chars("=> "),
     );
     bar.set_prefix("trim");
-    let results = sweep(model, grid, &TrimOptions::default(), &|_| bar.inc(1))?;
+    let results = sweep(model, grid, opts, &|_| bar.inc(1))?;
     bar.finish();
     Ok(results)
 }
 
-/// Writes sweep.csv (one row per case, the trim fields).
+/// Writes sweep.csv (one row per case, the trim fields with the Floquet multipliers).
 pub fn write_csv(path: &Path, results: &[CaseResult]) -> Result<()> {
     let mut w =
         csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
@@ -95,8 +107,8 @@ impl SweepArgs {
     /// Runs the sweep and writes its outputs; exit code 2 when some case did not converge.
     pub fn run(self) -> Result<ExitCode> {
         let grid = grid(&self.speeds, &self.twist, &self.fold)?;
-        let model = WingBody::new(self.model.params()?);
-        let results = run_sweep(&model, &grid)?;
+        let model = WingBody::new(self.search.params(self.model.params()?)?);
+        let results = run_sweep_with(&model, &grid, &self.search.options()?)?;
         write_outputs(&self.out, &grid, &results)?;
         let failed = results.iter().filter(|r| !r.trim.converged).count();
         println!(

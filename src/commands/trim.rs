@@ -2,13 +2,66 @@
 
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use batwing_model::sweep::solve_case;
-use batwing_model::trim::TrimOptions;
-use batwing_model::WingBody;
+use batwing_model::trim::{TrimMethod, TrimOptions};
+use batwing_model::{Params, WingBody};
 use clap::Args;
 
 use crate::common::{CaseArgs, ModelArgs, TrimRecord};
+
+/// Exit code of a trim that found no flyable periodic orbit.
+pub const NO_FLYABLE_ORBIT: u8 = 3;
+
+/// How the trim searches, shared by `trim`, `sweep` and `atlas`.
+#[derive(Debug, Clone, Args)]
+pub struct SearchArgs {
+    /// Fast local trim: six fixed starts, each followed to its nearest minimum of f. Finds
+    /// a local minimum only and does not check flyability (the default is the lowest
+    /// flyable minimum over the whole branch atlas).
+    #[arg(long)]
+    pub local: bool,
+    /// Flyable limit on |body pitch| over the wingbeat, degrees.
+    #[arg(long, default_value_t = 90.0, value_name = "DEG")]
+    pub max_body_pitch: f64,
+    /// RK4 steps per wingbeat (a multiple of the shooting intervals, default from the
+    /// parameters: 120).
+    #[arg(long, value_name = "N")]
+    pub steps_per_wingbeat: Option<usize>,
+}
+
+impl SearchArgs {
+    /// The trim options.
+    pub fn options(&self) -> Result<TrimOptions> {
+        if !(self.max_body_pitch.is_finite()
+            && self.max_body_pitch > 0.0
+            && self.max_body_pitch <= 180.0)
+        {
+            bail!(
+                "--max-body-pitch {}: must be a number of degrees in (0, 180]",
+                self.max_body_pitch
+            );
+        }
+        Ok(TrimOptions {
+            max_body_pitch: self.max_body_pitch.to_radians(),
+            method: if self.local {
+                TrimMethod::Local
+            } else {
+                TrimMethod::Atlas
+            },
+            ..TrimOptions::default()
+        })
+    }
+
+    /// `params` with the step count set, checked.
+    pub fn params(&self, mut params: Params) -> Result<Params> {
+        if let Some(n) = self.steps_per_wingbeat {
+            params.steps_per_wingbeat = n;
+            params.validate()?;
+        }
+        Ok(params)
+    }
+}
 
 /// Arguments of `batwing trim`.
 #[derive(Debug, Args)]
@@ -19,25 +72,35 @@ pub struct TrimArgs {
     #[arg(long)]
     json: bool,
     #[command(flatten)]
+    search: SearchArgs,
+    #[command(flatten)]
     model: ModelArgs,
 }
 
 impl TrimArgs {
-    /// Trims and prints; exit code 0 when converged, 2 when not.
+    /// Trims and prints; exit code 0 when a flyable minimum was found, 3 when not.
     pub fn run(self) -> Result<ExitCode> {
         let case = self.case.case()?;
-        let params = self.model.params()?;
+        let params = self.search.params(self.model.params()?)?;
+        let opts = self.search.options()?;
         let model = WingBody::new(params.clone());
-        let result = solve_case(&model, &case, &TrimOptions::default(), &[])?;
+        let result = solve_case(&model, &case, &opts, &[])?;
         let rec = TrimRecord::new(&result);
         if self.json {
             println!("{}", serde_json::to_string(&rec)?);
         } else {
             println!(
-                "trim at U = {} m/s, ξ = {}, Σ = {}°, shoulder ({}, {}) m",
-                rec.speed, rec.twist, rec.fold_deg, params.shoulder_x, params.shoulder_z
+                "trim at U = {} m/s, ξ = {}, Σ = {}°, shoulder ({}, {}) m, {} search",
+                rec.speed, rec.twist, rec.fold_deg, params.shoulder_x, params.shoulder_z, rec.method
             );
-            let rows: [(&str, String); 16] = [
+            let mu: Vec<String> = result
+                .trim
+                .orbit
+                .iter()
+                .flat_map(|o| o.multipliers.iter())
+                .map(|m| format!("{:.4}∠{:.1}°", m.modulus, m.argument.to_degrees()))
+                .collect();
+            let rows: Vec<(&str, String)> = vec![
                 ("converged", rec.converged.to_string()),
                 (
                     "stop reason",
@@ -51,8 +114,11 @@ impl TrimArgs {
                     format!("{:.3}°", rec.body_pitch_mean_deg),
                 ),
                 (
-                    "body pitch range",
-                    format!("{:.3}°", rec.body_pitch_range_deg),
+                    "body pitch min/max",
+                    format!(
+                        "{:.3}° / {:.3}°",
+                        rec.body_pitch_min_deg, rec.body_pitch_max_deg
+                    ),
                 ),
                 ("COT", format!("{:.4}", rec.cot)),
                 ("mean power P̄ (P⁺)", format!("{:.4} W", rec.mean_power_w)),
@@ -63,11 +129,35 @@ impl TrimArgs {
                 ("peak power", format!("{:.4} W", rec.peak_power_w)),
                 ("fold hinge power", format!("{:.4} W", rec.fold_power_w)),
                 ("residual", format!("{:.3e}", rec.residual)),
+                ("Floquet multipliers", mu.join(", ")),
+                ("max |μ|", format!("{:.4}", rec.max_multiplier)),
                 (
                     "starts converged",
                     format!("{} of {}", rec.starts_converged, rec.starts),
                 ),
-                ("branches", result.trim.branches.to_string()),
+                ("branches", rec.branches.to_string()),
+                ("minima", rec.minima.to_string()),
+                (
+                    "runner-up",
+                    format!(
+                        "{:.6} Hz at Θp {:.3}°",
+                        rec.runner_up_frequency_hz, rec.runner_up_pitch_phase_deg
+                    ),
+                ),
+                (
+                    "lower unflyable minimum",
+                    if rec.lowest_unflyable_frequency_hz.is_nan() {
+                        "none".to_string()
+                    } else {
+                        format!(
+                            "{:.6} Hz at Θp {:.3}°, |body pitch| up to {:.1}°",
+                            rec.lowest_unflyable_frequency_hz,
+                            rec.lowest_unflyable_pitch_phase_deg,
+                            rec.lowest_unflyable_max_abs_body_pitch_deg
+                        )
+                    },
+                ),
+                ("wingbeats integrated", format!("{:.0}", rec.wingbeats)),
                 ("wall time", format!("{:.3} s", rec.wall_s)),
             ];
             for (k, v) in rows {
@@ -78,10 +168,10 @@ impl TrimArgs {
             Ok(ExitCode::SUCCESS)
         } else {
             eprintln!(
-                "batwing: the trim did not converge: {}",
+                "batwing: no flyable periodic orbit: {}",
                 result.trim.stop_reason.describe()
             );
-            Ok(ExitCode::from(2))
+            Ok(ExitCode::from(NO_FLYABLE_ORBIT))
         }
     }
 }

@@ -1,0 +1,322 @@
+//! Pseudo-arclength continuation of the one-parameter family of periodic orbits and the
+//! turning-point locator that finds its minima in f.
+//!
+//! The family is F(y, Θ_p) = 0 ([`crate::shooting`]): 4M + 2 equations in 4M + 3 unknowns
+//! z = (y, Θ_p). A step predicts along the unit tangent t and corrects with Newton on
+//! F(z) = 0 together with the arclength row c(t)ᵀ(z − z_pred) = 0. The arclength is
+//! measured in the weighted (f, Θ_p) plane (f in units of 10 Hz against Θ_p in rad), where
+//! the family is regular; the node states vary much faster and would swamp a plain
+//! Euclidean metric. A minimum of f along the family is where the tangent's f-component
+//! changes sign from negative to positive; [`Continuation::locate`] brackets it.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::shooting::{Lu, Point, Shooting};
+use crate::trim::{wrap_phase, Orbit};
+
+/// Weight of f (per Hz) against Θ_p (per rad) in the arclength of the continuation.
+pub(crate) const FREQUENCY_WEIGHT: f64 = 0.1;
+
+/// The arclength row of the continuation: the tangent projected on the (f, Θ_p) plane
+/// with the weighted metric.
+fn arclength_row(t: &DVector<f64>) -> DVector<f64> {
+    let n = t.len() - 1;
+    let mut c = DVector::zeros(n + 1);
+    c[n - 1] = FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1];
+    c[n] = t[n];
+    c
+}
+
+/// The bordered matrix [J_y  J_p; cᵀ] of the continuation, c the arclength row of `t`.
+fn bordered(jac: &DMatrix<f64>, dphase: &DVector<f64>, t: &DVector<f64>) -> DMatrix<f64> {
+    let n = jac.nrows();
+    let c = arclength_row(t);
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m.view_mut((0, 0), (n, n)).copy_from(jac);
+    m.view_mut((0, n), (n, 1)).copy_from(dphase);
+    m.view_mut((n, 0), (1, n + 1)).copy_from(&c.transpose());
+    m
+}
+
+/// Unit tangent of the family at `p` (unit in the weighted (f, Θ_p) metric), oriented so
+/// that its arclength component along `orient` is positive; None where it is singular.
+pub(crate) fn tangent(p: &Point, orient: &DVector<f64>) -> Option<DVector<f64>> {
+    let n = p.y.len();
+    let m = bordered(&p.jac, &p.dphase, orient);
+    let mut rhs = DVector::zeros(n + 1);
+    rhs[n] = 1.0;
+    let t = m.lu().solve(&rhs)?;
+    let norm = (t[n] * t[n] + FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1] * t[n - 1]).sqrt();
+    if !norm.is_finite() || norm == 0.0 {
+        return None;
+    }
+    Some(t / norm)
+}
+
+/// The tangent along +Θ_p (or along −f where the family is vertical in Θ_p).
+pub(crate) fn phase_tangent(p: &Point) -> Option<DVector<f64>> {
+    let n = p.y.len();
+    let mut e_phase = DVector::zeros(n + 1);
+    e_phase[n] = 1.0;
+    tangent(p, &e_phase)
+}
+
+/// f-component of tangent `t`.
+pub(crate) fn tangent_f(t: &DVector<f64>) -> f64 {
+    t[t.len() - 2]
+}
+
+/// Distance of two points on the family in the weighted (f, Θ_p) plane, Θ_p mod 2π.
+pub(crate) fn arclength_distance(a: &Point, b: &Point) -> f64 {
+    let df = FREQUENCY_WEIGHT * (a.frequency() - b.frequency());
+    let dp = wrap_phase(a.phase - b.phase);
+    (df * df + dp * dp).sqrt()
+}
+
+/// Why a corrector step failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum CorrectorFailure {
+    /// An iterate left the physical box (f, Θ_o or the body state out of range).
+    LeftBox,
+    /// Newton stopped contracting or the bordered matrix was singular.
+    NoConvergence,
+}
+
+/// A located minimum of f on the family.
+pub(crate) struct Minimum {
+    /// The orbit at the minimum (its lower-f bracket end).
+    pub(crate) orbit: Orbit,
+    /// True when the bracket shrank below tolerance or f became stationary.
+    pub(crate) converged: bool,
+}
+
+/// The result of [`Continuation::descend`], the local trim's one-way walk.
+pub(crate) struct Descent {
+    /// The lowest orbit reached (the located minimum when `converged`).
+    pub(crate) orbit: Orbit,
+    /// A minimum was located to tolerance.
+    pub(crate) converged: bool,
+    /// The walk ran onto the path of an earlier descent (the same branch) and stopped.
+    pub(crate) merged: bool,
+    /// The points visited, (Θ_p, y).
+    pub(crate) path: Vec<(f64, DVector<f64>)>,
+}
+
+/// Continuation and minimum location on one case's shooting problem.
+pub(crate) struct Continuation<'s, 'a> {
+    pub(crate) shooting: &'s Shooting<'a>,
+    /// Residual (max norm) at which a corrected point counts as on the family.
+    pub(crate) tolerance: f64,
+    /// Iterations of the locator (and steps of a descent).
+    pub(crate) max_iterations: usize,
+    /// The locator stops when its bracket is shorter than this in the weighted plane.
+    pub(crate) bracket_tolerance: f64,
+}
+
+impl Continuation<'_, '_> {
+    /// Corrector: Newton (chord iterations with `chord`, refreshed at most four times when
+    /// they stop contracting by 0.3) on F(z) = 0 with the arclength row of `t` through
+    /// `z_pred`.
+    pub(crate) fn correct(
+        &self,
+        z_pred: &DVector<f64>,
+        t: &DVector<f64>,
+        chord: &Lu,
+    ) -> Result<Point, CorrectorFailure> {
+        let sh = self.shooting;
+        let n = z_pred.len() - 1;
+        let mut z = z_pred.clone();
+        let mut fresh: Option<Lu> = None;
+        let mut previous = f64::INFINITY;
+        let mut refreshes = 0;
+        for _ in 0..16 {
+            let y = z.rows(0, n).into_owned();
+            if !sh.admissible(&y) {
+                return Err(CorrectorFailure::LeftBox);
+            }
+            let f = sh.residual(&y, z[n]);
+            let norm = f.amax();
+            if !norm.is_finite() {
+                return Err(CorrectorFailure::NoConvergence);
+            }
+            if norm <= self.tolerance {
+                return sh
+                    .finish(y, z[n], self.tolerance)
+                    .ok_or(CorrectorFailure::NoConvergence);
+            }
+            if norm > 0.3 * previous {
+                if refreshes >= 4 || norm > 10.0 * previous {
+                    return Err(CorrectorFailure::NoConvergence);
+                }
+                refreshes += 1;
+                let lin = sh.linearise(&y, z[n], true);
+                fresh = Some(bordered(&lin.jac, &lin.dphase, t).lu());
+            }
+            previous = norm;
+            let mut g = DVector::zeros(n + 1);
+            g.rows_mut(0, n).copy_from(&f);
+            g[n] = arclength_row(t).dot(&(&z - z_pred));
+            let lu = fresh.as_ref().unwrap_or(chord);
+            let dz = lu.solve(&(-g)).ok_or(CorrectorFailure::NoConvergence)?;
+            z += dz;
+        }
+        Err(CorrectorFailure::NoConvergence)
+    }
+
+    /// One predictor–corrector step of length `ds` from `p` along its tangent `t`: the new
+    /// point and its tangent (oriented along `t`).
+    pub(crate) fn step(
+        &self,
+        p: &Point,
+        t: &DVector<f64>,
+        ds: f64,
+    ) -> Result<(Point, DVector<f64>), CorrectorFailure> {
+        let chord = bordered(&p.jac, &p.dphase, t).lu();
+        let z_pred = p.z() + t * ds;
+        let q = self.correct(&z_pred, t, &chord)?;
+        let tq = tangent(&q, t).ok_or(CorrectorFailure::NoConvergence)?;
+        Ok((q, tq))
+    }
+
+    /// Locates the zero of the tangent's f-component between `p` (negative, tangent `t`)
+    /// and `q` (non-negative, tangent `tq`): regula falsi (Illinois) in the local
+    /// arclength, each trial predicted and corrected from the bracket end `lo` along its
+    /// own tangent, so the strongly curved family near its turning point is followed.
+    pub(crate) fn locate(
+        &self,
+        p: Point,
+        t: DVector<f64>,
+        q: Point,
+        tq: DVector<f64>,
+    ) -> Minimum {
+        let sh = self.shooting;
+        let mut lo = (p, t);
+        let mut hi = (q, tq);
+        let (mut g_lo, mut g_hi) = (tangent_f(&lo.1), tangent_f(&hi.1));
+        let mut last_side = 0i8;
+        let mut previous_f = f64::NAN;
+        let mut converged = false;
+        for _ in 0..self.max_iterations {
+            let gap = arclength_distance(&lo.0, &hi.0);
+            if gap < self.bracket_tolerance || g_lo.abs() < 1e-10 {
+                converged = true;
+                break;
+            }
+            let s = gap * (-g_lo) / (g_hi - g_lo);
+            let chord = bordered(&lo.0.jac, &lo.0.dphase, &lo.1).lu();
+            let z_pred = lo.0.z() + &lo.1 * s;
+            let Ok(r) = self.correct(&z_pred, &lo.1, &chord) else {
+                break;
+            };
+            let Some(tr) = tangent(&r, &lo.1) else { break };
+            let g = tangent_f(&tr);
+            let f = r.frequency();
+            tracing::trace!(phase = r.phase, f, tangent_f = g, s, "locate");
+            // f is stationary at the turning point: once successive trials agree to
+            // 1e-11 relative, the minimum is found to the noise of the FD tangent.
+            let stationary = (f - previous_f).abs() <= 1e-11 * f;
+            previous_f = f;
+            if g < 0.0 {
+                lo = (r, tr);
+                g_lo = g;
+                if last_side == -1 {
+                    g_hi *= 0.5;
+                }
+                last_side = -1;
+            } else {
+                hi = (r, tr);
+                g_hi = g;
+                if last_side == 1 {
+                    g_lo *= 0.5;
+                }
+                last_side = 1;
+            }
+            if stationary {
+                converged = true;
+                break;
+            }
+        }
+        // The lower-frequency end of the final bracket.
+        let (point, t) = if lo.0.frequency() <= hi.0.frequency() {
+            lo
+        } else {
+            hi
+        };
+        Minimum {
+            orbit: sh.orbit(&point, tangent_f(&t)),
+            converged,
+        }
+    }
+
+    /// The local trim's walk: from `start`, continuation in the direction of falling f
+    /// (steps 0.1 growing to 0.6) until f turns, then [`Continuation::locate`]. Stops early
+    /// when it runs onto one of the `seen` paths.
+    pub(crate) fn descend(&self, start: Point, seen: &[Vec<(f64, DVector<f64>)>]) -> Descent {
+        let sh = self.shooting;
+        let mut path = vec![(start.phase, start.y.clone())];
+        let end = |orbit, converged, merged, path| Descent {
+            orbit,
+            converged,
+            merged,
+            path,
+        };
+        let Some(mut t) = phase_tangent(&start) else {
+            return end(sh.orbit(&start, f64::NAN), false, false, path);
+        };
+        if tangent_f(&t) > 0.0 {
+            t = -t;
+        }
+        let mut p = start;
+        let mut ds = 0.1;
+        for _ in 0..self.max_iterations {
+            if tangent_f(&t).abs() < 1e-12 {
+                return end(sh.orbit(&p, tangent_f(&t)), true, false, path);
+            }
+            match self.step(&p, &t, ds) {
+                Ok((q, tq)) => {
+                    if tangent_f(&tq) >= 0.0 {
+                        let m = self.locate(p, t, q, tq);
+                        return end(m.orbit, m.converged, false, path);
+                    }
+                    path.push((q.phase, q.y.clone()));
+                    if on_a_seen_path(seen, q.phase, &q.y) {
+                        return end(sh.orbit(&q, tangent_f(&tq)), false, true, path);
+                    }
+                    p = q;
+                    t = tq;
+                    ds = (ds * 1.5).min(0.6);
+                }
+                Err(_) => {
+                    ds *= 0.4;
+                    if ds < 1e-7 {
+                        break;
+                    }
+                }
+            }
+        }
+        end(sh.orbit(&p, tangent_f(&t)), false, false, path)
+    }
+}
+
+/// True when (Θ_p, y) is within 2 % of one of the earlier descent paths: of a point on it,
+/// or of the straight line between two neighbouring points whose Θ_p bracket this one.
+fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64>) -> bool {
+    let close = |yy: &DVector<f64>| {
+        yy.iter()
+            .zip(y.iter())
+            .all(|(a, b)| (a - b).abs() <= 0.02 * (1.0 + a.abs()))
+    };
+    seen.iter().any(|path| {
+        path.iter()
+            .any(|(ph, yy)| wrap_phase(ph - phase).abs() < 0.02 && close(yy))
+            || path.windows(2).any(|w| {
+                let ((p0, y0), (p1, y1)) = (&w[0], &w[1]);
+                let span = wrap_phase(p1 - p0);
+                let at = wrap_phase(phase - p0);
+                span != 0.0 && (0.0..=1.0).contains(&(at / span)) && {
+                    let u = at / span;
+                    close(&(y0 * (1.0 - u) + y1 * u))
+                }
+            })
+    })
+}

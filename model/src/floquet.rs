@@ -1,0 +1,79 @@
+//! Floquet multipliers of a periodic orbit (MODEL.md §6, stability): the eigenvalues of the
+//! monodromy of the reduced wingbeat map r = (θ_b, Ẋ, Ż, θ̇_b) ↦ r after one wingbeat, at
+//! fixed kinematics (f, Θ_p, Θ_o held). The trim assembles the monodromy as the product of
+//! its shooting intervals' 4×4 state Jacobians; [`finite_difference_monodromy`] builds it
+//! independently from whole-wingbeat integrations. |μ| > 1 is an unstable mode (the body
+//! pitch has no stiffness, so one is expected).
+
+use nalgebra::Matrix4;
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::WingBody;
+use crate::trim::Orbit;
+
+/// One Floquet multiplier μ in polar form.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FloquetMultiplier {
+    /// |μ| (dimensionless; > 1 grows per wingbeat).
+    pub modulus: f64,
+    /// arg μ, rad in (−π, π].
+    pub argument: f64,
+}
+
+/// The eigenvalues of `monodromy`, by falling modulus (ties: rising argument).
+pub fn multipliers(monodromy: &Matrix4<f64>) -> Vec<FloquetMultiplier> {
+    if !monodromy.iter().all(|v| v.is_finite()) {
+        return Vec::new();
+    }
+    let mut mu: Vec<FloquetMultiplier> = monodromy
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| FloquetMultiplier {
+            modulus: c.norm(),
+            argument: c.arg(),
+        })
+        .collect();
+    mu.sort_by(|a, b| {
+        b.modulus
+            .total_cmp(&a.modulus)
+            .then(a.argument.total_cmp(&b.argument))
+    });
+    mu
+}
+
+/// The largest |μ| of `multipliers` (NaN when there are none).
+pub fn max_modulus(multipliers: &[FloquetMultiplier]) -> f64 {
+    multipliers
+        .iter()
+        .map(|m| m.modulus)
+        .fold(f64::NAN, f64::max)
+}
+
+/// The monodromy of `orbit` by central differences of whole-wingbeat RK4 integrations
+/// (steps_per_wingbeat steps from ψ = 0) in each reduced state, relative step `eps`.
+pub fn finite_difference_monodromy(model: &WingBody, orbit: &Orbit, eps: f64) -> Matrix4<f64> {
+    let steps = model.params().steps_per_wingbeat;
+    let h = 1.0 / (orbit.command.frequency_hz * steps as f64);
+    let end = |r: [f64; 4]| {
+        let mut s = orbit.initial_state();
+        s.body.pitch = r[0];
+        s.body.vx = r[1];
+        s.body.vz = r[2];
+        s.body.pitch_rate = r[3];
+        let b = model.integrate_steps(&orbit.command, &s, h, steps).body;
+        [b.pitch, b.vx, b.vz, b.pitch_rate]
+    };
+    let r0 = orbit.nodes[0];
+    let mut m = Matrix4::zeros();
+    for k in 0..4 {
+        let dk = eps * (1.0 + r0[k].abs());
+        let (mut plus, mut minus) = (r0, r0);
+        plus[k] += dk;
+        minus[k] -= dk;
+        let (a, b) = (end(plus), end(minus));
+        for i in 0..4 {
+            m[(i, k)] = (a[i] - b[i]) / (2.0 * dk);
+        }
+    }
+    m
+}

@@ -1,0 +1,460 @@
+//! Multiple shooting of one wingbeat: the periodic-orbit equations (MODEL.md §6, the
+//! paper's (10)) at a fixed pitch phase Θ_p, their Jacobian and a damped Newton solve.
+//!
+//! The wingbeat is cut into M intervals. The unknowns y are the reduced body state
+//! r_j = (θ_b, Ẋ, Ż, θ̇_b) at every node, then Θ_o, then f (X and Z do not enter the
+//! dynamics, so only their increments matter). The equations are continuity
+//! Φ_j(r_j) = r_{j+1} (with r_M = r_0, which is periodicity) and the mean velocities
+//! ΣΔX_j f = U_x, ΣΔZ_j f = U_z: 4M + 2 equations in 4M + 2 unknowns at fixed Θ_p. The
+//! Jacobian is assembled from forward differences of each interval map; the unstable body
+//! pitch mode only grows over T/M, not over T. The 4×4 state blocks of the interval
+//! Jacobians are kept: their product is the monodromy of the wingbeat map ([`crate::floquet`]).
+
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{DMatrix, DVector, Matrix4};
+use rayon::prelude::*;
+
+use crate::dynamics::{BodyState, WingBody};
+use crate::floquet::multipliers;
+use crate::integrate::{FlightState, PoseTrack};
+use crate::kinematics::WingCommand;
+use crate::trim::{wrap_phase, Orbit, TrimCase, TrimStart};
+
+/// Lowest and highest flapping frequencies the solver may visit, Hz (the physical box in f).
+pub const FREQUENCY_RANGE: (f64, f64) = (0.3, 60.0);
+/// Largest |Θ_o| the solver may visit, rad (80°).
+pub const MAX_PITCH_OFFSET: f64 = 80.0 * PI / 180.0;
+
+/// LU factors of a dense matrix.
+pub(crate) type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
+
+/// The multiple-shooting problem of one trim case.
+pub(crate) struct Shooting<'a> {
+    pub(crate) model: &'a WingBody,
+    pub(crate) case: TrimCase,
+    /// M, the number of shooting intervals.
+    pub(crate) intervals: usize,
+    steps_per_interval: usize,
+    /// Shooting intervals integrated so far (the cost counter).
+    integrated: AtomicUsize,
+}
+
+/// The residual of the periodic problem and its derivatives at one point.
+pub(crate) struct Linearisation {
+    /// Residual F(y, Θ_p).
+    pub(crate) residual: DVector<f64>,
+    /// ∂F/∂y (square).
+    pub(crate) jac: DMatrix<f64>,
+    /// ∂F/∂Θ_p.
+    pub(crate) dphase: DVector<f64>,
+    /// ∂Φ_j/∂r_j, the 4×4 state block of every interval map.
+    pub(crate) state_blocks: Vec<Matrix4<f64>>,
+}
+
+/// A converged periodic orbit on the family, z = (y, Θ_p), with its Jacobian.
+#[derive(Clone)]
+pub(crate) struct Point {
+    pub(crate) y: DVector<f64>,
+    /// Pitch phase Θ_p, rad (not wrapped: a continuation may wind round the circle).
+    pub(crate) phase: f64,
+    pub(crate) residual: f64,
+    pub(crate) jac: DMatrix<f64>,
+    pub(crate) dphase: DVector<f64>,
+    pub(crate) state_blocks: Vec<Matrix4<f64>>,
+}
+
+impl Point {
+    /// z = (y, Θ_p).
+    pub(crate) fn z(&self) -> DVector<f64> {
+        let n = self.y.len();
+        let mut z = DVector::zeros(n + 1);
+        z.rows_mut(0, n).copy_from(&self.y);
+        z[n] = self.phase;
+        z
+    }
+
+    /// Flapping frequency f, Hz.
+    pub(crate) fn frequency(&self) -> f64 {
+        self.y[self.y.len() - 1]
+    }
+
+    /// The monodromy of the reduced wingbeat map, Φ_{M−1}' ⋯ Φ_0'.
+    pub(crate) fn monodromy(&self) -> Matrix4<f64> {
+        self.state_blocks
+            .iter()
+            .fold(Matrix4::identity(), |acc, a| a * acc)
+    }
+}
+
+/// Unknowns of the periodic solve: nodes (4 each), then Θ_o, then f.
+pub(crate) fn unknowns(orbit_nodes: &[[f64; 4]], offset: f64, frequency: f64) -> DVector<f64> {
+    let m = orbit_nodes.len();
+    let mut y = DVector::zeros(4 * m + 2);
+    for (j, r) in orbit_nodes.iter().enumerate() {
+        for k in 0..4 {
+            y[4 * j + k] = r[k];
+        }
+    }
+    y[4 * m] = offset;
+    y[4 * m + 1] = frequency;
+    y
+}
+
+impl<'a> Shooting<'a> {
+    pub(crate) fn new(model: &'a WingBody, case: TrimCase) -> Self {
+        let p = model.params();
+        Self {
+            model,
+            case,
+            intervals: p.shooting_intervals,
+            steps_per_interval: p.steps_per_wingbeat / p.shooting_intervals,
+            integrated: AtomicUsize::new(0),
+        }
+    }
+
+    /// Wingbeats integrated so far (intervals / M).
+    pub(crate) fn wingbeats_integrated(&self) -> f64 {
+        self.integrated.load(Ordering::Relaxed) as f64 / self.intervals as f64
+    }
+
+    /// Counts `wingbeats` integrated outside the shooting intervals (profiles of orbits).
+    pub(crate) fn count_wingbeats(&self, wingbeats: usize) {
+        self.integrated
+            .fetch_add(wingbeats * self.intervals, Ordering::Relaxed);
+    }
+
+    pub(crate) fn command(&self, phase: f64, offset: f64, frequency: f64) -> WingCommand {
+        WingCommand {
+            frequency_hz: frequency,
+            pitch_phase: phase,
+            pitch_offset: offset,
+            twist_ratio: self.case.twist_ratio,
+            fold_amplitude: self.case.fold_amplitude,
+        }
+    }
+
+    /// Step length of the RK4 steps at frequency `frequency` (Hz), s.
+    fn step(&self, frequency: f64) -> f64 {
+        1.0 / (frequency * (self.steps_per_interval * self.intervals) as f64)
+    }
+
+    /// Wingbeat phase at node `j`, rad.
+    fn node_phase(&self, j: usize) -> f64 {
+        TAU * j as f64 / self.intervals as f64
+    }
+
+    /// Start state of interval `j` from node state `r`.
+    fn interval_start(&self, j: usize, r: &[f64; 4]) -> FlightState {
+        FlightState {
+            body: BodyState::from_reduced(r, 0.0, 0.0),
+            phase: self.node_phase(j),
+            positive_work: 0.0,
+        }
+    }
+
+    /// The end of interval `j` from node state `r`: (θ_b, Ẋ, Ż, θ̇_b, ΔX, ΔZ).
+    fn interval(&self, j: usize, r: &[f64; 4], cmd: &WingCommand) -> [f64; 6] {
+        self.integrated.fetch_add(1, Ordering::Relaxed);
+        let h = self.step(cmd.frequency_hz);
+        let start = self.interval_start(j, r);
+        Self::outcome(
+            &self
+                .model
+                .integrate_steps(cmd, &start, h, self.steps_per_interval),
+        )
+    }
+
+    /// [`Shooting::interval`] along the precomputed pose terms of interval `j` (the same
+    /// result, bit for bit).
+    fn interval_on(&self, j: usize, r: &[f64; 4], track: &PoseTrack) -> [f64; 6] {
+        self.integrated.fetch_add(1, Ordering::Relaxed);
+        Self::outcome(
+            &self
+                .model
+                .integrate_on_track(&self.interval_start(j, r), track),
+        )
+    }
+
+    fn outcome(end: &FlightState) -> [f64; 6] {
+        let end = &end.body;
+        [end.pitch, end.vx, end.vz, end.pitch_rate, end.x, end.z]
+    }
+
+    pub(crate) fn node(y: &DVector<f64>, j: usize) -> [f64; 4] {
+        [y[4 * j], y[4 * j + 1], y[4 * j + 2], y[4 * j + 3]]
+    }
+
+    /// Residual of the periodic problem at unknowns `y` and pitch phase `phase`.
+    pub(crate) fn residual(&self, y: &DVector<f64>, phase: f64) -> DVector<f64> {
+        let m = self.intervals;
+        let (offset, f) = (y[4 * m], y[4 * m + 1]);
+        let cmd = self.command(phase, offset, f);
+        let mut res = DVector::zeros(4 * m + 2);
+        let (mut dx, mut dz) = (0.0, 0.0);
+        for j in 0..m {
+            let out = self.interval(j, &Self::node(y, j), &cmd);
+            let next = Self::node(y, (j + 1) % m);
+            for k in 0..4 {
+                res[4 * j + k] = out[k] - next[k];
+            }
+            dx += out[4];
+            dz += out[5];
+        }
+        res[4 * m] = dx * f - self.case.speed;
+        res[4 * m + 1] = dz * f - self.case.climb_rate;
+        res
+    }
+
+    /// The map of interval `j` and its forward-difference derivatives with respect to
+    /// the node state (4 columns), Θ_o, f and, with `with_phase`, Θ_p.
+    fn interval_derivatives(
+        &self,
+        j: usize,
+        y: &DVector<f64>,
+        phase: f64,
+        with_phase: bool,
+    ) -> ([f64; 6], [[f64; 6]; 7]) {
+        let m = self.intervals;
+        let (offset, f) = (y[4 * m], y[4 * m + 1]);
+        let r = Self::node(y, j);
+        // The base and the four node-state columns share one pose track (the pose depends
+        // on the phase only); Θ_o, f and Θ_p move it.
+        let cmd = self.command(phase, offset, f);
+        let track = self.model.pose_track(
+            &cmd,
+            self.node_phase(j),
+            self.step(f),
+            self.steps_per_interval,
+        );
+        let base = self.interval_on(j, &r, &track);
+        let mut columns = [[0.0; 6]; 7];
+        let eps = 1e-7;
+        let kinds = if with_phase { 7 } else { 6 };
+        for (k, column) in columns.iter_mut().enumerate().take(kinds) {
+            let mut rr = r;
+            let (mut c_phase, mut c_offset, mut c_f) = (phase, offset, f);
+            let h = match k {
+                0..=3 => {
+                    let h = eps * (1.0 + r[k].abs());
+                    rr[k] += h;
+                    h
+                }
+                4 => {
+                    c_offset += eps;
+                    eps
+                }
+                5 => {
+                    c_f += eps * f;
+                    eps * f
+                }
+                _ => {
+                    c_phase += eps;
+                    eps
+                }
+            };
+            let out = if k < 4 {
+                self.interval_on(j, &rr, &track)
+            } else {
+                self.interval(j, &rr, &self.command(c_phase, c_offset, c_f))
+            };
+            for i in 0..6 {
+                column[i] = (out[i] - base[i]) / h;
+            }
+        }
+        (base, columns)
+    }
+
+    /// Residual and its Jacobian with respect to y (square), to Θ_p (one column, zero
+    /// without `with_phase`) and the intervals' state blocks; the intervals are
+    /// differentiated in parallel.
+    pub(crate) fn linearise(&self, y: &DVector<f64>, phase: f64, with_phase: bool) -> Linearisation {
+        let m = self.intervals;
+        let n = 4 * m + 2;
+        let f = y[4 * m + 1];
+        let blocks: Vec<([f64; 6], [[f64; 6]; 7])> = (0..m)
+            .into_par_iter()
+            .map(|j| self.interval_derivatives(j, y, phase, with_phase))
+            .collect();
+        let mut res = DVector::zeros(n);
+        let mut jac = DMatrix::zeros(n, n);
+        let mut dphase = DVector::zeros(n);
+        let mut state_blocks = Vec::with_capacity(m);
+        let (mut dx, mut dz) = (0.0, 0.0);
+        for (j, (base, columns)) in blocks.iter().enumerate() {
+            let next = (j + 1) % m;
+            for k in 0..4 {
+                res[4 * j + k] = base[k] - y[4 * next + k];
+                jac[(4 * j + k, 4 * next + k)] -= 1.0;
+            }
+            dx += base[4];
+            dz += base[5];
+            state_blocks.push(Matrix4::from_fn(|i, k| columns[k][i]));
+            // Columns: the node's 4 states, then Θ_o and f (shared), then Θ_p.
+            let targets = [4 * j, 4 * j + 1, 4 * j + 2, 4 * j + 3, 4 * m, 4 * m + 1];
+            for (d, &col) in columns.iter().zip(targets.iter()) {
+                for k in 0..4 {
+                    jac[(4 * j + k, col)] += d[k];
+                }
+                // Mean-velocity rows: ΣΔX f − U_x, ΣΔZ f − U_z.
+                jac[(4 * m, col)] += d[4] * f;
+                jac[(4 * m + 1, col)] += d[5] * f;
+            }
+            if with_phase {
+                let d = &columns[6];
+                for k in 0..4 {
+                    dphase[4 * j + k] += d[k];
+                }
+                dphase[4 * m] += d[4] * f;
+                dphase[4 * m + 1] += d[5] * f;
+            }
+        }
+        res[4 * m] = dx * f - self.case.speed;
+        res[4 * m + 1] = dz * f - self.case.climb_rate;
+        // ∂(ΣΔX f)/∂f has the extra term ΣΔX.
+        jac[(4 * m, 4 * m + 1)] += dx;
+        jac[(4 * m + 1, 4 * m + 1)] += dz;
+        Linearisation {
+            residual: res,
+            jac,
+            dphase,
+            state_blocks,
+        }
+    }
+
+    /// True when `y` lies in the physical box: finite, f in [`FREQUENCY_RANGE`],
+    /// |Θ_o| < [`MAX_PITCH_OFFSET`], |θ_b| < π and |θ̇_b| < 1000 rad/s at every node.
+    pub(crate) fn admissible(&self, y: &DVector<f64>) -> bool {
+        let m = self.intervals;
+        let f = y[4 * m + 1];
+        y.iter().all(|v| v.is_finite())
+            && (FREQUENCY_RANGE.0..=FREQUENCY_RANGE.1).contains(&f)
+            && y[4 * m].abs() < MAX_PITCH_OFFSET
+            && (0..m).all(|j| y[4 * j].abs() < PI && y[4 * j + 3].abs() < 1e3)
+    }
+
+    /// Damped Newton on the periodic problem at fixed Θ_p from unknowns `y`: a fresh
+    /// Jacobian per step, kept for chord steps (one residual each) while they contract
+    /// by 5× or more; backtracking on the max-norm of the residual inside the physical
+    /// box. Gives up early on a start that contracts by less than 1e3 in 10 steps or
+    /// stalls. Returns the converged point with a fresh linearisation; None otherwise.
+    pub(crate) fn solve(
+        &self,
+        mut y: DVector<f64>,
+        phase: f64,
+        tolerance: f64,
+        max_iter: usize,
+    ) -> Option<Point> {
+        let mut fresh: Option<Lu> = None;
+        let mut use_chord = false;
+        let mut res = self.residual(&y, phase);
+        let mut norm = res.amax();
+        let initial = norm;
+        let mut stalls = 0;
+        for iter in 0..max_iter {
+            if !norm.is_finite() {
+                return None;
+            }
+            if norm <= tolerance {
+                return self.finish(y, phase, tolerance);
+            }
+            tracing::trace!(phase, iter, norm, "newton");
+            if iter >= 10 && norm > 1e-3 * initial {
+                return None;
+            }
+            if fresh.is_none() {
+                fresh = Some(self.linearise(&y, phase, false).jac.lu());
+            }
+            let lu = fresh.as_ref().expect("factorised above");
+            let step = lu.solve(&(-&res))?;
+            let mut lambda = 1.0;
+            let mut accepted = None;
+            while lambda >= 1.0 / 256.0 {
+                let trial = &y + &step * lambda;
+                if self.admissible(&trial) {
+                    let r = self.residual(&trial, phase);
+                    let rn = r.amax();
+                    if rn.is_finite() && rn < (1.0 - 0.25 * lambda) * norm {
+                        accepted = Some((trial, r, rn, lambda));
+                        break;
+                    }
+                }
+                if use_chord {
+                    break; // a chord step that does not help: refresh instead of damping
+                }
+                lambda *= 0.5;
+            }
+            match accepted {
+                Some((trial, r, rn, lambda)) => {
+                    let contraction = rn / norm;
+                    if !use_chord && contraction > 0.99 {
+                        stalls += 1;
+                        if stalls >= 4 {
+                            return None;
+                        }
+                    }
+                    y = trial;
+                    res = r;
+                    norm = rn;
+                    if contraction > 0.2 || lambda < 1.0 {
+                        use_chord = false;
+                        fresh = None;
+                    } else {
+                        use_chord = true;
+                    }
+                }
+                None if use_chord => {
+                    use_chord = false;
+                    fresh = None;
+                }
+                None => return None,
+            }
+        }
+        if norm <= tolerance {
+            return self.finish(y, phase, tolerance);
+        }
+        None
+    }
+
+    /// A fresh linearisation at a converged orbit: the point on the family with its
+    /// Jacobian (None when the residual there exceeds 10 × `tolerance`).
+    pub(crate) fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Point> {
+        let lin = self.linearise(&y, phase, true);
+        let residual = lin.residual.amax();
+        if residual.is_nan() || residual > tolerance * 10.0 {
+            return None;
+        }
+        Some(Point {
+            y,
+            phase,
+            residual,
+            jac: lin.jac,
+            dphase: lin.dphase,
+            state_blocks: lin.state_blocks,
+        })
+    }
+
+    /// The orbit of point `p`, with `tangent_f` the f-component of the family's unit
+    /// tangent there and its Floquet multipliers.
+    pub(crate) fn orbit(&self, p: &Point, tangent_f: f64) -> Orbit {
+        let m = self.intervals;
+        Orbit {
+            command: self.command(wrap_phase(p.phase), p.y[4 * m], p.y[4 * m + 1]),
+            nodes: (0..m).map(|j| Self::node(&p.y, j)).collect(),
+            residual: p.residual,
+            frequency_tangent: tangent_f,
+            multipliers: multipliers(&p.monodromy()),
+        }
+    }
+
+    /// The unknowns of a cold start: every node at θ_b(0) with Ẋ = U_x, Ż = U_z, θ̇_b = 0.
+    pub(crate) fn initial_unknowns(&self, start: &TrimStart) -> DVector<f64> {
+        let node = [start.body_pitch, self.case.speed, self.case.climb_rate, 0.0];
+        unknowns(
+            &vec![node; self.intervals],
+            start.pitch_offset,
+            start.frequency_hz,
+        )
+    }
+}
