@@ -202,13 +202,22 @@ impl Continuation<'_, '_> {
                 converged = true;
                 break;
             }
-            let s = gap * (-g_lo) / (g_hi - g_lo);
+            // The regula-falsi step; where the corrector fails (a sharply curved family),
+            // shorter steps from `lo` still shrink the bracket.
+            let mut s = gap * (-g_lo) / (g_hi - g_lo);
             let chord = bordered(&lo.0.jac, &lo.0.dphase, &lo.1).lu();
-            let z_pred = lo.0.z() + &lo.1 * s;
-            let Ok(r) = self.correct(&z_pred, &lo.1, &chord) else {
-                break;
-            };
-            let Some(tr) = tangent(&r, &lo.1) else { break };
+            let mut trial = None;
+            for _ in 0..8 {
+                let z_pred = lo.0.z() + &lo.1 * s;
+                if let Ok(r) = self.correct(&z_pred, &lo.1, &chord) {
+                    if let Some(tr) = tangent(&r, &lo.1) {
+                        trial = Some((r, tr));
+                        break;
+                    }
+                }
+                s *= 0.5;
+            }
+            let Some((r, tr)) = trial else { break };
             let g = tangent_f(&tr);
             let f = r.frequency();
             tracing::trace!(phase = r.phase, f, tangent_f = g, s, "locate");
