@@ -198,7 +198,7 @@ fn force_sums_hold_for_every_segment_count_and_mass() {
                 (t.aero[0], t.aero[1])
             );
             // Segments beyond N carry nothing.
-            assert!(segs[n..].iter().all(|l| l.force == Default::default()));
+            assert!(segs[n..].iter().all(|l| l.force.norm() == 0.0));
         }
     }
 }
@@ -254,7 +254,8 @@ fn mass_matrix_matches_its_closed_form_for_every_segment_count_and_mass() {
 #[test]
 fn energy_changes_by_the_joint_work_without_air_for_every_segment_count_and_mass() {
     // No air (ρ → 0): the only work on the system is the flapping joint's, so
-    // E(T) − E(0) = ∫ P_tot dt, integrated with the same RK4 stages as the state.
+    // E(t) − E(0) = ∫ P_tot dt, integrated with the same RK4 stages as the state. Over a
+    // third of a wingbeat (over a whole one both sides are near zero).
     for heavy in [false, true] {
         for n in SEGMENT_COUNTS {
             let mut p = params_with(n, heavy);
@@ -265,8 +266,8 @@ fn energy_changes_by_the_joint_work_without_air_for_every_segment_count_and_mass
             let cmd = command(50.0, 2.0);
             let s0 = start();
             let e0 = model.energy(&s0.body, &pose(&model, &cmd, &s0));
-            let steps = 1000;
-            let h = 1.0 / (cmd.frequency_hz * steps as f64);
+            let steps = 333;
+            let h = 1.0 / (cmd.frequency_hz * 1000.0);
             let power = |s: &FlightState| model.free_flight(&s.body, &pose(&model, &cmd, s)).power;
             let mut s = s0;
             let mut work = 0.0;
