@@ -121,7 +121,9 @@ pub fn level_case(speed: f64, twist: f64, fold_deg: f64) -> Result<TrimCase> {
 fn multiplier(orbit: Option<&batwing_model::trim::Orbit>, k: usize) -> (f64, f64) {
     orbit
         .and_then(|o| o.multipliers.get(k))
-        .map_or((f64::NAN, f64::NAN), |m| (m.modulus, m.argument.to_degrees()))
+        .map_or((f64::NAN, f64::NAN), |m| {
+            (m.modulus, m.argument.to_degrees())
+        })
 }
 
 /// The trim record of one case as the command line prints it (`--json`, sweep.csv).
@@ -213,8 +215,14 @@ impl TrimRecord {
             initial_vx_m_s: o.map_or(nan, |o| o.initial_reduced()[1]),
             initial_vz_m_s: o.map_or(nan, |o| o.initial_reduced()[2]),
             initial_pitch_rate_rad_s: o.map_or(nan, |o| o.initial_reduced()[3]),
-            body_pitch_min_deg: r.trim.profile.map_or(nan, |p| p.body_pitch_min.to_degrees()),
-            body_pitch_max_deg: r.trim.profile.map_or(nan, |p| p.body_pitch_max.to_degrees()),
+            body_pitch_min_deg: r
+                .trim
+                .profile
+                .map_or(nan, |p| p.body_pitch_min.to_degrees()),
+            body_pitch_max_deg: r
+                .trim
+                .profile
+                .map_or(nan, |p| p.body_pitch_max.to_degrees()),
             branches: r.trim.branches,
             minima: r.trim.minima,
             runner_up_frequency_hz: r.trim.runner_up.map_or(nan, |m| m.frequency_hz),

@@ -8,7 +8,12 @@ fn batwing() -> Command {
 }
 
 fn trim_json(args: &[&str]) -> (Option<i32>, serde_json::Value) {
-    let out = batwing().arg("trim").args(args).arg("--json").output().unwrap();
+    let out = batwing()
+        .arg("trim")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
     let v = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
     (out.status.code(), v)
@@ -104,7 +109,9 @@ fn a_case_without_a_flyable_minimum_exits_3_and_says_so() {
 fn atlas_writes_its_csv_json_and_plot() {
     let dir = std::env::temp_dir().join(format!("batwing-atlas-{}", std::process::id()));
     let out = batwing()
-        .args(["atlas", "--speed", "8", "--twist", "2", "--fold", "0", "--out"])
+        .args([
+            "atlas", "--speed", "8", "--twist", "2", "--fold", "0", "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
@@ -124,7 +131,9 @@ fn atlas_writes_its_csv_json_and_plot() {
     assert!(csv.lines().count() > 50);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("atlas.json")).unwrap()).unwrap();
-    let f = v["trim"]["orbit"]["command"]["frequency_hz"].as_f64().unwrap();
+    let f = v["trim"]["orbit"]["command"]["frequency_hz"]
+        .as_f64()
+        .unwrap();
     assert!(f <= 9.8352 * (1.0 + 1e-5), "f {f}");
     assert!(v["atlas"]["branches"].as_array().unwrap().len() >= 2);
     let png = std::fs::read(dir.join("atlas.png")).unwrap();

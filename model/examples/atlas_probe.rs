@@ -16,7 +16,11 @@ fn main() {
         if a == "--lattice" {
             let spec = args.next().expect("lattice spec");
             let parts: Vec<&str> = spec.split(',').collect();
-            let list = |s: &str| s.split('/').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>();
+            let list = |s: &str| {
+                s.split('/')
+                    .map(|v| v.parse::<f64>().unwrap())
+                    .collect::<Vec<_>>()
+            };
             opts.atlas = AtlasOptions {
                 phases: parts[0].parse().unwrap(),
                 frequencies_hz: list(parts[1]),
@@ -42,11 +46,21 @@ fn main() {
             a.branches.len(), a.minima.len(), wall, a.wingbeats.seeds, a.wingbeats.tracing, a.wingbeats.profiles
         );
         for b in &a.branches {
-            let fmin = b.points.iter().map(|p| p.frequency_hz).fold(f64::INFINITY, f64::min);
+            let fmin = b
+                .points
+                .iter()
+                .map(|p| p.frequency_hz)
+                .fold(f64::INFINITY, f64::min);
             let fmax = b.points.iter().map(|p| p.frequency_hz).fold(0.0, f64::max);
             println!(
                 "  branch {} points {} seeds {} ends {:?}/{:?} f {:.3}..{:.3}",
-                b.id, b.points.len(), b.seeds, b.forward_end, b.backward_end, fmin, fmax
+                b.id,
+                b.points.len(),
+                b.seeds,
+                b.forward_end,
+                b.backward_end,
+                fmin,
+                fmax
             );
         }
         for m in &a.minima {
@@ -59,7 +73,11 @@ fn main() {
             );
         }
         match t.orbit {
-            Some(o) => println!("  TRIM f {:.9} phase {:.3}", o.command.frequency_hz, o.command.pitch_phase.to_degrees()),
+            Some(o) => println!(
+                "  TRIM f {:.9} phase {:.3}",
+                o.command.frequency_hz,
+                o.command.pitch_phase.to_degrees()
+            ),
             None => println!("  TRIM none: {:?}", t.stop_reason),
         }
     }

@@ -504,7 +504,8 @@ pub fn atlas(
         .map(|(k, (p, g))| (k, sh.orbit(p, g)))
         .collect();
     let profile = |o: &Orbit| orbit_profile(model, o, case.speed);
-    let point_profiles: Vec<OrbitProfile> = point_orbits.par_iter().map(|(_, o)| profile(o)).collect();
+    let point_profiles: Vec<OrbitProfile> =
+        point_orbits.par_iter().map(|(_, o)| profile(o)).collect();
     let mut branches: Vec<Branch> = traces
         .iter()
         .enumerate()
@@ -560,7 +561,12 @@ pub fn atlas(
         tracing: after_tracing - after_seeds,
         profiles: total - after_tracing,
     };
-    tracing::debug!(?wingbeats, branches = branches.len(), minima = minima.len(), "atlas");
+    tracing::debug!(
+        ?wingbeats,
+        branches = branches.len(),
+        minima = minima.len(),
+        "atlas"
+    );
     Ok(Atlas {
         case: *case,
         max_body_pitch: max_pitch,

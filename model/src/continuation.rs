@@ -4,9 +4,10 @@
 //! The family is F(y, Θ_p) = 0 ([`crate::shooting`]): 4M + 2 equations in 4M + 3 unknowns
 //! z = (y, Θ_p). A step predicts along the unit tangent t and corrects with Newton on
 //! F(z) = 0 together with the arclength row c(t)ᵀ(z − z_pred) = 0. The arclength is
-//! measured in the weighted (f, Θ_p) plane (f in units of 10 Hz against Θ_p in rad), where
-//! the family is regular; the node states vary much faster and would swamp a plain
-//! Euclidean metric. A minimum of f along the family is where the tangent's f-component
+//! measured in a weighted metric ([`metric_weight`]): Θ_p and Θ_o in rad, f in units of
+//! 10 Hz, and the node states scaled down (the body pitch by 0.3, the velocities by 0.03,
+//! the pitch rate by 0.01) so that they count where the family moves in them alone (at
+//! fixed f and Θ_p) without swamping the metric where it does not. A minimum of f along the family is where the tangent's f-component
 //! changes sign from negative to positive; [`Continuation::locate`] brackets it.
 
 use nalgebra::{DMatrix, DVector};
@@ -17,14 +18,34 @@ use crate::trim::{wrap_phase, Orbit};
 /// Weight of f (per Hz) against Θ_p (per rad) in the arclength of the continuation.
 pub(crate) const FREQUENCY_WEIGHT: f64 = 0.1;
 
-/// The arclength row of the continuation: the tangent projected on the (f, Θ_p) plane
-/// with the weighted metric.
+/// Weight of component `i` of z = (nodes, Θ_o, f, Θ_p) (length `len`) in the arclength.
+pub(crate) fn metric_weight(i: usize, len: usize) -> f64 {
+    match len - 1 - i {
+        0 => 1.0,              // Θ_p, rad
+        1 => FREQUENCY_WEIGHT, // f, Hz
+        2 => 1.0,              // Θ_o, rad
+        _ => match i % 4 {
+            0 => 0.3,      // θ_b, rad
+            1 | 2 => 0.03, // Ẋ, Ż, m/s
+            _ => 0.01,     // θ̇_b, rad/s
+        },
+    }
+}
+
+/// The arclength row of the continuation: W² t, W the weights of [`metric_weight`].
 fn arclength_row(t: &DVector<f64>) -> DVector<f64> {
-    let n = t.len() - 1;
-    let mut c = DVector::zeros(n + 1);
-    c[n - 1] = FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1];
-    c[n] = t[n];
-    c
+    let len = t.len();
+    DVector::from_fn(len, |i, _| metric_weight(i, len).powi(2) * t[i])
+}
+
+/// The weighted norm of a difference of two z vectors.
+fn metric_norm(dz: &DVector<f64>) -> f64 {
+    let len = dz.len();
+    dz.iter()
+        .enumerate()
+        .map(|(i, v)| (metric_weight(i, len) * v).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// The bordered matrix [J_y  J_p; cᵀ] of the continuation, c the arclength row of `t`.
@@ -38,7 +59,7 @@ fn bordered(jac: &DMatrix<f64>, dphase: &DVector<f64>, t: &DVector<f64>) -> DMat
     m
 }
 
-/// Unit tangent of the family at `p` (unit in the weighted (f, Θ_p) metric), oriented so
+/// Unit tangent of the family at `p` (unit in the weighted metric), oriented so
 /// that its arclength component along `orient` is positive; None where it is singular.
 pub(crate) fn tangent(p: &Point, orient: &DVector<f64>) -> Option<DVector<f64>> {
     let n = p.y.len();
@@ -46,7 +67,7 @@ pub(crate) fn tangent(p: &Point, orient: &DVector<f64>) -> Option<DVector<f64>> 
     let mut rhs = DVector::zeros(n + 1);
     rhs[n] = 1.0;
     let t = m.lu().solve(&rhs)?;
-    let norm = (t[n] * t[n] + FREQUENCY_WEIGHT * FREQUENCY_WEIGHT * t[n - 1] * t[n - 1]).sqrt();
+    let norm = metric_norm(&t);
     if !norm.is_finite() || norm == 0.0 {
         return None;
     }
@@ -66,11 +87,12 @@ pub(crate) fn tangent_f(t: &DVector<f64>) -> f64 {
     t[t.len() - 2]
 }
 
-/// Distance of two points on the family in the weighted (f, Θ_p) plane, Θ_p mod 2π.
+/// Distance of two points on the family in the weighted metric, Θ_p mod 2π.
 pub(crate) fn arclength_distance(a: &Point, b: &Point) -> f64 {
-    let df = FREQUENCY_WEIGHT * (a.frequency() - b.frequency());
-    let dp = wrap_phase(a.phase - b.phase);
-    (df * df + dp * dp).sqrt()
+    let mut dz = a.z() - b.z();
+    let n = dz.len() - 1;
+    dz[n] = wrap_phase(dz[n]);
+    metric_norm(&dz)
 }
 
 /// Why a corrector step failed.
@@ -182,13 +204,7 @@ impl Continuation<'_, '_> {
     /// and `q` (non-negative, tangent `tq`): regula falsi (Illinois) in the local
     /// arclength, each trial predicted and corrected from the bracket end `lo` along its
     /// own tangent, so the strongly curved family near its turning point is followed.
-    pub(crate) fn locate(
-        &self,
-        p: Point,
-        t: DVector<f64>,
-        q: Point,
-        tq: DVector<f64>,
-    ) -> Minimum {
+    pub(crate) fn locate(&self, p: Point, t: DVector<f64>, q: Point, tq: DVector<f64>) -> Minimum {
         let sh = self.shooting;
         let mut lo = (p, t);
         let mut hi = (q, tq);

@@ -269,7 +269,12 @@ impl<'a> Shooting<'a> {
     /// Residual and its Jacobian with respect to y (square), to Θ_p (one column, zero
     /// without `with_phase`) and the intervals' state blocks; the intervals are
     /// differentiated in parallel.
-    pub(crate) fn linearise(&self, y: &DVector<f64>, phase: f64, with_phase: bool) -> Linearisation {
+    pub(crate) fn linearise(
+        &self,
+        y: &DVector<f64>,
+        phase: f64,
+        with_phase: bool,
+    ) -> Linearisation {
         let m = self.intervals;
         let n = 4 * m + 2;
         let f = y[4 * m + 1];

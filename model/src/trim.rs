@@ -293,7 +293,6 @@ pub fn default_starts() -> Vec<TrimStart> {
     .collect()
 }
 
-
 /// Wraps a phase into (−π, π].
 pub fn wrap_phase(phase: f64) -> f64 {
     let mut p = phase.rem_euclid(TAU);
@@ -350,7 +349,9 @@ pub fn choose(atlas: &Atlas) -> TrimResult {
         .minima
         .iter()
         .find(|m| !m.flyable && m.converged)
-        .filter(|u| best.is_none_or(|b| u.orbit.command.frequency_hz < b.orbit.command.frequency_hz))
+        .filter(|u| {
+            best.is_none_or(|b| u.orbit.command.frequency_hz < b.orbit.command.frequency_hz)
+        })
         .map(MinimumSummary::of);
     let stop_reason = match best {
         Some(_) => StopReason::MinimumFound,

@@ -41,10 +41,7 @@ fn the_trim_reaches_every_known_orbit_and_it_is_flyable() {
             "{u} m/s ξ {xi} Σ {fold}: trim f {f} Hz above the known {known} Hz"
         );
         let pitch = r.profile.unwrap().max_abs_body_pitch().to_degrees();
-        assert!(
-            pitch < 90.0,
-            "{u} m/s ξ {xi} Σ {fold}: body pitch {pitch}°"
-        );
+        assert!(pitch < 90.0, "{u} m/s ξ {xi} Σ {fold}: body pitch {pitch}°");
         assert!(o.residual <= 1e-9, "residual {}", o.residual);
     }
 }
@@ -56,7 +53,12 @@ fn the_trim_is_the_lowest_flyable_minimum_not_the_highest() {
     let model = model();
     let opts = TrimOptions::default();
     let mut checked = std::collections::BTreeSet::new();
-    for (u, xi, fold) in [(2.0, 1.0, 0.0), (5.0, 3.0, 45.0), (8.0, 2.0, 45.0), (8.0, 1.0, 0.0)] {
+    for (u, xi, fold) in [
+        (2.0, 1.0, 0.0),
+        (5.0, 3.0, 45.0),
+        (8.0, 2.0, 45.0),
+        (8.0, 1.0, 0.0),
+    ] {
         let case = TrimCase::level(u, xi, f64::to_radians(fold));
         let a = atlas(&model, &case, &opts, &[]).unwrap();
         let flyable: Vec<f64> = a
@@ -110,7 +112,10 @@ fn grid_27() -> SweepGrid {
     SweepGrid {
         speeds: vec![2.0, 5.0, 8.0],
         twists: vec![1.0, 2.0, 3.0],
-        folds: [0.0f64, 45.0, 90.0].iter().map(|d| d.to_radians()).collect(),
+        folds: [0.0f64, 45.0, 90.0]
+            .iter()
+            .map(|d| d.to_radians())
+            .collect(),
     }
 }
 

@@ -141,7 +141,9 @@ fn plot(path: &Path, atlas: &Atlas, trim: &TrimResult) -> Result<()> {
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(plot_err)?
             .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
     }
     for m in &atlas.minima {
         let colour = BRANCH_COLOURS[m.branch % BRANCH_COLOURS.len()];

@@ -91,7 +91,12 @@ impl TrimArgs {
         } else {
             println!(
                 "trim at U = {} m/s, ξ = {}, Σ = {}°, shoulder ({}, {}) m, {} search",
-                rec.speed, rec.twist, rec.fold_deg, params.shoulder_x, params.shoulder_z, rec.method
+                rec.speed,
+                rec.twist,
+                rec.fold_deg,
+                params.shoulder_x,
+                params.shoulder_z,
+                rec.method
             );
             let mu: Vec<String> = result
                 .trim
