@@ -390,8 +390,8 @@ pub fn atlas(
     let cont = Continuation {
         shooting: &sh,
         tolerance: opts.tolerance,
-        max_iterations: opts.max_secant,
-        bracket_tolerance: opts.phase_tolerance,
+        max_iterations: opts.max_locator_iterations,
+        bracket_tolerance: opts.bracket_tolerance,
     };
     let mut guesses: Vec<(f64, DVector<f64>)> = warm
         .iter()

@@ -239,10 +239,11 @@ pub struct TrimOptions {
     pub tolerance: f64,
     /// Newton iterations allowed for a cold periodic solve.
     pub max_newton: usize,
-    /// Secant iterations allowed in the minimisation over Θ_p.
-    pub max_secant: usize,
-    /// Stop when the step in Θ_p is smaller than this, rad.
-    pub phase_tolerance: f64,
+    /// Iterations of the turning-point locator (and steps of a local trim's descent).
+    pub max_locator_iterations: usize,
+    /// The locator stops when its bracket is shorter than this in the continuation's
+    /// weighted metric (rad-like units).
+    pub bracket_tolerance: f64,
     /// Starting guesses of the local trim; warm starts are added in front.
     pub starts: Vec<TrimStart>,
     /// Run the starts (seeds) in parallel with rayon.
@@ -260,8 +261,8 @@ impl Default for TrimOptions {
         Self {
             tolerance: 1e-11,
             max_newton: 40,
-            max_secant: 80,
-            phase_tolerance: 1e-7,
+            max_locator_iterations: 80,
+            bracket_tolerance: 1e-7,
             starts: default_starts(),
             parallel: true,
             max_body_pitch: 90f64.to_radians(),
@@ -407,8 +408,8 @@ pub fn trim_local(
     let cont = Continuation {
         shooting: &sh,
         tolerance: opts.tolerance,
-        max_iterations: opts.max_secant,
-        bracket_tolerance: opts.phase_tolerance,
+        max_iterations: opts.max_locator_iterations,
+        bracket_tolerance: opts.bracket_tolerance,
     };
     let mut guesses: Vec<(f64, nalgebra::DVector<f64>)> = Vec::new();
     for o in warm {

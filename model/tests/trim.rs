@@ -29,9 +29,9 @@ fn trim_converges_and_a_free_wingbeat_returns_to_the_start() {
     assert!(r.converged, "{:?}", r.stop_reason);
     let o = r.orbit.unwrap();
     assert!(o.residual <= 1e-9, "residual {}", o.residual);
-    // The locator stops when the bracket is shorter than 1e-7 in the (f, Θp) plane; the
-    // f-component of the unit tangent there is small (f is then within ~1e-11 Hz of its
-    // minimum along the family).
+    // The locator stops when the bracket is shorter than 1e-7 in the continuation's
+    // weighted metric; the f-component of the unit tangent there is small (f is then
+    // within ~1e-11 Hz of its minimum along the family).
     assert!(
         o.frequency_tangent.abs() < 1e-4,
         "not at the minimum: {}",
