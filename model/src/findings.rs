@@ -35,25 +35,35 @@ pub fn max_body_pitch(samples: &[CycleSample]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The status of a case from its own samples (`samples` = the wingbeat of its orbit).
-fn status_from(r: &CaseResult, samples: Option<&[CycleSample]>) -> CaseStatus {
-    match (r.trim.converged, samples) {
-        (true, Some(s)) => {
-            let m = max_body_pitch(s);
-            if m < FLYABLE_BODY_PITCH_LIMIT {
-                CaseStatus::Flyable
-            } else {
-                CaseStatus::Unflyable { max_body_pitch: m }
-            }
-        }
+/// The status of a converged case whose largest |θ_b| over the wingbeat is `max_pitch` (rad).
+fn status_of(converged: bool, max_pitch: Option<f64>) -> CaseStatus {
+    match (converged, max_pitch) {
+        (true, Some(m)) if m < FLYABLE_BODY_PITCH_LIMIT => CaseStatus::Flyable,
+        (true, Some(m)) => CaseStatus::Unflyable { max_body_pitch: m },
         _ => CaseStatus::NotConverged,
     }
 }
 
-/// Whether a case has a flyable orbit: converged, and |θ_b(t)| < 90° over its wingbeat
-/// (integrated here from the orbit's nodes). The one place flyability is decided.
+/// The status of a case: the trim's own body-pitch range where it carries one (the atlas
+/// measures it at every RK4 step of the orbit), else the largest |θ_b| of `samples`, the
+/// wingbeat of its orbit.
+fn status_from(r: &CaseResult, samples: Option<&[CycleSample]>) -> CaseStatus {
+    let max_pitch = r
+        .trim
+        .profile
+        .map(|p| p.max_abs_body_pitch())
+        .or_else(|| samples.map(max_body_pitch));
+    status_of(r.trim.converged, max_pitch)
+}
+
+/// Whether a case has a flyable orbit: converged, and |θ_b(t)| < 90° over its wingbeat.
+/// The one place flyability is decided; a trim without a body-pitch range (the local
+/// search) has its wingbeat integrated here.
 pub fn case_status(model: &WingBody, r: &CaseResult) -> CaseStatus {
-    let samples = r.trim.orbit.as_ref().map(|o| wingbeat(model, o));
+    let samples = match (&r.trim.profile, &r.trim.orbit) {
+        (None, Some(o)) => Some(wingbeat(model, o)),
+        _ => None,
+    };
     status_from(r, samples.as_deref())
 }
 
@@ -737,6 +747,21 @@ mod tests {
         let model = WingBody::new(Params::default());
         let results = study_results(&model);
         let r = &results[0];
+        assert!(r.trim.profile.is_some(), "the atlas trim carries its pitch range");
+        assert_eq!(case_status(&model, r), CaseStatus::Flyable);
+        // The trim's own pitch range decides where it has one.
+        let mut tumbling = r.clone();
+        tumbling.trim.profile.as_mut().unwrap().body_pitch_min = -2.0;
+        assert_eq!(
+            case_status(&model, &tumbling),
+            CaseStatus::Unflyable {
+                max_body_pitch: 2.0
+            }
+        );
+        // Without one (the local search), the wingbeat's samples decide.
+        let mut bare = r.clone();
+        bare.trim.profile = None;
+        let r = &bare;
         let mut samples = wingbeat(&model, r.trim.orbit.as_ref().unwrap());
         assert_eq!(status_from(r, Some(&samples)), CaseStatus::Flyable);
         assert_eq!(case_status(&model, r), CaseStatus::Flyable);
