@@ -38,11 +38,13 @@ fn fmpy_command_line_validate_finds_no_problem() {
 }
 
 #[test]
-fn the_docs_script_runs() {
+fn the_readme_script_runs() {
     let page =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/fmu.md"))
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
             .unwrap();
-    let section = &page[page.find("## Fly it").expect("a \"## Fly it\" section")..];
+    let section = &page[page
+        .find("## Use the FMU")
+        .expect("a \"## Use the FMU\" section")..];
     let start = section.find("```python\n").expect("a python block") + "```python\n".len();
     let end = start
         + section[start..]
