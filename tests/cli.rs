@@ -262,8 +262,9 @@ fn negative_numbers_in_lists_are_values_and_refused() {
 
 #[test]
 fn no_flyable_orbit_exits_3_and_still_reports() {
-    // 8 m/s, ξ = 3: the trim stops at its iteration limit with the body upside down.
-    let (code, v) = trim_json(&["--speed", "8", "--twist", "3"]);
+    // 8 m/s, ξ = 3 with the local search: it stops at its iteration limit with the body
+    // upside down (the atlas finds a flyable orbit there).
+    let (code, v) = trim_json(&["--speed", "8", "--twist", "3", "--local"]);
     assert_eq!(code, Some(3), "{v}");
     assert_eq!(v["converged"], false);
     let dir = scratch("cycle-fail");
@@ -273,6 +274,7 @@ fn no_flyable_orbit_exits_3_and_still_reports() {
         "8",
         "--twist",
         "3",
+        "--local",
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -536,9 +538,11 @@ fn flyable_from_csv(r: &HashMap<String, String>) -> Option<bool> {
 
 #[test]
 fn unflyable_orbits_are_named_and_left_out() {
-    // At 12 m/s the warm-started ξ = 2.5 fold row lands on fast orbits; with today's trim
-    // the Σ = 30° one flies with the body upside down.
-    let grid = ["--speeds", "12", "--twist", "2,2.5", "--fold", "0,30,60"];
+    // At 12 m/s the local search's warm-started ξ = 2.5 fold row lands on fast orbits; the
+    // Σ = 30° one flies with the body upside down (the atlas finds flyable orbits there).
+    let grid = [
+        "--speeds", "12", "--twist", "2,2.5", "--fold", "0,30,60", "--local",
+    ];
     let dir = scratch("unflyable");
     let mut a = vec!["sweep"];
     a.extend(grid);

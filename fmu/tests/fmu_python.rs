@@ -39,9 +39,8 @@ fn fmpy_command_line_validate_finds_no_problem() {
 
 #[test]
 fn the_readme_script_runs() {
-    let page =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
-            .unwrap();
+    let page = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
+        .unwrap();
     let section = &page[page
         .find("## Use the FMU")
         .expect("a \"## Use the FMU\" section")..];

@@ -747,7 +747,10 @@ mod tests {
         let model = WingBody::new(Params::default());
         let results = study_results(&model);
         let r = &results[0];
-        assert!(r.trim.profile.is_some(), "the atlas trim carries its pitch range");
+        assert!(
+            r.trim.profile.is_some(),
+            "the atlas trim carries its pitch range"
+        );
         assert_eq!(case_status(&model, r), CaseStatus::Flyable);
         // The trim's own pitch range decides where it has one.
         let mut tumbling = r.clone();

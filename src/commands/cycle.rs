@@ -7,11 +7,11 @@ use anyhow::{Context, Result};
 use batwing_model::cycle::{wingbeat, CycleSample};
 use batwing_model::findings::{case_status, max_body_pitch, CaseStatus, FLYABLE_BODY_PITCH_LIMIT};
 use batwing_model::sweep::{solve_case, CaseResult};
-use batwing_model::trim::TrimOptions;
 use batwing_model::WingBody;
 use clap::Args;
 use serde::Serialize;
 
+use crate::commands::trim::SearchArgs;
 use crate::common::{prepare_out_dir, require_flyable, CaseArgs, ModelArgs};
 use crate::plots;
 
@@ -25,6 +25,8 @@ pub struct CycleArgs {
     out: PathBuf,
     #[command(flatten)]
     model: ModelArgs,
+    #[command(flatten)]
+    search: SearchArgs,
 }
 
 /// One CSV row of a wingbeat; angles in degrees, forces normalised by the weight.
@@ -139,9 +141,10 @@ impl CycleArgs {
     /// the plot with a warning, when an orbit was found).
     pub fn run(self) -> Result<ExitCode> {
         let case = self.case.case()?;
-        let model = WingBody::new(self.model.params()?);
+        let model = WingBody::new(self.search.params(self.model.params()?)?);
+        let opts = self.search.options()?;
         prepare_out_dir(&self.out)?;
-        let r = solve_case(&model, &case, &TrimOptions::default(), &[])?;
+        let r = solve_case(&model, &case, &opts, &[])?;
         if let Some(orbit) = r.trim.orbit.as_ref() {
             let samples = wingbeat(&model, orbit);
             let c = &self.case;

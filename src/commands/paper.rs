@@ -10,14 +10,15 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use batwing_model::cycle::CycleSample;
 use batwing_model::findings::{self, Study, FLYABLE_BODY_PITCH_LIMIT};
-use batwing_model::trim::TrimOptions;
 use batwing_model::{Params, WingBody};
 use clap::Args;
 
 use crate::commands::cycle::{orbit_warning, write_cycle, write_cycle_csv};
-use crate::commands::sweep::{grid, run_sweep, write_csv};
+use crate::commands::sweep::{grid, run_sweep_with, write_csv};
+use crate::commands::trim::SearchArgs;
 use crate::common::{prepare_out_dir, ModelArgs};
 use crate::plots;
+use batwing_model::trim::TrimMethod;
 
 /// Arguments of `batwing paper`.
 #[derive(Debug, Args)]
@@ -36,6 +37,8 @@ pub struct PaperArgs {
     fold: String,
     #[command(flatten)]
     model: ModelArgs,
+    #[command(flatten)]
+    search: SearchArgs,
 }
 
 /// One comparison figure of the paper at 5 m/s: file, title and its cases (name, ξ, Σ°).
@@ -85,12 +88,13 @@ impl PaperArgs {
     /// without a flyable orbit are results of the study, listed in the report.
     pub fn run(self) -> Result<ExitCode> {
         let started = Instant::now();
-        let params = self.model.params()?;
+        let params = self.search.params(self.model.params()?)?;
+        let opts = self.search.options()?;
         let grid = grid(&self.speeds, &self.twist, &self.fold)?;
         prepare_out_dir(&self.out)?;
         let model = WingBody::new(params.clone());
         eprintln!("paper: trimming {} cases", grid.len());
-        let results = run_sweep(&model, &grid)?;
+        let results = run_sweep_with(&model, &grid, &opts)?;
         write_csv(&self.out.join("sweep.csv"), &results)?;
         let study = Study::new(&model, &results);
 
@@ -239,7 +243,7 @@ fn report(
     best_files: &[String],
     wall_s: f64,
 ) -> Result<String> {
-    let opts = TrimOptions::default();
+    let opts = args.search.options()?;
     let n = study.cases.len();
     let failures = study.failures();
     let mut md = String::new();
@@ -267,6 +271,14 @@ fn report(
         params.steps_per_wingbeat,
         params.shooting_intervals,
         opts.tolerance
+    )?;
+    writeln!(
+        md,
+        "- trim: {}; the branches and minima of each case are in sweep.csv (`branches`, `minima`, `runner_up_*`), and `batwing atlas` draws them;",
+        match opts.method {
+            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from seeds over the whole Θp circle (global over the branches found)",
+            TrimMethod::Local => "the local search from six fixed starts (`--local`: a local minimum, not the global one)",
+        }
     )?;
     writeln!(
         md,

@@ -55,11 +55,6 @@ pub fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
     })
 }
 
-/// Runs a sweep with the default (atlas) trim and a progress bar.
-pub fn run_sweep(model: &WingBody, grid: &SweepGrid) -> Result<Vec<CaseResult>> {
-    run_sweep_with(model, grid, &TrimOptions::default())
-}
-
 /// Runs a sweep with trim options `opts` and a progress bar.
 pub fn run_sweep_with(
     model: &WingBody,
