@@ -11,7 +11,7 @@ use batwing_bridge::client::RigClient;
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
     encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason, RigState,
-    RigStatus, MAX_MESSAGE_LEN,
+    RigStatus, MAX_MESSAGE_LEN, SCHEMA_VERSION,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
@@ -228,13 +228,90 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
         .expect("trip reported");
     assert_eq!(s.state, RigState::Disarmed);
     assert_eq!(s.watchdog_trips, 1);
+    // Two documented watchdog times (100 ms), not the rig's own report of its setting.
     let since_contact = stopped.rig_time_ns - s.last_contact_ns;
     assert!(
-        since_contact <= 2 * s.watchdog_ns,
-        "stopped {} ms after the last heartbeat (watchdog {} ms)",
+        since_contact <= 200_000_000,
+        "stopped {} ms after the last heartbeat",
         since_contact / 1_000_000,
-        s.watchdog_ns / 1_000_000
     );
+}
+
+fn signal(pid: u32, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &pid.to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill {sig} {pid}");
+}
+
+/// The bridge frozen (SIGSTOP, as a hung process or a cut cable looks to the rig): its
+/// heartbeats stop and the default watchdog stops the crank within 200 ms of the last one.
+#[test]
+fn frozen_bridge_stops_the_motor_within_200_ms() {
+    let _serial = serial();
+    let p = port(6);
+    let _rig = spawn_rig_with_watchdog(p, "frozen", &[]);
+    let observer = client(p, "frozen");
+    let telemetry = observer.take_telemetry().unwrap();
+    let mut bridge = Proc(
+        Command::new(EXE)
+            .args(["bridge", "run", "--id", "frozen", "--port", &p.to_string()])
+            .args(["--duration", "120"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
+        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "rig never ran");
+    }
+    signal(bridge.0.id(), "-STOP");
+    let stopped = loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
+        if t.crank_rate == 0.0 {
+            break t;
+        }
+    };
+    let s = observer
+        .wait_status(WAIT, |s| s.watchdog_trips >= 1)
+        .expect("trip reported");
+    signal(bridge.0.id(), "-CONT");
+    let _ = bridge.0.kill();
+    let since_contact = stopped.rig_time_ns - s.last_contact_ns;
+    assert!(
+        since_contact <= 200_000_000,
+        "crank stopped {} ms after the last heartbeat",
+        since_contact / 1_000_000
+    );
+}
+
+/// The rig's own process stalls (SIGSTOP for 400 ms, four default watchdog times) while the
+/// bridge's heartbeats go on: the stall is the rig's, not the link's, and the watchdog must
+/// not trip once the rig runs again and reads the heartbeats that waited.
+#[test]
+fn a_stalled_rig_does_not_trip_its_watchdog_on_heartbeats_that_waited() {
+    let _serial = serial();
+    let p = port(7);
+    let rig = spawn_rig_with_watchdog(p, "stalled", &[]);
+    let c = Arc::new(client(p, "stalled"));
+    let _hb = arm_and_run(&c, 6.0);
+    std::thread::sleep(Duration::from_millis(500));
+    for _ in 0..3 {
+        signal(rig.0.id(), "-STOP");
+        std::thread::sleep(Duration::from_millis(400));
+        signal(rig.0.id(), "-CONT");
+        std::thread::sleep(Duration::from_millis(600));
+    }
+    let s = c.wait_status(WAIT, |_| true).unwrap();
+    assert_eq!(s.watchdog_trips, 0, "{s:?}");
+    assert_eq!(s.state, RigState::Running, "{s:?}");
 }
 
 #[test]
@@ -312,12 +389,16 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     .unwrap()
     .to_vec();
     let mut wrong_version = good.clone();
-    wrong_version[0] = 2;
+    wrong_version[0] = 1;
     let mut trailing = good.clone();
     trailing.extend_from_slice(&[0, 0]);
     let truncated = good[..good.len() - 1].to_vec();
-    let garbage = vec![1u8, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff];
-    let bad: [(&str, Vec<u8>); 6] = [
+    let garbage = vec![SCHEMA_VERSION, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff];
+    // The version and the command, their checksum one bit off.
+    let mut corrupted = good.clone();
+    corrupted[2] ^= 0x01;
+    let bad: [(&str, Vec<u8>); 7] = [
+        (keys::MOTOR, corrupted),
         (keys::MOTOR, wrong_version),
         (keys::MOTOR, trailing),
         (keys::MOTOR, truncated),
@@ -329,12 +410,13 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
         raw.put(keys.key(suffix), payload).wait().unwrap();
     }
     let s = c
-        .wait_status(WAIT, |s| s.dropped.total() >= before.dropped.total() + 6)
+        .wait_status(WAIT, |s| s.dropped.total() >= before.dropped.total() + 7)
         .unwrap_or_else(|| panic!("drops not counted: {:?}", c.status()));
     assert_eq!(s.dropped.wrong_version, 1);
     assert_eq!(s.dropped.trailing, 1);
     assert_eq!(s.dropped.malformed, 3);
     assert_eq!(s.dropped.empty, 1);
+    assert_eq!(s.dropped.checksum, 1);
     // Nothing was acted on: still running at the old target, e-stop not pressed.
     assert_eq!(s.state, RigState::Running);
     assert_eq!(
@@ -412,4 +494,84 @@ fn out_of_range_commands_are_refused_with_their_reason() {
     assert_eq!(s.state, RigState::Armed, "nothing was clamped into motion");
     assert_eq!(s.rejected, 5);
     drop(hb);
+}
+
+/// Waits up to `limit` for `child` to exit; its status, or None if it is still running.
+fn exit_within(child: &mut Child, limit: Duration) -> Option<std::process::ExitStatus> {
+    let deadline = Instant::now() + limit;
+    while Instant::now() < deadline {
+        if let Some(s) = child.try_wait().unwrap() {
+            return Some(s);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    None
+}
+
+/// `batwing tail --json | head -n 5`: one JSON object per line, telemetry in the same form
+/// as the MCAP channel, and the tail exits cleanly once the reader closes the pipe.
+#[test]
+fn tail_json_prints_objects_and_exits_on_a_closed_pipe() {
+    use std::io::BufRead;
+    let _serial = serial();
+    let p = port(8);
+    let _rig = spawn_rig(p, "tailed");
+    let _c = client(p, "tailed");
+    let mut tail = Proc(
+        Command::new(EXE)
+            .args(["tail", "--json", "--id", "tailed", "--port", &p.to_string()])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let mut reader = std::io::BufReader::new(tail.0.stdout.take().unwrap());
+    let mut lines = Vec::new();
+    for _ in 0..5 {
+        let mut line = String::new();
+        reader.read_line(&mut line).unwrap();
+        lines.push(serde_json::from_str::<serde_json::Value>(&line).unwrap());
+    }
+    drop(reader);
+    let t = lines
+        .iter()
+        .find(|v| v["type"] == "telemetry")
+        .expect("a telemetry line");
+    assert!(t["key"].as_str().unwrap().ends_with("/tailed/telemetry"));
+    for field in ["local_seq", "rig_time_s", "crank_hz", "balance", "armed"] {
+        assert!(!t["message"][field].is_null(), "{field} in {t}");
+    }
+    let status = exit_within(&mut tail.0, Duration::from_secs(10))
+        .expect("the tail exits once its reader has gone");
+    assert!(status.success(), "{status:?}");
+}
+
+/// `batwing bridge estop` latches the rig's e-stop and `--reset` releases it, each
+/// confirmed by the rig's status.
+#[test]
+fn bridge_estop_command_latches_and_resets() {
+    let _serial = serial();
+    let p = port(9);
+    let _rig = spawn_rig(p, "pressed");
+    let c = client(p, "pressed");
+    let estop = |extra: &[&str]| {
+        let out = Command::new(EXE)
+            .args([
+                "bridge",
+                "estop",
+                "--id",
+                "pressed",
+                "--port",
+                &p.to_string(),
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{out:?}");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    assert!(estop(&[]).contains("EStopped"));
+    state_is(&c, RigState::EStopped);
+    assert!(estop(&["--reset"]).contains("Disarmed"));
+    state_is(&c, RigState::Disarmed);
 }

@@ -38,6 +38,8 @@ pub struct LinkStats {
     pub dropped_malformed: u32,
     /// Bytes left over.
     pub dropped_trailing: u32,
+    /// Checksum mismatch.
+    pub dropped_checksum: u32,
     /// Samples lost because the local consumer fell behind (queue full).
     pub local_overflow: u64,
 }
@@ -49,6 +51,7 @@ impl LinkStats {
             + self.dropped_wrong_version
             + self.dropped_malformed
             + self.dropped_trailing
+            + self.dropped_checksum
     }
 }
 
@@ -191,6 +194,7 @@ impl RigClient {
         s.dropped_wrong_version = g.1.wrong_version;
         s.dropped_malformed = g.1.malformed;
         s.dropped_trailing = g.1.trailing;
+        s.dropped_checksum = g.1.checksum;
         s
     }
 

@@ -96,58 +96,75 @@ pub fn run_tail(
             batwing_session::SessionError::Zenoh(format!("subscribing {selector}: {e}"))
         })?;
     let start = Instant::now();
-    let mut telemetry = 0u64;
-    let mut last_line = Instant::now() - Duration::from_secs(1);
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut printer = Printer {
+        json: opts.json,
+        telemetry: 0,
+        last_line: Instant::now() - Duration::from_secs(1),
+    };
+    let mut out = std::io::stdout().lock();
     while !stop.load(Ordering::Relaxed) && opts.duration.is_none_or(|d| start.elapsed() < d) {
         let Ok((key, encoding, bytes)) = rx.recv_timeout(Duration::from_millis(50)) else {
             continue;
         };
-        let Some(decoded) = decode_by_key(&key, &bytes) else {
+        let Some(line) = printer.line(&key, &encoding, &bytes) else {
             continue;
         };
-        match decoded {
-            Err(e) => {
-                tracing::warn!(%key, %encoding, reason = %e, "payload dropped");
-                if opts.json {
-                    let _ = writeln!(
-                        out,
-                        "{}",
-                        serde_json::json!({"key": key, "type": "dropped", "reason": e.to_string()})
-                    );
-                }
-            }
-            Ok(msg) => {
-                let is_tel = matches!(msg, AnyMessage::Telemetry(_));
-                if is_tel {
-                    telemetry += 1;
-                }
-                if opts.json {
-                    let msg = match msg {
-                        AnyMessage::Telemetry(t) => {
-                            AnyMessage::TelemetryJson(TelemetryJson::from_sample(telemetry - 1, &t))
-                        }
-                        other => other,
-                    };
-                    let mut v = serde_json::to_value(&msg).unwrap_or_default();
-                    v["key"] = key.into();
-                    let _ = writeln!(out, "{v}");
-                } else if !is_tel || last_line.elapsed() >= Duration::from_millis(100) {
-                    if is_tel {
-                        last_line = Instant::now();
-                    }
-                    let _ = writeln!(out, "{key}: {}", text(&msg));
-                }
-                if opts.count.is_some_and(|c| telemetry >= c) {
-                    break;
-                }
-            }
+        // A closed pipe (`tail --json | head`) ends the tail; it is not an error.
+        if writeln!(out, "{line}").is_err() {
+            break;
+        }
+        if opts.count.is_some_and(|c| printer.telemetry >= c) {
+            break;
         }
     }
     let _ = out.flush();
     let _ = session.close().wait();
     Ok(())
+}
+
+/// Turns samples into lines: every one as JSON, or as text with telemetry at most 10 a
+/// second.
+struct Printer {
+    json: bool,
+    /// Telemetry samples decoded so far.
+    telemetry: u64,
+    last_line: Instant,
+}
+
+impl Printer {
+    /// The line to print for a sample on `key`, if any.
+    fn line(&mut self, key: &str, encoding: &str, bytes: &[u8]) -> Option<String> {
+        let msg = match decode_by_key(key, bytes)? {
+            Err(e) => {
+                tracing::warn!(%key, %encoding, reason = %e, "payload dropped");
+                let v = serde_json::json!({"key": key, "type": "dropped", "reason": e.to_string()});
+                return self.json.then(|| v.to_string());
+            }
+            Ok(msg) => msg,
+        };
+        let is_tel = matches!(msg, AnyMessage::Telemetry(_));
+        if is_tel {
+            self.telemetry += 1;
+        }
+        if self.json {
+            let msg = match msg {
+                AnyMessage::Telemetry(t) => {
+                    AnyMessage::TelemetryJson(TelemetryJson::from_sample(self.telemetry - 1, &t))
+                }
+                other => other,
+            };
+            let mut v = serde_json::to_value(&msg).unwrap_or_default();
+            v["key"] = key.into();
+            return Some(v.to_string());
+        }
+        if is_tel && self.last_line.elapsed() < Duration::from_millis(100) {
+            return None;
+        }
+        if is_tel {
+            self.last_line = Instant::now();
+        }
+        Some(format!("{key}: {}", text(&msg)))
+    }
 }
 
 fn text(m: &AnyMessage) -> String {

@@ -7,13 +7,22 @@
 //!
 //! # Wire format
 //!
-//! Every payload is one byte of schema version ([`SCHEMA_VERSION`]) followed by the postcard
-//! encoding of the message. Postcard: integers `u16`/`u32`/`u64` are LEB128 varints
+//! Every payload is one byte of schema version ([`SCHEMA_VERSION`], 2), then the CRC-32
+//! (IEEE 802.3, as zlib's `crc32`) of the version byte and the message, four bytes
+//! little-endian, then the postcard encoding of the message:
+//!
+//! ```text
+//! [version u8][crc32 u32 LE over version + message][postcard message]
+//! ```
+//!
+//! The checksum is what keeps random or corrupted bytes from being acted on: the version
+//! byte alone let about 3 % of random payloads decode as heartbeats. Postcard: integers `u16`/`u32`/`u64` are LEB128 varints
 //! (7 bits a byte, low first), `u8` and `bool` one byte, `f32` four bytes little-endian,
 //! `Option` a 0/1 byte then the value, an enum a varint variant index then its fields,
 //! structs and arrays their fields in declaration order with no length prefix.
-//! A payload of another version, one that does not decode, or one with bytes left over is
-//! rejected by [`decode`] with a [`DecodeError`]; receivers count it and drop it.
+//! A payload of another version (v1 included), one that does not decode, one whose checksum
+//! does not match, or one with bytes left over is rejected by [`decode`] with a
+//! [`DecodeError`]; receivers count it and drop it.
 //!
 //! Each message type names itself through [`Message::TYPE_NAME`]; the Zenoh encoding of
 //! a sample is `application/octet-stream;batwing/<type>/v<version>` (see [`Message::SCHEMA`]).
@@ -85,11 +94,14 @@ macro_rules! wire_code {
 }
 
 /// Version of this schema, the first byte of every payload.
-pub const SCHEMA_VERSION: u8 = 1;
+pub const SCHEMA_VERSION: u8 = 2;
+
+/// Bytes before the message: the version and the CRC-32.
+pub const HEADER_LEN: usize = 5;
 
 /// Upper bound on the encoded size of any message of this version, bytes (with the version
 /// byte). Buffers of this size never overflow.
-pub const MAX_MESSAGE_LEN: usize = 160;
+pub const MAX_MESSAGE_LEN: usize = 176;
 
 /// Key prefix of every rig: `batwing/rig/<id>/...`.
 pub const KEY_ROOT: &str = "batwing/rig";
@@ -127,7 +139,7 @@ macro_rules! message {
     ($t:ty, $name:literal) => {
         impl Message for $t {
             const TYPE_NAME: &'static str = $name;
-            const SCHEMA: &'static str = concat!("batwing/", $name, "/v1");
+            const SCHEMA: &'static str = concat!("batwing/", $name, "/v2");
         }
     };
 }
@@ -359,6 +371,8 @@ pub struct DropCounters {
     pub malformed: u32,
     /// Payloads with bytes left over after the message.
     pub trailing: u32,
+    /// Payloads whose CRC-32 did not match (corrupted, or not ours).
+    pub checksum: u32,
 }
 
 impl DropCounters {
@@ -369,12 +383,13 @@ impl DropCounters {
             DecodeError::WrongVersion(_) => self.wrong_version += 1,
             DecodeError::Malformed => self.malformed += 1,
             DecodeError::TrailingBytes(_) => self.trailing += 1,
+            DecodeError::BadChecksum => self.checksum += 1,
         }
     }
 
     /// All dropped payloads.
     pub fn total(&self) -> u32 {
-        self.empty + self.wrong_version + self.malformed + self.trailing
+        self.empty + self.wrong_version + self.malformed + self.trailing + self.checksum
     }
 }
 
@@ -440,6 +455,8 @@ pub enum DecodeError {
     Malformed,
     /// The message decoded but this many bytes were left over.
     TrailingBytes(usize),
+    /// The CRC-32 does not match the version and the message.
+    BadChecksum,
 }
 
 impl core::fmt::Display for DecodeError {
@@ -451,6 +468,7 @@ impl core::fmt::Display for DecodeError {
             }
             DecodeError::Malformed => write!(f, "payload does not decode (garbage or truncated)"),
             DecodeError::TrailingBytes(n) => write!(f, "{n} bytes left over after the message"),
+            DecodeError::BadChecksum => write!(f, "checksum does not match (corrupted payload)"),
         }
     }
 }
@@ -465,23 +483,70 @@ impl core::fmt::Display for EncodeError {
     }
 }
 
-/// Encodes `msg` into `buf`: the version byte then postcard. Returns the bytes written.
-pub fn encode<'b, M: Message>(msg: &M, buf: &'b mut [u8]) -> Result<&'b mut [u8], EncodeError> {
-    let (head, rest) = buf.split_first_mut().ok_or(EncodeError)?;
-    *head = SCHEMA_VERSION;
-    let n = postcard::to_slice(msg, rest)
-        .map_err(|_| EncodeError)?
-        .len();
-    Ok(&mut buf[..n + 1])
+/// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320; zlib's `crc32`) of `parts` in
+/// order.
+pub fn crc32(parts: &[&[u8]]) -> u32 {
+    const TABLE: [u32; 256] = {
+        let mut t = [0u32; 256];
+        let mut i = 0;
+        while i < 256 {
+            let mut c = i as u32;
+            let mut k = 0;
+            while k < 8 {
+                c = if c & 1 != 0 {
+                    0xEDB8_8320 ^ (c >> 1)
+                } else {
+                    c >> 1
+                };
+                k += 1;
+            }
+            t[i] = c;
+            i += 1;
+        }
+        t
+    };
+    let mut crc = !0u32;
+    for part in parts {
+        for &b in *part {
+            crc = TABLE[((crc ^ b as u32) & 0xFF) as usize] ^ (crc >> 8);
+        }
+    }
+    !crc
 }
 
-/// Decodes a payload: checks the version byte, decodes the message and refuses leftovers.
+/// Encodes `msg` into `buf`: the version byte, the CRC-32, then postcard. Returns the
+/// bytes written.
+pub fn encode<'b, M: Message>(msg: &M, buf: &'b mut [u8]) -> Result<&'b mut [u8], EncodeError> {
+    if buf.len() < HEADER_LEN {
+        return Err(EncodeError);
+    }
+    let (head, body) = buf.split_at_mut(HEADER_LEN);
+    let n = postcard::to_slice(msg, body)
+        .map_err(|_| EncodeError)?
+        .len();
+    let crc = crc32(&[&[SCHEMA_VERSION], &body[..n]]);
+    head[0] = SCHEMA_VERSION;
+    head[1..].copy_from_slice(&crc.to_le_bytes());
+    Ok(&mut buf[..HEADER_LEN + n])
+}
+
+/// Decodes a payload: checks the version byte, decodes the message, checks the CRC-32 over
+/// the version and the message, and refuses leftovers.
 pub fn decode<M: Message>(payload: &[u8]) -> Result<M, DecodeError> {
-    let (&version, body) = payload.split_first().ok_or(DecodeError::Empty)?;
+    let (&version, _) = payload.split_first().ok_or(DecodeError::Empty)?;
     if version != SCHEMA_VERSION {
         return Err(DecodeError::WrongVersion(version));
     }
+    if payload.len() < HEADER_LEN {
+        return Err(DecodeError::Malformed);
+    }
+    let (head, body) = payload.split_at(HEADER_LEN);
     let (msg, rest) = postcard::take_from_bytes::<M>(body).map_err(|_| DecodeError::Malformed)?;
+    let message = &body[..body.len() - rest.len()];
+    let crc = u32::from_le_bytes([head[1], head[2], head[3], head[4]]);
+    if crc32(&[&[version], message]) != crc {
+        return Err(DecodeError::BadChecksum);
+    }
     if !rest.is_empty() {
         return Err(DecodeError::TrailingBytes(rest.len()));
     }
@@ -555,6 +620,7 @@ mod tests {
                 wrong_version: u32::MAX,
                 malformed: u32::MAX,
                 trailing: u32::MAX,
+                checksum: u32::MAX,
             },
             sequence_gaps: u32::MAX,
             watchdog_trips: u32::MAX,
@@ -597,7 +663,9 @@ mod tests {
 
     #[test]
     fn layout_is_as_documented() {
-        // Heartbeat { seq: 300, sender_time_ns: 1 }: version, varint 300 = AC 02, varint 1.
+        // The CRC-32s below are zlib's (Python `zlib.crc32`), an independent implementation.
+        // Heartbeat { seq: 300, sender_time_ns: 1 }: version, CRC-32 LE, varint 300 = AC 02,
+        // varint 1.
         let mut buf = [0u8; 16];
         let b = encode(
             &Heartbeat {
@@ -607,7 +675,7 @@ mod tests {
             &mut buf,
         )
         .unwrap();
-        assert_eq!(b, &[1, 0xAC, 0x02, 0x01]);
+        assert_eq!(b, &[2, 0x87, 0xE1, 0x1E, 0x1E, 0xAC, 0x02, 0x01]);
         // EStop { seq: 0, action: Reset }: version, seq 0, variant index 1.
         let b = encode(
             &EStop {
@@ -617,7 +685,7 @@ mod tests {
             &mut buf,
         )
         .unwrap();
-        assert_eq!(b, &[1, 0, 1]);
+        assert_eq!(b, &[2, 0xEA, 0x3D, 0xC2, 0x8B, 0, 1]);
         // f32 little-endian.
         let b = encode(
             &MotorCommand {
@@ -629,7 +697,10 @@ mod tests {
             &mut buf,
         )
         .unwrap();
-        assert_eq!(b, &[1, 1, 0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]);
+        assert_eq!(
+            b,
+            &[2, 0x0A, 0x43, 0x6D, 0x26, 1, 0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]
+        );
     }
 
     #[test]
@@ -638,10 +709,17 @@ mod tests {
         let n = encode(&telemetry(), &mut buf).unwrap().len();
         assert_eq!(decode::<Telemetry>(&[]), Err(DecodeError::Empty));
         let mut wrong = buf;
-        wrong[0] = 2;
+        wrong[0] = 1;
         assert_eq!(
             decode::<Telemetry>(&wrong[..n]),
-            Err(DecodeError::WrongVersion(2))
+            Err(DecodeError::WrongVersion(1)),
+            "v1 is refused as wrong_version"
+        );
+        let mut flipped = buf;
+        flipped[n - 3] ^= 0x10;
+        assert_eq!(
+            decode::<Telemetry>(&flipped[..n]),
+            Err(DecodeError::BadChecksum)
         );
         for cut in 1..n {
             assert_eq!(
@@ -655,11 +733,52 @@ mod tests {
             Err(DecodeError::TrailingBytes(2))
         );
         // A bad enum index does not decode.
-        assert_eq!(decode::<EStop>(&[1, 0, 9]), Err(DecodeError::Malformed));
+        assert_eq!(
+            decode::<EStop>(&[2, 0, 0, 0, 0, 0, 9]),
+            Err(DecodeError::Malformed)
+        );
         let mut c = DropCounters::default();
         c.count(&DecodeError::Malformed);
         c.count(&DecodeError::WrongVersion(3));
         assert_eq!(c.total(), 2);
+    }
+
+    /// Random bytes, with any first byte or with the right version byte, are never
+    /// accepted as any message (v1, guarded by its version byte alone, took ~3 % of
+    /// version-led random payloads as heartbeats).
+    #[test]
+    fn random_payloads_are_never_accepted() {
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut buf = [0u8; 64];
+        let mut accepted = 0;
+        for i in 0..400_000 {
+            let len = (next() % 40) as usize;
+            for b in &mut buf[..len] {
+                *b = next() as u8;
+            }
+            if i % 2 == 0 && len > 0 {
+                buf[0] = SCHEMA_VERSION;
+            }
+            let p = &buf[..len];
+            accepted += decode::<Heartbeat>(p).is_ok() as u32
+                + decode::<EStop>(p).is_ok() as u32
+                + decode::<ArmCommand>(p).is_ok() as u32
+                + decode::<MotorCommand>(p).is_ok() as u32;
+        }
+        assert_eq!(accepted, 0);
+    }
+
+    #[test]
+    fn crc32_is_zlibs() {
+        // zlib.crc32(b"123456789") == 0xCBF43926, the check value of CRC-32/ISO-HDLC.
+        assert_eq!(crc32(&[b"123456789"]), 0xCBF4_3926);
+        assert_eq!(crc32(&[b"1234", b"56789"]), 0xCBF4_3926);
     }
 
     #[test]
@@ -685,8 +804,8 @@ mod tests {
 
     #[test]
     fn schemas_name_type_and_version() {
-        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v1");
-        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v1");
+        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v2");
+        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v2");
         assert_eq!(RigStatus::TYPE_NAME, "status");
     }
 }

@@ -10,6 +10,10 @@
 //! - No valid heartbeat or command for [`Limits::watchdog_ns`] while armed: the motor
 //!   ramps down at [`Limits::safe_ramp_hz_per_s`], the servo centres, the rig disarms and
 //!   reports the trip (flag and counter), until the next arm.
+//! - The watchdog measures the link, not the controller's scheduler: a controller that could
+//!   not listen (its own loop stalled) excuses that time ([`Safety::excuse`]), at most
+//!   [`MAX_EXCUSED_NS`] between two contacts, and hands every message it already received to
+//!   [`Safety::handle`] before it calls [`Safety::tick`].
 //! - E-stop: the drive brakes at once, the state latches in EStopped and every command but
 //!   a reset is refused; a reset returns to Disarmed.
 //!
@@ -19,6 +23,10 @@ use crate::{
     ArmCommand, CommandKind, EStop, EStopAction, Field, Heartbeat, MotorCommand, RejectReason,
     Rejection, RigState, ServoCommand,
 };
+
+/// Most stall time [`Safety::excuse`] forgives between two valid contacts, ns (1 s): a
+/// controller whose loop keeps stalling still trips its watchdog.
+pub const MAX_EXCUSED_NS: u64 = 1_000_000_000;
 
 /// The rig's limits. Angles in rad, frequencies in Hz, ramps in Hz/s, times in ns.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -152,6 +160,8 @@ pub struct Safety {
     state: RigState,
     setpoints: Setpoints,
     last_contact_ns: u64,
+    /// Stall time excused since the last contact, ns.
+    excused_ns: u64,
     watchdog_tripped: bool,
     /// Watchdog trips since start.
     pub watchdog_trips: u32,
@@ -175,6 +185,7 @@ impl Safety {
             state: RigState::Disarmed,
             setpoints: Setpoints::safe(limits.safe_ramp_hz_per_s),
             last_contact_ns: now_ns,
+            excused_ns: 0,
             watchdog_tripped: false,
             watchdog_trips: 0,
             accepted: 0,
@@ -227,6 +238,7 @@ impl Safety {
             Ok(()) => {
                 self.accepted += 1;
                 self.last_contact_ns = now_ns;
+                self.excused_ns = 0;
             }
             Err(reason) => {
                 self.rejected += 1;
@@ -346,6 +358,16 @@ impl Safety {
     fn disarm(&mut self) {
         self.state = RigState::Disarmed;
         self.setpoints = Setpoints::safe(self.limits.safe_ramp_hz_per_s);
+    }
+
+    /// The controller could not listen for `stalled_ns` (its own loop or process stalled):
+    /// that time does not count as silence of the link. At most [`MAX_EXCUSED_NS`] in all
+    /// between two contacts; returns the time excused.
+    pub fn excuse(&mut self, stalled_ns: u64) -> u64 {
+        let excused = stalled_ns.min(MAX_EXCUSED_NS - self.excused_ns);
+        self.excused_ns += excused;
+        self.last_contact_ns += excused;
+        excused
     }
 
     /// Runs the watchdog at `now_ns`; returns true when it tripped now.
@@ -503,6 +525,33 @@ mod tests {
         );
         s.handle(301 * MS, arm(1, true)).unwrap();
         assert!(!s.watchdog_tripped());
+    }
+
+    #[test]
+    fn a_stall_of_the_controller_is_excused_up_to_its_budget() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(0, true)).unwrap();
+        // The controller's loop stalled 400 ms: the link is not to blame.
+        assert_eq!(s.excuse(400 * MS), 400 * MS);
+        assert!(!s.tick(450 * MS));
+        assert!(!s.tick(500 * MS));
+        // The budget between two contacts is 1 s; beyond it the silence counts.
+        assert_eq!(s.excuse(800 * MS), 600 * MS);
+        assert_eq!(s.excuse(100 * MS), 0);
+        assert!(!s.tick(1_100 * MS));
+        assert!(s.tick(1_100 * MS + 1));
+        // A contact renews the budget.
+        s.handle(1_200 * MS, arm(1, true)).unwrap();
+        assert_eq!(s.excuse(300 * MS), 300 * MS);
+    }
+
+    #[test]
+    fn documented_defaults() {
+        let l = Limits::default();
+        assert_eq!(l.watchdog_ns, 100_000_000, "watchdog 100 ms");
+        assert_eq!(l.safe_ramp_hz_per_s, 400.0, "ramp-down 400 Hz/s");
+        assert_eq!(l.max_frequency_hz, 20.0);
+        assert_eq!(l.max_ramp_hz_per_s, 50.0);
     }
 
     #[test]

@@ -33,6 +33,10 @@ pub const PHYSICS_STEP: f64 = 2.5e-4;
 /// Period of the status when nothing changes, ns (10 Hz).
 pub const STATUS_PERIOD_NS: u64 = 100_000_000;
 
+/// A gap between two passes of the loop longer than this is a stall of the rig itself (its
+/// process was not scheduled), excused to the watchdog: 20 ms.
+pub const STALL: Duration = Duration::from_millis(20);
+
 /// Configuration of a virtual rig run.
 #[derive(Debug, Clone)]
 pub struct RigConfig {
@@ -142,6 +146,8 @@ struct Clock {
     period: Duration,
     next_tick: Instant,
     schedule_resets: u32,
+    /// When the loop last finished a pass.
+    last_pass: Instant,
 }
 
 impl Clock {
@@ -214,6 +220,7 @@ impl RigNode {
                 period,
                 next_tick: start + period,
                 schedule_resets: 0,
+                last_pass: start,
             },
             counters: Counters::default(),
             sim_ns: 0,
@@ -242,12 +249,33 @@ impl RigNode {
             .clock
             .next_tick
             .saturating_duration_since(Instant::now());
-        match self.links.inbox.recv_timeout(timeout) {
+        let received = self.links.inbox.recv_timeout(timeout);
+        self.excuse_stall();
+        match received {
             Ok((kind, bytes)) => self.on_message(kind, &bytes)?,
             Err(RecvTimeoutError::Timeout) => self.on_period()?,
             Err(RecvTimeoutError::Disconnected) => return Ok(false),
         }
+        self.clock.last_pass = Instant::now();
         Ok(true)
+    }
+
+    /// A pass that comes more than [`STALL`] after the previous one means the rig itself
+    /// was not running: that time is not the link's silence.
+    fn excuse_stall(&mut self) {
+        let gap = self
+            .clock
+            .last_pass
+            .elapsed()
+            .saturating_sub(self.clock.period);
+        if gap > STALL {
+            let excused = self.safety.excuse(gap.as_nanos() as u64);
+            tracing::warn!(
+                stall_ms = gap.as_millis() as u64,
+                excused_ms = excused / 1_000_000,
+                "rig loop stalled; the watchdog does not count the stall"
+            );
+        }
     }
 
     /// Advances the physics to rig time `to_ns` under the current set points.
@@ -302,8 +330,12 @@ impl RigNode {
         }
     }
 
-    /// The periodic tick: physics to the tick's time, the watchdog, a telemetry sample.
+    /// The periodic tick: every message already received first, then physics to the
+    /// tick's time, the watchdog, a telemetry sample.
     fn on_period(&mut self) -> Result<(), RigError> {
+        while let Ok((kind, bytes)) = self.links.inbox.try_recv() {
+            self.on_message(kind, &bytes)?;
+        }
         let t = self.clock.ns(self.clock.next_tick).max(self.sim_ns);
         self.advance_to(t);
         if self.safety.tick(t) {
