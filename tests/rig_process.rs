@@ -185,32 +185,7 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     let _rig = spawn_rig_with_watchdog(p, "orphan", &[]);
     let observer = client(p, "orphan");
     let telemetry = observer.take_telemetry().unwrap();
-    let mut bridge = Proc(
-        Command::new(EXE)
-            .args([
-                "bridge",
-                "run",
-                "--id",
-                "orphan",
-                "--port",
-                &p.to_string(),
-                "--duration",
-                "120",
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    // Wait until the rig flaps at speed.
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
-        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
-            break;
-        }
-        assert!(Instant::now() < deadline, "rig never ran");
-    }
+    let mut bridge = bridge_flying(p, "orphan", &telemetry);
     bridge.0.kill().unwrap();
     let _ = bridge.0.wait();
     let stopped = loop {
@@ -237,6 +212,32 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     );
 }
 
+/// A `bridge run` process on rig `id`, returned once the observer's `telemetry` shows the
+/// rig flapping at speed.
+fn bridge_flying(
+    p: u16,
+    id: &str,
+    telemetry: &std::sync::mpsc::Receiver<(Instant, batwing_protocol::Telemetry)>,
+) -> Proc {
+    let bridge = Proc(
+        Command::new(EXE)
+            .args(["bridge", "run", "--id", id, "--port", &p.to_string()])
+            .args(["--duration", "120"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
+        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
+            return bridge;
+        }
+        assert!(Instant::now() < deadline, "rig never ran");
+    }
+}
+
 fn signal(pid: u32, sig: &str) {
     let ok = Command::new("kill")
         .args([sig, &pid.to_string()])
@@ -255,23 +256,7 @@ fn frozen_bridge_stops_the_motor_within_200_ms() {
     let _rig = spawn_rig_with_watchdog(p, "frozen", &[]);
     let observer = client(p, "frozen");
     let telemetry = observer.take_telemetry().unwrap();
-    let mut bridge = Proc(
-        Command::new(EXE)
-            .args(["bridge", "run", "--id", "frozen", "--port", &p.to_string()])
-            .args(["--duration", "120"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
-        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
-            break;
-        }
-        assert!(Instant::now() < deadline, "rig never ran");
-    }
+    let bridge = bridge_flying(p, "frozen", &telemetry);
     signal(bridge.0.id(), "-STOP");
     let stopped = loop {
         let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
@@ -283,7 +268,6 @@ fn frozen_bridge_stops_the_motor_within_200_ms() {
         .wait_status(WAIT, |s| s.watchdog_trips >= 1)
         .expect("trip reported");
     signal(bridge.0.id(), "-CONT");
-    let _ = bridge.0.kill();
     let since_contact = stopped.rig_time_ns - s.last_contact_ns;
     assert!(
         since_contact <= 200_000_000,
