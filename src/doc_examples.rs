@@ -68,21 +68,29 @@ fn shell_words(line: &str) -> Vec<String> {
 }
 
 /// The `batwing` command lines of a Markdown text: (line number, arguments after the
-/// program name). Lines inside ``` fences whose command (after an optional `$ ` prompt and
+/// program name). Lines inside shell ``` fences whose command (after an optional `$ ` prompt and
 /// `VAR=value` assignments) is `batwing` or a path ending in `/batwing`; a trailing `\`
 /// continues a line.
 fn examples(text: &str) -> Vec<(usize, Vec<String>)> {
     let mut out = Vec::new();
-    let mut in_fence = false;
+    // Inside a fence, and whether it is a shell block (no language, or sh, bash, shell,
+    // console, zsh); a ```text or ```python block holds no command lines.
+    let mut fence: Option<bool> = None;
     let mut pending: Option<(usize, String)> = None;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
-        if line.starts_with("```") {
-            in_fence = !in_fence;
+        if let Some(lang) = line.strip_prefix("```") {
+            fence = match fence {
+                Some(_) => None,
+                None => Some(matches!(
+                    lang.trim(),
+                    "" | "sh" | "bash" | "shell" | "console" | "zsh"
+                )),
+            };
             pending = None;
             continue;
         }
-        if !in_fence {
+        if fence != Some(true) {
             continue;
         }
         let (start, mut joined) = match pending.take() {
@@ -202,7 +210,7 @@ fn every_documented_command_line_parses() {
 
 #[test]
 fn a_wrong_flag_in_an_example_is_caught() {
-    let text = "intro\n```bash\nbatwing trim --speed 5   # fine\n$ ./target/release/batwing trim --sped 5\nRUST_LOG=debug batwing sweep --speeds -1,5 \\\n  --out d & batwing cycle\nbatwing bridge estop --id r [--reset]\n```\nbatwing not-in-a-fence --x\n";
+    let text = "intro\n```bash\nbatwing trim --speed 5   # fine\n$ ./target/release/batwing trim --sped 5\nRUST_LOG=debug batwing sweep --speeds -1,5 \\\n  --out d & batwing cycle\nbatwing bridge estop --id r [--reset]\n```\nbatwing not-in-a-fence --x\n```text\nbatwing (src/: a diagram) ──> model\n```\n";
     let ex = examples(text);
     assert_eq!(
         ex.iter().map(|e| e.0).collect::<Vec<_>>(),
