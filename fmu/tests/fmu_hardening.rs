@@ -49,16 +49,8 @@ fn started(imp: &Fmi2Import, name: &str, setup: impl FnOnce(&mut InstanceCS)) ->
     inst
 }
 
-const STATE: [&str; 8] = [
-    "x",
-    "z",
-    "pitch",
-    "vx",
-    "vz",
-    "pitch_rate",
-    "phase",
-    "positive_work",
-];
+/// The FMU's continuous states, in state-vector order.
+const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
 
 fn state(inst: &mut impl Common) -> [f64; 8] {
     let mut v = [0.0; 8];

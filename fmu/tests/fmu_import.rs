@@ -47,16 +47,8 @@ fn set_inputs(inst: &mut impl Common, c: &WingCommand) {
     inst.set_real(&vrs, &vals).expect("set inputs");
 }
 
-const STATE: [&str; 8] = [
-    "x",
-    "z",
-    "pitch",
-    "vx",
-    "vz",
-    "pitch_rate",
-    "phase",
-    "positive_work",
-];
+/// The FMU's continuous states, in state-vector order.
+const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
 
 fn get_state(inst: &mut impl Common) -> [f64; 8] {
     let vrs = STATE.map(vr);

@@ -21,16 +21,8 @@ fn import() -> Fmi2Import {
     fmi::import::from_path(fmu()).expect("import BatWing.fmu")
 }
 
-const STATE: [&str; 8] = [
-    "x",
-    "z",
-    "pitch",
-    "vx",
-    "vz",
-    "pitch_rate",
-    "phase",
-    "positive_work",
-];
+/// The FMU's continuous states, in state-vector order.
+const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
 const INPUTS: [&str; 5] = [
     "frequency",
     "pitch_phase",
