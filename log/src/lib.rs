@@ -3,6 +3,7 @@
 //!
 //! - [`record`]: `batwing log record` (subscribe, detect gaps, write chunked MCAP).
 //! - [`read`]: read a file, complete or cut short; `batwing log info`.
+//! - [`recover`]: `batwing log recover IN OUT` (a killed logger's file rewritten complete).
 //! - [`export`]: `batwing log export --csv`; [`plot`]: `batwing log plot`.
 //! - [`schema`]: the JSON messages and their JSON Schemas, one channel per stream.
 
@@ -10,6 +11,7 @@ pub mod export;
 pub mod plot;
 pub mod read;
 pub mod record;
+pub mod recover;
 pub mod schema;
 
 use std::path::PathBuf;
@@ -50,6 +52,9 @@ pub enum LogCommand {
     Record(RecordArgs),
     /// Channels, message counts, time span and gaps of a file (a truncated one too).
     Info(InfoArgs),
+    /// Rewrite a file a killed logger left (no summary, no footer) as a complete MCAP file,
+    /// with everything read before the damage; IN is not modified.
+    Recover(RecoverArgs),
     /// One CSV per channel.
     Export(ExportArgs),
     /// Balance forces and crank rate over time as PNG.
@@ -62,6 +67,7 @@ impl LogArgs {
         match self.command {
             LogCommand::Record(a) => a.run(stop),
             LogCommand::Info(a) => a.run(),
+            LogCommand::Recover(a) => a.run(),
             LogCommand::Export(a) => a.run(),
             LogCommand::Plot(a) => a.run(),
         }
@@ -158,6 +164,31 @@ impl InfoArgs {
             println!("{}", serde_json::to_string(&info)?);
         } else {
             print!("{}", info.report());
+        }
+        Ok(())
+    }
+}
+
+/// `batwing log recover`.
+#[derive(Debug, Args)]
+pub struct RecoverArgs {
+    /// The damaged MCAP file (read only).
+    pub input: PathBuf,
+    /// The complete file to write (must not exist).
+    pub output: PathBuf,
+    /// Print the result as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl RecoverArgs {
+    /// Writes the complete file and reports what was recovered.
+    pub fn run(self) -> anyhow::Result<()> {
+        let r = recover::recover(&self.input, &self.output)?;
+        if self.json {
+            println!("{}", serde_json::to_string(&r)?);
+        } else {
+            print!("{}", r.report());
         }
         Ok(())
     }

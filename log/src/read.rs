@@ -25,6 +25,15 @@ pub struct ChannelInfo {
     pub schema: String,
     /// Schema encoding (`jsonschema`).
     pub schema_encoding: String,
+    /// Schema id in the file (0: none).
+    #[serde(skip)]
+    pub schema_id: u16,
+    /// The schema itself (a JSON Schema), as stored.
+    #[serde(skip)]
+    pub schema_data: Vec<u8>,
+    /// The channel's metadata (e.g. its iceoryx2 service).
+    #[serde(skip)]
+    pub metadata: BTreeMap<String, String>,
     /// Messages read.
     pub messages: u64,
     /// First log time, ns since the Unix epoch.
@@ -88,7 +97,7 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
             path.display()
         )));
     }
-    let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
+    let mut schemas: BTreeMap<u16, (String, String, Vec<u8>)> = BTreeMap::new();
     let mut channels: BTreeMap<u16, ChannelInfo> = BTreeMap::new();
     let mut saw_footer = false;
     let mut in_data = true;
@@ -105,11 +114,18 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
             }
         };
         match rec {
-            Record::Schema { header, .. } => {
-                schemas.insert(header.id, (header.name.clone(), header.encoding.clone()));
+            Record::Schema { header, data } => {
+                schemas.insert(
+                    header.id,
+                    (
+                        header.name.clone(),
+                        header.encoding.clone(),
+                        data.into_owned(),
+                    ),
+                );
             }
             Record::Channel(c) => {
-                let (schema, schema_encoding) =
+                let (schema, schema_encoding, schema_data) =
                     schemas.get(&c.schema_id).cloned().unwrap_or_default();
                 channels.entry(c.id).or_insert(ChannelInfo {
                     id: c.id,
@@ -117,6 +133,9 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
                     encoding: c.message_encoding.clone(),
                     schema,
                     schema_encoding,
+                    schema_id: c.schema_id,
+                    schema_data,
+                    metadata: c.metadata.clone(),
                     ..ChannelInfo::default()
                 });
             }
