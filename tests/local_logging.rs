@@ -1,7 +1,8 @@
 //! The local iceoryx2 path with real processes: the virtual rig and the bridge over Zenoh
 //! on loopback, the logger (`batwing log record`) over iceoryx2, a unique service prefix per
 //! test. Gap-free recording of 10 s at 1 kHz (read back by the Python `mcap` package too),
-//! a killed and restarted logger, a logger that cannot keep up, a file cut short, and local
+//! a killed and restarted logger (its file recovered by `batwing log recover` and then read
+//! by the Python `mcap` package), a logger that cannot keep up, a file cut short, and local
 //! commands validated and forwarded by the bridge.
 
 use std::path::{Path, PathBuf};
@@ -400,6 +401,81 @@ fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_sta
         String::from_utf8_lossy(&text.stdout).contains("NOTE:"),
         "a clear note"
     );
+
+    // The standard reader does not open the killed file; `log recover` makes one it opens.
+    let unrecovered = Command::new(python())
+        .args(["-c", PY_READ, first.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        !unrecovered.status.success(),
+        "make_reader on a file without summary: {unrecovered:?}"
+    );
+    let original = std::fs::read(&first).unwrap();
+    let recovered = d.join("recovered.mcap");
+    let out = log_command()
+        .args([
+            "recover",
+            first.to_str().unwrap(),
+            recovered.to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let r = summary(&out);
+    assert_eq!(r["messages"], info["messages"], "{r} {info}");
+    assert_eq!(r["input_complete"], false, "{r}");
+    assert!(r["damage"].as_str().is_some(), "{r}");
+    assert_eq!(
+        std::fs::read(&first).unwrap(),
+        original,
+        "IN is not modified"
+    );
+    let py = summary(
+        &Command::new(python())
+            .args(["-c", PY_READ, recovered.to_str().unwrap()])
+            .output()
+            .unwrap(),
+    );
+    for (topic, schema) in [
+        ("/telemetry", "batwing.Telemetry"),
+        ("/commands", "batwing.Command"),
+        ("/status", "batwing.Status"),
+        ("/gaps", "batwing.Gap"),
+    ] {
+        let ch = &py["channels"][topic];
+        assert_eq!(ch["encoding"], "json", "{py}");
+        assert_eq!(ch["schema"], schema, "{py}");
+        assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
+    }
+    let read: u64 = py["counts"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(Some(read), info["messages"].as_u64(), "{py} {info}");
+    assert_eq!(py["counts"]["/telemetry"].as_u64(), Some(t1.len() as u64));
+    assert_eq!(py["statistics"]["/telemetry"], py["counts"]["/telemetry"]);
+    let rinfo = info_json(&recovered);
+    assert_eq!(rinfo["complete"], true, "{rinfo}");
+    assert_eq!(rinfo["metadata"]["batwing"], info["metadata"]["batwing"]);
+    // An existing OUT, and OUT = IN, are refused with exit 1; neither file changes.
+    let before = std::fs::read(&recovered).unwrap();
+    for target in [&recovered, &first] {
+        let out = log_command()
+            .args(["recover", first.to_str().unwrap(), target.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{out:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("exists already") || err.contains("is the input"),
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read(&recovered).unwrap(), before);
+    assert_eq!(std::fs::read(&first).unwrap(), original);
 
     // The second file starts where it joined and has no gap up to the end.
     let (t2, _) = contents(&second);
