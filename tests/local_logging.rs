@@ -534,10 +534,13 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
         lt["gaps"].as_u64().unwrap() > 0 && missing > published / 2,
         "gaps recorded: {l}"
     );
+    // A logger that subscribes after the bridge's first samples starts at the sequence
+    // number it joined at (documented, not a gap): those `first_seq` samples were never its.
+    let joined_at = lt["first_seq"].as_u64().unwrap();
     assert_eq!(
-        received + missing,
+        joined_at + received + missing,
         published,
-        "every sample either written or counted lost: {l}"
+        "every sample from the join on either written or counted lost: {l}"
     );
     assert!(
         l["queue_full"].as_u64().unwrap() > 0,
