@@ -228,6 +228,22 @@ print(json.dumps({"channels": chans, "statistics": stats, "counts": counts,
                   "chunks": len(s.chunk_indexes)}))
 "#;
 
+/// The four channels of a BatWing MCAP file as the Python `mcap` reader reports them
+/// (`py`, the JSON that PY_READ prints): JSON messages with a JSON Schema each.
+fn assert_batwing_channels(py: &Value) {
+    for (topic, schema) in [
+        ("/telemetry", "batwing.Telemetry"),
+        ("/commands", "batwing.Command"),
+        ("/status", "batwing.Status"),
+        ("/gaps", "batwing.Gap"),
+    ] {
+        let ch = &py["channels"][topic];
+        assert_eq!(ch["encoding"], "json", "{py}");
+        assert_eq!(ch["schema"], schema, "{py}");
+        assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
+    }
+}
+
 #[test]
 fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
     let _s = serial();
@@ -292,17 +308,7 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
         .output()
         .unwrap();
     let py = summary(&out);
-    for (topic, schema) in [
-        ("/telemetry", "batwing.Telemetry"),
-        ("/commands", "batwing.Command"),
-        ("/status", "batwing.Status"),
-        ("/gaps", "batwing.Gap"),
-    ] {
-        let ch = &py["channels"][topic];
-        assert_eq!(ch["encoding"], "json", "{py}");
-        assert_eq!(ch["schema"], schema, "{py}");
-        assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
-    }
+    assert_batwing_channels(&py);
     assert_eq!(py["counts"]["/telemetry"].as_u64(), Some(published), "{py}");
     assert_eq!(
         py["statistics"]["/telemetry"].as_u64(),
@@ -437,17 +443,7 @@ fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_sta
             .output()
             .unwrap(),
     );
-    for (topic, schema) in [
-        ("/telemetry", "batwing.Telemetry"),
-        ("/commands", "batwing.Command"),
-        ("/status", "batwing.Status"),
-        ("/gaps", "batwing.Gap"),
-    ] {
-        let ch = &py["channels"][topic];
-        assert_eq!(ch["encoding"], "json", "{py}");
-        assert_eq!(ch["schema"], schema, "{py}");
-        assert_eq!(ch["schema_encoding"], "jsonschema", "{py}");
-    }
+    assert_batwing_channels(&py);
     let read: u64 = py["counts"]
         .as_object()
         .unwrap()
