@@ -7,7 +7,7 @@
 //!
 //! # Wire format
 //!
-//! Every payload is one byte of schema version ([`SCHEMA_VERSION`], 2), then the CRC-32
+//! Every payload is one byte of schema version ([`SCHEMA_VERSION`], 3), then the CRC-32
 //! (IEEE 802.3, as zlib's `crc32`) of the version byte and the message, four bytes
 //! little-endian, then the postcard encoding of the message:
 //!
@@ -20,7 +20,7 @@
 //! (7 bits a byte, low first), `u8` and `bool` one byte, `f32` four bytes little-endian,
 //! `Option` a 0/1 byte then the value, an enum a varint variant index then its fields,
 //! structs and arrays their fields in declaration order with no length prefix.
-//! A payload of another version (v1 included), one that does not decode, one whose checksum
+//! A payload of another version (v1 and v2 included), one that does not decode, one whose checksum
 //! does not match, or one with bytes left over is rejected by [`decode`] with a
 //! [`DecodeError`]; receivers count it and drop it.
 //!
@@ -94,14 +94,14 @@ macro_rules! wire_code {
 }
 
 /// Version of this schema, the first byte of every payload.
-pub const SCHEMA_VERSION: u8 = 2;
+pub const SCHEMA_VERSION: u8 = 3;
 
 /// Bytes before the message: the version and the CRC-32.
 pub const HEADER_LEN: usize = 5;
 
 /// Upper bound on the encoded size of any message of this version, bytes (with the version
 /// byte). Buffers of this size never overflow.
-pub const MAX_MESSAGE_LEN: usize = 176;
+pub const MAX_MESSAGE_LEN: usize = 224;
 
 /// Key prefix of every rig: `batwing/rig/<id>/...`.
 pub const KEY_ROOT: &str = "batwing/rig";
@@ -139,9 +139,25 @@ macro_rules! message {
     ($t:ty, $name:literal) => {
         impl Message for $t {
             const TYPE_NAME: &'static str = $name;
-            const SCHEMA: &'static str = concat!("batwing/", $name, "/v2");
+            const SCHEMA: &'static str = concat!("batwing/", $name, "/v3");
         }
     };
+}
+
+/// Who sent a command: 16 bytes that name one controller for the length of its run. The
+/// bridge uses its Zenoh session id (`ZenohId::to_le_bytes`), so that the owner a refusal
+/// names is the `<zid>` of its liveliness token `batwing/rig/<id>/alive/bridge/<zid>`. The
+/// rig only compares the bytes, which a firmware can do without Zenoh.
+///
+/// `Display` prints it as Zenoh prints a Zenoh id: the bytes as a little-endian `u128` in
+/// lowercase hex without leading zeros.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct OwnerId(pub [u8; 16]);
+
+impl core::fmt::Display for OwnerId {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "{:x}", u128::from_le_bytes(self.0))
+    }
 }
 
 /// Motor command, key `batwing/rig/<id>/cmd/motor`: the flapping frequency set point.
@@ -149,6 +165,8 @@ macro_rules! message {
 pub struct MotorCommand {
     /// Sender's sequence number on this key (gaps are counted by the rig).
     pub seq: u32,
+    /// The sender, who must own the rig ([`OwnerId`]).
+    pub owner: OwnerId,
     /// Target flapping (crank) frequency, Hz, 0…20.
     pub target_hz: f32,
     /// Ramp rate of the frequency set point, Hz/s, > 0 and at most the rig's limit.
@@ -165,6 +183,8 @@ message!(MotorCommand, "motor");
 pub struct ServoCommand {
     /// Sender's sequence number on this key.
     pub seq: u32,
+    /// The sender, who must own the rig.
+    pub owner: OwnerId,
     /// Pitch amplitude Θ_r, rad, ≥ 0.
     pub amplitude: f32,
     /// Pitch phase Θ_p, rad, finite (any value; wrapped by the rig).
@@ -181,6 +201,8 @@ message!(ServoCommand, "servo");
 pub struct ArmCommand {
     /// Sender's sequence number on this key.
     pub seq: u32,
+    /// The sender: arming makes it the rig's owner; a disarm must come from the owner.
+    pub owner: OwnerId,
     /// True to arm, false to disarm (the motor ramps down, the servo centres).
     pub arm: bool,
 }
@@ -200,6 +222,8 @@ pub enum EStopAction {
 pub struct EStop {
     /// Sender's sequence number on this key.
     pub seq: u32,
+    /// The sender: a stop is taken from anyone, a reset is recorded with who sent it.
+    pub owner: OwnerId,
     /// Stop or reset.
     pub action: EStopAction,
 }
@@ -211,6 +235,8 @@ message!(EStop, "estop");
 pub struct Heartbeat {
     /// Sender's sequence number on this key.
     pub seq: u32,
+    /// The sender, who must own the rig while it is armed.
+    pub owner: OwnerId,
     /// Sender's monotonic clock, ns (for information; the rig uses its own clock).
     pub sender_time_ns: u64,
 }
@@ -261,6 +287,15 @@ pub enum RejectReason {
     NotLatched,
     /// A value was NaN or infinite.
     NotFinite(Field),
+    /// The rig is owned by another controller (the owner named): arming, motion,
+    /// heartbeats, disarm and its own resets belong to the owner.
+    NotOwner(OwnerId),
+    /// The owner's sequence number on this key is not above the last one the rig took
+    /// from it (a replay or a reordering).
+    StaleSeq {
+        /// The last sequence number taken from the owner on this key.
+        last: u32,
+    },
     /// A value outside its allowed range `min…max` (units of the field).
     OutOfRange {
         /// Which field.
@@ -292,6 +327,10 @@ impl core::fmt::Display for RejectReason {
             RejectReason::EStopLatched => write!(f, "e-stop latched (reset first)"),
             RejectReason::NotLatched => write!(f, "reset without a latched e-stop"),
             RejectReason::NotFinite(field) => write!(f, "{field} is not finite"),
+            RejectReason::NotOwner(owner) => write!(f, "rig is owned by {owner}"),
+            RejectReason::StaleSeq { last } => {
+                write!(f, "stale_seq: not above the owner's last {last}")
+            }
             RejectReason::OutOfRange {
                 field,
                 value,
@@ -312,6 +351,17 @@ pub struct Rejection {
     /// Why.
     pub reason: RejectReason,
     /// Rig time of the refusal, ns.
+    pub rig_time_ns: u64,
+}
+
+/// A release of the latched e-stop (an accepted `EStop { Reset }`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Release {
+    /// Who sent the reset.
+    pub by: OwnerId,
+    /// True when that was the owner of the stopped flight, false for an operator.
+    pub by_owner: bool,
+    /// Rig time of the release, ns.
     pub rig_time_ns: u64,
 }
 
@@ -410,8 +460,16 @@ pub struct RigStatus {
     pub rejected: u32,
     /// Payloads dropped since start, by reason.
     pub dropped: DropCounters,
-    /// Sequence gaps seen on incoming command and heartbeat keys (missing numbers).
+    /// Sequence gaps seen on the owner's command and heartbeat keys (missing numbers).
     pub sequence_gaps: u32,
+    /// The controller that armed the rig and owns it until it is disarmed (None: free).
+    pub owner: Option<OwnerId>,
+    /// Commands refused because another controller owns the rig (counted in `rejected`).
+    pub foreign: u32,
+    /// The owner's commands refused for a stale sequence number (counted in `rejected`).
+    pub stale_seq: u32,
+    /// The last release of a latched e-stop: who sent the reset, and when.
+    pub last_release: Option<Release>,
     /// Watchdog trips since start.
     pub watchdog_trips: u32,
     /// Rig time of the last valid heartbeat or command, ns.
@@ -581,6 +639,14 @@ mod tests {
     use super::*;
     use std::string::ToString;
 
+    /// Bytes 0, 1, …, 15.
+    const OWNER: OwnerId = OwnerId([0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]);
+    const OWNER_BYTES: [u8; 16] = OWNER.0;
+
+    fn bytes(parts: &[&[u8]]) -> std::vec::Vec<u8> {
+        parts.concat()
+    }
+
     fn telemetry() -> Telemetry {
         Telemetry {
             seq: u64::MAX,
@@ -605,12 +671,7 @@ mod tests {
             last_rejection: Some(Rejection {
                 kind: CommandKind::Heartbeat,
                 seq: u32::MAX,
-                reason: RejectReason::OutOfRange {
-                    field: Field::TwistRatio,
-                    value: 1.0,
-                    min: 2.0,
-                    max: 3.0,
-                },
+                reason: RejectReason::NotOwner(OwnerId([0xFF; 16])),
                 rig_time_ns: u64::MAX,
             }),
             accepted: u32::MAX,
@@ -623,6 +684,14 @@ mod tests {
                 checksum: u32::MAX,
             },
             sequence_gaps: u32::MAX,
+            owner: Some(OwnerId([0xFF; 16])),
+            foreign: u32::MAX,
+            stale_seq: u32::MAX,
+            last_release: Some(Release {
+                by: OwnerId([0xFF; 16]),
+                by_owner: true,
+                rig_time_ns: u64::MAX,
+            }),
             watchdog_trips: u32::MAX,
             last_contact_ns: u64::MAX,
             watchdog_ns: u64::MAX,
@@ -653,6 +722,7 @@ mod tests {
         assert_eq!(decode::<RigStatus>(&buf[..n]).unwrap(), s);
         let m = MotorCommand {
             seq: 7,
+            owner: OWNER,
             target_hz: 8.5,
             ramp_hz_per_s: 10.0,
             stop: false,
@@ -664,32 +734,41 @@ mod tests {
     #[test]
     fn layout_is_as_documented() {
         // The CRC-32s below are zlib's (Python `zlib.crc32`), an independent implementation.
-        // Heartbeat { seq: 300, sender_time_ns: 1 }: version, CRC-32 LE, varint 300 = AC 02,
-        // varint 1.
-        let mut buf = [0u8; 16];
+        // Heartbeat { seq: 300, owner: 00 01 … 0F, sender_time_ns: 1 }: version, CRC-32 LE,
+        // varint 300 = AC 02, the owner's 16 bytes as they are, varint 1.
+        let mut buf = [0u8; 64];
         let b = encode(
             &Heartbeat {
                 seq: 300,
+                owner: OWNER,
                 sender_time_ns: 1,
             },
             &mut buf,
         )
         .unwrap();
-        assert_eq!(b, &[2, 0x87, 0xE1, 0x1E, 0x1E, 0xAC, 0x02, 0x01]);
-        // EStop { seq: 0, action: Reset }: version, seq 0, variant index 1.
+        assert_eq!(
+            b,
+            &bytes(&[&[3, 0xB1, 0xE8, 0xB3, 0x76, 0xAC, 0x02], &OWNER_BYTES, &[1]])[..]
+        );
+        // EStop { seq: 0, owner, action: Reset }: version, seq 0, owner, variant index 1.
         let b = encode(
             &EStop {
                 seq: 0,
+                owner: OWNER,
                 action: EStopAction::Reset,
             },
             &mut buf,
         )
         .unwrap();
-        assert_eq!(b, &[2, 0xEA, 0x3D, 0xC2, 0x8B, 0, 1]);
+        assert_eq!(
+            b,
+            &bytes(&[&[3, 0x90, 0xA4, 0x19, 0xF6, 0], &OWNER_BYTES, &[1]])[..]
+        );
         // f32 little-endian.
         let b = encode(
             &MotorCommand {
                 seq: 1,
+                owner: OWNER,
                 target_hz: 1.0,
                 ramp_hz_per_s: 2.0,
                 stop: true,
@@ -699,8 +778,31 @@ mod tests {
         .unwrap();
         assert_eq!(
             b,
-            &[2, 0x0A, 0x43, 0x6D, 0x26, 1, 0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]
+            &bytes(&[
+                &[3, 0x86, 0xF8, 0xC9, 0x10, 1],
+                &OWNER_BYTES,
+                &[0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]
+            ])[..]
         );
+        // Zenoh prints this id as the little-endian u128 in hex without leading zeros.
+        assert_eq!(OWNER.to_string(), "f0e0d0c0b0a09080706050403020100");
+    }
+
+    /// Payloads of the earlier versions are refused as `wrong_version`, their own checksum
+    /// right or not: v2 (CRC-32, no owner) and v1 (no checksum).
+    #[test]
+    fn v1_and_v2_payloads_are_wrong_version() {
+        // v2 Heartbeat { seq: 300, sender_time_ns: 1 } as v2 wrote it.
+        let v2 = [2, 0x87, 0xE1, 0x1E, 0x1E, 0xAC, 0x02, 0x01];
+        assert_eq!(
+            decode::<Heartbeat>(&v2),
+            Err(DecodeError::WrongVersion(2))
+        );
+        // v1 EStop { seq: 0, action: Stop }.
+        assert_eq!(decode::<EStop>(&[1, 0, 0]), Err(DecodeError::WrongVersion(1)));
+        let mut c = DropCounters::default();
+        c.count(&decode::<Heartbeat>(&v2).unwrap_err());
+        assert_eq!(c.wrong_version, 1);
     }
 
     #[test]
@@ -733,10 +835,10 @@ mod tests {
             Err(DecodeError::TrailingBytes(2))
         );
         // A bad enum index does not decode.
-        assert_eq!(
-            decode::<EStop>(&[2, 0, 0, 0, 0, 0, 9]),
-            Err(DecodeError::Malformed)
-        );
+        let mut bad_enum = bytes(&[&[3, 0, 0, 0, 0, 0], &OWNER_BYTES, &[9]]);
+        assert_eq!(decode::<EStop>(&bad_enum), Err(DecodeError::Malformed));
+        bad_enum[0] = 2;
+        assert_eq!(decode::<EStop>(&bad_enum), Err(DecodeError::WrongVersion(2)));
         let mut c = DropCounters::default();
         c.count(&DecodeError::Malformed);
         c.count(&DecodeError::WrongVersion(3));
@@ -800,12 +902,14 @@ mod tests {
         assert_eq!(Field::try_from(5).unwrap().to_string(), "twist_ratio");
         let r = RejectReason::NotFinite(Field::TargetHz);
         assert_eq!(r.to_string(), "target_hz is not finite");
+        let r = RejectReason::NotOwner(OwnerId([0x2A; 16]));
+        assert_eq!(r.to_string(), "rig is owned by 2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a");
     }
 
     #[test]
     fn schemas_name_type_and_version() {
-        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v2");
-        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v2");
+        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v3");
+        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v3");
         assert_eq!(RigStatus::TYPE_NAME, "status");
     }
 }

@@ -16,12 +16,24 @@
 //!   [`Safety::handle`] before it calls [`Safety::tick`].
 //! - E-stop: the drive brakes at once, the state latches in EStopped and every command but
 //!   a reset is refused; a reset returns to Disarmed.
+//! - One owner per flight: an arm of the free rig makes its sender ([`OwnerId`]) the owner
+//!   until the rig is Disarmed again (disarm, watchdog trip, or a reset of the e-stop).
+//!   Arming, motion, heartbeats and disarm from anyone else are refused with
+//!   [`RejectReason::NotOwner`] naming the owner, and counted ([`Safety::foreign`]).
+//!   An e-stop Stop is taken from every sender (who may send one is the network's access
+//!   control); a Reset is taken from the owner or an operator, and recorded with its sender
+//!   ([`Safety::last_release`]).
+//! - The owner's sequence numbers must rise on every key: a number at or below the last one
+//!   taken from the owner on that key is refused ([`RejectReason::StaleSeq`], counted in
+//!   [`Safety::stale_seq`]). The arming of the free rig by a new owner starts fresh
+//!   tracking; the same owner arming again goes on from its last numbers. Resets from
+//!   operators and Stops are not tracked (several operators share the e-stop key).
 //!
 //! Times are in ns of the rig's monotonic clock.
 
 use crate::{
-    ArmCommand, CommandKind, EStop, EStopAction, Field, Heartbeat, MotorCommand, RejectReason,
-    Rejection, RigState, ServoCommand,
+    ArmCommand, CommandKind, EStop, EStopAction, Field, Heartbeat, MotorCommand, OwnerId,
+    RejectReason, Rejection, Release, RigState, ServoCommand,
 };
 
 /// Most stall time [`Safety::excuse`] forgives between two valid contacts, ns (1 s): a
@@ -132,24 +144,40 @@ impl Input {
             Input::Heartbeat(c) => (CommandKind::Heartbeat, c.seq),
         }
     }
+
+    /// The sender the message names.
+    pub fn owner(&self) -> OwnerId {
+        match self {
+            Input::Motor(c) => c.owner,
+            Input::Servo(c) => c.owner,
+            Input::Arm(c) => c.owner,
+            Input::EStop(c) => c.owner,
+            Input::Heartbeat(c) => c.owner,
+        }
+    }
 }
 
-/// Counts missing sequence numbers on one key. A number at or below the last one (a
-/// restarted sender) starts over without counting.
+/// The owner's sequence numbers on one key: they must rise; skipped numbers are counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct SeqTracker {
     last: Option<u32>,
 }
 
 impl SeqTracker {
-    /// Records `seq` and returns how many numbers were skipped before it.
-    pub fn observe(&mut self, seq: u32) -> u32 {
-        let gap = match self.last {
-            Some(l) if seq > l => seq - l - 1,
-            _ => 0,
-        };
-        self.last = Some(seq);
-        gap
+    /// Takes `seq` when it is above the last one taken: `Ok(numbers skipped before it)`;
+    /// `Err(last)` for a stale number, which is not taken.
+    pub fn take(&mut self, seq: u32) -> Result<u32, u32> {
+        match self.last {
+            Some(l) if seq <= l => Err(l),
+            Some(l) => {
+                self.last = Some(seq);
+                Ok(seq - l - 1)
+            }
+            None => {
+                self.last = Some(seq);
+                Ok(0)
+            }
+        }
     }
 }
 
@@ -171,8 +199,17 @@ pub struct Safety {
     pub rejected: u32,
     /// Last refusal.
     pub last_rejection: Option<Rejection>,
-    /// Missing sequence numbers on the command and heartbeat keys.
+    /// Missing sequence numbers on the owner's command and heartbeat keys.
     pub sequence_gaps: u32,
+    /// Commands refused because another controller owns the rig.
+    pub foreign: u32,
+    /// The owner's commands refused for a stale sequence number.
+    pub stale_seq: u32,
+    /// The last release of the e-stop.
+    pub last_release: Option<Release>,
+    owner: Option<OwnerId>,
+    /// Whose sequence numbers `trackers` hold.
+    tracked: Option<OwnerId>,
     trackers: [SeqTracker; 5],
     revision: u64,
 }
@@ -192,6 +229,11 @@ impl Safety {
             rejected: 0,
             last_rejection: None,
             sequence_gaps: 0,
+            foreign: 0,
+            stale_seq: 0,
+            last_release: None,
+            owner: None,
+            tracked: None,
             trackers: [SeqTracker::default(); 5],
             revision: 0,
         }
@@ -210,6 +252,11 @@ impl Safety {
     /// Current set points for the drive and the servo.
     pub fn setpoints(&self) -> &Setpoints {
         &self.setpoints
+    }
+
+    /// The controller that owns the rig (None: free).
+    pub fn owner(&self) -> Option<OwnerId> {
+        self.owner
     }
 
     /// Rig time of the last valid heartbeat or command, ns.
@@ -231,9 +278,11 @@ impl Safety {
     /// refusal (also kept in [`Safety::last_rejection`]).
     pub fn handle(&mut self, now_ns: u64, input: Input) -> Result<(), RejectReason> {
         let (kind, seq) = input.kind_seq();
-        self.sequence_gaps += self.trackers[kind as usize].observe(seq);
         self.revision += 1;
-        let result = self.apply(input);
+        let result = self
+            .latch(input)
+            .and_then(|()| self.admit(input))
+            .and_then(|()| self.apply(now_ns, input));
         match result {
             Ok(()) => {
                 self.accepted += 1;
@@ -242,6 +291,11 @@ impl Safety {
             }
             Err(reason) => {
                 self.rejected += 1;
+                match reason {
+                    RejectReason::NotOwner(_) => self.foreign += 1,
+                    RejectReason::StaleSeq { .. } => self.stale_seq += 1,
+                    _ => {}
+                }
                 self.last_rejection = Some(Rejection {
                     kind,
                     seq,
@@ -253,25 +307,61 @@ impl Safety {
         result
     }
 
-    fn apply(&mut self, input: Input) -> Result<(), RejectReason> {
+    /// While the e-stop is latched only e-stop messages and heartbeats get further.
+    fn latch(&self, input: Input) -> Result<(), RejectReason> {
+        match (self.state, input) {
+            (RigState::EStopped, Input::EStop(_) | Input::Heartbeat(_)) => Ok(()),
+            (RigState::EStopped, _) => Err(RejectReason::EStopLatched),
+            _ => Ok(()),
+        }
+    }
+
+    /// The ownership and sequence gate: the e-stop is everyone's (the owner's resets are
+    /// sequence-checked); everything else of an owned rig must come from its owner with a
+    /// rising sequence number.
+    fn admit(&mut self, input: Input) -> Result<(), RejectReason> {
+        let (kind, seq) = input.kind_seq();
+        let sender = input.owner();
+        if let Input::EStop(e) = input {
+            if e.action == EStopAction::Reset && self.owner == Some(sender) {
+                self.take_seq(kind, seq)?;
+            }
+            return Ok(());
+        }
+        match self.owner {
+            Some(owner) if owner != sender => Err(RejectReason::NotOwner(owner)),
+            Some(_) => self.take_seq(kind, seq),
+            None => Ok(()),
+        }
+    }
+
+    fn take_seq(&mut self, kind: CommandKind, seq: u32) -> Result<(), RejectReason> {
+        let gaps = self.trackers[kind as usize]
+            .take(seq)
+            .map_err(|last| RejectReason::StaleSeq { last })?;
+        self.sequence_gaps += gaps;
+        Ok(())
+    }
+
+    fn apply(&mut self, now_ns: u64, input: Input) -> Result<(), RejectReason> {
         let l = self.limits;
         if self.state == RigState::EStopped {
             return match input {
                 Input::EStop(EStop {
                     action: EStopAction::Reset,
+                    owner: by,
                     ..
                 }) => {
-                    self.state = RigState::Disarmed;
-                    self.setpoints = Setpoints::safe(l.safe_ramp_hz_per_s);
+                    self.last_release = Some(Release {
+                        by,
+                        by_owner: self.owner == Some(by),
+                        rig_time_ns: now_ns,
+                    });
+                    self.disarm();
                     Ok(())
                 }
-                Input::EStop(EStop {
-                    action: EStopAction::Stop,
-                    ..
-                }) => Ok(()),
-                // Heartbeats keep the link observed but act on nothing.
-                Input::Heartbeat(_) => Ok(()),
-                _ => Err(RejectReason::EStopLatched),
+                // A second stop, and heartbeats, act on nothing.
+                _ => Ok(()),
             };
         }
         match input {
@@ -289,7 +379,15 @@ impl Safety {
             },
             Input::Arm(a) => {
                 if a.arm {
-                    if self.state == RigState::Disarmed {
+                    if self.owner.is_none() {
+                        // A new owner's sequence numbers are tracked afresh; the same
+                        // owner arming again goes on from its last numbers.
+                        if self.tracked != Some(a.owner) {
+                            self.tracked = Some(a.owner);
+                            self.trackers = [SeqTracker::default(); 5];
+                        }
+                        self.take_seq(CommandKind::Arm, a.seq)?;
+                        self.owner = Some(a.owner);
                         self.state = RigState::Armed;
                         self.watchdog_tripped = false;
                     }
@@ -355,8 +453,10 @@ impl Safety {
         }
     }
 
+    /// Disarmed and free: the flight's owner lets go.
     fn disarm(&mut self) {
         self.state = RigState::Disarmed;
+        self.owner = None;
         self.setpoints = Setpoints::safe(self.limits.safe_ramp_hz_per_s);
     }
 
@@ -401,16 +501,25 @@ fn check(field: Field, value: f32, min: f32, max: f32) -> Result<(), RejectReaso
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+    use std::string::ToString;
 
     const MS: u64 = 1_000_000;
+    /// The controller of these tests' flights.
+    const A: OwnerId = OwnerId([0xA1; 16]);
 
     fn arm(seq: u32, arm: bool) -> Input {
-        Input::Arm(ArmCommand { seq, arm })
+        Input::Arm(ArmCommand {
+            seq,
+            owner: A,
+            arm,
+        })
     }
     fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
         Input::Motor(MotorCommand {
             seq,
+            owner: A,
             target_hz: hz,
             ramp_hz_per_s: ramp,
             stop: false,
@@ -419,6 +528,7 @@ mod tests {
     fn servo(seq: u32, amp: f32, off: f32, xi: f32) -> Input {
         Input::Servo(ServoCommand {
             seq,
+            owner: A,
             amplitude: amp,
             phase: 0.3,
             offset: off,
@@ -426,7 +536,18 @@ mod tests {
         })
     }
     fn estop(seq: u32, action: EStopAction) -> Input {
-        Input::EStop(EStop { seq, action })
+        Input::EStop(EStop {
+            seq,
+            owner: A,
+            action,
+        })
+    }
+    fn heartbeat(seq: u32) -> Input {
+        Input::Heartbeat(Heartbeat {
+            seq,
+            owner: A,
+            sender_time_ns: 0,
+        })
     }
 
     #[test]
@@ -497,14 +618,7 @@ mod tests {
         s.handle(0, servo(1, 0.2, 0.1, 2.0)).unwrap();
         s.handle(0, motor(1, 8.0, 10.0)).unwrap();
         for t in (10..=100).step_by(10) {
-            s.handle(
-                t * MS,
-                Input::Heartbeat(Heartbeat {
-                    seq: t as u32,
-                    sender_time_ns: 0,
-                }),
-            )
-            .unwrap();
+            s.handle(t * MS, heartbeat(t as u32)).unwrap();
             assert!(!s.tick(t * MS + MS / 2));
         }
         // Heartbeats skipped 9 numbers between each (10, 20, ...).
@@ -581,14 +695,7 @@ mod tests {
         }
         // No watchdog business while latched, heartbeats are harmless.
         assert!(!s.tick(10_000 * MS));
-        s.handle(
-            3,
-            Input::Heartbeat(Heartbeat {
-                seq: 0,
-                sender_time_ns: 0,
-            }),
-        )
-        .unwrap();
+        s.handle(3, heartbeat(0)).unwrap();
         s.handle(4, estop(1, EStopAction::Reset)).unwrap();
         assert_eq!(s.state(), RigState::Disarmed);
         assert!(!s.setpoints().brake);
@@ -606,12 +713,166 @@ mod tests {
     }
 
     #[test]
-    fn sequence_gaps_per_key_and_restarts() {
+    fn sequence_numbers_must_rise_and_gaps_are_counted() {
         let mut t = SeqTracker::default();
-        assert_eq!(t.observe(5), 0);
-        assert_eq!(t.observe(6), 0);
-        assert_eq!(t.observe(9), 2);
-        assert_eq!(t.observe(0), 0, "a restarted sender is not a gap");
-        assert_eq!(t.observe(1), 0);
+        assert_eq!(t.take(5), Ok(0));
+        assert_eq!(t.take(6), Ok(0));
+        assert_eq!(t.take(9), Ok(2));
+        assert_eq!(t.take(9), Err(9), "a replay is stale");
+        assert_eq!(t.take(0), Err(9), "so is an older number");
+        assert_eq!(t.take(10), Ok(0), "a stale number is not taken");
+    }
+
+    const B: OwnerId = OwnerId([0xB2; 16]);
+    const OPERATOR: OwnerId = OwnerId([0x0C; 16]);
+
+    fn from(owner: OwnerId, input: Input) -> Input {
+        match input {
+            Input::Motor(c) => Input::Motor(MotorCommand { owner, ..c }),
+            Input::Servo(c) => Input::Servo(ServoCommand { owner, ..c }),
+            Input::Arm(c) => Input::Arm(ArmCommand { owner, ..c }),
+            Input::EStop(c) => Input::EStop(EStop { owner, ..c }),
+            Input::Heartbeat(c) => Input::Heartbeat(Heartbeat { owner, ..c }),
+        }
+    }
+
+    #[test]
+    fn another_controller_is_refused_naming_the_owner() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(0, true)).unwrap();
+        assert_eq!(s.owner(), Some(A));
+        s.handle(0, servo(1, 0.2, 0.1, 2.0)).unwrap();
+        s.handle(0, motor(1, 8.0, 10.0)).unwrap();
+        let foreign = [
+            motor(100, 19.0, 50.0),
+            servo(100, 0.0, 0.0, 1.0),
+            heartbeat(100),
+            arm(100, false),
+            arm(101, true),
+        ];
+        for input in foreign {
+            assert_eq!(
+                s.handle(MS, from(B, input)),
+                Err(RejectReason::NotOwner(A)),
+                "{input:?}"
+            );
+        }
+        assert_eq!(s.foreign, 5);
+        assert_eq!(s.rejected, 5);
+        assert_eq!(s.last_rejection.unwrap().reason, RejectReason::NotOwner(A));
+        assert_eq!(
+            RejectReason::NotOwner(A).to_string(),
+            "rig is owned by a1a1a1a1a1a1a1a1a1a1a1a1a1a1a1a1"
+        );
+        // Nothing moved, and the owner kept the rig.
+        assert_eq!(s.state(), RigState::Running);
+        assert_eq!(s.setpoints().motor_target_hz, 8.0);
+        assert_eq!(s.owner(), Some(A));
+        // A foreign heartbeat is no contact: the owner's silence still trips the watchdog.
+        for t in 1..=15 {
+            let _ = s.handle(t * 10 * MS, from(B, heartbeat(200 + t as u32)));
+            let _ = s.tick(t * 10 * MS);
+        }
+        assert_eq!(s.watchdog_trips, 1);
+        assert_eq!(s.owner(), None, "a trip frees the rig");
+        // The free rig can be armed by the other controller.
+        s.handle(200 * MS, from(B, arm(0, true))).unwrap();
+        assert_eq!(s.owner(), Some(B));
+        assert_eq!(
+            s.handle(200 * MS, arm(5, true)),
+            Err(RejectReason::NotOwner(B))
+        );
+    }
+
+    #[test]
+    fn replayed_or_older_sequence_numbers_of_the_owner_are_refused() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(3, true)).unwrap();
+        s.handle(0, motor(7, 8.0, 10.0)).unwrap();
+        for stale in [motor(7, 1.0, 10.0), motor(2, 1.0, 10.0)] {
+            assert_eq!(
+                s.handle(1, stale),
+                Err(RejectReason::StaleSeq { last: 7 })
+            );
+        }
+        s.handle(1, heartbeat(4)).unwrap();
+        assert_eq!(
+            s.handle(2, heartbeat(4)),
+            Err(RejectReason::StaleSeq { last: 4 })
+        );
+        assert_eq!(
+            s.handle(2, arm(3, false)),
+            Err(RejectReason::StaleSeq { last: 3 })
+        );
+        assert_eq!(s.stale_seq, 4);
+        assert_eq!(s.setpoints().motor_target_hz, 8.0, "the replay changed nothing");
+        assert_eq!(s.state(), RigState::Running);
+        assert_eq!(
+            RejectReason::StaleSeq { last: 4 }.to_string(),
+            "stale_seq: not above the owner's last 4"
+        );
+        // A stale number is not taken: the next one above the last goes through.
+        s.handle(3, motor(8, 6.0, 10.0)).unwrap();
+        s.handle(3, arm(4, false)).unwrap();
+        // The same owner arming again goes on from its numbers ...
+        assert_eq!(
+            s.handle(4, arm(4, true)),
+            Err(RejectReason::StaleSeq { last: 4 })
+        );
+        s.handle(4, arm(5, true)).unwrap();
+        assert_eq!(
+            s.handle(4, motor(8, 6.0, 10.0)),
+            Err(RejectReason::StaleSeq { last: 8 })
+        );
+        s.handle(5, arm(6, false)).unwrap();
+        // ... a new owner starts afresh.
+        s.handle(6, from(B, arm(0, true))).unwrap();
+        s.handle(6, from(B, motor(0, 6.0, 10.0))).unwrap();
+        assert_eq!(s.state(), RigState::Running);
+    }
+
+    #[test]
+    fn estop_is_everyones_and_its_release_is_recorded() {
+        let mut s = Safety::new(Limits::default(), 0);
+        s.handle(0, arm(0, true)).unwrap();
+        s.handle(0, motor(1, 8.0, 10.0)).unwrap();
+        // An operator (not the owner) presses the e-stop, with any sequence number.
+        s.handle(1, from(OPERATOR, estop(0, EStopAction::Stop))).unwrap();
+        assert_eq!(s.state(), RigState::EStopped);
+        assert!(s.setpoints().brake);
+        assert_eq!(s.owner(), Some(A), "the stopped flight's owner stays on record");
+        // Foreign or owner: nothing but a reset while latched.
+        assert_eq!(
+            s.handle(2, from(B, arm(0, true))),
+            Err(RejectReason::EStopLatched)
+        );
+        assert_eq!(s.handle(2, motor(2, 5.0, 10.0)), Err(RejectReason::EStopLatched));
+        s.handle(3, from(OPERATOR, estop(0, EStopAction::Reset))).unwrap();
+        assert_eq!(s.state(), RigState::Disarmed);
+        assert_eq!(
+            s.last_release,
+            Some(Release {
+                by: OPERATOR,
+                by_owner: false,
+                rig_time_ns: 3
+            })
+        );
+        assert_eq!(s.owner(), None, "the release frees the rig");
+        // The owner's own release, sequence-checked.
+        s.handle(4, arm(1, true)).unwrap();
+        s.handle(4, from(B, estop(7, EStopAction::Stop))).unwrap();
+        s.handle(5, estop(4, EStopAction::Reset)).unwrap();
+        assert_eq!(s.last_release.unwrap().by, A);
+        assert!(s.last_release.unwrap().by_owner);
+        s.handle(6, arm(2, true)).unwrap();
+        s.handle(6, estop(5, EStopAction::Stop)).unwrap();
+        assert_eq!(
+            s.handle(7, estop(4, EStopAction::Reset)),
+            Err(RejectReason::StaleSeq { last: 4 }),
+            "a replayed reset of the owner"
+        );
+        assert_eq!(s.state(), RigState::EStopped);
+        s.handle(8, estop(6, EStopAction::Reset)).unwrap();
+        assert_eq!(s.state(), RigState::Disarmed);
     }
 }
