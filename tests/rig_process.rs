@@ -364,6 +364,7 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     let good = encode(
         &MotorCommand {
             seq: 9999,
+            owner: c.owner(),
             target_hz: 19.0,
             ramp_hz_per_s: 40.0,
             stop: false,

@@ -22,6 +22,7 @@ fn sizes() -> (usize, usize) {
     let cmd = encode(
         &ServoCommand {
             seq: 1000,
+            owner: batwing_protocol::OwnerId([0x5A; 16]),
             amplitude: 0.26,
             phase: 0.5,
             offset: 0.05,

@@ -1,6 +1,10 @@
 //! The commanding side of a rig: publishers for every command key, a telemetry and status
 //! subscription with drop and gap counters, and the rig's liveliness. Used by the bridge,
 //! the tests and the benchmark.
+//!
+//! Every command carries the client's owner id, its Zenoh session id
+//! ([`RigClient::owner`]): the rig belongs to the client that armed it until it is disarmed,
+//! and refuses every other client's arming, motion, heartbeats and disarm.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver};
@@ -10,7 +14,7 @@ use std::time::{Duration, Instant};
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
     decode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
-    MotorCommand, RigStatus, ServoCommand, Telemetry,
+    MotorCommand, OwnerId, RigStatus, ServoCommand, Telemetry,
 };
 use batwing_session::{publisher, put, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
 use zenoh::pubsub::Publisher;
@@ -73,6 +77,10 @@ pub struct RigClient {
     arm: Publisher<'static>,
     estop: Publisher<'static>,
     heartbeat: Publisher<'static>,
+    /// The id every command carries: the session's Zenoh id.
+    owner: OwnerId,
+    /// True once this client has sent an arm.
+    arm_sent: AtomicBool,
     /// One sequence counter per key (the rig counts gaps per key).
     seq: [AtomicU32; 5],
     shared: Arc<Shared>,
@@ -160,6 +168,8 @@ impl RigClient {
             arm: publisher::<ArmCommand>(&session, keys.key(keys::ARM), COMMAND_QOS)?,
             estop: publisher::<EStop>(&session, keys.key(keys::ESTOP), ESTOP_QOS)?,
             heartbeat: publisher::<Heartbeat>(&session, keys.key(keys::HEARTBEAT), COMMAND_QOS)?,
+            owner: OwnerId(session.zid().to_le_bytes()),
+            arm_sent: AtomicBool::new(false),
             session,
             keys,
             seq: Default::default(),
@@ -174,6 +184,17 @@ impl RigClient {
     /// The rig's keys.
     pub fn keys(&self) -> &RigKeys {
         &self.keys
+    }
+
+    /// The owner id this client's commands carry (its Zenoh id as 16 bytes; `Display`
+    /// prints it as the `<zid>` of its liveliness token).
+    pub fn owner(&self) -> OwnerId {
+        self.owner
+    }
+
+    /// True once this client has sent an arm command.
+    pub fn arm_sent(&self) -> bool {
+        self.arm_sent.load(Ordering::Relaxed)
     }
 
     /// The session.
@@ -269,6 +290,7 @@ impl RigClient {
             &self.motor,
             &MotorCommand {
                 seq,
+                owner: self.owner,
                 target_hz,
                 ramp_hz_per_s,
                 stop,
@@ -284,6 +306,7 @@ impl RigClient {
             &self.servo,
             &ServoCommand {
                 seq,
+                owner: self.owner,
                 amplitude: w.amplitude,
                 phase: w.phase,
                 offset: w.offset,
@@ -296,14 +319,31 @@ impl RigClient {
     /// Arms (`true`) or disarms the rig; returns the sequence number.
     pub fn arm(&self, arm: bool) -> Result<u32, BridgeError> {
         let seq = self.next_seq(CommandKind::Arm);
-        self.send(&self.arm, &ArmCommand { seq, arm })?;
+        if arm {
+            self.arm_sent.store(true, Ordering::Relaxed);
+        }
+        self.send(
+            &self.arm,
+            &ArmCommand {
+                seq,
+                owner: self.owner,
+                arm,
+            },
+        )?;
         Ok(seq)
     }
 
     /// E-stop or reset; returns the sequence number.
     pub fn estop(&self, action: EStopAction) -> Result<u32, BridgeError> {
         let seq = self.next_seq(CommandKind::EStop);
-        self.send(&self.estop, &EStop { seq, action })?;
+        self.send(
+            &self.estop,
+            &EStop {
+                seq,
+                owner: self.owner,
+                action,
+            },
+        )?;
         Ok(seq)
     }
 
@@ -314,6 +354,7 @@ impl RigClient {
             &self.heartbeat,
             &Heartbeat {
                 seq,
+                owner: self.owner,
                 sender_time_ns,
             },
         )?;

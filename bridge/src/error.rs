@@ -33,6 +33,14 @@ pub enum BridgeError {
     /// The rig refused a command the bridge needs.
     #[error("rig refused: {0}")]
     Refused(String),
+    /// Another controller owns the rig: this bridge leaves it alone.
+    #[error("rig {id} is owned by {owner} (another bridge flies it; its liveliness token is batwing/rig/{id}/alive/bridge/{owner}); not touching it")]
+    Owned {
+        /// Rig id.
+        id: String,
+        /// The owner's id (its Zenoh id).
+        owner: batwing_protocol::OwnerId,
+    },
     /// The rig went away.
     #[error("rig {0} lost (liveliness token gone)")]
     RigLost(String),

@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use batwing_model::clamped::ClampedCycle;
 use batwing_protocol::safety::Limits;
-use batwing_protocol::{RigInfo, RigState, RigStatus, Telemetry};
+use batwing_protocol::{CommandKind, RejectReason, RigInfo, RigState, RigStatus, Telemetry};
 use serde::Serialize;
 
 use crate::client::{LinkStats, RigClient};
@@ -87,6 +87,11 @@ pub fn run_bridge(
 ) -> Result<BridgeSummary, BridgeError> {
     client.wait_for_rig(opts.rig_timeout)?;
     tracing::info!(id = %client.keys().id, "rig found");
+    // A rig another bridge flies is refused before this one sends anything, heartbeats
+    // included.
+    if let Some(s) = client.wait_status(Duration::from_secs(2), |_| true) {
+        refuse_foreign(client.as_ref(), &s)?;
+    }
     let telemetry = client.take_telemetry().expect("telemetry queue taken once");
     let heartbeats = Heartbeats::start(client.clone(), opts);
     let outcome = Flight::start(&client, &telemetry, steps, opts).and_then(|mut f| {
@@ -115,9 +120,30 @@ pub fn run_bridge(
     })
 }
 
-/// Stops the motor and disarms the rig, whatever happened; returns the state it was left
-/// in.
+/// The rig's owner when it is another controller: [`BridgeError::Owned`].
+fn refuse_foreign(client: &RigClient, status: &RigStatus) -> Result<(), BridgeError> {
+    match status.owner {
+        Some(owner) if owner != client.owner() => Err(BridgeError::Owned {
+            id: client.keys().id.clone(),
+            owner,
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Stops the motor and disarms the rig, whatever happened, when it is this bridge's (its
+/// owner, or free after this bridge armed it); a rig another controller owns is left as it
+/// is. Returns the state it was left in.
 fn leave_safe(client: &RigClient, local: Option<&LocalLink>) -> Option<String> {
+    let status = client.status();
+    let ours = status.map_or(client.arm_sent(), |s| match s.owner {
+        Some(owner) => owner == client.owner(),
+        None => client.arm_sent(),
+    });
+    if !ours {
+        tracing::info!("the rig is not this bridge's; leaving it as it is");
+        return status.map(|s| format!("{:?}", s.state));
+    }
     let r = client.motor(0.0, 20.0, true);
     if let Some(l) = local {
         l.motor_sent(0.0, 20.0, true, &r);
@@ -187,7 +213,8 @@ pub struct Flight<'a> {
 }
 
 impl<'a> Flight<'a> {
-    /// Reads the rig's status, refuses a latched e-stop, arms the rig and waits for Armed.
+    /// Reads the rig's status, refuses a latched e-stop or a rig another controller owns,
+    /// arms the rig and waits until it is Armed by this bridge.
     pub fn start(
         client: &'a RigClient,
         telemetry: &'a Receiver<(Instant, Telemetry)>,
@@ -202,6 +229,7 @@ impl<'a> Flight<'a> {
                 "the rig's e-stop is latched; reset it first (batwing bridge estop --reset)".into(),
             ));
         }
+        refuse_foreign(client, &status)?;
         let local = opts.local.as_deref();
         if let Some(l) = local {
             l.status(&status);
@@ -210,12 +238,31 @@ impl<'a> Flight<'a> {
         if let Some(l) = local {
             l.arm_sent(true, &r);
         }
-        r?;
-        if wait_state(client, RigState::Armed, Duration::from_secs(2)).is_none() {
-            return Err(BridgeError::Refused(format!(
-                "arming: {:?}",
-                client.status().and_then(|s| s.last_rejection)
-            )));
+        let seq = r?;
+        let me = client.owner();
+        let refused = |s: &RigStatus| {
+            s.last_rejection
+                .filter(|r| r.kind == CommandKind::Arm && r.seq == seq)
+                .filter(|_| s.last_rejection != status.last_rejection)
+        };
+        let answer = client.wait_status(Duration::from_secs(2), |s| {
+            (s.state == RigState::Armed && s.owner == Some(me)) || refused(s).is_some()
+        });
+        match answer.as_ref().and_then(refused).map(|r| r.reason) {
+            Some(RejectReason::NotOwner(owner)) => {
+                return Err(BridgeError::Owned {
+                    id: client.keys().id.clone(),
+                    owner,
+                })
+            }
+            Some(reason) => return Err(BridgeError::Refused(format!("arming: {reason}"))),
+            None if answer.is_none() => {
+                return Err(BridgeError::Refused(format!(
+                    "arming: no answer within 2 s (last refusal: {:?})",
+                    client.status().and_then(|s| s.last_rejection)
+                )))
+            }
+            None => {}
         }
         tracing::info!("rig armed");
         Ok(Self {

@@ -14,7 +14,7 @@ use batwing_local::{
     Ingress, LocalCommand, LocalError, Names, Outcome, Reason, Republisher, Request, Source,
 };
 use batwing_protocol::safety::{Input, Limits, Safety, ServoWave};
-use batwing_protocol::{ArmCommand, CommandKind, RejectReason, RigInfo, RigStatus, Telemetry};
+use batwing_protocol::{ArmCommand, CommandKind, OwnerId, RejectReason, RigInfo, RigStatus, Telemetry};
 use serde::Serialize;
 
 use crate::client::RigClient;
@@ -68,10 +68,18 @@ pub fn limits_of(info: &RigInfo) -> Limits {
 /// [`Safety`] code); `Err` is the reason the rig would give.
 pub fn validate(limits: &Limits, request: &Request) -> Result<(), RejectReason> {
     let mut s = Safety::new(*limits, 0);
-    s.handle(0, Input::Arm(ArmCommand { seq: 0, arm: true }))?;
+    let owner = OwnerId::default();
+    s.handle(
+        0,
+        Input::Arm(ArmCommand {
+            seq: 0,
+            owner,
+            arm: true,
+        }),
+    )?;
     match request {
-        Request::Motor(m) => s.handle(0, Input::Motor(m.to_protocol(0))),
-        Request::Servo(v) => s.handle(0, Input::Servo(v.to_protocol(0))),
+        Request::Motor(m) => s.handle(0, Input::Motor(m.to_protocol(1, owner))),
+        Request::Servo(v) => s.handle(0, Input::Servo(v.to_protocol(1, owner))),
     }
 }
 

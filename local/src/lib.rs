@@ -130,7 +130,7 @@ mod tests {
         // Part of the v1 contract: a change of size needs a new type name version.
         assert_eq!(std::mem::size_of::<Header>(), 24);
         assert_eq!(std::mem::size_of::<LocalTelemetry>(), 96);
-        assert_eq!(std::mem::size_of::<Reason>(), 16);
+        assert_eq!(std::mem::size_of::<Reason>(), 36);
         assert_eq!(std::mem::size_of::<MotorRequest>(), 24);
         assert_eq!(std::mem::size_of::<ServoRequest>(), 24);
     }

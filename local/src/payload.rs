@@ -2,7 +2,7 @@
 //! they carry as enums with conversions.
 
 use batwing_protocol::{
-    wire_code, Field, MotorCommand, RejectReason, RigStatus, ServoCommand, Telemetry, UnknownCode,
+    wire_code, Field, MotorCommand, OwnerId, RejectReason, RigStatus, ServoCommand, Telemetry, UnknownCode,
 };
 use iceoryx2::prelude::*;
 
@@ -130,6 +130,10 @@ pub enum ReasonCode {
     NotFinite,
     /// [`RejectReason::OutOfRange`].
     OutOfRange,
+    /// [`RejectReason::NotOwner`] (the owner in [`Reason::owner`]).
+    NotOwner,
+    /// [`RejectReason::StaleSeq`] (the last number in [`Reason::last_seq`]).
+    StaleSeq,
 }
 wire_code!(ReasonCode {
     None => "none",
@@ -138,6 +142,8 @@ wire_code!(ReasonCode {
     NotLatched => "not_latched",
     NotFinite => "not_finite",
     OutOfRange => "out_of_range",
+    NotOwner => "not_owner",
+    StaleSeq => "stale_seq",
 });
 
 /// Field code of a [`Reason`] that names no field.
@@ -147,7 +153,7 @@ pub const NO_FIELD: u8 = 255;
 /// ([`NO_FIELD`] when none), and value, min, max (units of the field; out of range only).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
-#[type_name("batwing::local::Reason::v1")]
+#[type_name("batwing::local::Reason::v2")]
 pub struct Reason {
     /// [`ReasonCode`] code.
     pub code: u8,
@@ -161,6 +167,10 @@ pub struct Reason {
     pub min: f32,
     /// Largest allowed value (out of range only).
     pub max: f32,
+    /// The owner's last sequence number on the key (stale_seq only).
+    pub last_seq: u32,
+    /// The rig's owner, `batwing_protocol::OwnerId` bytes (not_owner only).
+    pub owner: [u8; 16],
 }
 
 impl Default for Reason {
@@ -178,6 +188,8 @@ impl Reason {
         value: 0.0,
         min: 0.0,
         max: 0.0,
+        last_seq: 0,
+        owner: [0; 16],
     };
 
     fn coded(code: ReasonCode, field: Option<Field>) -> Self {
@@ -195,6 +207,14 @@ impl Reason {
             RejectReason::EStopLatched => Self::coded(ReasonCode::EStopLatched, None),
             RejectReason::NotLatched => Self::coded(ReasonCode::NotLatched, None),
             RejectReason::NotFinite(f) => Self::coded(ReasonCode::NotFinite, Some(f)),
+            RejectReason::NotOwner(owner) => Reason {
+                owner: owner.0,
+                ..Self::coded(ReasonCode::NotOwner, None)
+            },
+            RejectReason::StaleSeq { last } => Reason {
+                last_seq: last,
+                ..Self::coded(ReasonCode::StaleSeq, None)
+            },
             RejectReason::OutOfRange {
                 field,
                 value,
@@ -219,6 +239,10 @@ impl Reason {
             ReasonCode::EStopLatched => RejectReason::EStopLatched,
             ReasonCode::NotLatched => RejectReason::NotLatched,
             ReasonCode::NotFinite => RejectReason::NotFinite(field()?),
+            ReasonCode::NotOwner => RejectReason::NotOwner(OwnerId(self.owner)),
+            ReasonCode::StaleSeq => RejectReason::StaleSeq {
+                last: self.last_seq,
+            },
             ReasonCode::OutOfRange => RejectReason::OutOfRange {
                 field: field()?,
                 value: self.value,
@@ -242,7 +266,7 @@ impl Reason {
 /// the command's kind are set, the others zero.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("batwing::local::Command::v1")]
+#[type_name("batwing::local::Command::v2")]
 pub struct LocalCommand {
     /// Stream header.
     pub header: Header,
@@ -279,7 +303,7 @@ pub struct LocalCommand {
 /// A rig status change as the bridge saw it (see `batwing_protocol::RigStatus`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("batwing::local::Status::v1")]
+#[type_name("batwing::local::Status::v2")]
 pub struct LocalStatus {
     /// Stream header.
     pub header: Header,
@@ -358,10 +382,11 @@ pub struct MotorRequest {
 }
 
 impl MotorRequest {
-    /// The protocol command with the bridge's wire sequence number `seq`.
-    pub fn to_protocol(&self, seq: u32) -> MotorCommand {
+    /// The protocol command with the bridge's wire sequence number `seq` and owner id.
+    pub fn to_protocol(&self, seq: u32, owner: OwnerId) -> MotorCommand {
         MotorCommand {
             seq,
+            owner,
             target_hz: self.target_hz,
             ramp_hz_per_s: self.ramp_hz_per_s,
             stop: self.stop != 0,
@@ -387,10 +412,11 @@ pub struct ServoRequest {
 }
 
 impl ServoRequest {
-    /// The protocol command with the bridge's wire sequence number `seq`.
-    pub fn to_protocol(&self, seq: u32) -> ServoCommand {
+    /// The protocol command with the bridge's wire sequence number `seq` and owner id.
+    pub fn to_protocol(&self, seq: u32, owner: OwnerId) -> ServoCommand {
         ServoCommand {
             seq,
+            owner,
             amplitude: self.amplitude,
             phase: self.phase,
             offset: self.offset,

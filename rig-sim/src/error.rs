@@ -16,6 +16,9 @@ pub enum RigError {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// The log's writer thread could not start.
+    #[error("starting the log writer: {0}")]
+    Io(#[from] std::io::Error),
     /// The model refused the mount.
     #[error("model: {0}")]
     Model(#[from] batwing_model::ModelError),

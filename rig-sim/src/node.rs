@@ -7,7 +7,8 @@
 //! ([`RigNode::on_period`]); both advance the physics to now first.
 //!
 //! The loop never blocks on the network: telemetry and status are published with
-//! congestion control Drop, so a frozen subscriber cannot stall the control loop.
+//! congestion control Drop, so a frozen subscriber cannot stall the control loop. Nor on
+//! its log: lines go through [`RigLog`] (rate-limited, queued, written by its own thread).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
@@ -16,7 +17,7 @@ use std::time::{Duration, Instant};
 use batwing_protocol::safety::{Input, Limits, Safety};
 use batwing_protocol::{
     decode, flags, keys, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, Heartbeat,
-    MotorCommand, RigInfo, RigState, RigStatus, ServoCommand, Telemetry,
+    MotorCommand, RejectReason, RigInfo, RigState, RigStatus, ServoCommand, Telemetry,
 };
 use batwing_session::{
     publisher, put, RigKeys, Role, SessionError, ZenohArgs, TELEMETRY_ECHO_QOS, TELEMETRY_QOS,
@@ -25,6 +26,7 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::{Session, Wait};
 
 use crate::error::RigError;
+use crate::log::{Event, RigLog};
 use crate::physics::{Measurements, RigParams, VirtualRig};
 
 /// Physics step of the virtual rig, s.
@@ -156,15 +158,16 @@ impl Clock {
     }
 
     /// Moves the schedule one period on; re-anchors it when the loop is more than 100
-    /// periods late.
-    fn advance(&mut self) {
+    /// periods late (then true).
+    fn advance(&mut self) -> bool {
         self.next_tick += self.period;
         let now = Instant::now();
         if now > self.next_tick + self.period * 100 {
             self.schedule_resets += 1;
-            tracing::warn!("rig loop fell behind; re-anchoring its schedule");
             self.next_tick = now + self.period;
+            return true;
         }
+        false
     }
 }
 
@@ -188,6 +191,7 @@ pub struct RigNode {
     links: Links,
     clock: Clock,
     counters: Counters,
+    log: RigLog,
     /// Rig time up to which the physics has run, ns.
     sim_ns: u64,
     duration: Option<Duration>,
@@ -206,7 +210,13 @@ impl RigNode {
         let keys = RigKeys::new(&cfg.id)?;
         let rig = VirtualRig::new(cfg.params)?;
         let links = Links::open(zenoh, &keys)?;
-        tracing::info!(id = %cfg.id, rate = cfg.rate_hz, "virtual rig up");
+        let mut log = RigLog::start()?;
+        log.log(
+            0,
+            Event::Up {
+                rate_hz: cfg.rate_hz,
+            },
+        );
         let period = Duration::from_secs_f64(1.0 / cfg.rate_hz);
         let start = Instant::now();
         Ok(Self {
@@ -223,6 +233,7 @@ impl RigNode {
                 last_pass: start,
             },
             counters: Counters::default(),
+            log,
             sim_ns: 0,
             duration: cfg.duration,
         })
@@ -239,6 +250,7 @@ impl RigNode {
         }
         let summary = self.summary();
         let _ = self.links.session.close().wait();
+        self.log.close(Duration::from_millis(500));
         Ok(summary)
     }
 
@@ -270,10 +282,13 @@ impl RigNode {
             .saturating_sub(self.clock.period);
         if gap > STALL {
             let excused = self.safety.excuse(gap.as_nanos() as u64);
-            tracing::warn!(
-                stall_ms = gap.as_millis() as u64,
-                excused_ms = excused / 1_000_000,
-                "rig loop stalled; the watchdog does not count the stall"
+            let now = self.clock.ns(Instant::now());
+            self.log.log(
+                now,
+                Event::Stalled {
+                    stall_ms: gap.as_millis() as u64,
+                    excused_ms: excused / 1_000_000,
+                },
             );
         }
     }
@@ -303,18 +318,40 @@ impl RigNode {
         if echo {
             self.publish_sample(now, true)?;
         } else {
-            self.safety.tick(now);
+            self.tick_watchdog(now);
         }
         self.maybe_status(now)
     }
 
-    /// Applies a decoded message; true when it was a command (not a heartbeat).
+    /// Applies a decoded message; true when it is to be echoed: a command (not a
+    /// heartbeat) that was not refused as another controller's or as stale, so that the
+    /// echo stream shows the owner's commands only.
     fn handle(&mut self, now: u64, input: Input) -> bool {
         let (kind, seq) = input.kind_seq();
-        if let Err(reason) = self.safety.handle(now, input) {
-            tracing::warn!(%kind, seq, %reason, "command refused");
+        let (owner, release) = (self.safety.owner(), self.safety.last_release);
+        let result = self.safety.handle(now, input);
+        if let Err(reason) = result {
+            self.log.log(now, Event::Refused { kind, seq, reason });
         }
-        if matches!(input, Input::Heartbeat(_)) {
+        if self.safety.last_release != release {
+            if let Some(r) = self.safety.last_release {
+                self.log.log(
+                    now,
+                    Event::Released {
+                        by: r.by,
+                        by_owner: r.by_owner,
+                    },
+                );
+            }
+        }
+        if self.safety.owner() != owner {
+            self.log.log(now, Event::Owner(self.safety.owner()));
+        }
+        let foreign_or_stale = matches!(
+            result,
+            Err(RejectReason::NotOwner(_) | RejectReason::StaleSeq { .. })
+        );
+        if matches!(input, Input::Heartbeat(_)) || foreign_or_stale {
             return false;
         }
         self.counters.last_command_seq = seq;
@@ -324,10 +361,16 @@ impl RigNode {
     fn drop_payload(&mut self, kind: CommandKind, len: usize, e: &DecodeError) {
         self.dropped.count(e);
         self.counters.published_revision = None;
-        let total = self.dropped.total();
-        if total <= 20 || total % 1000 == 0 {
-            tracing::warn!(%kind, len, reason = %e, total, "payload dropped");
-        }
+        let now = self.clock.ns(Instant::now());
+        self.log.log(
+            now,
+            Event::Dropped {
+                kind,
+                len,
+                reason: *e,
+                total: self.dropped.total(),
+            },
+        );
     }
 
     /// The periodic tick: every message already received first, then physics to the
@@ -338,15 +381,29 @@ impl RigNode {
         }
         let t = self.clock.ns(self.clock.next_tick).max(self.sim_ns);
         self.advance_to(t);
-        if self.safety.tick(t) {
-            tracing::warn!(
-                last_contact_ns = self.safety.last_contact_ns(),
-                "watchdog tripped: ramping down, servo centred, disarmed"
-            );
+        self.tick_watchdog(t);
+        if self.clock.advance() {
+            self.log.log(t, Event::FellBehind);
         }
-        self.clock.advance();
+        self.log.flush(t);
         self.publish_sample(t, false)?;
         self.maybe_status(t)
+    }
+
+    /// Runs the watchdog at rig time `t_ns` and logs a trip.
+    fn tick_watchdog(&mut self, t_ns: u64) {
+        let owner = self.safety.owner();
+        if self.safety.tick(t_ns) {
+            self.log.log(
+                t_ns,
+                Event::WatchdogTripped {
+                    last_contact_ns: self.safety.last_contact_ns(),
+                },
+            );
+            if owner.is_some() {
+                self.log.log(t_ns, Event::Owner(None));
+            }
+        }
     }
 
     /// Publishes the telemetry sample at rig time `t_ns` (an echo of the last command, or
@@ -424,6 +481,10 @@ impl RigNode {
             rejected: s.rejected,
             dropped: self.dropped,
             sequence_gaps: s.sequence_gaps,
+            owner: s.owner(),
+            foreign: s.foreign,
+            stale_seq: s.stale_seq,
+            last_release: s.last_release,
             watchdog_trips: s.watchdog_trips,
             last_contact_ns: s.last_contact_ns(),
             watchdog_ns: s.limits().watchdog_ns,
