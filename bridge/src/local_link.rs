@@ -14,7 +14,9 @@ use batwing_local::{
     Ingress, LocalCommand, LocalError, Names, Outcome, Reason, Republisher, Request, Source,
 };
 use batwing_protocol::safety::{Input, Limits, Safety, ServoWave};
-use batwing_protocol::{ArmCommand, CommandKind, OwnerId, RejectReason, RigInfo, RigStatus, Telemetry};
+use batwing_protocol::{
+    ArmCommand, CommandKind, OwnerId, RejectReason, RigInfo, RigStatus, Telemetry,
+};
 use serde::Serialize;
 
 use crate::client::RigClient;

@@ -2,7 +2,8 @@
 //! they carry as enums with conversions.
 
 use batwing_protocol::{
-    wire_code, Field, MotorCommand, OwnerId, RejectReason, RigStatus, ServoCommand, Telemetry, UnknownCode,
+    wire_code, Field, MotorCommand, OwnerId, RejectReason, RigStatus, ServoCommand, Telemetry,
+    UnknownCode,
 };
 use iceoryx2::prelude::*;
 

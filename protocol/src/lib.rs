@@ -794,12 +794,12 @@ mod tests {
     fn v1_and_v2_payloads_are_wrong_version() {
         // v2 Heartbeat { seq: 300, sender_time_ns: 1 } as v2 wrote it.
         let v2 = [2, 0x87, 0xE1, 0x1E, 0x1E, 0xAC, 0x02, 0x01];
-        assert_eq!(
-            decode::<Heartbeat>(&v2),
-            Err(DecodeError::WrongVersion(2))
-        );
+        assert_eq!(decode::<Heartbeat>(&v2), Err(DecodeError::WrongVersion(2)));
         // v1 EStop { seq: 0, action: Stop }.
-        assert_eq!(decode::<EStop>(&[1, 0, 0]), Err(DecodeError::WrongVersion(1)));
+        assert_eq!(
+            decode::<EStop>(&[1, 0, 0]),
+            Err(DecodeError::WrongVersion(1))
+        );
         let mut c = DropCounters::default();
         c.count(&decode::<Heartbeat>(&v2).unwrap_err());
         assert_eq!(c.wrong_version, 1);
@@ -838,7 +838,10 @@ mod tests {
         let mut bad_enum = bytes(&[&[3, 0, 0, 0, 0, 0], &OWNER_BYTES, &[9]]);
         assert_eq!(decode::<EStop>(&bad_enum), Err(DecodeError::Malformed));
         bad_enum[0] = 2;
-        assert_eq!(decode::<EStop>(&bad_enum), Err(DecodeError::WrongVersion(2)));
+        assert_eq!(
+            decode::<EStop>(&bad_enum),
+            Err(DecodeError::WrongVersion(2))
+        );
         let mut c = DropCounters::default();
         c.count(&DecodeError::Malformed);
         c.count(&DecodeError::WrongVersion(3));
@@ -903,7 +906,10 @@ mod tests {
         let r = RejectReason::NotFinite(Field::TargetHz);
         assert_eq!(r.to_string(), "target_hz is not finite");
         let r = RejectReason::NotOwner(OwnerId([0x2A; 16]));
-        assert_eq!(r.to_string(), "rig is owned by 2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a");
+        assert_eq!(
+            r.to_string(),
+            "rig is owned by 2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a2a"
+        );
     }
 
     #[test]

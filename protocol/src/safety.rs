@@ -26,7 +26,8 @@
 //! - The owner's sequence numbers must rise on every key: a number at or below the last one
 //!   taken from the owner on that key is refused ([`RejectReason::StaleSeq`], counted in
 //!   [`Safety::stale_seq`]). The arming of the free rig by a new owner starts fresh
-//!   tracking; the same owner arming again goes on from its last numbers. Resets from
+//!   tracking; the last owner stays tracked after its flight, so that arming again it goes
+//!   on from its numbers. Resets from
 //!   operators and Stops are not tracked (several operators share the e-stop key).
 //!
 //! Times are in ns of the rig's monotonic clock.
@@ -317,21 +318,21 @@ impl Safety {
     }
 
     /// The ownership and sequence gate: the e-stop is everyone's (the owner's resets are
-    /// sequence-checked); everything else of an owned rig must come from its owner with a
-    /// rising sequence number.
+    /// sequence-checked); everything else of an owned rig must come from its owner. The
+    /// last owner's numbers must rise on every key, while it flies and after.
     fn admit(&mut self, input: Input) -> Result<(), RejectReason> {
         let (kind, seq) = input.kind_seq();
         let sender = input.owner();
         if let Input::EStop(e) = input {
-            if e.action == EStopAction::Reset && self.owner == Some(sender) {
+            if e.action == EStopAction::Reset && self.tracked == Some(sender) {
                 self.take_seq(kind, seq)?;
             }
             return Ok(());
         }
         match self.owner {
             Some(owner) if owner != sender => Err(RejectReason::NotOwner(owner)),
-            Some(_) => self.take_seq(kind, seq),
-            None => Ok(()),
+            _ if self.tracked == Some(sender) => self.take_seq(kind, seq),
+            _ => Ok(()),
         }
     }
 
@@ -380,13 +381,13 @@ impl Safety {
             Input::Arm(a) => {
                 if a.arm {
                     if self.owner.is_none() {
-                        // A new owner's sequence numbers are tracked afresh; the same
-                        // owner arming again goes on from its last numbers.
+                        // A new owner's sequence numbers are tracked afresh; the last owner
+                        // arming again goes on from its numbers (taken by `admit`).
                         if self.tracked != Some(a.owner) {
                             self.tracked = Some(a.owner);
                             self.trackers = [SeqTracker::default(); 5];
+                            self.take_seq(CommandKind::Arm, a.seq)?;
                         }
-                        self.take_seq(CommandKind::Arm, a.seq)?;
                         self.owner = Some(a.owner);
                         self.state = RigState::Armed;
                         self.watchdog_tripped = false;
@@ -510,11 +511,7 @@ mod tests {
     const A: OwnerId = OwnerId([0xA1; 16]);
 
     fn arm(seq: u32, arm: bool) -> Input {
-        Input::Arm(ArmCommand {
-            seq,
-            owner: A,
-            arm,
-        })
+        Input::Arm(ArmCommand { seq, owner: A, arm })
     }
     fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
         Input::Motor(MotorCommand {
@@ -790,10 +787,7 @@ mod tests {
         s.handle(0, arm(3, true)).unwrap();
         s.handle(0, motor(7, 8.0, 10.0)).unwrap();
         for stale in [motor(7, 1.0, 10.0), motor(2, 1.0, 10.0)] {
-            assert_eq!(
-                s.handle(1, stale),
-                Err(RejectReason::StaleSeq { last: 7 })
-            );
+            assert_eq!(s.handle(1, stale), Err(RejectReason::StaleSeq { last: 7 }));
         }
         s.handle(1, heartbeat(4)).unwrap();
         assert_eq!(
@@ -805,7 +799,11 @@ mod tests {
             Err(RejectReason::StaleSeq { last: 3 })
         );
         assert_eq!(s.stale_seq, 4);
-        assert_eq!(s.setpoints().motor_target_hz, 8.0, "the replay changed nothing");
+        assert_eq!(
+            s.setpoints().motor_target_hz,
+            8.0,
+            "the replay changed nothing"
+        );
         assert_eq!(s.state(), RigState::Running);
         assert_eq!(
             RejectReason::StaleSeq { last: 4 }.to_string(),
@@ -837,17 +835,26 @@ mod tests {
         s.handle(0, arm(0, true)).unwrap();
         s.handle(0, motor(1, 8.0, 10.0)).unwrap();
         // An operator (not the owner) presses the e-stop, with any sequence number.
-        s.handle(1, from(OPERATOR, estop(0, EStopAction::Stop))).unwrap();
+        s.handle(1, from(OPERATOR, estop(0, EStopAction::Stop)))
+            .unwrap();
         assert_eq!(s.state(), RigState::EStopped);
         assert!(s.setpoints().brake);
-        assert_eq!(s.owner(), Some(A), "the stopped flight's owner stays on record");
+        assert_eq!(
+            s.owner(),
+            Some(A),
+            "the stopped flight's owner stays on record"
+        );
         // Foreign or owner: nothing but a reset while latched.
         assert_eq!(
             s.handle(2, from(B, arm(0, true))),
             Err(RejectReason::EStopLatched)
         );
-        assert_eq!(s.handle(2, motor(2, 5.0, 10.0)), Err(RejectReason::EStopLatched));
-        s.handle(3, from(OPERATOR, estop(0, EStopAction::Reset))).unwrap();
+        assert_eq!(
+            s.handle(2, motor(2, 5.0, 10.0)),
+            Err(RejectReason::EStopLatched)
+        );
+        s.handle(3, from(OPERATOR, estop(0, EStopAction::Reset)))
+            .unwrap();
         assert_eq!(s.state(), RigState::Disarmed);
         assert_eq!(
             s.last_release,

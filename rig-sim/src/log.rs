@@ -130,7 +130,9 @@ impl Event {
                 last_contact_ns,
                 "watchdog tripped: ramping down, servo centred, disarmed"
             ),
-            Event::Owner(Some(owner)) => tracing::info!(%owner, "armed; the rig is owned by {owner}"),
+            Event::Owner(Some(owner)) => {
+                tracing::info!(%owner, "armed; the rig is owned by {owner}")
+            }
             Event::Owner(None) => tracing::info!("disarmed; the rig is free"),
             Event::Released { by, by_owner } => tracing::info!(
                 %by,
@@ -146,9 +148,14 @@ impl Event {
 enum Line {
     Event(Event),
     /// `count` lines of `kind` were only counted in the last window.
-    Suppressed { kind: usize, count: u32 },
+    Suppressed {
+        kind: usize,
+        count: u32,
+    },
     /// `count` lines were lost to a full queue before the next line.
-    Lost { count: u64 },
+    Lost {
+        count: u64,
+    },
 }
 
 impl Line {
