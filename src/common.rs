@@ -5,6 +5,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use batwing_bridge::BridgeError;
 use batwing_model::findings::{case_status, CaseStatus, FLYABLE_BODY_PITCH_LIMIT};
 use batwing_model::sweep::CaseResult;
 use batwing_model::trim::TrimCase;
@@ -269,6 +270,9 @@ pub const EXIT_FAILURE: u8 = 1;
 pub const EXIT_USAGE: u8 = 2;
 /// Exit code: the trim found no periodic orbit, or none that is flyable.
 pub const EXIT_NO_ORBIT: u8 = 3;
+/// Exit code: `bridge run` ended because the rig did something the bridge did not command
+/// (a disarm, an e-stop, a watchdog trip, a command from someone else) or was lost.
+pub const EXIT_RIG_EVENT: u8 = 4;
 
 /// The exit-code contract as `batwing --help` prints it (also in docs/cli.md).
 pub const EXIT_CODES_HELP: &str = "\
@@ -280,7 +284,10 @@ Exit codes (the same for every command):
   3  no (flyable) periodic orbit: the trim did not converge, or its orbit turns the
      body over (|θ_b| ≥ 90°); `trim` and `cycle` still print and write what they found,
      `sweep` writes every case and exits 3 if any case has no flyable orbit, `paper`
-     exits 0 once its report (which lists such cases) is written";
+     exits 0 once its report (which lists such cases) is written
+  4  `bridge run` stopped the flight because the rig did something the bridge did not
+     command (a disarm, an e-stop, a watchdog trip, a command from someone else) or was
+     lost (its liveliness token gone, or no telemetry and no status for 0.5 s)";
 
 /// The error of a command that found no (flyable) periodic orbit; `main` exits with
 /// [`EXIT_NO_ORBIT`] for it and with [`EXIT_FAILURE`] for every other error.
@@ -296,10 +303,18 @@ impl fmt::Display for NoOrbit {
 impl std::error::Error for NoOrbit {}
 
 /// The exit code for a command's error: [`EXIT_NO_ORBIT`] when it is (or wraps) a
-/// [`NoOrbit`], else [`EXIT_FAILURE`].
+/// [`NoOrbit`], [`EXIT_RIG_EVENT`] for a rig event that ended a flight, else
+/// [`EXIT_FAILURE`].
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     if e.chain().any(|c| c.downcast_ref::<NoOrbit>().is_some()) {
         EXIT_NO_ORBIT
+    } else if e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<BridgeError>(),
+            Some(BridgeError::Rig(_) | BridgeError::RigLost(_))
+        )
+    }) {
+        EXIT_RIG_EVENT
     } else {
         EXIT_FAILURE
     }

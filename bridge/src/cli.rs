@@ -134,9 +134,33 @@ impl RunArgs {
             local,
         };
         let result = run_bridge(client.clone(), &steps, &opts, stop);
-        client.close();
+        close_within(client, CLOSE_WAIT);
         let summary = result?;
         Ok(batwing_process::print_summary(self.json, &summary)?)
+    }
+}
+
+/// How long a command waits for its Zenoh session to close before it exits anyway. A
+/// session whose peer is frozen takes Zenoh's own close timeout (10 s) to close; nothing
+/// is lost by not waiting: every command was sent before, and the process exit ends the
+/// session (the rig sees the bridge's token go within its lease).
+pub const CLOSE_WAIT: Duration = Duration::from_millis(300);
+
+/// Closes `client`'s session on a helper thread and waits for it at most `limit`; the
+/// helper keeps the client alive until the close ends, so nothing here blocks longer.
+pub fn close_within(client: Arc<RigClient>, limit: Duration) {
+    let (done, finished) = std::sync::mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("zenoh-close".into())
+        .spawn(move || {
+            client.close();
+            let _ = done.send(());
+        });
+    if spawned.is_err() || finished.recv_timeout(limit).is_err() {
+        tracing::warn!(
+            limit_ms = limit.as_millis() as u64,
+            "the Zenoh session did not close in time (peer frozen or gone); exiting without waiting"
+        );
     }
 }
 
@@ -158,7 +182,7 @@ impl EStopArgs {
     /// Sends the e-stop (or reset) and waits for the rig to confirm.
     pub fn run(self) -> anyhow::Result<()> {
         let session = self.zenoh.open(Role::Connect)?;
-        let client = RigClient::new(session, RigKeys::new(&self.id)?)?;
+        let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?)?);
         client.wait_for_rig(Duration::from_secs(5))?;
         let (action, want) = if self.reset {
             (EStopAction::Reset, RigState::Disarmed)
@@ -172,16 +196,13 @@ impl EStopArgs {
                 .is_some()
             {
                 eprintln!("rig {}: {want:?}", self.id);
-                client.close();
+                close_within(client, CLOSE_WAIT);
                 return Ok(());
             }
         }
-        client.close();
-        anyhow::bail!(
-            "rig {} did not confirm {want:?}: {:?}",
-            self.id,
-            client.status()
-        )
+        let status = client.status();
+        close_within(client, CLOSE_WAIT);
+        anyhow::bail!("rig {} did not confirm {want:?}: {status:?}", self.id)
     }
 }
 

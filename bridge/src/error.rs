@@ -36,6 +36,9 @@ pub enum BridgeError {
     /// The rig went away.
     #[error("rig {0} lost (liveliness token gone)")]
     RigLost(String),
+    /// The rig did something the bridge did not command, or was lost during the flight.
+    #[error(transparent)]
+    Rig(#[from] crate::watch::RigEvent),
     /// I/O.
     #[error(transparent)]
     Io(#[from] std::io::Error),

@@ -22,6 +22,7 @@ use crate::cycle::{predict, CycleAverager, MeasuredCycle};
 use crate::error::BridgeError;
 use crate::local_link::{limits_of, LocalLink, LocalSummary};
 use crate::plan::{servo_wave, TrimmedStep};
+use crate::watch::{RigEvent, RigWatch, RIG_SILENCE};
 
 /// What a bridge run saw, printed as JSON at the end with `--json`.
 #[derive(Debug, Clone, Serialize)]
@@ -131,8 +132,28 @@ fn leave_safe(client: &RigClient, local: Option<&LocalLink>) -> Option<String> {
         .map(|s| format!("{:?}", s.state))
 }
 
+/// Waits up to `timeout` for a status in `state`; gives up early when the rig's token is
+/// gone or it has been silent (no telemetry, no status) for [`RIG_SILENCE`], so that the
+/// clean-up after a lost rig does not wait for an answer that cannot come.
 fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<RigStatus> {
-    client.wait_status(timeout, |s| s.state == state)
+    let deadline = Instant::now() + timeout;
+    let heard = |c: &RigClient| (c.stats().received, c.status().map(|s| s.seq));
+    let (mut last, mut last_at) = (heard(client), Instant::now());
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if let Some(s) = client.wait_status(left.min(Duration::from_millis(50)), |s| {
+            s.state == state
+        }) {
+            return Some(s);
+        }
+        let now = heard(client);
+        if now != last {
+            (last, last_at) = (now, Instant::now());
+        }
+        if left.is_zero() || !client.rig_alive() || last_at.elapsed() > RIG_SILENCE {
+            return None;
+        }
+    }
 }
 
 /// Heartbeats from their own thread, so that a slow display never starves the watchdog.
@@ -184,6 +205,8 @@ pub struct Flight<'a> {
     outcome: Outcome,
     last_report: Instant,
     last_rejection: Option<batwing_protocol::Rejection>,
+    /// The last revolution measured while the rig was running (None once it stops).
+    fresh_cycle: Option<MeasuredCycle>,
 }
 
 impl<'a> Flight<'a> {
@@ -232,15 +255,19 @@ impl<'a> Flight<'a> {
             outcome: Outcome::default(),
             last_report: Instant::now(),
             last_rejection: status.last_rejection,
+            fresh_cycle: None,
         })
     }
 
-    /// Flies until `stop`, the duration, a lost rig, an e-stop or a watchdog trip.
+    /// Flies until `stop` or the duration; ends at once with a [`RigEvent`] when the rig
+    /// does something this bridge did not command (a disarm, an e-stop, a watchdog trip, a
+    /// command from elsewhere) or is lost.
     pub fn fly(&mut self, stop: &AtomicBool) -> Result<(), BridgeError> {
+        let mut watch = RigWatch::new(&self.client.keys().id, &self.initial);
         while !stop.load(Ordering::Relaxed)
             && self.opts.duration.is_none_or(|d| self.t0.elapsed() < d)
         {
-            if !self.tick()? {
+            if !self.tick(&mut watch)? {
                 break;
             }
         }
@@ -248,19 +275,17 @@ impl<'a> Flight<'a> {
     }
 
     /// One pass of the loop; false when the telemetry queue has closed.
-    fn tick(&mut self) -> Result<bool, BridgeError> {
-        if !self.client.rig_alive() {
-            return Err(BridgeError::RigLost(self.client.keys().id.clone()));
-        }
+    fn tick(&mut self, watch: &mut RigWatch) -> Result<bool, BridgeError> {
+        watch.contact(self.client.rig_alive())?;
         self.command_due_steps()?;
-        let open = self.receive();
+        let open = self.receive(watch)?;
+        self.watch_status(watch)?;
         if let Some(l) = self.local() {
             // Local requests only while the bridge flies the rig (armed), through the
             // same validation the rig applies.
             l.serve(self.client, &self.limits);
         }
-        self.watch_status()?;
-        self.report();
+        self.report(watch.running());
         Ok(open)
     }
 
@@ -321,27 +346,35 @@ impl<'a> Flight<'a> {
         }
     }
 
-    /// Takes one telemetry sample (waits up to 20 ms); false when the queue has closed.
-    fn receive(&mut self) -> bool {
-        match self.telemetry.recv_timeout(Duration::from_millis(20)) {
-            Ok((_, t)) => {
-                if let Some(l) = self.local() {
-                    l.telemetry(&t);
-                }
-                if let Some(c) = self.averager.push(&t) {
-                    self.outcome.cycles += 1;
-                    self.outcome.last_cycle = Some(c);
-                }
-                true
+    /// Takes every queued telemetry sample (waits up to 20 ms for the first) and has the
+    /// watch judge each; false when the queue has closed.
+    fn receive(&mut self, watch: &mut RigWatch) -> Result<bool, RigEvent> {
+        let first = match self.telemetry.recv_timeout(Duration::from_millis(20)) {
+            Ok(s) => s,
+            Err(RecvTimeoutError::Timeout) => return Ok(true),
+            Err(RecvTimeoutError::Disconnected) => return Ok(false),
+        };
+        let mut next = Some(first);
+        while let Some((at, t)) = next {
+            if let Some(l) = self.local() {
+                l.telemetry(&t);
             }
-            Err(RecvTimeoutError::Timeout) => true,
-            Err(RecvTimeoutError::Disconnected) => false,
+            watch.telemetry(at, &t, self.client.commands_sent())?;
+            if let Some(c) = self.averager.push(&t) {
+                self.outcome.cycles += 1;
+                self.outcome.last_cycle = Some(c);
+                self.fresh_cycle = watch.running().then_some(c);
+            }
+            if !watch.running() {
+                self.fresh_cycle = None;
+            }
+            next = self.telemetry.try_recv().ok();
         }
+        Ok(true)
     }
 
-    /// Republishes the latest status, prints new refusals, and ends the flight on an
-    /// e-stop or a watchdog trip.
-    fn watch_status(&mut self) -> Result<(), BridgeError> {
+    /// Republishes the latest status, prints new refusals, and has the watch judge it.
+    fn watch_status(&mut self, watch: &mut RigWatch) -> Result<(), RigEvent> {
         let Some(s) = self.client.status() else {
             return Ok(());
         };
@@ -354,17 +387,12 @@ impl<'a> Flight<'a> {
             }
             self.last_rejection = s.last_rejection;
         }
-        if s.state == RigState::EStopped {
-            return Err(BridgeError::Refused("e-stop pressed".into()));
-        }
-        if s.state == RigState::Disarmed && s.watchdog_trips > self.initial.watchdog_trips {
-            return Err(BridgeError::Refused("the rig's watchdog tripped".into()));
-        }
-        Ok(())
+        watch.status(&s)
     }
 
-    /// Prints the live line when one is due.
-    fn report(&mut self) {
+    /// Prints the live line when one is due: the measured figures only while the rig runs
+    /// and a crank revolution has completed since it started running, never stale ones.
+    fn report(&mut self, running: bool) {
         let Some(period) = self.opts.report else {
             return;
         };
@@ -374,10 +402,19 @@ impl<'a> Flight<'a> {
         self.last_report = Instant::now();
         let l = self.client.stats();
         let st = self.client.status();
-        let (c, p) = (
-            self.outcome.last_cycle.unwrap_or_default(),
-            self.outcome.prediction,
-        );
+        let (Some(c), true) = (self.fresh_cycle, running) else {
+            eprintln!(
+                "{:>6.1}s no figures: rig {} | rx {} gaps {} dropped {} | rejected {}",
+                self.t0.elapsed().as_secs_f64(),
+                st.map_or("without status".into(), |s| format!("{:?}", s.state)),
+                l.received,
+                l.gaps,
+                l.dropped_total(),
+                st.map_or(0, |s| s.rejected),
+            );
+            return;
+        };
+        let p = self.outcome.prediction;
         let model = |f: fn(&ClampedCycle) -> f64| p.as_ref().map_or(f64::NAN, f);
         eprintln!(
             "{:>6.1}s f {:5.2} Hz | lift {:+.4} N (model {:+.4}) | thrust {:+.4} N (model {:+.4}) | power {:.3} W (model {:.3}) | rx {} gaps {} dropped {} | rejected {} | {:?}",

@@ -7,6 +7,7 @@
 //! - [`flight`]: the flight loop ([`flight::run_bridge`], [`flight::Flight`]).
 //! - [`local_link`]: the bridge's iceoryx2 side (republisher and local command ingress,
 //!   payloads from `batwing-local`).
+//! - [`watch`]: what the rig does that the bridge did not command, and a lost rig.
 //! - [`tail`]: decode and print everything under a rig's keys.
 //! - [`cli`]: `batwing bridge run|estop` and `batwing tail`.
 //!
@@ -21,5 +22,6 @@ pub mod flight;
 pub mod local_link;
 pub mod plan;
 pub mod tail;
+pub mod watch;
 
 pub use error::BridgeError;
