@@ -133,8 +133,9 @@ fn leave_safe(client: &RigClient, local: Option<&LocalLink>) -> Option<String> {
 }
 
 /// Waits up to `timeout` for a status in `state`; gives up early when the rig's token is
-/// gone or it has been silent (no telemetry, no status) for [`RIG_SILENCE`], so that the
-/// clean-up after a lost rig does not wait for an answer that cannot come.
+/// gone, it has been silent (no telemetry, no status) for [`RIG_SILENCE`], or its e-stop is
+/// latched (only a reset leaves EStopped), so that the clean-up after a lost or e-stopped
+/// rig does not wait for an answer that cannot come.
 fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<RigStatus> {
     let deadline = Instant::now() + timeout;
     let heard = |c: &RigClient| (c.stats().received, c.status().map(|s| s.seq));
@@ -150,7 +151,10 @@ fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<
         if now != last {
             (last, last_at) = (now, Instant::now());
         }
-        if left.is_zero() || !client.rig_alive() || last_at.elapsed() > RIG_SILENCE {
+        let latched = client
+            .status()
+            .is_some_and(|s| s.state == RigState::EStopped && state != RigState::EStopped);
+        if left.is_zero() || latched || !client.rig_alive() || last_at.elapsed() > RIG_SILENCE {
             return None;
         }
     }

@@ -1,0 +1,367 @@
+//! The bridge watches the rig: a real `bridge run` process flying a real virtual rig (its
+//! own process, Zenoh on loopback, a unique port per test), and an outside Zenoh client
+//! doing what the bridge did not command. Each ends the run at once with exit code 4 and a
+//! message saying what happened; a frozen or killed rig ends it within 2 s; no measured
+//! figure is printed once the rig has stopped running.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{channel, Receiver};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use batwing_bridge::client::RigClient;
+use batwing_protocol::{
+    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, MAX_MESSAGE_LEN,
+};
+use batwing_session::{RigKeys, Role, ZenohArgs};
+use zenoh::{Session, Wait};
+
+const EXE: &str = env!("CARGO_BIN_EXE_batwing");
+const WAIT: Duration = Duration::from_secs(20);
+/// `bridge run`'s exit code for a rig event (src/common.rs, docs/cli.md).
+const EXIT_RIG_EVENT: i32 = 4;
+
+/// One rig and bridge at a time (a 2-core machine).
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A port per test and per test-binary process.
+fn port(test: u16) -> u16 {
+    40_000 + (std::process::id() % 1000) as u16 * 10 + test
+}
+
+struct Proc(Child);
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A virtual rig with a 500 ms watchdog (a loaded 2-core machine can delay a heartbeat
+/// past the default 100 ms; these tests are about what the bridge sees, not the watchdog),
+/// or with `watchdog` arguments.
+fn spawn_rig(port: u16, id: &str, watchdog: &[&str]) -> Proc {
+    let watchdog = if watchdog.is_empty() {
+        &["--watchdog-ms", "500"][..]
+    } else {
+        watchdog
+    };
+    Proc(
+        Command::new(EXE)
+            .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
+            .args(watchdog)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("spawn rig"),
+    )
+}
+
+/// A line of the bridge's stderr and when the test read it.
+type Line = (Instant, String);
+
+/// A `bridge run` process with its stderr read line by line on a thread.
+struct Bridge {
+    proc: Proc,
+    lines: Receiver<Line>,
+    seen: Vec<Line>,
+}
+
+impl Bridge {
+    fn spawn(port: u16, id: &str) -> Self {
+        let mut child = Command::new(EXE)
+            .args(["bridge", "run", "--id", id, "--port", &port.to_string()])
+            .args(["--duration", "60", "--no-local", "--rig-timeout", "20"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn bridge");
+        let stderr = child.stderr.take().unwrap();
+        let (tx, lines) = channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines() {
+                let Ok(line) = line else { break };
+                if tx.send((Instant::now(), line)).is_err() {
+                    break;
+                }
+            }
+        });
+        Self {
+            proc: Proc(child),
+            lines,
+            seen: Vec::new(),
+        }
+    }
+
+    /// Waits until the bridge prints a live line with measured figures (the rig runs and a
+    /// crank revolution has been measured).
+    fn wait_flying(&mut self) {
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while Instant::now() < deadline {
+            if let Ok(l) = self.lines.recv_timeout(Duration::from_millis(100)) {
+                let figures = is_figures(&l.1);
+                self.seen.push(l);
+                if figures {
+                    return;
+                }
+            }
+            if let Some(s) = self.proc.0.try_wait().unwrap() {
+                panic!("bridge exited before flying: {s:?}\n{}", self.text());
+            }
+        }
+        panic!("bridge never printed figures:\n{}", self.text());
+    }
+
+    /// Waits up to `limit` for the bridge to exit; its status and the time it took.
+    fn exit_within(&mut self, limit: Duration) -> (ExitStatus, Duration) {
+        let t0 = Instant::now();
+        loop {
+            if let Some(s) = self.proc.0.try_wait().unwrap() {
+                let took = t0.elapsed();
+                eprintln!("bridge exited {took:?} after the event: {s:?}");
+                self.drain();
+                return (s, took);
+            }
+            if t0.elapsed() > limit {
+                self.drain();
+                panic!(
+                    "bridge still running {limit:?} after the event:\n{}",
+                    self.text()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    fn drain(&mut self) {
+        while let Ok(l) = self.lines.recv_timeout(Duration::from_millis(200)) {
+            self.seen.push(l);
+        }
+    }
+
+    fn text(&self) -> String {
+        self.seen
+            .iter()
+            .map(|(_, l)| l.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+}
+
+/// A live line with measured figures.
+fn is_figures(line: &str) -> bool {
+    line.contains("lift") && line.contains("power")
+}
+
+/// An outside Zenoh client on the rig's port: not the bridge's session.
+fn outside(port: u16) -> Session {
+    ZenohArgs::loopback(port).open(Role::Connect).unwrap()
+}
+
+/// Publishes `msg` on rig `id`'s `suffix` key from `session`, as any other client could.
+fn outside_put<M: Message>(session: &Session, id: &str, suffix: &str, msg: &M) {
+    let mut buf = [0u8; MAX_MESSAGE_LEN];
+    let bytes = encode(msg, &mut buf).unwrap().to_vec();
+    let key = RigKeys::new(id).unwrap().key(suffix);
+    session.put(key, bytes).wait().unwrap();
+}
+
+/// The foreign motor command of the echo test: one motor set point from an outside client.
+fn foreign_motor_command(session: &Session, id: &str, seq: u32) {
+    let cmd = MotorCommand {
+        seq,
+        target_hz: 6.0,
+        ramp_hz_per_s: 10.0,
+        stop: false,
+    };
+    outside_put(session, id, keys::MOTOR, &cmd);
+}
+
+/// Asserts the bridge exited with the rig-event code and said `what`.
+fn assert_rig_event(b: &Bridge, status: ExitStatus, what: &str) {
+    assert_eq!(
+        status.code(),
+        Some(EXIT_RIG_EVENT),
+        "exit code: {status:?}\n{}",
+        b.text()
+    );
+    let error = b
+        .seen
+        .iter()
+        .find(|(_, l)| l.contains("batwing: error:"))
+        .unwrap_or_else(|| panic!("no error line:\n{}", b.text()));
+    assert!(error.1.contains(what), "{:?} should say {what:?}", error.1);
+}
+
+/// The observer a test uses to wait for the rig.
+fn observer(port: u16, id: &str) -> RigClient {
+    let c = RigClient::new(outside(port), RigKeys::new(id).unwrap()).unwrap();
+    c.wait_for_rig(WAIT).unwrap();
+    c
+}
+
+/// An outside disarm ends the run at once (code 4, saying so), and no figure is printed
+/// once the rig has stopped: before, the bridge printed the last lift and power next to
+/// "Disarmed" until `--duration` ran out, then exited 0.
+#[test]
+fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
+    let _serial = serial();
+    let p = port(1);
+    let _rig = spawn_rig(p, "disarmed", &[]);
+    let _obs = observer(p, "disarmed");
+    let mut b = Bridge::spawn(p, "disarmed");
+    b.wait_flying();
+    let z = outside(p);
+    std::thread::sleep(Duration::from_millis(200));
+    let t0 = Instant::now();
+    outside_put(
+        &z,
+        "disarmed",
+        keys::ARM,
+        &ArmCommand {
+            seq: 7000,
+            arm: false,
+        },
+    );
+    let (status, took) = b.exit_within(Duration::from_secs(10));
+    assert_rig_event(&b, status, "disarmed by someone else");
+    assert!(took < Duration::from_secs(1), "exit {took:?} after the disarm");
+    let stale: Vec<_> = b
+        .seen
+        .iter()
+        .filter(|(at, l)| is_figures(l) && (*at > t0 || l.contains("Disarmed")))
+        .map(|(_, l)| l.as_str())
+        .collect();
+    assert!(stale.is_empty(), "figures after the disarm: {stale:?}");
+}
+
+/// An outside e-stop ends the run at once, saying so.
+#[test]
+fn an_outside_estop_ends_the_run_at_once() {
+    let _serial = serial();
+    let p = port(2);
+    let _rig = spawn_rig(p, "pressed", &[]);
+    let _obs = observer(p, "pressed");
+    let mut b = Bridge::spawn(p, "pressed");
+    b.wait_flying();
+    let z = outside(p);
+    std::thread::sleep(Duration::from_millis(200));
+    outside_put(
+        &z,
+        "pressed",
+        keys::ESTOP,
+        &EStop {
+            seq: 7000,
+            action: EStopAction::Stop,
+        },
+    );
+    let (status, took) = b.exit_within(Duration::from_secs(10));
+    assert_rig_event(&b, status, "e-stop was pressed");
+    assert!(took < Duration::from_secs(1), "exit {took:?} after the e-stop");
+}
+
+/// An outside client sending motor commands at 15 Hz: the rig's echo of a command the
+/// bridge did not send ends the run.
+#[test]
+fn an_outside_15_hz_motor_command_is_seen_in_the_echo() {
+    let _serial = serial();
+    let p = port(3);
+    let _rig = spawn_rig(p, "hijacked", &[]);
+    let _obs = observer(p, "hijacked");
+    let mut b = Bridge::spawn(p, "hijacked");
+    b.wait_flying();
+    let z = outside(p);
+    std::thread::sleep(Duration::from_millis(200));
+    let stop = Arc::new(AtomicBool::new(false));
+    let s = stop.clone();
+    let sender = std::thread::spawn(move || {
+        let mut seq = 5000;
+        while !s.load(Ordering::Relaxed) {
+            foreign_motor_command(&z, "hijacked", seq);
+            seq += 1;
+            std::thread::sleep(Duration::from_millis(1000 / 15));
+        }
+    });
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        b.exit_within(Duration::from_secs(10))
+    }));
+    stop.store(true, Ordering::Relaxed);
+    sender.join().unwrap();
+    let (status, took) = result.unwrap_or_else(|e| std::panic::resume_unwind(e));
+    assert_rig_event(&b, status, "did not send");
+    assert!(
+        took < Duration::from_secs(1),
+        "exit {took:?} after the first foreign command"
+    );
+}
+
+/// The bridge itself frozen past the rig's default watchdog (a trip it did not command):
+/// once it runs again it sees the trip and ends the run instead of flying on.
+#[test]
+fn a_watchdog_trip_ends_the_run() {
+    let _serial = serial();
+    let p = port(4);
+    let _rig = spawn_rig(p, "tripped", &["--watchdog-ms", "100"]);
+    let _obs = observer(p, "tripped");
+    let mut b = Bridge::spawn(p, "tripped");
+    b.wait_flying();
+    signal(b.proc.0.id(), "-STOP");
+    std::thread::sleep(Duration::from_millis(400));
+    signal(b.proc.0.id(), "-CONT");
+    let (status, _) = b.exit_within(Duration::from_secs(10));
+    assert_rig_event(&b, status, "watchdog tripped");
+}
+
+fn signal(pid: u32, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &pid.to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill {sig} {pid}");
+}
+
+/// A frozen rig (SIGSTOP): the bridge ends the run within 2 s wall clock, exit included
+/// (before, it noticed at 1 s and then blocked ~11 s closing its Zenoh session).
+#[test]
+fn a_frozen_rig_ends_the_run_within_2_s() {
+    let _serial = serial();
+    let p = port(5);
+    let rig = spawn_rig(p, "frozen", &[]);
+    let obs = observer(p, "frozen");
+    let mut b = Bridge::spawn(p, "frozen");
+    b.wait_flying();
+    drop(obs);
+    signal(rig.0.id(), "-STOP");
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        b.exit_within(Duration::from_secs(15))
+    }));
+    signal(rig.0.id(), "-CONT");
+    let (status, took) = r.unwrap_or_else(|e| std::panic::resume_unwind(e));
+    assert_rig_event(&b, status, "lost");
+    assert!(took <= Duration::from_secs(2), "exit {took:?} after SIGSTOP");
+}
+
+/// A killed rig (SIGKILL): the bridge ends the run within 2 s, exit included.
+#[test]
+fn a_killed_rig_ends_the_run_within_2_s() {
+    let _serial = serial();
+    let p = port(6);
+    let mut rig = spawn_rig(p, "killed", &[]);
+    let obs = observer(p, "killed");
+    let mut b = Bridge::spawn(p, "killed");
+    b.wait_flying();
+    drop(obs);
+    rig.0.kill().unwrap();
+    let _ = rig.0.wait();
+    let (status, took) = b.exit_within(Duration::from_secs(15));
+    assert_rig_event(&b, status, "lost");
+    assert!(took <= Duration::from_secs(2), "exit {took:?} after SIGKILL");
+}
