@@ -31,6 +31,8 @@ BIN="$ROOT/target/release/batwing"
 WORK=$(mktemp -d)
 WORKERS=$(($(nproc) * 2))
 BASE_PORT=$((30000 + ($$ % 500) * 20))
+# The rig's and the bridge's logs of every flight that ended early are kept here.
+KEEP=${STRESS_LOGS:-/tmp/batwing-stress-$$}
 
 PIDS=()
 cleanup() {
@@ -70,11 +72,16 @@ for i in $(seq 1 "$FLIGHTS"); do
     resets=$(sed -n 's/.*rig stopped: .*"schedule_resets":\([0-9]*\).*/\1/p' "$WORK/rig$i.log")
     says=$(grep -o 'batwing: error: .*' "$WORK/bridge$i.log" | head -1 | cut -c17-90 || true)
     TOTAL_TRIPS=$((TOTAL_TRIPS + ${trips:-0}))
-    [ "$rc" = 0 ] || ENDED=$((ENDED + 1))
+    if [ "$rc" != 0 ]; then
+        ENDED=$((ENDED + 1))
+        mkdir -p "$KEEP"
+        cp "$WORK/rig$i.log" "$WORK/bridge$i.log" "$KEEP/"
+    fi
     echo "| $i | $SECONDS_PER_FLIGHT | ${trips:-?} | ${resets:-?} | $rc | ${says:-completed} | $(load | cut -d' ' -f1) |"
 done
 echo
 echo "false watchdog trips: $TOTAL_TRIPS in $FLIGHTS × $SECONDS_PER_FLIGHT s; flights ended early: $ENDED"
+[ "$ENDED" = 0 ] || echo "logs of the flights that ended early: $KEEP"
 echo
 
 export BIN WORK TRIALS BASE_PORT

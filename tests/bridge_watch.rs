@@ -365,3 +365,14 @@ fn a_killed_rig_ends_the_run_within_2_s() {
     assert_rig_event(&b, status, "lost");
     assert!(took <= Duration::from_secs(2), "exit {took:?} after SIGKILL");
 }
+
+/// `batwing --help` states the rig-event exit code that these tests see.
+#[test]
+fn help_states_the_rig_event_exit_code() {
+    let o = Command::new(EXE).arg("--help").output().unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        help.contains(&format!("{EXIT_RIG_EVENT}  `bridge run` stopped the flight")),
+        "{help}"
+    );
+}
