@@ -251,11 +251,13 @@ fn prediction(cmd: &WingCommand, samples: usize) -> ClampedCycle {
 /// (rig-sim/src/physics.rs): a four-bar linkage instead of a sinusoidal flap (same amplitude,
 /// quick return), a servo with a 2 ms lag, a speed loop with ripple, and friction and inertia
 /// in the shaft power. Seen: lift +3 %, thrust −15 %, power +19 % (friction alone is
-/// 2e-3 N m × ω + 2e-5 N m s × ω² ≈ 0.18 W at 9 Hz).
+/// 2e-3 N m × ω + 2e-5 N m s × ω² ≈ 0.18 W at 9 Hz), and the revolution's frequency within
+/// 2e-6 of the set point (the speed loop integrates the rate error; 1e-3 leaves room for
+/// its ripple over one revolution).
 fn within_rig_tolerance(measured: &serde_json::Value, p: &ClampedCycle, f_hz: f64) -> bool {
     let m = |k: &str| measured[k].as_f64().unwrap();
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
-    rel(m("frequency_hz"), f_hz) < 0.005
+    rel(m("frequency_hz"), f_hz) < 1e-3
         && rel(m("mean_lift"), p.mean_balance_z) < 0.10
         && rel(m("mean_thrust"), p.mean_balance_x) < 0.30
         && m("mean_positive_power") > p.mean_positive_power
