@@ -207,7 +207,10 @@ fn a_zenoh_config_file_carries_the_session() {
         ),
     );
     let cfg = config.to_str().unwrap();
-    let _rig = spawn_rig("configured", &["--zenoh-config", cfg, "--listen", &endpoint]);
+    let _rig = spawn_rig(
+        "configured",
+        &["--zenoh-config", cfg, "--listen", &endpoint],
+    );
     let out = bridge("configured", &["--zenoh-config", cfg, "--duration", "4"]);
     let v = summary(&out);
     assert!(v["link"]["received"].as_u64().unwrap() > 2000, "{v}");
@@ -280,7 +283,11 @@ fn the_balance_is_compared_with_the_models_clamped_body_prediction() {
     let coarse = prediction(&cmd, 256);
     for (key, model, coarse) in [
         ("predicted_lift", fine.mean_balance_z, coarse.mean_balance_z),
-        ("predicted_thrust", fine.mean_balance_x, coarse.mean_balance_x),
+        (
+            "predicted_thrust",
+            fine.mean_balance_x,
+            coarse.mean_balance_x,
+        ),
         (
             "predicted_power",
             fine.mean_positive_power,

@@ -232,7 +232,10 @@ fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
     );
     let (status, took) = b.exit_within(Duration::from_secs(10));
     assert_rig_event(&b, status, "disarmed by someone else");
-    assert!(took < Duration::from_secs(1), "exit {took:?} after the disarm");
+    assert!(
+        took < Duration::from_secs(1),
+        "exit {took:?} after the disarm"
+    );
     let stale: Vec<_> = b
         .seen
         .iter()
@@ -264,7 +267,10 @@ fn an_outside_estop_ends_the_run_at_once() {
     );
     let (status, took) = b.exit_within(Duration::from_secs(10));
     assert_rig_event(&b, status, "e-stop was pressed");
-    assert!(took < Duration::from_secs(1), "exit {took:?} after the e-stop");
+    assert!(
+        took < Duration::from_secs(1),
+        "exit {took:?} after the e-stop"
+    );
 }
 
 /// An outside client sending motor commands at 15 Hz: the rig's echo of a command the
@@ -346,7 +352,10 @@ fn a_frozen_rig_ends_the_run_within_2_s() {
     signal(rig.0.id(), "-CONT");
     let (status, took) = r.unwrap_or_else(|e| std::panic::resume_unwind(e));
     assert_rig_event(&b, status, "lost");
-    assert!(took <= Duration::from_secs(2), "exit {took:?} after SIGSTOP");
+    assert!(
+        took <= Duration::from_secs(2),
+        "exit {took:?} after SIGSTOP"
+    );
 }
 
 /// A killed rig (SIGKILL): the bridge ends the run within 2 s, exit included.
@@ -363,7 +372,10 @@ fn a_killed_rig_ends_the_run_within_2_s() {
     let _ = rig.0.wait();
     let (status, took) = b.exit_within(Duration::from_secs(15));
     assert_rig_event(&b, status, "lost");
-    assert!(took <= Duration::from_secs(2), "exit {took:?} after SIGKILL");
+    assert!(
+        took <= Duration::from_secs(2),
+        "exit {took:?} after SIGKILL"
+    );
 }
 
 /// `batwing --help` states the rig-event exit code that these tests see.
@@ -372,7 +384,9 @@ fn help_states_the_rig_event_exit_code() {
     let o = Command::new(EXE).arg("--help").output().unwrap();
     let help = String::from_utf8_lossy(&o.stdout);
     assert!(
-        help.contains(&format!("{EXIT_RIG_EVENT}  `bridge run` stopped the flight")),
+        help.contains(&format!(
+            "{EXIT_RIG_EVENT}  `bridge run` stopped the flight"
+        )),
         "{help}"
     );
 }

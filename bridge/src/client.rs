@@ -252,10 +252,15 @@ impl RigClient {
     /// Commands (motor, servo, arm, e-stop; not heartbeats) sent so far: the rig answers
     /// each with one echo sample.
     pub fn commands_sent(&self) -> u64 {
-        [CommandKind::Motor, CommandKind::Servo, CommandKind::Arm, CommandKind::EStop]
-            .iter()
-            .map(|&k| self.seq[k as usize].load(Ordering::Relaxed) as u64)
-            .sum()
+        [
+            CommandKind::Motor,
+            CommandKind::Servo,
+            CommandKind::Arm,
+            CommandKind::EStop,
+        ]
+        .iter()
+        .map(|&k| self.seq[k as usize].load(Ordering::Relaxed) as u64)
+        .sum()
     }
 
     fn next_seq(&self, kind: CommandKind) -> u32 {

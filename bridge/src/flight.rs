@@ -142,9 +142,9 @@ fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<
     let (mut last, mut last_at) = (heard(client), Instant::now());
     loop {
         let left = deadline.saturating_duration_since(Instant::now());
-        if let Some(s) = client.wait_status(left.min(Duration::from_millis(50)), |s| {
-            s.state == state
-        }) {
+        if let Some(s) =
+            client.wait_status(left.min(Duration::from_millis(50)), |s| s.state == state)
+        {
             return Some(s);
         }
         let now = heard(client);

@@ -243,7 +243,8 @@ mod tests {
         let mut w = RigWatch::new("r", &status(RigState::Armed, 2));
         let now = Instant::now();
         // Queued from before the arm: disarmed, with an old trip flag.
-        w.telemetry(now, &sample(0, flags::WATCHDOG_TRIPPED), 1).unwrap();
+        w.telemetry(now, &sample(0, flags::WATCHDOG_TRIPPED), 1)
+            .unwrap();
         w.telemetry(now, &sample(1, flags::ARMED | flags::COMMAND_ECHO), 1)
             .unwrap();
         w.telemetry(now, &sample(2, flags::ARMED | flags::RUNNING), 1)
