@@ -160,6 +160,10 @@ fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<
     }
 }
 
+/// A heartbeat later than its period by this much is reported (half the rig's default
+/// watchdog time): it tells a starved bridge from a stalled link when the watchdog trips.
+const HEARTBEAT_LATE: Duration = Duration::from_millis(50);
+
 /// Heartbeats from their own thread, so that a slow display never starves the watchdog.
 struct Heartbeats {
     stop: Arc<AtomicBool>,
@@ -172,7 +176,18 @@ impl Heartbeats {
         let (s, period, local) = (stop.clone(), opts.heartbeat, opts.local.clone());
         let thread = std::thread::spawn(move || {
             let t0 = Instant::now();
+            let mut last: Option<Instant> = None;
             while !s.load(Ordering::Relaxed) {
+                let now = Instant::now();
+                if let Some(late) = last.map(|l| now.duration_since(l).saturating_sub(period)) {
+                    if late > HEARTBEAT_LATE {
+                        tracing::warn!(
+                            late_ms = late.as_millis() as u64,
+                            "the heartbeat thread ran late (this machine is overloaded): the rig's watchdog may trip"
+                        );
+                    }
+                }
+                last = Some(now);
                 let t = t0.elapsed().as_nanos() as u64;
                 let r = client.heartbeat(t);
                 if let Some(l) = &local {
