@@ -40,6 +40,10 @@ enum Command {
     Bridge(batwing_bridge::cli::BridgeArgs),
     /// Live telemetry and status of a rig (`--json`: one object per sample).
     Tail(batwing_bridge::cli::TailArgs),
+    /// A Zenoh router for a deployment across hosts (TLS, access control), until Ctrl-C.
+    Router(commands::router::RouterArgs),
+    /// A CA and a TLS certificate and key per role (router, rig, bridge, operator, observer).
+    Certs(commands::certs::CertsArgs),
     /// MCAP logging of the bridge's local iceoryx2 streams: `log record|info|export|plot`.
     Log(batwing_log::LogArgs),
 }
@@ -68,6 +72,8 @@ fn main() -> ExitCode {
         Command::Rig(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Bridge(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Tail(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
+        Command::Router(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
+        Command::Certs(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Log(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
     };
     match result {

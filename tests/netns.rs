@@ -1,0 +1,618 @@
+//! A deployment across hosts, on Zenoh's own mechanisms: the router, the rig, the bridge, an
+//! observer, an operator and an outsider, each in its own network namespace, linked through
+//! a Linux bridge in the router's namespace. Every process runs the shipped configurations
+//! of configs/ unchanged, from a folder holding the certificates `batwing certs` made; each
+//! client namespace maps `batwing-router` to the router's address in its own hosts file
+//! (`/etc/netns/<ns>/hosts`, which `ip netns exec` mounts over /etc/hosts).
+//!
+//! Checked: the bridge flies; the observer sees telemetry, status and the bridge's commands
+//! through the router; a client without a certificate, with a certificate from another CA,
+//! or over plain TCP cannot connect (so cannot publish); an observer's and an operator's puts
+//! on the command keys are refused by the router while the bridge role's identical puts
+//! reach the rig; the operator's e-stop and its release work.
+//!
+//! Needs root (`ip netns`). Not root: the test fails, unless BATWING_SKIP_NETNS=1.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+const EXE: &str = env!("CARGO_BIN_EXE_batwing");
+const WAIT: Duration = Duration::from_secs(20);
+/// Prefix of every namespace this test makes: `bwt<pid>-<role>`.
+const PREFIX: &str = "bwt";
+/// The router's address on the test network; clients get .2, .3, ...
+const ROUTER_IP: &str = "10.77.0.1";
+/// The client namespaces.
+const CLIENTS: [&str; 5] = ["rig", "bridge", "observer", "operator", "outsider"];
+/// Garbage puts per command key from the bridge role (passed) and from the others (refused).
+const CONTROL_PUTS: u32 = 3;
+const REFUSED_PUTS: u32 = 5;
+
+fn is_root() -> bool {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("Uid:"))
+                .map(|l| l.split_whitespace().nth(1) == Some("0"))
+        })
+        .unwrap_or(false)
+}
+
+fn ip(args: &[&str]) {
+    let out = Command::new("ip")
+        .args(args)
+        .output()
+        .expect("running `ip` (Debian package iproute2)");
+    assert!(
+        out.status.success(),
+        "ip {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The test network: namespaces, links, hosts files. Dropping it deletes them all.
+struct Net {
+    tag: String,
+    made: Vec<String>,
+}
+
+impl Net {
+    fn ns(&self, role: &str) -> String {
+        format!("{}-{role}", self.tag)
+    }
+
+    fn hosts_dir(ns: &str) -> PathBuf {
+        Path::new("/etc/netns").join(ns)
+    }
+
+    fn add_ns(&mut self, ns: String) {
+        ip(&["netns", "add", &ns]);
+        self.made.push(ns.clone());
+        ip(&["-n", &ns, "link", "set", "lo", "up"]);
+    }
+
+    /// Removes what an earlier run killed before its clean-up left behind.
+    fn remove_stale() {
+        let Ok(out) = Command::new("ip").args(["netns", "list"]).output() else {
+            return;
+        };
+        for line in String::from_utf8_lossy(&out.stdout).lines() {
+            let Some(name) = line.split_whitespace().next() else {
+                continue;
+            };
+            let Some(pid) = name
+                .strip_prefix(PREFIX)
+                .and_then(|r| r.split_once('-'))
+                .and_then(|(pid, _)| pid.parse::<u32>().ok())
+            else {
+                continue;
+            };
+            if !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = Command::new("ip").args(["netns", "del", name]).status();
+                let _ = std::fs::remove_dir_all(Self::hosts_dir(name));
+            }
+        }
+    }
+
+    /// The router's namespace with a bridge at [`ROUTER_IP`]/24, and one namespace per
+    /// client, linked to that bridge by a veth pair.
+    fn new() -> Self {
+        Self::remove_stale();
+        let mut net = Net {
+            tag: format!("{PREFIX}{}", std::process::id()),
+            made: vec![],
+        };
+        let router = net.ns("router");
+        net.add_ns(router.clone());
+        ip(&["-n", &router, "link", "add", "br0", "type", "bridge"]);
+        ip(&[
+            "-n",
+            &router,
+            "addr",
+            "add",
+            &format!("{ROUTER_IP}/24"),
+            "dev",
+            "br0",
+        ]);
+        ip(&["-n", &router, "link", "set", "br0", "up"]);
+        for (i, role) in CLIENTS.iter().enumerate() {
+            let ns = net.ns(role);
+            net.add_ns(ns.clone());
+            let port = format!("p-{role}");
+            ip(&[
+                "link", "add", "eth0", "netns", &ns, "type", "veth", "peer", "name", &port,
+                "netns", &router,
+            ]);
+            ip(&[
+                "-n",
+                &ns,
+                "addr",
+                "add",
+                &format!("10.77.0.{}/24", i + 2),
+                "dev",
+                "eth0",
+            ]);
+            ip(&["-n", &ns, "link", "set", "eth0", "up"]);
+            ip(&["-n", &router, "link", "set", &port, "master", "br0"]);
+            ip(&["-n", &router, "link", "set", &port, "up"]);
+            let dir = Self::hosts_dir(&ns);
+            std::fs::create_dir_all(&dir).expect("creating /etc/netns/<ns>");
+            std::fs::write(
+                dir.join("hosts"),
+                format!("127.0.0.1 localhost\n{ROUTER_IP} batwing-router\n"),
+            )
+            .expect("writing /etc/netns/<ns>/hosts");
+        }
+        net
+    }
+
+    /// `program args` in `role`'s namespace, working directory `cwd`.
+    fn command(&self, role: &str, program: &Path, args: &[&str], cwd: &Path) -> Command {
+        let mut c = Command::new("ip");
+        c.args(["netns", "exec", &self.ns(role)])
+            .arg(program)
+            .args(args)
+            .current_dir(cwd)
+            .stdin(Stdio::null());
+        c
+    }
+}
+
+impl Drop for Net {
+    fn drop(&mut self) {
+        for ns in self.made.iter().rev() {
+            let _ = Command::new("ip").args(["netns", "del", ns]).status();
+            let _ = std::fs::remove_dir_all(Self::hosts_dir(ns));
+        }
+    }
+}
+
+/// A folder removed on drop.
+struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+type Lines = Arc<Mutex<Vec<String>>>;
+
+fn collect(r: impl Read + Send + 'static) -> Lines {
+    let lines: Lines = Arc::default();
+    let l = lines.clone();
+    std::thread::spawn(move || {
+        for line in BufReader::new(r).lines() {
+            let Ok(line) = line else { break };
+            l.lock().unwrap().push(line);
+        }
+    });
+    lines
+}
+
+/// A long-running process whose output lines are collected; killed on drop.
+struct Proc {
+    name: &'static str,
+    child: Child,
+    out: Lines,
+    err: Lines,
+}
+
+impl Proc {
+    fn spawn(name: &'static str, mut c: Command) -> Self {
+        let mut child = c
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("spawning the {name}: {e}"));
+        let out = collect(child.stdout.take().unwrap());
+        let err = collect(child.stderr.take().unwrap());
+        Self {
+            name,
+            child,
+            out,
+            err,
+        }
+    }
+
+    fn tail(&self) -> String {
+        let e = self.err.lock().unwrap();
+        e[e.len().saturating_sub(15)..].join("\n")
+    }
+
+    /// Waits until a line of `lines` passes `pred`.
+    fn wait_line(&mut self, stdout: bool, what: &str, pred: impl Fn(&str) -> bool) {
+        let start = Instant::now();
+        while start.elapsed() < WAIT {
+            let lines = if stdout { &self.out } else { &self.err };
+            if lines.lock().unwrap().iter().any(|l| pred(l)) {
+                return;
+            }
+            if let Ok(Some(status)) = self.child.try_wait() {
+                std::thread::sleep(Duration::from_millis(100));
+                panic!(
+                    "the {} exited ({status}) before {what}:\n{}",
+                    self.name,
+                    self.tail()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        panic!(
+            "the {}: no {what} within {WAIT:?}:\n{}",
+            self.name,
+            self.tail()
+        );
+    }
+
+    /// SIGINT (the programs' Ctrl-C), then waits for the exit.
+    fn interrupt(&mut self) -> ExitStatus {
+        let _ = Command::new("kill")
+            .args(["-INT", &self.child.id().to_string()])
+            .status();
+        let start = Instant::now();
+        loop {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                // Let the readers take the last lines.
+                std::thread::sleep(Duration::from_millis(200));
+                return s;
+            }
+            assert!(
+                start.elapsed() < WAIT,
+                "the {} did not stop on SIGINT:\n{}",
+                self.name,
+                self.tail()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn python() -> PathBuf {
+    let p = std::env::var_os("BATWING_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
+    let ok = Command::new(&p)
+        .args(["-c", "import zenoh"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "{} has no eclipse-zenoh: run scripts/setup.sh or set BATWING_PYTHON",
+        p.display()
+    );
+    p
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "exit {}\nstdout: {}\nstderr: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// The deployment folder: certs/ (ours), rogue/ (another CA's), configs/ (the shipped files)
+/// and the outsiders' configurations.
+fn deployment(dir: &Path) {
+    std::fs::create_dir_all(dir.join("configs")).unwrap();
+    for (out, extra) in [
+        ("certs", &["--router-san", "batwing-router"][..]),
+        ("rogue", &[]),
+    ] {
+        let o = Command::new(EXE)
+            .args(["certs", "--out", out])
+            .args(extra)
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "batwing certs: {}", text(&o));
+    }
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    for e in std::fs::read_dir(&shipped).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, dir.join("configs").join(p.file_name().unwrap())).unwrap();
+    }
+    let client = |endpoint: &str, tls: &str| {
+        format!(
+            "{{ mode: \"client\", connect: {{ endpoints: [\"{endpoint}\"], timeout_ms: 2000 }}, \
+             listen: {{ endpoints: [] }}, scouting: {{ multicast: {{ enabled: false }} }}, \
+             transport: {{ link: {{ tls: {{ {tls} }} }} }} }}"
+        )
+    };
+    // TLS, trusts the router, shows no certificate.
+    std::fs::write(
+        dir.join("no-cert.json5"),
+        client(
+            "tls/batwing-router:7447",
+            "root_ca_certificate: \"certs/ca-cert.pem\"",
+        ),
+    )
+    .unwrap();
+    // A "bridge" certificate signed by another CA.
+    std::fs::write(
+        dir.join("rogue-bridge.json5"),
+        client(
+            "tls/batwing-router:7447",
+            "root_ca_certificate: \"certs/ca-cert.pem\", enable_mtls: true, \
+             connect_certificate: \"rogue/bridge-cert.pem\", \
+             connect_private_key: \"rogue/bridge-key.pem\"",
+        ),
+    )
+    .unwrap();
+    // Plain TCP to the TLS port.
+    std::fs::write(
+        dir.join("plain-tcp.json5"),
+        client("tcp/batwing-router:7447", ""),
+    )
+    .unwrap();
+}
+
+fn json_lines(lines: &[String]) -> Vec<serde_json::Value> {
+    lines
+        .iter()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .collect()
+}
+
+fn count_type(msgs: &[serde_json::Value], ty: &str) -> usize {
+    msgs.iter().filter(|m| m["type"] == ty).count()
+}
+
+#[test]
+fn rig_router_bridge_observer_across_namespaces() {
+    if !is_root() {
+        if std::env::var("BATWING_SKIP_NETNS").as_deref() == Ok("1") {
+            eprintln!("netns test skipped: not root and BATWING_SKIP_NETNS=1");
+            return;
+        }
+        panic!(
+            "the netns test needs root (ip netns, veth, /etc/netns); \
+             set BATWING_SKIP_NETNS=1 to skip it"
+        );
+    }
+    let started = Instant::now();
+    let exe = Path::new(EXE);
+    let py = python();
+    let put_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/zenoh_put.py");
+
+    let net = Net::new();
+    let dir = TempDir(std::env::temp_dir().join(format!("batwing-netns-{}", std::process::id())));
+    let _ = std::fs::remove_dir_all(&dir.0);
+    deployment(&dir.0);
+    let d = dir.0.as_path();
+
+    let mut router = Proc::spawn(
+        "router",
+        net.command(
+            "router",
+            exe,
+            &["router", "--zenoh-config", "configs/router.json5"],
+            d,
+        ),
+    );
+    router.wait_line(false, "listening line", |l| l.contains("listening on"));
+
+    let mut rig = Proc::spawn(
+        "rig",
+        net.command(
+            "rig",
+            exe,
+            &[
+                "rig",
+                "sim",
+                "--zenoh-config",
+                "configs/rig.json5",
+                // The test is about access, not the watchdog: a loaded 2-core machine may
+                // hold a 25 ms heartbeat past the default 100 ms.
+                "--watchdog-ms",
+                "500",
+            ],
+            d,
+        ),
+    );
+    rig.wait_line(false, "\"virtual rig up\"", |l| {
+        l.contains("virtual rig up")
+    });
+
+    let mut observer = Proc::spawn(
+        "observer",
+        net.command(
+            "observer",
+            exe,
+            &["tail", "--zenoh-config", "configs/observer.json5", "--json"],
+            d,
+        ),
+    );
+    observer.wait_line(true, "telemetry through the router", |l| {
+        l.contains("\"type\":\"telemetry\"")
+    });
+    let t_observer = Instant::now();
+
+    // The bridge flies.
+    let flight = net
+        .command(
+            "bridge",
+            exe,
+            &[
+                "bridge",
+                "run",
+                "--zenoh-config",
+                "configs/bridge.json5",
+                "--duration",
+                "3",
+                "--json",
+                "--no-local",
+                "--rig-timeout",
+                "15",
+            ],
+            d,
+        )
+        .output()
+        .unwrap();
+    assert!(flight.status.success(), "bridge run: {}", text(&flight));
+    let summary: serde_json::Value = String::from_utf8_lossy(&flight.stdout)
+        .lines()
+        .last()
+        .and_then(|l| serde_json::from_str(l).ok())
+        .unwrap_or_else(|| panic!("no JSON summary: {}", text(&flight)));
+    assert_eq!(summary["final_state"], "Disarmed", "{summary}");
+    assert_eq!(summary["watchdog_trips"], 0, "{summary}");
+    assert_eq!(summary["rig_rejected"], 0, "{summary}");
+    assert!(
+        summary["link"]["received"].as_u64().unwrap_or(0) > 0,
+        "{summary}"
+    );
+
+    // Outsiders: no certificate, another CA's certificate, plain TCP. None connects, so
+    // none e-stops the rig (the observer must see no e-stop before the operator's).
+    let outsiders: Vec<_> = ["no-cert.json5", "rogue-bridge.json5", "plain-tcp.json5"]
+        .into_iter()
+        .map(|cfg| {
+            let c = net
+                .command(
+                    "outsider",
+                    exe,
+                    &["bridge", "estop", "--zenoh-config", cfg],
+                    d,
+                )
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            (cfg, c)
+        })
+        .collect();
+    // An observer and an operator try the command keys; the bridge role's identical puts
+    // are the control that shows such puts do reach the rig when the router passes them.
+    let command_keys = [
+        "batwing/rig/rig1/cmd/motor",
+        "batwing/rig/rig1/cmd/servo",
+        "batwing/rig/rig1/arm",
+        "batwing/rig/rig1/heartbeat",
+    ];
+    let puts = |role: &str, cfg: &str, count: u32, keys: &[&str]| {
+        let mut args = vec![
+            put_script.to_str().unwrap().to_string(),
+            cfg.to_string(),
+            count.to_string(),
+        ];
+        args.extend(keys.iter().map(|k| k.to_string()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = net.command(role, &py, &args, d).output().unwrap();
+        assert!(o.status.success(), "{role} puts: {}", text(&o));
+    };
+    puts(
+        "observer",
+        "configs/observer.json5",
+        REFUSED_PUTS,
+        &command_keys,
+    );
+    puts(
+        "operator",
+        "configs/operator.json5",
+        REFUSED_PUTS,
+        &command_keys,
+    );
+    puts(
+        "bridge",
+        "configs/bridge.json5",
+        CONTROL_PUTS,
+        &["batwing/rig/rig1/cmd/motor"],
+    );
+    for (cfg, c) in outsiders {
+        let o = c.wait_with_output().unwrap();
+        assert!(!o.status.success(), "{cfg} connected: {}", text(&o));
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("Unable to connect"),
+            "{cfg}: {}",
+            text(&o)
+        );
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let before_operator = observer.out.lock().unwrap().len();
+
+    // The operator presses and releases the e-stop.
+    for args in [&[][..], &["--reset"][..]] {
+        let mut a = vec![
+            "bridge",
+            "estop",
+            "--zenoh-config",
+            "configs/operator.json5",
+        ];
+        a.extend_from_slice(args);
+        let o = net.command("operator", exe, &a, d).output().unwrap();
+        assert!(o.status.success(), "operator estop {args:?}: {}", text(&o));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+
+    assert!(observer.interrupt().success(), "{}", observer.tail());
+    let observed_for = t_observer.elapsed();
+    let lines = observer.out.lock().unwrap().clone();
+    let msgs = json_lines(&lines);
+    let early = json_lines(&lines[..before_operator.min(lines.len())]);
+    for ty in ["telemetry", "status", "heartbeat", "arm", "motor", "servo"] {
+        assert!(
+            count_type(&msgs, ty) > 0,
+            "the observer saw no {ty} through the router"
+        );
+    }
+    assert_eq!(
+        count_type(&early, "estop"),
+        0,
+        "an outsider's e-stop reached the rig"
+    );
+    assert!(
+        count_type(&msgs, "estop") >= 2,
+        "the observer saw the operator's e-stop and reset"
+    );
+    // Garbage on a command key reaches subscribers only from the bridge role.
+    let garbage: Vec<_> = msgs.iter().filter(|m| m["type"] == "dropped").collect();
+    assert_eq!(
+        garbage.len(),
+        CONTROL_PUTS as usize,
+        "dropped payloads the observer saw: {garbage:?}"
+    );
+
+    assert!(rig.interrupt().success(), "{}", rig.tail());
+    let rig_summary: serde_json::Value = rig
+        .err
+        .lock()
+        .unwrap()
+        .iter()
+        .find_map(|l| l.strip_prefix("rig stopped: "))
+        .and_then(|s| serde_json::from_str(s).ok())
+        .unwrap_or_else(|| panic!("no rig summary:\n{}", rig.tail()));
+    // Only the bridge role's puts arrived: the observer's and the operator's
+    // 2 × 4 × REFUSED_PUTS were stopped at the router.
+    assert_eq!(
+        rig_summary["dropped"], CONTROL_PUTS,
+        "rig summary {rig_summary}"
+    );
+    assert_eq!(rig_summary["rejected"], 0, "rig summary {rig_summary}");
+    assert!(router.interrupt().success(), "{}", router.tail());
+
+    let statuses = count_type(&msgs, "status");
+    eprintln!(
+        "netns: observer saw {} telemetry, {statuses} status ({:.1} Hz over {:.1} s), {} heartbeats; \
+         rig {rig_summary}; test took {:.1} s",
+        count_type(&msgs, "telemetry"),
+        statuses as f64 / observed_for.as_secs_f64(),
+        observed_for.as_secs_f64(),
+        count_type(&msgs, "heartbeat"),
+        started.elapsed().as_secs_f64()
+    );
+}

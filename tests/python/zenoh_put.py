@@ -1,0 +1,23 @@
+"""Puts COUNT payloads that are not BatWing messages on each KEY, as a Zenoh client opened
+from CONFIG (a JSON5 file), then closes. The netns test uses it for an observer's attempt
+to command the rig (the router must refuse it) and for the bridge role's control puts (the
+router must pass them: the rig counts them as dropped payloads).
+
+    python zenoh_put.py CONFIG COUNT KEY [KEY ...]
+"""
+import sys
+import time
+
+import zenoh
+
+config, count, keys = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+session = zenoh.open(zenoh.Config.from_file(config))
+try:
+    for key in keys:
+        for _ in range(count):
+            session.put(key, b"not a batwing payload")
+    # Let the puts leave before the session closes.
+    time.sleep(0.5)
+finally:
+    session.close()
+print(f"put {count} x {len(keys)} keys")
