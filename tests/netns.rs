@@ -13,6 +13,8 @@
 //!
 //! Needs root (`ip netns`). Not root: the test fails, unless BATWING_SKIP_NETNS=1.
 
+mod common;
+
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
@@ -252,9 +254,11 @@ impl Proc {
 
     /// SIGINT (the programs' Ctrl-C), then waits for the exit.
     fn interrupt(&mut self) -> ExitStatus {
-        let _ = Command::new("kill")
-            .args(["-INT", &self.child.id().to_string()])
-            .status();
+        // SAFETY: kill(2) on our own child's pid; it has not been waited for, so the pid
+        // is still this child's.
+        unsafe {
+            libc::kill(self.child.id() as libc::pid_t, libc::SIGINT);
+        }
         let start = Instant::now();
         loop {
             if let Ok(Some(s)) = self.child.try_wait() {
@@ -278,22 +282,6 @@ impl Drop for Proc {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-fn python() -> PathBuf {
-    let p = std::env::var_os("BATWING_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
-    let ok = Command::new(&p)
-        .args(["-c", "import zenoh"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok,
-        "{} has no eclipse-zenoh: run scripts/setup.sh or set BATWING_PYTHON",
-        p.display()
-    );
-    p
 }
 
 fn text(out: &Output) -> String {
@@ -386,7 +374,7 @@ fn rig_router_bridge_observer_across_namespaces() {
     }
     let started = Instant::now();
     let exe = Path::new(EXE);
-    let py = python();
+    let py = common::python();
     let put_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/zenoh_put.py");
 
     let net = Net::new();
@@ -394,6 +382,7 @@ fn rig_router_bridge_observer_across_namespaces() {
     let _ = std::fs::remove_dir_all(&dir.0);
     deployment(&dir.0);
     let d = dir.0.as_path();
+    let example = common::write_doc_example(d);
 
     let mut router = Proc::spawn(
         "router",
@@ -419,7 +408,7 @@ fn rig_router_bridge_observer_across_namespaces() {
                 // The test is about access, not the watchdog: a loaded 2-core machine may
                 // hold a 25 ms heartbeat past the default 100 ms.
                 "--watchdog-ms",
-                "500",
+                "1000",
             ],
             d,
         ),
@@ -441,6 +430,19 @@ fn rig_router_bridge_observer_across_namespaces() {
         l.contains("\"type\":\"telemetry\"")
     });
     let t_observer = Instant::now();
+
+    // The Python example of docs/deployment.md through the router, during the flight.
+    let py_client = net
+        .command(
+            "observer",
+            &py,
+            &[example.to_str().unwrap(), "configs/observer.json5", "2"],
+            d,
+        )
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
 
     // The bridge flies.
     let flight = net
@@ -475,6 +477,17 @@ fn rig_router_bridge_observer_across_namespaces() {
     assert!(
         summary["link"]["received"].as_u64().unwrap_or(0) > 0,
         "{summary}"
+    );
+
+    let o = py_client.wait_with_output().unwrap();
+    assert!(o.status.success(), "the Python example: {}", text(&o));
+    let py_summary = common::example_summary(&o.stdout);
+    let decoded = py_summary["decoded"].as_u64().unwrap_or(0);
+    assert!(decoded > 0, "{py_summary}");
+    assert_eq!(
+        py_summary["samples"].as_u64(),
+        Some(decoded),
+        "{py_summary}"
     );
 
     // Outsiders: no certificate, another CA's certificate, plain TCP. None connects, so
@@ -606,6 +619,7 @@ fn rig_router_bridge_observer_across_namespaces() {
     assert!(router.interrupt().success(), "{}", router.tail());
 
     let statuses = count_type(&msgs, "status");
+    eprintln!("netns: the Python example through the router: {py_summary}");
     eprintln!(
         "netns: observer saw {} telemetry, {statuses} status ({:.1} Hz over {:.1} s), {} heartbeats; \
          rig {rig_summary}; test took {:.1} s",
