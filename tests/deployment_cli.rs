@@ -1,0 +1,173 @@
+//! `batwing certs` and `batwing router` at the command line: what they write, what they
+//! refuse and how they say it. Their use across hosts is tests/netns.rs.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const EXE: &str = env!("CARGO_BIN_EXE_batwing");
+const ROLES: [&str; 5] = ["router", "rig", "bridge", "operator", "observer"];
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("batwing-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(dir: &Path, args: &[&str]) -> Output {
+    Command::new(EXE)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v = vec!["ca-cert.pem".to_string(), "ca-key.pem".to_string()];
+    for r in ROLES {
+        v.push(format!("{r}-cert.pem"));
+        v.push(format!("{r}-key.pem"));
+    }
+    v.retain(|f| dir.join(f).exists());
+    v
+}
+
+#[test]
+fn certs_writes_a_ca_and_a_pair_per_role_and_never_overwrites_without_force() {
+    use std::os::unix::fs::PermissionsExt;
+    let d = tempdir("certs");
+    let o = run(&d, &["certs", "--out", "out", "--router-san", "10.1.2.3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = d.join("out");
+    assert_eq!(files(&out).len(), 12, "{:?}", files(&out));
+    for f in files(&out) {
+        let text = std::fs::read_to_string(out.join(&f)).unwrap();
+        let mode = std::fs::metadata(out.join(&f))
+            .unwrap()
+            .permissions()
+            .mode()
+            & 0o777;
+        if f.ends_with("-key.pem") {
+            assert!(text.starts_with("-----BEGIN PRIVATE KEY-----"), "{f}");
+            assert_eq!(mode, 0o600, "{f}");
+        } else {
+            assert!(text.starts_with("-----BEGIN CERTIFICATE-----"), "{f}");
+        }
+    }
+    let before = std::fs::read(out.join("bridge-key.pem")).unwrap();
+
+    // A second run refuses, names the files, and changes nothing.
+    let o = run(&d, &["certs", "--out", "out"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("bridge-key.pem"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(out.join("bridge-key.pem")).unwrap(), before);
+
+    // One key left over is enough to refuse.
+    let lone = d.join("lone");
+    std::fs::create_dir_all(&lone).unwrap();
+    std::fs::write(lone.join("rig-key.pem"), "mine").unwrap();
+    let o = run(&d, &["certs", "--out", "lone"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(lone.join("rig-key.pem")).unwrap(),
+        "mine"
+    );
+    assert_eq!(files(&lone), vec!["rig-key.pem"]);
+
+    // --force makes a new CA and new keys.
+    let o = run(&d, &["certs", "--out", "out", "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(out.join("bridge-key.pem")).unwrap(), before);
+
+    let o = run(&d, &["certs", "--out", "zero", "--days", "0"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(!d.join("zero").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn router_names_a_missing_certificate_and_refuses_a_client_config() {
+    let d = tempdir("router-cfg");
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    // No certs/ beside the config: the router says which file, relative to where.
+    let o = run(
+        &d,
+        &[
+            "router",
+            "--zenoh-config",
+            shipped.join("router.json5").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("transport/link/tls/root_ca_certificate")
+            && e.contains("certs/ca-cert.pem")
+            && e.contains("working directory"),
+        "{e}"
+    );
+    // A client's configuration is not a router's.
+    let o = run(
+        &d,
+        &[
+            "router",
+            "--zenoh-config",
+            shipped.join("observer.json5").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("mode \"client\""), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn every_shipped_config_loads_and_each_client_is_a_tls_client_of_its_own_role() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    let get =
+        |c: &zenoh::Config, key: &str| c.get_json(key).unwrap_or_else(|e| panic!("{key}: {e}"));
+    let router = zenoh::Config::from_file(dir.join("router.json5")).expect("configs/router.json5");
+    assert_eq!(get(&router, "mode"), "\"router\"");
+    assert_eq!(get(&router, "access_control/enabled"), "true");
+    assert_eq!(
+        get(&router, "access_control/default_permission"),
+        "\"deny\""
+    );
+    assert_eq!(get(&router, "transport/link/tls/enable_mtls"), "true");
+    assert_eq!(get(&router, "listen/endpoints"), "[\"tls/0.0.0.0:7447\"]");
+    for role in ["rig", "bridge", "operator", "observer"] {
+        let path = dir.join(format!("{role}.json5"));
+        let c =
+            zenoh::Config::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(get(&c, "mode"), "\"client\"", "{role}");
+        assert_eq!(
+            get(&c, "connect/endpoints"),
+            "[\"tls/batwing-router:7447\"]",
+            "{role}"
+        );
+        assert_eq!(get(&c, "listen/endpoints"), "[]", "{role}");
+        assert_eq!(get(&c, "scouting/multicast/enabled"), "false", "{role}");
+        assert_eq!(get(&c, "transport/link/tls/enable_mtls"), "true", "{role}");
+        assert_eq!(
+            get(&c, "transport/link/tls/root_ca_certificate"),
+            "\"certs/ca-cert.pem\"",
+            "{role}"
+        );
+        assert_eq!(
+            get(&c, "transport/link/tls/connect_certificate"),
+            format!("\"certs/{role}-cert.pem\""),
+        );
+        assert_eq!(
+            get(&c, "transport/link/tls/connect_private_key"),
+            format!("\"certs/{role}-key.pem\""),
+        );
+    }
+}
