@@ -171,3 +171,124 @@ fn every_shipped_config_loads_and_each_client_is_a_tls_client_of_its_own_role() 
         );
     }
 }
+
+/// Kills the child on drop.
+struct Proc(std::process::Child);
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Spawns `batwing args` and waits for a stderr line containing `ready`.
+fn spawn_until(dir: &Path, args: &[&str], ready: &str) -> Proc {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut p = Proc(
+        Command::new(EXE)
+            .args(args)
+            .current_dir(dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap(),
+    );
+    let mut err = BufReader::new(p.0.stderr.take().unwrap());
+    let mut line = String::new();
+    loop {
+        line.clear();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "batwing {args:?} ended before {ready:?}"
+        );
+        if line.contains(ready) {
+            break;
+        }
+    }
+    std::thread::spawn(move || std::io::copy(&mut err, &mut std::io::sink()));
+    p
+}
+
+#[test]
+fn loopback_router_shows_observers_the_bridges_commands() {
+    use std::process::Stdio;
+    let d = tempdir("loopback-router");
+    let port = 23_000 + (std::process::id() % 2000) as u16 * 2;
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/loopback-client.json5");
+    let text = std::fs::read_to_string(shipped).unwrap();
+    assert!(text.contains("tcp/127.0.0.1:7447"));
+    std::fs::write(
+        d.join("client.json5"),
+        text.replace("tcp/127.0.0.1:7447", &format!("tcp/127.0.0.1:{port}")),
+    )
+    .unwrap();
+    let p = port.to_string();
+    let _router = spawn_until(&d, &["router", "--port", &p], "listening on");
+    let _rig = spawn_until(
+        &d,
+        &[
+            "rig",
+            "sim",
+            "--zenoh-config",
+            "client.json5",
+            "--watchdog-ms",
+            "1000",
+        ],
+        "virtual rig up",
+    );
+    let tail = Command::new(EXE)
+        .args(["tail", "--zenoh-config", "client.json5", "--json"])
+        .args(["--duration", "12"])
+        .current_dir(&d)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut tail = Proc(tail);
+    // Read while it runs: a full pipe would stop the tail.
+    let mut stdout = tail.0.stdout.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut out = String::new();
+        let _ = std::io::Read::read_to_string(&mut stdout, &mut out);
+        out
+    });
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let flight = run(
+        &d,
+        &[
+            "bridge",
+            "run",
+            "--zenoh-config",
+            "client.json5",
+            "--duration",
+            "2",
+            "--no-local",
+            "--rig-timeout",
+            "15",
+        ],
+    );
+    assert!(flight.status.success(), "bridge run: {}", stderr(&flight));
+    let _ = tail.0.kill();
+    let _ = tail.0.wait();
+    let out = reader.join().unwrap();
+    let count = |ty: &str| {
+        out.lines()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .filter(|v| v["type"] == ty)
+            .count()
+    };
+    let seen: Vec<(&str, usize)> = ["telemetry", "status", "heartbeat", "arm", "motor", "servo"]
+        .into_iter()
+        .map(|ty| (ty, count(ty)))
+        .collect();
+    eprintln!("loopback router: the observer saw {seen:?}");
+    for ty in ["telemetry", "status", "heartbeat", "arm", "motor", "servo"] {
+        assert!(
+            count(ty) > 0,
+            "the observer saw no {ty} through the loopback router"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
