@@ -29,6 +29,9 @@ const PREFIX: &str = "bwt";
 const ROUTER_IP: &str = "10.77.0.1";
 /// The client namespaces.
 const CLIENTS: [&str; 5] = ["rig", "bridge", "observer", "operator", "outsider"];
+/// The log filter of every process: the programs' default, and Zenoh's link closures.
+const LOG_FILTER: &str = "warn,batwing_rig_sim=info,batwing_bridge=info,\
+                          zenoh_transport::unicast::universal::link=debug";
 /// Garbage puts per command key from the bridge role (passed) and from the others (refused).
 const CONTROL_PUTS: u32 = 3;
 const REFUSED_PUTS: u32 = 5;
@@ -153,13 +156,16 @@ impl Net {
         net
     }
 
-    /// `program args` in `role`'s namespace, working directory `cwd`.
+    /// `program args` in `role`'s namespace, working directory `cwd`. The programs' logs
+    /// also name a Zenoh link that closes (a lease that expired, a failed TLS task), so
+    /// that a failure says which link went.
     fn command(&self, role: &str, program: &Path, args: &[&str], cwd: &Path) -> Command {
         let mut c = Command::new("ip");
         c.args(["netns", "exec", &self.ns(role)])
             .arg(program)
             .args(args)
             .current_dir(cwd)
+            .env("RUST_LOG", LOG_FILTER)
             .stdin(Stdio::null());
         c
     }
@@ -465,7 +471,13 @@ fn rig_router_bridge_observer_across_namespaces() {
         )
         .output()
         .unwrap();
-    assert!(flight.status.success(), "bridge run: {}", text(&flight));
+    assert!(
+        flight.status.success(),
+        "bridge run: {}\nrig:\n{}\nrouter:\n{}",
+        text(&flight),
+        rig.tail(),
+        router.tail()
+    );
     let summary: serde_json::Value = String::from_utf8_lossy(&flight.stdout)
         .lines()
         .last()
