@@ -13,7 +13,8 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
-    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, MAX_MESSAGE_LEN,
+    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, OwnerId,
+    MAX_MESSAGE_LEN,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::{Session, Wait};
@@ -173,10 +174,30 @@ fn outside_put<M: Message>(session: &Session, id: &str, suffix: &str, msg: &M) {
     session.put(key, bytes).wait().unwrap();
 }
 
-/// The foreign motor command of the echo test: one motor set point from an outside client.
-fn foreign_motor_command(session: &Session, id: &str, seq: u32) {
+/// The owner the rig reports (the flying bridge's id), as anyone who reads its status sees
+/// it. The id is not a secret: an impostor that copies it gets its commands past the rig's
+/// owner check (keeping strangers off the command keys is the access control's job), and
+/// these tests show the bridge still notices what it did not command.
+fn rig_owner(obs: &RigClient) -> OwnerId {
+    let deadline = Instant::now() + WAIT;
+    while Instant::now() < deadline {
+        if let Some(owner) = obs.status().and_then(|s| s.owner) {
+            return owner;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    panic!("the rig never reported an owner");
+}
+
+/// A stranger's id: not the owner's.
+const STRANGER: OwnerId = OwnerId([0x5A; 16]);
+
+/// The foreign motor command of the echo test: one motor set point from an outside client
+/// that copies the owner's id.
+fn foreign_motor_command(session: &Session, id: &str, owner: OwnerId, seq: u32) {
     let cmd = MotorCommand {
         seq,
+        owner,
         target_hz: 6.0,
         ramp_hz_per_s: 10.0,
         stop: false,
@@ -207,7 +228,8 @@ fn observer(port: u16, id: &str) -> RigClient {
     c
 }
 
-/// An outside disarm ends the run at once (code 4, saying so), and no figure is printed
+/// An outside disarm (from an impostor with the owner's id, since the rig refuses anyone
+/// else's) ends the run at once (code 4, saying so), and no figure is printed
 /// once the rig has stopped: before, the bridge printed the last lift and power next to
 /// "Disarmed" until `--duration` ran out, then exited 0.
 #[test]
@@ -215,9 +237,10 @@ fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
     let _serial = serial();
     let p = port(1);
     let _rig = spawn_rig(p, "disarmed", &[]);
-    let _obs = observer(p, "disarmed");
+    let obs = observer(p, "disarmed");
     let mut b = Bridge::spawn(p, "disarmed");
     b.wait_flying();
+    let owner = rig_owner(&obs);
     let z = outside(p);
     std::thread::sleep(Duration::from_millis(200));
     let t0 = Instant::now();
@@ -227,6 +250,7 @@ fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
         keys::ARM,
         &ArmCommand {
             seq: 7000,
+            owner,
             arm: false,
         },
     );
@@ -262,6 +286,7 @@ fn an_outside_estop_ends_the_run_at_once() {
         keys::ESTOP,
         &EStop {
             seq: 7000,
+            owner: STRANGER,
             action: EStopAction::Stop,
         },
     );
@@ -273,16 +298,17 @@ fn an_outside_estop_ends_the_run_at_once() {
     );
 }
 
-/// An outside client sending motor commands at 15 Hz: the rig's echo of a command the
-/// bridge did not send ends the run.
+/// An outside client sending motor commands at 15 Hz under the owner's id: the rig's echo of
+/// a command the bridge did not send ends the run.
 #[test]
 fn an_outside_15_hz_motor_command_is_seen_in_the_echo() {
     let _serial = serial();
     let p = port(3);
     let _rig = spawn_rig(p, "hijacked", &[]);
-    let _obs = observer(p, "hijacked");
+    let obs = observer(p, "hijacked");
     let mut b = Bridge::spawn(p, "hijacked");
     b.wait_flying();
+    let owner = rig_owner(&obs);
     let z = outside(p);
     std::thread::sleep(Duration::from_millis(200));
     let stop = Arc::new(AtomicBool::new(false));
@@ -290,7 +316,7 @@ fn an_outside_15_hz_motor_command_is_seen_in_the_echo() {
     let sender = std::thread::spawn(move || {
         let mut seq = 5000;
         while !s.load(Ordering::Relaxed) {
-            foreign_motor_command(&z, "hijacked", seq);
+            foreign_motor_command(&z, "hijacked", owner, seq);
             seq += 1;
             std::thread::sleep(Duration::from_millis(1000 / 15));
         }
