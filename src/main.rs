@@ -49,7 +49,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    batwing_process::init_logging();
+    let log = batwing_process::init_logging();
     // Usage errors exit 2 (clap's convention), --help and --version 0.
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -76,6 +76,8 @@ fn main() -> ExitCode {
         Command::Certs(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Log(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
     };
+    // Queued log lines first, then the error line last.
+    drop(log);
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -15,6 +15,8 @@ struct Cli {
 }
 
 fn main() -> anyhow::Result<()> {
-    batwing_process::init_logging();
-    Cli::parse().log.run(&batwing_process::stop_flag())
+    let log = batwing_process::init_logging();
+    let result = Cli::parse().log.run(&batwing_process::stop_flag());
+    drop(log);
+    result
 }
