@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Mutation testing of the physics, FMU and protocol code with cargo-mutants: the measure of
+# how much of their behaviour the tests pin (docs/testing.md has the scores and the survivors).
+# Not part of CI: a run takes about an hour on two cores.
+#
+# usage: scripts/mutants.sh [FILE_KEY...]      run the sample of each named file (default: all)
+#        scripts/mutants.sh --again FILE_KEY   re-run only the mutants a previous run missed
+#
+# FILE_KEY is one of the keys of FILES below. Results go to out/mutants/<key>/mutants.out/
+# (outcomes.json, caught.txt, missed.txt, timeout.txt, unviable.txt).
+#
+# Each file is sampled with `--shard 0/N --sharding round-robin`: every N-th mutant in source
+# order, spread over the whole file. N = 1 tests every mutant.
+#
+# The mutants are applied in place (the source tree is edited and restored by cargo-mutants), so
+# do not edit the tree while this runs; `git status` afterwards must show no change in src/.
+# Builds use the release profile, as the tests do, with incremental compilation switched on for
+# the workspace crates so that one mutant rebuilds in seconds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+command -v cargo-mutants >/dev/null || cargo install --locked cargo-mutants
+
+# key = package | file | N (sample every N-th mutant) | test targets (cargo test args)
+declare -A FILES=(
+  [power]="batwing-model|model/src/power.rs|1|MODEL"
+  [params]="batwing-model|model/src/params.rs|3|MODEL"
+  [trim]="batwing-model|model/src/trim.rs|8|MODEL"
+  [kinematics]="batwing-model|model/src/kinematics.rs|16|MODEL"
+  [aero]="batwing-model|model/src/aero.rs|12|MODEL"
+  [dynamics]="batwing-model|model/src/dynamics.rs|32|MODEL"
+  [sim]="batwing-fmu|fmu/src/sim.rs|16|FMU"
+  [instance]="batwing-fmu|fmu/src/instance.rs|16|FMU"
+  [protocol]="batwing-protocol|protocol/src/lib.rs|8|PROTOCOL"
+  [safety]="batwing-protocol|protocol/src/safety.rs|6|PROTOCOL"
+)
+# Test timeout per mutant, s: a few times the unmutated run (model 3–8 s, FMU ~?, protocol ~?).
+declare -A TIMEOUT=([MODEL]=30 [FMU]=180 [PROTOCOL]=60)
+ORDER=(protocol safety power params trim kinematics aero dynamics sim instance)
+
+# The test targets built and run against each mutant (passed to both the build and the test
+# invocation, so that nothing else is linked per mutant): the crate's unit tests and its integration tests,
+# except model/tests/atlas.rs (about a minute per run: the 27-case sweep and the branch atlas;
+# see docs/testing.md for what leaving it out costs).
+test_args() {
+  local set=$1 dir args=(--lib)
+  case $set in
+    MODEL) dir=model/tests ;;
+    FMU) dir=fmu/tests ;;
+    PROTOCOL) dir=protocol/tests ;;
+  esac
+  if [[ -d $dir ]]; then
+    for f in "$dir"/*.rs; do
+      local name
+      name=$(basename "$f" .rs)
+      [[ $name == atlas ]] && continue
+      args+=(--test "$name")
+    done
+  fi
+  for a in "${args[@]}"; do printf -- '--cargo-arg=%s\n' "$a"; done
+}
+
+run() {
+  local key=$1 again=${2:-}
+  IFS='|' read -r pkg file shard set <<<"${FILES[$key]}"
+  local out=out/mutants/$key
+  local extra=()
+  if [[ -n $again ]]; then
+    local missed=$out/mutants.out/missed.txt
+    [[ -s $missed ]] || { echo "$key: nothing missed before"; return; }
+    # The missed mutants' names, as one anchored regular expression.
+    local re
+    re=$(sed -e 's/[][\.*^$()+?{}|]/\\&/g' -e 's/^/^/' -e 's/$/$/' "$missed" | paste -sd'|')
+    out=out/mutants/$key-again
+    extra=(--re "$re")
+  else
+    extra=(--shard "0/$shard" --sharding round-robin)
+  fi
+  mkdir -p "$out"
+  mapfile -t targs < <(test_args "$set")
+  echo "== $key: $file (package $pkg, ${again:+missed ones again}${again:-1 mutant in ${shard}})"
+  CARGO_PROFILE_RELEASE_INCREMENTAL=true nice -n 15 cargo mutants --in-place -p "$pkg" \
+    -f "$file" "${extra[@]}" --profile release --baseline skip \
+    --timeout "${TIMEOUT[$set]}" --build-timeout 600 --no-shuffle -o "$out" "${targs[@]}" || true
+  for kind in caught missed timeout unviable; do
+    printf "%s %s: %s\n" "$key" "$kind" "$(cat "$out/mutants.out/$kind.txt" 2>/dev/null | wc -l)"
+  done
+}
+
+if [[ ${1:-} == --again ]]; then
+  shift
+  for key in "$@"; do run "$key" again; done
+else
+  keys=("$@")
+  [[ ${#keys[@]} -gt 0 ]] || keys=("${ORDER[@]}")
+  for key in "${keys[@]}"; do run "$key"; done
+fi
+git diff --quiet -- '*/src/*' || echo "WARNING: a src file differs from git; check git diff" >&2
