@@ -1,0 +1,92 @@
+//! What a trim reports besides its orbit (MODEL.md §6): the runner-up is another flyable
+//! minimum above the choice, the Floquet multipliers include the unstable body pitch mode,
+//! the phases are reported in (−π, π], and the fast local trim takes a warm orbit as a start.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use batwing_model::trim::{trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions};
+use batwing_model::{Params, WingBody};
+
+#[test]
+fn the_runner_up_is_a_different_flyable_minimum_above_the_choice() {
+    // At 8 m/s with ξ = 2 and Σ = 45° the atlas holds several flyable minima of different f.
+    let r = trim(
+        &Params::default(),
+        &TrimCase::level(8.0, 2.0, 45f64.to_radians()),
+    )
+    .unwrap();
+    assert!(r.converged);
+    assert_eq!(r.stop_reason, StopReason::MinimumFound);
+    let f = r.orbit.as_ref().unwrap().command.frequency_hz;
+    assert!(
+        r.branches >= 1 && r.minima >= 2,
+        "{} branches, {} minima",
+        r.branches,
+        r.minima
+    );
+    let up = r.runner_up.expect("a second flyable minimum");
+    assert!(up.flyable);
+    assert!(
+        up.frequency_hz > f,
+        "runner-up {} Hz vs choice {f} Hz",
+        up.frequency_hz
+    );
+    assert!(up.max_abs_body_pitch < FRAC_PI_2);
+    if let Some(u) = r.lowest_unflyable {
+        assert!(
+            !u.flyable && u.frequency_hz < f,
+            "reported only below the choice"
+        );
+    }
+}
+
+#[test]
+fn the_body_pitch_mode_is_unstable() {
+    // MODEL.md §6: no pitch stiffness, so |μ| > 1 for the pitch mode; four multipliers.
+    let r = trim(&Params::default(), &TrimCase::level(5.0, 1.0, 0.0)).unwrap();
+    let o = r.orbit.unwrap();
+    assert_eq!(o.multipliers.len(), 4);
+    let largest = o
+        .multipliers
+        .iter()
+        .map(|m| m.modulus)
+        .fold(0.0_f64, f64::max);
+    assert!(largest > 1.0, "largest |μ| {largest}");
+    assert_eq!(o.max_multiplier(), largest);
+}
+
+#[test]
+fn phases_wrap_into_the_half_open_circle() {
+    assert_eq!(wrap_phase(PI), PI, "π is inside (−π, π]");
+    assert_eq!(wrap_phase(-PI), PI, "−π is not");
+    assert!((wrap_phase(1.5 * PI) + 0.5 * PI).abs() < 1e-15);
+    assert!((wrap_phase(-1.5 * PI) - 0.5 * PI).abs() < 1e-15);
+    assert!((wrap_phase(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
+    assert_eq!(wrap_phase(0.25), 0.25);
+}
+
+#[test]
+fn the_local_trim_starts_from_a_warm_orbit_alone() {
+    let model = WingBody::new(Params::default());
+    let case = TrimCase::level(5.0, 1.0, 0.0);
+    let full = trim(model.params(), &case).unwrap();
+    let warm = full.orbit.unwrap();
+    let opts = TrimOptions {
+        starts: Vec::new(),
+        ..TrimOptions::default()
+    };
+    let r = trim_local(&model, &case, &opts, std::slice::from_ref(&warm)).unwrap();
+    assert_eq!(r.starts, 1);
+    assert_eq!(r.starts_converged, 1);
+    assert!(r.converged, "{:?}", r.stop_reason);
+    let f = r.orbit.unwrap().command.frequency_hz;
+    assert!(
+        (f - warm.command.frequency_hz).abs() < 1e-6,
+        "from the minimum itself: {f} vs {}",
+        warm.command.frequency_hz
+    );
+    // No start at all: nothing converges, and the result says so.
+    let none = trim_local(&model, &case, &opts, &[]).unwrap();
+    assert!(!none.converged);
+    assert_eq!(none.stop_reason, StopReason::NoStartConverged);
+}
