@@ -4,7 +4,12 @@
 # Not part of CI: a run takes about an hour on two cores.
 #
 # usage: scripts/mutants.sh [FILE_KEY...]      run the sample of each named file (default: all)
-#        scripts/mutants.sh --again FILE_KEY   re-run only the mutants a previous run missed
+#        scripts/mutants.sh --again FILE_KEY   re-run only the mutants the BASE run missed,
+#                                              with today's tests (to out/mutants/<key>-after/)
+#
+# With BASE=<commit> in the environment only the test files that existed at that commit run
+# (BASE=a1181d8 gives the "before" measurement of docs/testing.md) and the results go to
+# out/mutants/<key>-base/ instead.
 #
 # FILE_KEY is one of the keys of FILES below. Results go to out/mutants/<key>/mutants.out/
 # (outcomes.json, caught.txt, missed.txt, timeout.txt, unviable.txt).
@@ -54,6 +59,8 @@ test_args() {
       local name
       name=$(basename "$f" .rs)
       [[ $name == atlas ]] && continue
+      # BASE=<commit>: only the test files that existed there (the "before" measurement).
+      if [[ -n ${BASE:-} ]] && ! git cat-file -e "$BASE:$f" 2>/dev/null; then continue; fi
       args+=(--test "$name")
     done
   fi
@@ -63,15 +70,16 @@ test_args() {
 run() {
   local key=$1 again=${2:-}
   IFS='|' read -r pkg file shard set <<<"${FILES[$key]}"
-  local out=out/mutants/$key
+  local out=out/mutants/$key${BASE:+-base}
   local extra=()
   if [[ -n $again ]]; then
-    local missed=$out/mutants.out/missed.txt
+    # The mutants the "before" run (BASE=...) missed, against every test file of today.
+    local missed=out/mutants/$key-base/mutants.out/missed.txt
     [[ -s $missed ]] || { echo "$key: nothing missed before"; return; }
     # The missed mutants' names, as one anchored regular expression.
     local re
     re=$(sed -e 's/[][\.*^$()+?{}|]/\\&/g' -e 's/^/^/' -e 's/$/$/' "$missed" | paste -sd'|')
-    out=out/mutants/$key-again
+    out=out/mutants/$key-after
     extra=(--re "$re")
   else
     extra=(--shard "0/$shard" --sharding round-robin)
