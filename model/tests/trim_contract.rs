@@ -4,7 +4,10 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use batwing_model::trim::{trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions};
+use batwing_model::atlas::{Atlas, WingbeatCount};
+use batwing_model::trim::{
+    choose, trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions,
+};
 use batwing_model::{Params, WingBody};
 
 #[test]
@@ -89,4 +92,24 @@ fn the_local_trim_starts_from_a_warm_orbit_alone() {
     let none = trim_local(&model, &case, &opts, &[]).unwrap();
     assert!(!none.converged);
     assert_eq!(none.stop_reason, StopReason::NoStartConverged);
+}
+
+#[test]
+fn an_atlas_without_orbits_says_why() {
+    let empty = |seeds_converged| Atlas {
+        case: TrimCase::level(5.0, 1.0, 0.0),
+        max_body_pitch: FRAC_PI_2,
+        seeds: 12,
+        seeds_converged,
+        branches: Vec::new(),
+        minima: Vec::new(),
+        wingbeats: WingbeatCount::default(),
+    };
+    let none = choose(&empty(0));
+    assert!(!none.converged && none.orbit.is_none());
+    assert_eq!(none.stop_reason, StopReason::NoStartConverged);
+    assert_eq!((none.starts, none.starts_converged), (12, 0));
+    let unlocated = choose(&empty(3));
+    assert_eq!(unlocated.stop_reason, StopReason::NoFlyableMinimum);
+    assert!(unlocated.runner_up.is_none() && unlocated.lowest_unflyable.is_none());
 }
