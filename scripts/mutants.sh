@@ -6,6 +6,7 @@
 # usage: scripts/mutants.sh [FILE_KEY...]      run the sample of each named file (default: all)
 #        scripts/mutants.sh --again FILE_KEY   re-run only the mutants the BASE run missed,
 #                                              with today's tests (to out/mutants/<key>-after/)
+#        scripts/mutants.sh --table            print the before/after table (markdown)
 #
 # With BASE=<commit> in the environment only the test files that existed at that commit run
 # (BASE=a1181d8 gives the "before" measurement of docs/testing.md) and the results go to
@@ -36,8 +37,8 @@ declare -A FILES=(
   [dynamics]="batwing-model|model/src/dynamics.rs|32|MODEL"
   [sim]="batwing-fmu|fmu/src/sim.rs|16|FMU"
   [instance]="batwing-fmu|fmu/src/instance.rs|16|FMU"
-  [protocol]="batwing-protocol|protocol/src/lib.rs|8|PROTOCOL"
-  [safety]="batwing-protocol|protocol/src/safety.rs|6|PROTOCOL"
+  [protocol]="batwing-protocol|protocol/src/lib.rs|1|PROTOCOL"
+  [safety]="batwing-protocol|protocol/src/safety.rs|1|PROTOCOL"
 )
 # Test timeout per mutant, s: a few times the unmutated run (model 3–8 s, FMU ~?, protocol ~?).
 declare -A TIMEOUT=([MODEL]=30 [FMU]=180 [PROTOCOL]=60)
@@ -95,7 +96,40 @@ run() {
   done
 }
 
-if [[ ${1:-} == --again ]]; then
+count() { cat "$1" 2>/dev/null | wc -l; }
+
+# The before/after table of docs/testing.md from out/mutants/: caught/missed/timeout/unviable
+# of the BASE run, and after the --again run (its caught ones move from missed to caught).
+table() {
+  echo "| file | tested (sample) | before: caught / missed / timeout / unviable | score | after: caught / missed / timeout | score |"
+  echo "|---|---|---|---|---|---|"
+  local key
+  for key in "${ORDER[@]}"; do
+    local b=out/mutants/$key-base/mutants.out a=out/mutants/$key-after/mutants.out
+    [[ -d $b ]] || continue
+    local c m t u n ac am at
+    c=$(count "$b/caught.txt"); m=$(count "$b/missed.txt")
+    t=$(count "$b/timeout.txt"); u=$(count "$b/unviable.txt")
+    n=$((c + m + t + u))
+    ac=$c; am=$m; at=$t
+    if [[ -d $a ]]; then
+      ac=$((c + $(count "$a/caught.txt"))); am=$(count "$a/missed.txt")
+      at=$((t + $(count "$a/timeout.txt")))
+    fi
+    IFS='|' read -r _ file shard _ <<<"${FILES[$key]}"
+    # Score: caught / (caught + missed + timeout); unviable mutants (they do not build) are
+    # no test of the tests.
+    printf '| %s | %s (1 in %s) | %s / %s / %s / %s | %s %% | %s / %s / %s | %s %% |\n' \
+      "$file" "$n" "$shard" "$c" "$m" "$t" "$u" \
+      "$(( (c + m + t) > 0 ? 100 * c / (c + m + t) : 100 ))" "$ac" "$am" "$at" \
+      "$(( (ac + am + at) > 0 ? 100 * ac / (ac + am + at) : 100 ))"
+  done
+}
+
+if [[ ${1:-} == --table ]]; then
+  table
+  exit
+elif [[ ${1:-} == --again ]]; then
   shift
   for key in "$@"; do run "$key" again; done
 else
