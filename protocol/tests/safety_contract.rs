@@ -5,8 +5,8 @@
 
 use batwing_protocol::safety::{Input, Limits, Safety, ServoWave, MAX_EXCUSED_NS};
 use batwing_protocol::{
-    flags, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, EStopAction, Field,
-    Heartbeat, MotorCommand, RejectReason, RigState, ServoCommand, UnknownCode,
+    flags, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, EStopAction, EncodeError,
+    Field, Heartbeat, MotorCommand, RejectReason, RigState, ServoCommand, UnknownCode,
 };
 
 const MS: u64 = 1_000_000;
@@ -336,6 +336,26 @@ fn reasons_read_as_documented() {
     };
     assert_eq!(r.to_string(), "target_hz = 25 outside 0…20");
     assert_eq!(r.field(), Some(Field::TargetHz));
+    assert_eq!(
+        RejectReason::NotFinite(Field::Phase).field(),
+        Some(Field::Phase)
+    );
+    assert_eq!(RejectReason::NotLatched.field(), None);
+}
+
+#[test]
+fn decode_and_encode_errors_say_what_was_wrong() {
+    for (e, says) in [
+        (DecodeError::Empty, "empty"),
+        (DecodeError::WrongVersion(1), "version 1, expected 2"),
+        (DecodeError::Malformed, "does not decode"),
+        (DecodeError::TrailingBytes(3), "3 bytes left over"),
+        (DecodeError::BadChecksum, "checksum"),
+    ] {
+        let text = e.to_string();
+        assert!(text.contains(says), "{e:?}: {text}");
+    }
+    assert!(EncodeError.to_string().contains("too small"));
 }
 
 #[test]
