@@ -158,8 +158,12 @@ fn counters_and_the_revision_follow_every_message() {
     s.handle(3, motor(4, 5.0, 10.0)).unwrap();
     s.handle(3, servo(9, 0.1, 0.0, 0.0, 1.0)).unwrap();
     assert_eq!(s.sequence_gaps, 2);
-    assert_eq!((s.accepted, s.rejected), (3, 1));
-    assert_eq!(s.revision(), 4);
+    // A repeated number (a sender that re-sent or restarted) is no gap either.
+    s.handle(4, heartbeat(7)).unwrap();
+    s.handle(4, heartbeat(7)).unwrap();
+    assert_eq!(s.sequence_gaps, 2);
+    assert_eq!((s.accepted, s.rejected), (5, 1));
+    assert_eq!(s.revision(), 6);
 }
 
 #[test]
