@@ -87,16 +87,18 @@ run() {
   fi
   mkdir -p "$out"
   mapfile -t targs < <(test_args "$set")
-  echo "== $key: $file (package $pkg, ${again:+missed ones again}${again:-1 mutant in ${shard}})"
+  local what="1 mutant in $shard"
+  [[ -n $again ]] && what="the missed ones again"
+  echo "== $key: $file (package $pkg, $what)"
   CARGO_PROFILE_RELEASE_INCREMENTAL=true nice -n 15 cargo mutants --in-place -p "$pkg" \
     -f "$file" "${extra[@]}" --profile release --baseline skip \
     --timeout "${TIMEOUT[$set]}" --build-timeout 600 --no-shuffle -o "$out" "${targs[@]}" || true
   for kind in caught missed timeout unviable; do
-    printf "%s %s: %s\n" "$key" "$kind" "$(cat "$out/mutants.out/$kind.txt" 2>/dev/null | wc -l)"
+    printf "%s %s: %s\n" "$key" "$kind" "$(count "$out/mutants.out/$kind.txt")"
   done
 }
 
-count() { cat "$1" 2>/dev/null | wc -l; }
+count() { { cat "$1" 2>/dev/null || true; } | wc -l; }
 
 # The before/after table of docs/testing.md from out/mutants/: caught/missed/timeout/unviable
 # of the BASE run, and after the --again run (its caught ones move from missed to caught).
@@ -113,8 +115,11 @@ table() {
     n=$((c + m + t + u))
     ac=$c; am=$m; at=$t
     if [[ -d $a ]]; then
-      ac=$((c + $(count "$a/caught.txt"))); am=$(count "$a/missed.txt")
-      at=$((t + $(count "$a/timeout.txt")))
+      # Only the before run's missed ones count (the regular expression may match more).
+      local again_of
+      again_of() { { grep -Fxf "$b/missed.txt" "$a/$1.txt" 2>/dev/null || true; } | wc -l; }
+      ac=$((c + $(again_of caught))); am=$(again_of missed)
+      at=$((t + $(again_of timeout)))
     fi
     IFS='|' read -r _ file shard _ <<<"${FILES[$key]}"
     # Score: caught / (caught + missed + timeout); unviable mutants (they do not build) are

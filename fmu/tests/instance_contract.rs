@@ -119,6 +119,9 @@ fn bad_experiment_and_step_arguments_are_refused_and_change_nothing() {
         assert!(i.do_step(current, h).is_err(), "do_step({current}, {h})");
         assert_eq!(i.snapshot(), before);
     }
+    // A step past the stop time names the end it would reach.
+    let e = i.do_step(0.0, 0.03).unwrap_err().to_string();
+    assert!(e.contains("= 0.03 ") && e.contains("stopTime 0.01"), "{e}");
     // A current time a rounding error off the FMU's time is its time; the stop time is
     // reached within rounding too.
     i.do_step(1e-12, 0.004).unwrap();
