@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use batwing_model::atlas::{Atlas, WingbeatCount};
 use batwing_model::trim::{
-    choose, trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions,
+    choose, default_starts, trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions,
 };
 use batwing_model::{Params, WingBody};
 
@@ -112,4 +112,59 @@ fn an_atlas_without_orbits_says_why() {
     let unlocated = choose(&empty(3));
     assert_eq!(unlocated.stop_reason, StopReason::NoFlyableMinimum);
     assert!(unlocated.runner_up.is_none() && unlocated.lowest_unflyable.is_none());
+}
+
+#[test]
+fn a_case_outside_its_ranges_is_refused_and_names_the_field() {
+    for (case, field) in [
+        (TrimCase::level(0.0, 1.0, 0.0), "speed"),
+        (TrimCase::level(-2.0, 1.0, 0.0), "speed"),
+        (TrimCase::level(40.5, 1.0, 0.0), "speed"),
+        (TrimCase::level(f64::NAN, 1.0, 0.0), "speed"),
+        (
+            TrimCase {
+                climb_rate: 6.0,
+                ..TrimCase::level(5.0, 1.0, 0.0)
+            },
+            "climb_rate",
+        ),
+        (TrimCase::level(5.0, -1.0, 0.0), "twist_ratio"),
+        (TrimCase::level(5.0, 1.0, 3.5), "fold_amplitude"),
+    ] {
+        let e = case.validate().expect_err(field).to_string();
+        assert!(e.contains(field), "{case:?}: {e}");
+        let e = trim(&Params::default(), &case)
+            .expect_err(field)
+            .to_string();
+        assert!(e.contains(field), "{case:?}: {e}");
+    }
+    TrimCase::level(40.0, 0.0, PI).validate().unwrap();
+    TrimCase {
+        climb_rate: -5.0,
+        ..TrimCase::level(5.0, 1.0, 0.0)
+    }
+    .validate()
+    .unwrap();
+}
+
+#[test]
+fn the_local_trim_from_its_six_starts_finds_the_single_minimum_at_5_ms() {
+    // 5 m/s, ξ = 1, Σ = 0 has one branch with one minimum (the atlas finds no other).
+    let model = WingBody::new(Params::default());
+    let case = TrimCase::level(5.0, 1.0, 0.0);
+    let atlas_f = trim(model.params(), &case)
+        .unwrap()
+        .orbit
+        .unwrap()
+        .command
+        .frequency_hz;
+    assert_eq!(default_starts().len(), 6);
+    let r = trim_local(&model, &case, &TrimOptions::default(), &[]).unwrap();
+    assert_eq!(r.starts, 6);
+    assert!(r.converged, "{:?}", r.stop_reason);
+    let f = r.orbit.unwrap().command.frequency_hz;
+    assert!(
+        (f - atlas_f).abs() < 1e-6 * atlas_f,
+        "local {f} Hz vs atlas {atlas_f} Hz"
+    );
 }
