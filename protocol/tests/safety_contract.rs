@@ -6,17 +6,25 @@
 use batwing_protocol::safety::{Input, Limits, Safety, ServoWave, MAX_EXCUSED_NS};
 use batwing_protocol::{
     flags, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, EStopAction, EncodeError,
-    Field, Heartbeat, MotorCommand, RejectReason, RigState, ServoCommand, UnknownCode,
+    Field, Heartbeat, MotorCommand, OwnerId, RejectReason, RigState, ServoCommand, UnknownCode,
 };
 
 const MS: u64 = 1_000_000;
+/// The one controller of these tests (ownership itself is tested in the crate's unit tests
+/// and tests/rig_ownership.rs).
+const OWNER: OwnerId = OwnerId([7; 16]);
 
 fn arm(seq: u32, on: bool) -> Input {
-    Input::Arm(ArmCommand { seq, arm: on })
+    Input::Arm(ArmCommand {
+        seq,
+        owner: OWNER,
+        arm: on,
+    })
 }
 fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
     Input::Motor(MotorCommand {
         seq,
+        owner: OWNER,
         target_hz: hz,
         ramp_hz_per_s: ramp,
         stop: false,
@@ -25,6 +33,7 @@ fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
 fn stop_motor(seq: u32) -> Input {
     Input::Motor(MotorCommand {
         seq,
+        owner: OWNER,
         target_hz: 12.0,
         ramp_hz_per_s: 10.0,
         stop: true,
@@ -33,6 +42,7 @@ fn stop_motor(seq: u32) -> Input {
 fn servo(seq: u32, amplitude: f32, phase: f32, offset: f32, xi: f32) -> Input {
     Input::Servo(ServoCommand {
         seq,
+        owner: OWNER,
         amplitude,
         phase,
         offset,
@@ -42,11 +52,16 @@ fn servo(seq: u32, amplitude: f32, phase: f32, offset: f32, xi: f32) -> Input {
 fn heartbeat(seq: u32) -> Input {
     Input::Heartbeat(Heartbeat {
         seq,
+        owner: OWNER,
         sender_time_ns: 0,
     })
 }
 fn estop(seq: u32, action: EStopAction) -> Input {
-    Input::EStop(EStop { seq, action })
+    Input::EStop(EStop {
+        seq,
+        owner: OWNER,
+        action,
+    })
 }
 
 #[test]
@@ -158,11 +173,14 @@ fn counters_and_the_revision_follow_every_message() {
     s.handle(3, motor(4, 5.0, 10.0)).unwrap();
     s.handle(3, servo(9, 0.1, 0.0, 0.0, 1.0)).unwrap();
     assert_eq!(s.sequence_gaps, 2);
-    // A repeated number (a sender that re-sent or restarted) is no gap either.
+    // A repeated number (a replay) is refused as stale, counted as refused, and is no gap.
     s.handle(4, heartbeat(7)).unwrap();
-    s.handle(4, heartbeat(7)).unwrap();
+    assert_eq!(
+        s.handle(4, heartbeat(7)),
+        Err(RejectReason::StaleSeq { last: 7 })
+    );
     assert_eq!(s.sequence_gaps, 2);
-    assert_eq!((s.accepted, s.rejected), (5, 1));
+    assert_eq!((s.accepted, s.rejected), (4, 2));
     assert_eq!(s.revision(), 6);
 }
 
@@ -351,7 +369,7 @@ fn reasons_read_as_documented() {
 fn decode_and_encode_errors_say_what_was_wrong() {
     for (e, says) in [
         (DecodeError::Empty, "empty"),
-        (DecodeError::WrongVersion(1), "version 1, expected 2"),
+        (DecodeError::WrongVersion(1), "version 1, expected 3"),
         (DecodeError::Malformed, "does not decode"),
         (DecodeError::TrailingBytes(3), "3 bytes left over"),
         (DecodeError::BadChecksum, "checksum"),
