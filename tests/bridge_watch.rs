@@ -13,8 +13,7 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
-    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, OwnerId,
-    MAX_MESSAGE_LEN,
+    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, OwnerId, MAX_MESSAGE_LEN,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::{Session, Wait};

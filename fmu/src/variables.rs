@@ -385,7 +385,7 @@ fn build() -> Vec<Variable> {
         local("pitch_accel", "Body pitch acceleration", |s| s.outputs().body_accel[2]).unit("rad/s2").der("pitch_rate"),
         local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.command.frequency_hz).unit("rad/s").der("phase"),
         local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work"),
-        // Parameters: morphology and aerodynamics (MODEL.md §2, Table I).
+        // Parameters: morphology and aerodynamics (docs/model.md §2, Table I).
         param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(MIN_MASS),
         param("wing_mass", "Mass of both wings m_w, carried by the armwing", |c| c.params.wing_mass, |c, v| c.params.wing_mass = v).unit("kg").min(MIN_WING_MASS),
         param("body_pitch_inertia", "Body pitch inertia I_b about the body centre of mass", |c| c.params.body_pitch_inertia, |c, v| c.params.body_pitch_inertia = v).unit("kg.m2").min(MIN_INERTIA),

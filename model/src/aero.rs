@@ -1,4 +1,4 @@
-//! Quasi-steady blade-element aerodynamics (MODEL.md §4, the paper's (5)–(8)).
+//! Quasi-steady blade-element aerodynamics (docs/model.md §4, the paper's (5)–(8)).
 
 use nalgebra::Vector3;
 use wide::f64x2;
@@ -73,7 +73,7 @@ impl ElementConstants {
     }
 
     /// Force on an element whose quarter-chord point moves at `velocity` (G, m/s)
-    /// through still air, with orientation `frame` (MODEL.md §4 steps 1–4).
+    /// through still air, with orientation `frame` (docs/model.md §4 steps 1–4).
     ///
     /// Written in the element's (ĉ, n̂) basis (see [`ElementConstants::components`]).
     #[inline]

@@ -1,4 +1,4 @@
-//! The atlas of periodic-orbit branches of one case (MODEL.md §6): every family of
+//! The atlas of periodic-orbit branches of one case (docs/model.md §6): every family of
 //! periodic orbits the seeds reach, traced over the whole circle of Θ_p, with every
 //! minimum of f on it and whether each orbit is flyable.
 //!

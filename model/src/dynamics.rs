@@ -1,4 +1,4 @@
-//! Lagrangian equations of motion of the body with two prescribed wings (MODEL.md §5, (9)).
+//! Lagrangian equations of motion of the body with two prescribed wings (docs/model.md §5, (9)).
 //!
 //! Generalised coordinates q = [X_b, Z_b, θ_b, φ_r, θ_r]. Pitching θ_r moves no mass and
 //! no force point (the wing pitches about its quarter-chord line), so its column of every

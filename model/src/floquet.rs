@@ -1,4 +1,4 @@
-//! Floquet multipliers of a periodic orbit (MODEL.md §6, stability): the eigenvalues of the
+//! Floquet multipliers of a periodic orbit (docs/model.md §6, stability): the eigenvalues of the
 //! monodromy of the reduced wingbeat map r = (θ_b, Ẋ, Ż, θ̇_b) ↦ r after one wingbeat, at
 //! fixed kinematics (f, Θ_p, Θ_o held). The trim assembles the monodromy as the product of
 //! its shooting intervals' 4×4 state Jacobians; [`finite_difference_monodromy`] builds it

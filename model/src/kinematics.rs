@@ -1,4 +1,4 @@
-//! Prescribed wing kinematics (MODEL.md §3, the paper's (1)–(4)): root flapping,
+//! Prescribed wing kinematics (docs/model.md §3, the paper's (1)–(4)): root flapping,
 //! root pitching, linear twist and handwing fold as functions of the wingbeat phase ψ, and
 //! the wing's geometry in the body frame at one pose.
 
@@ -221,7 +221,7 @@ pub fn span_direction(angle: f64) -> (Vector3<f64>, Vector3<f64>) {
     (Vector3::new(0.0, c, -s), Vector3::new(0.0, -s, -c))
 }
 
-/// The left wing's geometry in the body frame at one pose (MODEL.md §3): the two wing
+/// The left wing's geometry in the body frame at one pose (docs/model.md §3): the two wing
 /// parts and the segment pitch angles. It depends on the pose only, not on the body
 /// state, so one evaluation serves every body state at the same phase (the two middle
 /// stages of an RK4 step).

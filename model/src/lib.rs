@@ -1,7 +1,7 @@
 //! # batwing-model
 //!
 //! The wing–body model of a bat-scale flapping-wing robot with wing twist and fold, as
-//! stated in the project's MODEL.md: prescribed flapping, pitching, linear twist and
+//! stated in docs/model.md: prescribed flapping, pitching, linear twist and
 //! handwing fold ([`kinematics`]); quasi-steady blade elements ([`aero`]); the Lagrangian
 //! equations of motion of the free body ([`dynamics`]) integrated by RK4 ([`integrate`]);
 //! periodic steady flight by multiple shooting ([`shooting`]), continuation of the family

@@ -1,5 +1,5 @@
 //! Model parameters: morphology, aerodynamic constants and numerics, with the
-//! defaults of the paper's Table I (MODEL.md §2). SI units throughout.
+//! defaults of the paper's Table I (docs/model.md §2). SI units throughout.
 
 use std::path::Path;
 

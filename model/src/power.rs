@@ -1,4 +1,4 @@
-//! Power and cost of transport over one wingbeat (MODEL.md §7, the paper's (11)–(13)).
+//! Power and cost of transport over one wingbeat (docs/model.md §7, the paper's (11)–(13)).
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,4 @@
-//! Multiple shooting of one wingbeat: the periodic-orbit equations (MODEL.md §6, the
+//! Multiple shooting of one wingbeat: the periodic-orbit equations (docs/model.md §6, the
 //! paper's (10)) at a fixed pitch phase Θ_p, their Jacobian and a damped Newton solve.
 //!
 //! The wingbeat is cut into M intervals. The unknowns y are the reduced body state

@@ -1,4 +1,4 @@
-//! The minimum-frequency trim (MODEL.md §6, the paper's (10)): the types of a trim case and
+//! The minimum-frequency trim (docs/model.md §6, the paper's (10)): the types of a trim case and
 //! its result, and the two searches.
 //!
 //! - [`trim_with`], the trim: the lowest *flyable* minimum of f over the whole atlas of

@@ -1,5 +1,5 @@
-//! The blade-element force (MODEL.md §4) in the element's own basis, against the formulas
-//! typed from MODEL.md: α = atan2(a, b), drag along ŵ = w⊥/U, lift along ŝ × ŵ, magnitudes
+//! The blade-element force (docs/model.md §4) in the element's own basis, against the formulas
+//! typed from docs/model.md: α = atan2(a, b), drag along ŵ = w⊥/U, lift along ŝ × ŵ, magnitudes
 //! ½ρU²cΔr·C(α) with Table I's coefficients; and the two-lane form equals the scalar one.
 
 use batwing_model::aero::{ElementConstants, ElementFrame};

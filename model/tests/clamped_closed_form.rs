@@ -1,6 +1,6 @@
 //! The clamped body (the rig's balance) with the air switched off (all force coefficients
 //! zero), against the closed forms of a rigid row of point masses flapping about a fixed
-//! shoulder (MODEL.md §2, §5): the armwing masses m_w/N at r_i = (i − ½)Δr move on circles,
+//! shoulder (docs/model.md §2, §5): the armwing masses m_w/N at r_i = (i − ½)Δr move on circles,
 //! so the balance feels minus their inertial force, the joint torque is I_φ φ̈ − g cos φ Σ m r,
 //! and the power is that torque times φ̇.
 

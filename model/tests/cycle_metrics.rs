@@ -1,4 +1,4 @@
-//! The wingbeat figures of MODEL.md §7 (P̄, mean and peak P_tot, COT, mean speed, body pitch)
+//! The wingbeat figures of docs/model.md §7 (P̄, mean and peak P_tot, COT, mean speed, body pitch)
 //! at one trimmed orbit, against numbers that do not come from `power.rs`: the independent
 //! implementation's f and COT of issue #15 (5 m/s, ξ = 1, Σ = 0 at 400 steps per wingbeat),
 //! the trim's own constraint (mean speed = U_x), Table I's weight, and the energy balance of
@@ -11,7 +11,7 @@ use batwing_model::power::{cycle_metrics, CycleMetrics};
 use batwing_model::trim::{trim, Orbit, TrimCase};
 use batwing_model::{Params, WingBody, WingPose};
 
-/// Table I: total mass 0.034 kg, g = 9.81 m/s² (MODEL.md §2).
+/// Table I: total mass 0.034 kg, g = 9.81 m/s² (docs/model.md §2).
 const WEIGHT: f64 = 0.034 * 9.81;
 /// The independent implementation's minimum frequency at 5 m/s, ξ = 1, Σ = 0, 400 steps.
 const F_REF: f64 = 9.119347172079;
@@ -75,7 +75,7 @@ fn the_mean_speed_is_the_commanded_speed() {
 #[test]
 fn mean_joint_power_cancels_the_mean_power_of_the_air() {
     // Over a periodic orbit the energy of body and wings returns to its start, so
-    // ∫P_tot dt = −∫f_aero·q̇ dt (MODEL.md §5, §7; no body drag, massless handwing).
+    // ∫P_tot dt = −∫f_aero·q̇ dt (docs/model.md §5, §7; no body drag, massless handwing).
     let f = flight();
     let p = f.model.params();
     let cmd = &f.orbit.command;

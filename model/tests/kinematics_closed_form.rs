@@ -1,5 +1,5 @@
-//! The prescribed kinematics (MODEL.md §3, the paper's (1)–(4)) against their formulas typed
-//! from MODEL.md: the pose and its rates at any phase, the linear twist, the wing geometry
+//! The prescribed kinematics (docs/model.md §3, the paper's (1)–(4)) against their formulas typed
+//! from docs/model.md: the pose and its rates at any phase, the linear twist, the wing geometry
 //! in the body frame, and the ranges a wing command is refused outside.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};

@@ -1,5 +1,5 @@
 //! Parameter files and validation: a file is read (and a missing one named), and every field
-//! is refused outside its range (MODEL.md §2's physical meaning: masses, lengths, density and
+//! is refused outside its range (docs/model.md §2's physical meaning: masses, lengths, density and
 //! gravity strictly positive; coefficients non-negative; an even N from 2 to 64).
 
 use batwing_model::Params;

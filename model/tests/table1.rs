@@ -1,4 +1,4 @@
-//! Every default of the model is the paper's Table I value as MODEL.md §2 states it (typed
+//! Every default of the model is the paper's Table I value as docs/model.md §2 states it (typed
 //! here from that table, not from the code), and the derived quantities follow from it.
 
 use batwing_model::aero::{drag_coefficient, lift_coefficient, ElementConstants};

@@ -1,5 +1,5 @@
 //! Trim checks: residual, periodicity of a free re-simulation, step refinement, and the
-//! trends of MODEL.md §8 that this model reproduces.
+//! trends the paper reports that this model reproduces.
 
 use batwing_model::sweep::solve_case;
 use batwing_model::trim::{trim, TrimCase, TrimOptions};

@@ -1,4 +1,4 @@
-//! What a trim reports besides its orbit (MODEL.md §6): the runner-up is another flyable
+//! What a trim reports besides its orbit (docs/model.md §6): the runner-up is another flyable
 //! minimum above the choice, the Floquet multipliers include the unstable body pitch mode,
 //! the phases are reported in (−π, π], and the fast local trim takes a warm orbit as a start.
 
@@ -45,7 +45,7 @@ fn the_runner_up_is_a_different_flyable_minimum_above_the_choice() {
 
 #[test]
 fn the_body_pitch_mode_is_unstable() {
-    // MODEL.md §6: no pitch stiffness, so |μ| > 1 for the pitch mode; four multipliers.
+    // docs/model.md §6: no pitch stiffness, so |μ| > 1 for the pitch mode; four multipliers.
     let r = trim(&Params::default(), &TrimCase::level(5.0, 1.0, 0.0)).unwrap();
     let o = r.orbit.unwrap();
     assert_eq!(o.multipliers.len(), 4);
