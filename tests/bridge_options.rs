@@ -5,9 +5,9 @@
 //! computed here.
 
 use std::io::Write;
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Command, Output, Stdio};
 use std::sync::mpsc::Receiver;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use batwing_bridge::client::RigClient;
 use batwing_model::clamped::{cycle_average, ClampedCycle, Mount};
@@ -16,30 +16,16 @@ use batwing_model::{Params, WingBody, WingCommand};
 use batwing_protocol::{flags, Telemetry};
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
-const EXE: &str = env!("CARGO_BIN_EXE_batwing");
-const WAIT: Duration = Duration::from_secs(20);
+mod harness;
+use harness::{serial, Proc, EXE, WAIT};
+
 /// The virtual rig's defaults (`rig sim --wind`, `--fold`).
 const WIND: f64 = 5.0;
 const FOLD_DEG: f64 = 45.0;
 
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// A port per test and per test-binary process.
+/// This file's loopback ports.
 fn port(test: u16) -> u16 {
-    50_000 + (std::process::id() % 1000) as u16 * 10 + test
-}
-
-struct Proc(Child);
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
+    harness::port(50_000, test)
 }
 
 /// A virtual rig with a 500 ms watchdog (a loaded machine; the watchdog is not the subject)

@@ -5,7 +5,7 @@
 //! figure is printed once the rig has stopped running.
 
 use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver};
 use std::sync::Arc;
@@ -18,50 +18,26 @@ use batwing_protocol::{
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::{Session, Wait};
 
-const EXE: &str = env!("CARGO_BIN_EXE_batwing");
-const WAIT: Duration = Duration::from_secs(20);
+mod harness;
+use harness::{serial, Proc, EXE, RELAXED_WATCHDOG, WAIT};
+
 /// `bridge run`'s exit code for a rig event (src/common.rs, docs/cli.md).
 const EXIT_RIG_EVENT: i32 = 4;
 
-/// One rig and bridge at a time (a 2-core machine).
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// A port per test and per test-binary process.
+/// This file's loopback ports.
 fn port(test: u16) -> u16 {
-    40_000 + (std::process::id() % 1000) as u16 * 10 + test
+    harness::port(30_000, test)
 }
 
-struct Proc(Child);
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// A virtual rig with a 500 ms watchdog (a loaded 2-core machine can delay a heartbeat
-/// past the default 100 ms; these tests are about what the bridge sees, not the watchdog),
-/// or with `watchdog` arguments.
+/// A virtual rig with the relaxed watchdog (these tests are about what the bridge sees, not
+/// the watchdog), or with `watchdog` arguments.
 fn spawn_rig(port: u16, id: &str, watchdog: &[&str]) -> Proc {
     let watchdog = if watchdog.is_empty() {
-        &["--watchdog-ms", "500"][..]
+        &RELAXED_WATCHDOG[..]
     } else {
         watchdog
     };
-    Proc(
-        Command::new(EXE)
-            .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
-            .args(watchdog)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("spawn rig"),
-    )
+    harness::spawn_rig(port, id, watchdog)
 }
 
 /// A line of the bridge's stderr and when the test read it.

@@ -6,14 +6,13 @@
 //! pipe.
 
 use std::io::{BufRead, Write};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::Receiver;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
-use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
     encode, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState, RigStatus,
     Telemetry, MAX_MESSAGE_LEN,
@@ -21,86 +20,25 @@ use batwing_protocol::{
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
 
-const EXE: &str = env!("CARGO_BIN_EXE_batwing");
-const WAIT: Duration = Duration::from_secs(20);
+mod harness;
+use harness::{
+    arm_and_run, rig_command, serial, state_is, Heartbeats, Proc, EXE, RELAXED_WATCHDOG, WAIT,
+};
 
-/// One rig process at a time (a 2-core machine; see `rig_process.rs`).
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// A port per test and per test-binary process (another range than `rig_process.rs`).
+/// This file's loopback ports.
 fn port(test: u16) -> u16 {
-    40_000 + (std::process::id() % 2000) as u16 * 10 + test
+    harness::port(40_000, test)
 }
 
-struct Proc(Child);
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn rig_command(port: u16, id: &str, watchdog_ms: u64) -> Command {
-    let mut c = Command::new(EXE);
-    c.args(["rig", "sim", "--id", id, "--port", &port.to_string()])
-        .args(["--watchdog-ms", &watchdog_ms.to_string()])
-        .stdout(Stdio::null());
-    c
-}
-
-/// A virtual rig with a 500 ms watchdog (these tests are about ownership, not the
+/// A virtual rig with the relaxed watchdog (these tests are about ownership, not the
 /// watchdog's timing; the flood test uses the default 100 ms).
 fn spawn_rig(port: u16, id: &str) -> Proc {
-    Proc(
-        rig_command(port, id, 500)
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("spawn rig"),
-    )
+    harness::spawn_rig(port, id, &RELAXED_WATCHDOG)
 }
 
+/// A client to share with a heartbeat thread.
 fn client(port: u16, id: &str) -> Arc<RigClient> {
-    let session = ZenohArgs::loopback(port).open(Role::Connect).unwrap();
-    let c = RigClient::new(session, RigKeys::new(id).unwrap()).unwrap();
-    c.wait_for_rig(WAIT).unwrap();
-    c.wait_status(WAIT, |_| true).expect("a status");
-    Arc::new(c)
-}
-
-/// Heartbeats from a thread until dropped.
-struct Heartbeats(Arc<AtomicBool>, Option<std::thread::JoinHandle<()>>);
-
-impl Heartbeats {
-    fn start(c: Arc<RigClient>) -> Self {
-        let stop = Arc::new(AtomicBool::new(false));
-        let s = stop.clone();
-        let h = std::thread::spawn(move || {
-            while !s.load(Ordering::Relaxed) {
-                c.heartbeat(0).unwrap();
-                std::thread::sleep(Duration::from_millis(20));
-            }
-        });
-        Self(stop, Some(h))
-    }
-}
-
-impl Drop for Heartbeats {
-    fn drop(&mut self) {
-        self.0.store(true, Ordering::Relaxed);
-        if let Some(h) = self.1.take() {
-            let _ = h.join();
-        }
-    }
-}
-
-fn state_is(c: &RigClient, state: RigState) -> RigStatus {
-    c.wait_status(WAIT, |s| s.state == state)
-        .unwrap_or_else(|| panic!("rig never reached {state:?}: {:?}", c.status()))
+    Arc::new(harness::client(port, id))
 }
 
 fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RigStatus {
@@ -113,23 +51,6 @@ fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RigStatus {
 
 fn reason(s: &RigStatus) -> RejectReason {
     s.last_rejection.unwrap().reason
-}
-
-/// Arms with `c`, sets a wave and `hz`; heartbeats run until the guard is dropped.
-fn arm_and_run(c: &Arc<RigClient>, hz: f32) -> Heartbeats {
-    let hb = Heartbeats::start(c.clone());
-    c.arm(true).unwrap();
-    state_is(c, RigState::Armed);
-    c.servo(ServoWave {
-        amplitude: 0.26,
-        phase: 0.5,
-        offset: 0.05,
-        twist_ratio: 2.0,
-    })
-    .unwrap();
-    c.motor(hz, 40.0, false).unwrap();
-    state_is(c, RigState::Running);
-    hb
 }
 
 /// Waits for a telemetry sample that satisfies `pred`.
@@ -356,7 +277,7 @@ fn estop_latches_and_its_release_is_recorded_with_who_released_it() {
     let _serial = serial();
     let p = port(5);
     let mut rig = Proc(
-        rig_command(p, "latch", 500)
+        rig_command(p, "latch", &RELAXED_WATCHDOG)
             .stderr(Stdio::piped())
             .spawn()
             .unwrap(),
@@ -439,7 +360,7 @@ fn a_flood_of_refused_commands_on_a_full_stderr_blocks_neither_telemetry_nor_the
     let (reader, writer) = std::io::pipe().unwrap();
     let mut filler = writer.try_clone().unwrap();
     let _rig = Proc(
-        rig_command(p, "flooded", 100)
+        rig_command(p, "flooded", &[])
             .stderr(writer)
             .spawn()
             .expect("spawn rig"),

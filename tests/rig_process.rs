@@ -3,7 +3,6 @@
 //! payloads and out-of-range commands.
 
 use std::process::{Child, Command, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -11,94 +10,19 @@ use batwing_bridge::client::RigClient;
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
     encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason, RigState,
-    RigStatus, MAX_MESSAGE_LEN, SCHEMA_VERSION,
+    MAX_MESSAGE_LEN, SCHEMA_VERSION,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
 
-const EXE: &str = env!("CARGO_BIN_EXE_batwing");
-const WAIT: Duration = Duration::from_secs(20);
+mod harness;
+use harness::{
+    arm_and_run, client, serial, spawn_rig, state_is, Heartbeats, Proc, EXE, RELAXED_WATCHDOG, WAIT,
+};
 
-/// One rig process at a time: on a 2-core CI machine five rigs and their bridges in
-/// parallel starve each other's 1 kHz loops, which would test the machine, not the rig.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// A port per test and per test-binary process.
+/// This file's loopback ports.
 fn port(test: u16) -> u16 {
-    20_000 + (std::process::id() % 2000) as u16 * 10 + test
-}
-
-struct Proc(Child);
-
-impl Drop for Proc {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// A virtual rig whose watchdog is 500 ms: these tests are about telemetry, commands and
-/// logging, not the watchdog, and a 2-core machine running rig, bridge, logger and the test
-/// harness can delay a 25 ms heartbeat past the default 100 ms (seen: "the rig's watchdog
-/// tripped"). The watchdog itself is tested with its default in `rig_process.rs`.
-fn spawn_rig(port: u16, id: &str) -> Proc {
-    spawn_rig_with_watchdog(port, id, &["--watchdog-ms", "500"])
-}
-
-/// A virtual rig with extra watchdog arguments (none: the default 100 ms).
-fn spawn_rig_with_watchdog(port: u16, id: &str, watchdog: &[&str]) -> Proc {
-    Proc(
-        Command::new(EXE)
-            .args(["rig", "sim", "--id", id, "--port", &port.to_string()])
-            .args(watchdog)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("spawn rig"),
-    )
-}
-
-fn client(port: u16, id: &str) -> RigClient {
-    let session = ZenohArgs::loopback(port).open(Role::Connect).unwrap();
-    let c = RigClient::new(session, RigKeys::new(id).unwrap()).unwrap();
-    c.wait_for_rig(WAIT).unwrap();
-    c.wait_status(WAIT, |_| true).expect("a status");
-    c
-}
-
-/// Heartbeats from a thread until dropped.
-struct Heartbeats(Arc<AtomicBool>, Option<std::thread::JoinHandle<()>>);
-
-impl Heartbeats {
-    fn start(c: Arc<RigClient>) -> Self {
-        let stop = Arc::new(AtomicBool::new(false));
-        let s = stop.clone();
-        let h = std::thread::spawn(move || {
-            while !s.load(Ordering::Relaxed) {
-                c.heartbeat(0).unwrap();
-                std::thread::sleep(Duration::from_millis(20));
-            }
-        });
-        Self(stop, Some(h))
-    }
-}
-
-impl Drop for Heartbeats {
-    fn drop(&mut self) {
-        self.0.store(true, Ordering::Relaxed);
-        if let Some(h) = self.1.take() {
-            let _ = h.join();
-        }
-    }
-}
-
-fn state_is(c: &RigClient, state: RigState) -> RigStatus {
-    c.wait_status(WAIT, |s| s.state == state)
-        .unwrap_or_else(|| panic!("rig never reached {state:?}: {:?}", c.status()))
+    harness::port(20_000, test)
 }
 
 fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RejectReason {
@@ -112,27 +36,11 @@ fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RejectReason {
     .reason
 }
 
-fn arm_and_run(c: &Arc<RigClient>, hz: f32) -> Heartbeats {
-    let hb = Heartbeats::start(c.clone());
-    c.arm(true).unwrap();
-    state_is(c, RigState::Armed);
-    c.servo(ServoWave {
-        amplitude: 0.26,
-        phase: 0.5,
-        offset: 0.05,
-        twist_ratio: 2.0,
-    })
-    .unwrap();
-    c.motor(hz, 40.0, false).unwrap();
-    state_is(c, RigState::Running);
-    hb
-}
-
 #[test]
 fn ten_seconds_at_1khz_without_a_gap() {
     let _serial = serial();
     let p = port(1);
-    let _rig = spawn_rig(p, "gapless");
+    let _rig = spawn_rig(p, "gapless", &RELAXED_WATCHDOG);
     let out = Command::new(EXE)
         .args([
             "bridge",
@@ -182,7 +90,7 @@ fn ten_seconds_at_1khz_without_a_gap() {
 fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     let _serial = serial();
     let p = port(2);
-    let _rig = spawn_rig_with_watchdog(p, "orphan", &[]);
+    let _rig = spawn_rig(p, "orphan", &[]);
     let observer = client(p, "orphan");
     let telemetry = observer.take_telemetry().unwrap();
     let mut bridge = bridge_flying(p, "orphan", &telemetry);
@@ -253,7 +161,7 @@ fn signal(pid: u32, sig: &str) {
 fn frozen_bridge_stops_the_motor_within_200_ms() {
     let _serial = serial();
     let p = port(6);
-    let _rig = spawn_rig_with_watchdog(p, "frozen", &[]);
+    let _rig = spawn_rig(p, "frozen", &[]);
     let observer = client(p, "frozen");
     let telemetry = observer.take_telemetry().unwrap();
     let bridge = bridge_flying(p, "frozen", &telemetry);
@@ -283,7 +191,7 @@ fn frozen_bridge_stops_the_motor_within_200_ms() {
 fn a_stalled_rig_does_not_trip_its_watchdog_on_heartbeats_that_waited() {
     let _serial = serial();
     let p = port(7);
-    let rig = spawn_rig_with_watchdog(p, "stalled", &[]);
+    let rig = spawn_rig(p, "stalled", &[]);
     let c = Arc::new(client(p, "stalled"));
     let _hb = arm_and_run(&c, 6.0);
     std::thread::sleep(Duration::from_millis(500));
@@ -302,7 +210,7 @@ fn a_stalled_rig_does_not_trip_its_watchdog_on_heartbeats_that_waited() {
 fn estop_latches_and_refuses_until_reset() {
     let _serial = serial();
     let p = port(3);
-    let _rig = spawn_rig(p, "estop");
+    let _rig = spawn_rig(p, "estop", &RELAXED_WATCHDOG);
     let c = Arc::new(client(p, "estop"));
     let telemetry = c.take_telemetry().unwrap();
     let hb = arm_and_run(&c, 8.0);
@@ -353,7 +261,7 @@ fn estop_latches_and_refuses_until_reset() {
 fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     let _serial = serial();
     let p = port(4);
-    let _rig = spawn_rig(p, "garbage");
+    let _rig = spawn_rig(p, "garbage", &RELAXED_WATCHDOG);
     let c = Arc::new(client(p, "garbage"));
     let telemetry = c.take_telemetry().unwrap();
     let hb = arm_and_run(&c, 6.0);
@@ -429,7 +337,7 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
 fn out_of_range_commands_are_refused_with_their_reason() {
     let _serial = serial();
     let p = port(5);
-    let _rig = spawn_rig(p, "limits");
+    let _rig = spawn_rig(p, "limits", &RELAXED_WATCHDOG);
     let c = Arc::new(client(p, "limits"));
     let seq = c.motor(5.0, 10.0, false).unwrap();
     assert_eq!(
@@ -500,7 +408,7 @@ fn tail_json_prints_objects_and_exits_on_a_closed_pipe() {
     use std::io::BufRead;
     let _serial = serial();
     let p = port(8);
-    let _rig = spawn_rig(p, "tailed");
+    let _rig = spawn_rig(p, "tailed", &RELAXED_WATCHDOG);
     let _c = client(p, "tailed");
     let mut tail = Proc(
         Command::new(EXE)
@@ -537,7 +445,7 @@ fn tail_json_prints_objects_and_exits_on_a_closed_pipe() {
 fn bridge_estop_command_latches_and_resets() {
     let _serial = serial();
     let p = port(9);
-    let _rig = spawn_rig(p, "pressed");
+    let _rig = spawn_rig(p, "pressed", &RELAXED_WATCHDOG);
     let c = client(p, "pressed");
     let estop = |extra: &[&str]| {
         let out = Command::new(EXE)
