@@ -185,13 +185,24 @@ fn text(m: &AnyMessage) -> String {
             t.flags
         ),
         AnyMessage::Status(s) => format!(
-            "{:?} accepted {} rejected {} dropped {} gaps {} watchdog trips {}{}",
+            "{:?} owner {} accepted {} rejected {} (foreign {} stale {}) dropped {} gaps {} \
+             watchdog trips {}{}{}",
             s.state,
+            s.owner.map_or_else(|| "none".to_string(), |o| o.to_string()),
             s.accepted,
             s.rejected,
+            s.foreign,
+            s.stale_seq,
             s.dropped.total(),
             s.sequence_gaps,
             s.watchdog_trips,
+            s.last_release
+                .map(|r| format!(
+                    " | e-stop released by {} ({})",
+                    r.by,
+                    if r.by_owner { "owner" } else { "operator" }
+                ))
+                .unwrap_or_default(),
             s.last_rejection
                 .map(|r| format!(" | last refused {:?} #{}: {}", r.kind, r.seq, r.reason))
                 .unwrap_or_default()
