@@ -204,9 +204,8 @@ fn observer(port: u16, id: &str) -> RigClient {
 }
 
 /// An outside disarm (from an impostor with the owner's id, since the rig refuses anyone
-/// else's) ends the run at once (code 4, saying so), and no figure is printed
-/// once the rig has stopped: before, the bridge printed the last lift and power next to
-/// "Disarmed" until `--duration` ran out, then exited 0.
+/// else's) ends the run at once (code 4, saying so), and no lift or power figure is printed
+/// once the rig has stopped running.
 #[test]
 fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
     let _serial = serial();
@@ -336,7 +335,7 @@ fn signal(pid: u32, sig: &str) {
 }
 
 /// A frozen rig (SIGSTOP): the bridge ends the run within 2 s wall clock, exit included
-/// (before, it noticed at 1 s and then blocked ~11 s closing its Zenoh session).
+/// (the Zenoh session close is bounded, not Zenoh's 10 s default).
 #[test]
 fn a_frozen_rig_ends_the_run_within_2_s() {
     let _serial = serial();
