@@ -5,9 +5,10 @@
 //! - A disarm, an e-stop or a watchdog trip: the bridge never disarms nor e-stops during a
 //!   flight (only in its clean-up afterwards), so any of these seen in the telemetry flags
 //!   or the status state came from elsewhere.
-//! - A command it did not send: the rig answers every command it handles (accepted or
-//!   refused) with one echo sample (flag `COMMAND_ECHO`). More echoes than commands this
-//!   bridge has sent means someone else is commanding the rig.
+//! - A command it did not send: the rig answers every command of its owner (accepted, or
+//!   refused for its values) with one echo sample (flag `COMMAND_ECHO`); commands refused as
+//!   another controller's or as stale are not echoed. More echoes than commands this bridge
+//!   has sent means someone is commanding the rig under this bridge's owner id.
 //! - A lost rig: its liveliness token gone, or neither telemetry nor a status for
 //!   [`RIG_SILENCE`] (the rig publishes its status at 10 Hz whatever its telemetry rate).
 
