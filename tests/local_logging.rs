@@ -162,6 +162,18 @@ fn info_json(file: &Path) -> Value {
 }
 
 /// Telemetry and commands of a file, in file order.
+/// The `/status` messages of a file.
+fn statuses(file: &Path) -> Vec<Value> {
+    let mut s = Vec::new();
+    scan(file, |m| {
+        if m.channel.topic == "/status" {
+            s.push(serde_json::from_slice(m.data).unwrap());
+        }
+    })
+    .unwrap();
+    s
+}
+
 fn contents(file: &Path) -> (Vec<TelemetryJson>, Vec<CommandJson>) {
     let (mut t, mut c) = (Vec::new(), Vec::new());
     scan(file, |m| match m.channel.topic.as_str() {
@@ -294,6 +306,21 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
         assert!(
             c.iter().any(|c| c.kind == kind && c.outcome == "sent"),
             "{kind} recorded"
+        );
+    }
+    // The log says who flew: every armed or running status names this bridge as the owner,
+    // and nothing of anyone else's was refused.
+    let flying: Vec<Value> = statuses(&file)
+        .into_iter()
+        .filter(|s| s["state"] == "Armed" || s["state"] == "Running")
+        .collect();
+    assert!(!flying.is_empty(), "no armed status recorded");
+    for s in &flying {
+        assert_eq!(s["owner"], b["owner"], "{s} {b}");
+        assert_eq!(
+            (s["foreign"].as_u64(), s["stale_seq"].as_u64()),
+            (Some(0), Some(0)),
+            "{s}"
         );
     }
     let info = info_json(&file);

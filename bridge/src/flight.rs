@@ -27,6 +27,9 @@ use crate::watch::{RigEvent, RigWatch, RIG_SILENCE};
 /// What a bridge run saw, printed as JSON at the end with `--json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct BridgeSummary {
+    /// This bridge's owner id (its Zenoh id in hex), the owner the rig reports while it
+    /// flies.
+    pub owner: String,
     /// Telemetry link counters.
     pub link: LinkStats,
     /// Commands the rig accepted (its last status).
@@ -105,6 +108,7 @@ pub fn run_bridge(
     let status = client.status();
     let p = outcome.prediction;
     Ok(BridgeSummary {
+        owner: client.owner().to_string(),
         link: client.stats(),
         rig_accepted: status.map_or(0, |s| s.accepted),
         rig_rejected: status.map_or(0, |s| s.rejected),

@@ -131,6 +131,7 @@ mod tests {
         assert_eq!(std::mem::size_of::<Header>(), 24);
         assert_eq!(std::mem::size_of::<LocalTelemetry>(), 96);
         assert_eq!(std::mem::size_of::<Reason>(), 36);
+        assert_eq!(std::mem::size_of::<LocalStatus>(), 168);
         assert_eq!(std::mem::size_of::<MotorRequest>(), 24);
         assert_eq!(std::mem::size_of::<ServoRequest>(), 24);
     }

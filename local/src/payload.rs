@@ -304,7 +304,7 @@ pub struct LocalCommand {
 /// A rig status change as the bridge saw it (see `batwing_protocol::RigStatus`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("batwing::local::Status::v2")]
+#[type_name("batwing::local::Status::v3")]
 pub struct LocalStatus {
     /// Stream header.
     pub header: Header,
@@ -336,8 +336,21 @@ pub struct LocalStatus {
     pub has_rejection: u8,
     /// Kind code of the refused command.
     pub rejection_kind: u8,
+    /// 1 when the rig has an owner ([`LocalStatus::owner`]).
+    pub has_owner: u8,
+    /// The controller that armed the rig and owns the flight (`batwing_protocol::OwnerId`:
+    /// the bridge's Zenoh id, little-endian), zeros when none.
+    pub owner: [u8; 16],
+    /// Another controller's commands and heartbeats refused since rig start.
+    pub foreign: u32,
+    /// The owner's commands refused for a stale sequence number since rig start.
+    pub stale_seq: u32,
+    /// Who released the last e-stop (`OwnerId` bytes), zeros when none.
+    pub released_by: [u8; 16],
+    /// 1 when an e-stop release is reported, 2 when it was the owner's own.
+    pub release: u8,
     /// Zero.
-    pub reserved: u8,
+    pub reserved: [u8; 7],
 }
 
 impl LocalStatus {
@@ -360,7 +373,13 @@ impl LocalStatus {
             state: s.state.code(),
             has_rejection: r.is_some() as u8,
             rejection_kind: r.map_or(0, |r| r.kind.code()),
-            reserved: 0,
+            has_owner: s.owner.is_some() as u8,
+            owner: s.owner.map_or([0; 16], |o| o.0),
+            foreign: s.foreign,
+            stale_seq: s.stale_seq,
+            released_by: s.last_release.map_or([0; 16], |r| r.by.0),
+            release: s.last_release.map_or(0, |r| 1 + r.by_owner as u8),
+            reserved: [0; 7],
         }
     }
 }

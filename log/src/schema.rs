@@ -109,6 +109,26 @@ pub struct StatusJson {
     pub rejection_seq: u32,
     /// Why it was refused.
     pub rejection_reason: String,
+    /// The controller that owns the flight (its id in hex, the bridge's Zenoh id), empty
+    /// when the rig is free.
+    pub owner: String,
+    /// Another controller's commands and heartbeats the rig refused.
+    pub foreign: u32,
+    /// The owner's commands refused for a stale sequence number.
+    pub stale_seq: u32,
+    /// Who released the last e-stop (id in hex), empty if none.
+    pub released_by: String,
+    /// True when the last e-stop release was the owner's, false for an operator's.
+    pub released_by_owner: bool,
+}
+
+/// An owner id as the protocol prints it (`batwing_protocol::OwnerId`'s Display).
+fn owner_hex(present: bool, id: [u8; 16]) -> String {
+    if present {
+        batwing_protocol::OwnerId(id).to_string()
+    } else {
+        String::new()
+    }
 }
 
 impl From<&LocalStatus> for StatusJson {
@@ -136,6 +156,11 @@ impl From<&LocalStatus> for StatusJson {
             } else {
                 String::new()
             },
+            owner: owner_hex(s.has_owner != 0, s.owner),
+            foreign: s.foreign,
+            stale_seq: s.stale_seq,
+            released_by: owner_hex(s.release != 0, s.released_by),
+            released_by_owner: s.release == 2,
         }
     }
 }
