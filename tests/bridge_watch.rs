@@ -19,7 +19,7 @@ use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::{Session, Wait};
 
 mod harness;
-use harness::{serial, Proc, EXE, RELAXED_WATCHDOG, WAIT};
+use harness::{serial, signal, Proc, EXE, RELAXED_WATCHDOG, WAIT};
 
 /// `bridge run`'s exit code for a rig event (src/common.rs, docs/cli.md).
 const EXIT_RIG_EVENT: i32 = 4;
@@ -323,15 +323,6 @@ fn a_watchdog_trip_ends_the_run() {
     signal(b.proc.0.id(), "-CONT");
     let (status, _) = b.exit_within(Duration::from_secs(10));
     assert_rig_event(&b, status, "watchdog tripped");
-}
-
-fn signal(pid: u32, sig: &str) {
-    let ok = Command::new("kill")
-        .args([sig, &pid.to_string()])
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok, "kill {sig} {pid}");
 }
 
 /// A frozen rig (SIGSTOP): the bridge ends the run within 2 s wall clock, exit included

@@ -17,7 +17,8 @@ use zenoh::Wait;
 
 mod harness;
 use harness::{
-    arm_and_run, client, serial, spawn_rig, state_is, Heartbeats, Proc, EXE, RELAXED_WATCHDOG, WAIT,
+    arm_and_run, client, serial, signal, spawn_rig, state_is, Heartbeats, Proc, EXE,
+    RELAXED_WATCHDOG, WAIT,
 };
 
 /// This file's loopback ports.
@@ -144,15 +145,6 @@ fn bridge_flying(
         }
         assert!(Instant::now() < deadline, "rig never ran");
     }
-}
-
-fn signal(pid: u32, sig: &str) {
-    let ok = Command::new("kill")
-        .args([sig, &pid.to_string()])
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok, "kill {sig} {pid}");
 }
 
 /// The bridge frozen (SIGSTOP, as a hung process or a cut cable looks to the rig): its

@@ -46,6 +46,17 @@ impl Drop for Proc {
     }
 }
 
+/// Sends `sig` (e.g. `"-STOP"`, `"-CONT"`) to process `pid` with kill(1); fails the test if
+/// it cannot.
+pub fn signal(pid: u32, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &pid.to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill {sig} {pid}");
+}
+
 /// `batwing rig sim --id id --port port` with `args` added, stdout discarded.
 pub fn rig_command(port: u16, id: &str, args: &[&str]) -> Command {
     let mut c = Command::new(EXE);
