@@ -8,21 +8,21 @@
 use std::io::{BufRead, Write};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::Receiver;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
     encode, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState, RigStatus,
-    Telemetry, MAX_MESSAGE_LEN,
+    MAX_MESSAGE_LEN,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
 
 mod harness;
 use harness::{
-    arm_and_run, rig_command, serial, state_is, Heartbeats, Proc, EXE, RELAXED_WATCHDOG, WAIT,
+    arm_and_run, rig_command, sample_where, serial, state_is, Heartbeats, Proc, EXE,
+    RELAXED_WATCHDOG, WAIT,
 };
 
 /// This file's loopback ports.
@@ -51,21 +51,6 @@ fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RigStatus {
 
 fn reason(s: &RigStatus) -> RejectReason {
     s.last_rejection.unwrap().reason
-}
-
-/// Waits for a telemetry sample that satisfies `pred`.
-fn sample_where(
-    telemetry: &Receiver<(Instant, Telemetry)>,
-    mut pred: impl FnMut(&Telemetry) -> bool,
-) -> Telemetry {
-    let deadline = Instant::now() + WAIT;
-    loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
-        if pred(&t) {
-            return t;
-        }
-        assert!(Instant::now() < deadline, "no such sample");
-    }
 }
 
 #[test]
@@ -163,7 +148,7 @@ fn a_second_bridge_is_refused_and_the_first_flight_goes_on() {
         .spawn()
         .unwrap();
     let mut first = Proc(first);
-    sample_where(&telemetry, |t| {
+    sample_where(&telemetry, WAIT, |t| {
         t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0
     });
     let flying = observer.status().unwrap();
@@ -298,7 +283,7 @@ fn estop_latches_and_its_release_is_recorded_with_who_released_it() {
     assert!(estop_cli(p, "latch", &[]).contains("EStopped"));
     let s = state_is(&c, RigState::EStopped);
     assert_eq!(s.owner, Some(c.owner()), "the stopped flight's owner");
-    sample_where(&telemetry, |t| {
+    sample_where(&telemetry, WAIT, |t| {
         t.flags & flags::ESTOP_LATCHED != 0 && t.crank_rate == 0.0
     });
     let seq = c.motor(5.0, 10.0, false).unwrap();

@@ -17,7 +17,7 @@ use zenoh::Wait;
 
 mod harness;
 use harness::{
-    arm_and_run, client, serial, signal, spawn_rig, state_is, Heartbeats, Proc, EXE,
+    arm_and_run, client, sample_where, serial, signal, spawn_rig, state_is, Heartbeats, Proc, EXE,
     RELAXED_WATCHDOG, WAIT,
 };
 
@@ -97,14 +97,7 @@ fn killed_bridge_stops_the_rig_within_two_watchdog_times() {
     let mut bridge = bridge_flying(p, "orphan", &telemetry);
     bridge.0.kill().unwrap();
     let _ = bridge.0.wait();
-    let stopped = loop {
-        let (_, t) = telemetry
-            .recv_timeout(WAIT)
-            .expect("telemetry after the kill");
-        if t.crank_rate == 0.0 {
-            break t;
-        }
-    };
+    let stopped = sample_where(&telemetry, WAIT, |t| t.crank_rate == 0.0);
     assert_ne!(stopped.flags & flags::WATCHDOG_TRIPPED, 0, "{stopped:?}");
     assert_eq!(stopped.flags & flags::ARMED, 0);
     let s = observer
@@ -137,14 +130,10 @@ fn bridge_flying(
             .spawn()
             .unwrap(),
     );
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
-        if t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0 {
-            return bridge;
-        }
-        assert!(Instant::now() < deadline, "rig never ran");
-    }
+    sample_where(telemetry, Duration::from_secs(60), |t| {
+        t.flags & flags::RUNNING != 0 && t.crank_rate > 30.0
+    });
+    bridge
 }
 
 /// The bridge frozen (SIGSTOP, as a hung process or a cut cable looks to the rig): its
@@ -158,12 +147,7 @@ fn frozen_bridge_stops_the_motor_within_200_ms() {
     let telemetry = observer.take_telemetry().unwrap();
     let bridge = bridge_flying(p, "frozen", &telemetry);
     signal(bridge.0.id(), "-STOP");
-    let stopped = loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
-        if t.crank_rate == 0.0 {
-            break t;
-        }
-    };
+    let stopped = sample_where(&telemetry, WAIT, |t| t.crank_rate == 0.0);
     let s = observer
         .wait_status(WAIT, |s| s.watchdog_trips >= 1)
         .expect("trip reported");
@@ -210,14 +194,9 @@ fn estop_latches_and_refuses_until_reset() {
     c.estop(EStopAction::Stop).unwrap();
     state_is(&c, RigState::EStopped);
     // The crank stops and stays stopped with the latch shown in the telemetry.
-    let deadline = Instant::now() + WAIT;
-    loop {
-        let (_, t) = telemetry.recv_timeout(WAIT).unwrap();
-        if t.flags & flags::ESTOP_LATCHED != 0 && t.crank_rate == 0.0 {
-            break;
-        }
-        assert!(Instant::now() < deadline);
-    }
+    sample_where(&telemetry, WAIT, |t| {
+        t.flags & flags::ESTOP_LATCHED != 0 && t.crank_rate == 0.0
+    });
     let seq = c.arm(true).unwrap();
     assert_eq!(
         rejected(&c, CommandKind::Arm, seq),

@@ -7,12 +7,13 @@
 
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Receiver;
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::safety::ServoWave;
-use batwing_protocol::{RigState, RigStatus};
+use batwing_protocol::{RigState, RigStatus, Telemetry};
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
 /// The `batwing` binary under test.
@@ -140,4 +141,24 @@ pub fn arm_and_run(c: &Arc<RigClient>, hz: f32) -> Heartbeats {
     c.motor(hz, 40.0, false).unwrap();
     state_is(c, RigState::Running);
     hb
+}
+
+/// Waits up to `within` for a telemetry sample that satisfies `pred` and returns it; fails
+/// the test if none comes (or no sample at all for [`WAIT`]).
+pub fn sample_where(
+    telemetry: &Receiver<(Instant, Telemetry)>,
+    within: Duration,
+    mut pred: impl FnMut(&Telemetry) -> bool,
+) -> Telemetry {
+    let deadline = Instant::now() + within;
+    loop {
+        let (_, t) = telemetry.recv_timeout(WAIT).expect("telemetry");
+        if pred(&t) {
+            return t;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "no such sample within {within:?}"
+        );
+    }
 }
