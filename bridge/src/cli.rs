@@ -142,7 +142,7 @@ impl RunArgs {
 
 /// How long a command waits for its Zenoh session to close before it exits anyway. A
 /// session whose peer is frozen takes Zenoh's own close timeout (10 s) to close; nothing
-/// is lost by not waiting: every command was sent before, and the process exit ends the
+/// is lost by not waiting: every command has been sent by then, and the process exit ends the
 /// session (the rig sees the bridge's token go within its lease).
 pub const CLOSE_WAIT: Duration = Duration::from_millis(300);
 
