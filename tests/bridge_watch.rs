@@ -173,7 +173,7 @@ fn foreign_motor_command(session: &Session, id: &str, owner: OwnerId, seq: u32) 
     let cmd = MotorCommand {
         seq,
         owner,
-        target_hz: 6.0,
+        frequency_hz: 6.0,
         ramp_hz_per_s: 10.0,
         stop: false,
     };

@@ -212,7 +212,7 @@ fn replayed_sequence_numbers_are_refused() {
             &MotorCommand {
                 seq,
                 owner: c.owner(),
-                target_hz: hz,
+                frequency_hz: hz,
                 ramp_hz_per_s: 40.0,
                 stop: false,
             },

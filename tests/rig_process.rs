@@ -244,7 +244,7 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
         &MotorCommand {
             seq: 9999,
             owner: c.owner(),
-            target_hz: 19.0,
+            frequency_hz: 19.0,
             ramp_hz_per_s: 40.0,
             stop: false,
         },
@@ -324,35 +324,38 @@ fn out_of_range_commands_are_refused_with_their_reason() {
     };
     let seq = c.motor(25.0, 10.0, false).unwrap();
     let r = rejected(&c, CommandKind::Motor, seq);
-    assert_eq!(field_of(r), Field::TargetHz);
+    assert_eq!(field_of(r), Field::FrequencyHz);
     if let RejectReason::OutOfRange { value, max, .. } = r {
         assert_eq!((value, max), (25.0, 20.0));
     }
     let seq = c.motor(10.0, 1000.0, false).unwrap();
-    assert_eq!(field_of(rejected(&c, CommandKind::Motor, seq)), Field::Ramp);
+    assert_eq!(
+        field_of(rejected(&c, CommandKind::Motor, seq)),
+        Field::RampHzPerS
+    );
     let seq = c
         .servo(ServoWave {
-            amplitude: 0.2,
-            phase: 0.0,
-            offset: 70f32.to_radians(),
+            pitch_amplitude: 0.2,
+            pitch_phase: 0.0,
+            pitch_offset: 70f32.to_radians(),
             twist_ratio: 1.0,
         })
         .unwrap();
     assert_eq!(
         field_of(rejected(&c, CommandKind::Servo, seq)),
-        Field::Offset
+        Field::PitchOffset
     );
     let seq = c
         .servo(ServoWave {
-            amplitude: 0.2,
-            phase: f32::NAN,
-            offset: 0.0,
+            pitch_amplitude: 0.2,
+            pitch_phase: f32::NAN,
+            pitch_offset: 0.0,
             twist_ratio: 1.0,
         })
         .unwrap();
     assert_eq!(
         rejected(&c, CommandKind::Servo, seq),
-        RejectReason::NotFinite(Field::Phase)
+        RejectReason::NotFinite(Field::PitchPhase)
     );
     let s = c.status().unwrap();
     assert_eq!(s.state, RigState::Armed, "nothing was clamped into motion");

@@ -23,9 +23,9 @@ fn sizes() -> (usize, usize) {
         &ServoCommand {
             seq: 1000,
             owner: batwing_protocol::OwnerId([0x5A; 16]),
-            amplitude: 0.26,
-            phase: 0.5,
-            offset: 0.05,
+            pitch_amplitude: 0.26,
+            pitch_phase: 0.5,
+            pitch_offset: 0.05,
             twist_ratio: 2.0,
         },
         &mut buf,
@@ -53,7 +53,7 @@ fn sizes() -> (usize, usize) {
 fn rig(port: u16) {
     let cfg = RigConfig {
         id: "bench".into(),
-        rate_hz: 1000.0,
+        telemetry_hz: 1000.0,
         params: RigParams::default(),
         limits: Limits::default(),
         duration: None,
@@ -209,9 +209,9 @@ fn main() {
         let mut next = Instant::now();
         for i in 0..k {
             let w = ServoWave {
-                amplitude: 0.26,
-                phase: 0.5 + (i % 7) as f32 * 0.01,
-                offset: 0.05,
+                pitch_amplitude: 0.26,
+                pitch_phase: 0.5 + (i % 7) as f32 * 0.01,
+                pitch_offset: 0.05,
                 twist_ratio: 2.0,
             };
             while telemetry.try_recv().is_ok() {}

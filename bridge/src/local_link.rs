@@ -131,14 +131,20 @@ impl LocalLink {
     }
 
     /// Records a motor command (Hz, Hz/s) the bridge sent, with the send's result.
-    pub fn motor_sent(&self, target_hz: f32, ramp: f32, stop: bool, r: &Result<u32, BridgeError>) {
+    pub fn motor_sent(
+        &self,
+        frequency_hz: f32,
+        ramp: f32,
+        stop: bool,
+        r: &Result<u32, BridgeError>,
+    ) {
         let (outcome, wire_seq) = sent(r);
         self.republisher.command(LocalCommand {
             kind: CommandKind::Motor.code(),
             source: Source::Bridge.code(),
             outcome,
             wire_seq,
-            target_hz,
+            frequency_hz,
             ramp_hz_per_s: ramp,
             flag: stop as u8,
             ..LocalCommand::default()
@@ -153,9 +159,9 @@ impl LocalLink {
             source: Source::Bridge.code(),
             outcome,
             wire_seq,
-            amplitude: w.amplitude,
-            phase: w.phase,
-            offset: w.offset,
+            pitch_amplitude: w.pitch_amplitude,
+            pitch_phase: w.pitch_phase,
+            pitch_offset: w.pitch_offset,
             twist_ratio: w.twist_ratio,
             ..LocalCommand::default()
         });
@@ -203,16 +209,16 @@ impl LocalLink {
                 Request::Motor(m) => {
                     c.kind = CommandKind::Motor.code();
                     c.request_seq = m.seq;
-                    c.target_hz = m.target_hz;
+                    c.frequency_hz = m.frequency_hz;
                     c.ramp_hz_per_s = m.ramp_hz_per_s;
                     c.flag = m.stop;
                 }
                 Request::Servo(s) => {
                     c.kind = CommandKind::Servo.code();
                     c.request_seq = s.seq;
-                    c.amplitude = s.amplitude;
-                    c.phase = s.phase;
-                    c.offset = s.offset;
+                    c.pitch_amplitude = s.pitch_amplitude;
+                    c.pitch_phase = s.pitch_phase;
+                    c.pitch_offset = s.pitch_offset;
                     c.twist_ratio = s.twist_ratio;
                 }
             }
@@ -226,12 +232,12 @@ impl LocalLink {
                 Ok(()) => {
                     let r = match &req {
                         Request::Motor(m) => {
-                            client.motor(m.target_hz, m.ramp_hz_per_s, m.stop != 0)
+                            client.motor(m.frequency_hz, m.ramp_hz_per_s, m.stop != 0)
                         }
                         Request::Servo(s) => client.servo(ServoWave {
-                            amplitude: s.amplitude,
-                            phase: s.phase,
-                            offset: s.offset,
+                            pitch_amplitude: s.pitch_amplitude,
+                            pitch_phase: s.pitch_phase,
+                            pitch_offset: s.pitch_offset,
                             twist_ratio: s.twist_ratio,
                         }),
                     };
@@ -253,7 +259,7 @@ impl LocalLink {
 
     /// Counters so far.
     pub fn summary(&self) -> LocalSummary {
-        let s = self.republisher.stats();
+        let s = self.republisher.counters();
         LocalSummary {
             telemetry: s.telemetry,
             commands: s.commands,
@@ -277,7 +283,7 @@ mod tests {
         let m = |hz: f32, ramp: f32| {
             Request::Motor(MotorRequest {
                 seq: 1,
-                target_hz: hz,
+                frequency_hz: hz,
                 ramp_hz_per_s: ramp,
                 ..MotorRequest::default()
             })
@@ -286,27 +292,27 @@ mod tests {
         assert!(matches!(
             validate(&l, &m(25.0, 10.0)),
             Err(RejectReason::OutOfRange {
-                field: Field::TargetHz,
+                field: Field::FrequencyHz,
                 ..
             })
         ));
         assert!(matches!(
             validate(&l, &m(5.0, 0.0)),
             Err(RejectReason::OutOfRange {
-                field: Field::Ramp,
+                field: Field::RampHzPerS,
                 ..
             })
         ));
         assert!(matches!(
             validate(&l, &m(f32::NAN, 10.0)),
-            Err(RejectReason::NotFinite(Field::TargetHz))
+            Err(RejectReason::NotFinite(Field::FrequencyHz))
         ));
         let s = |amp: f32, off: f32| {
             Request::Servo(ServoRequest {
                 seq: 2,
-                amplitude: amp,
-                phase: 0.0,
-                offset: off,
+                pitch_amplitude: amp,
+                pitch_phase: 0.0,
+                pitch_offset: off,
                 twist_ratio: 2.0,
             })
         };
@@ -314,7 +320,7 @@ mod tests {
         assert!(matches!(
             validate(&l, &s(0.8, 0.5)),
             Err(RejectReason::OutOfRange {
-                field: Field::Offset,
+                field: Field::PitchOffset,
                 ..
             })
         ));

@@ -112,9 +112,9 @@ pub fn trim_plan(plan: &Plan) -> Result<Vec<TrimmedStep>, BridgeError> {
 /// The servo waveform of a trimmed command (root pitch amplitude from the model's Θ_r).
 pub fn servo_wave(cmd: &WingCommand) -> ServoWave {
     ServoWave {
-        amplitude: Params::default().pitch_amplitude as f32,
-        phase: cmd.pitch_phase as f32,
-        offset: cmd.pitch_offset as f32,
+        pitch_amplitude: Params::default().pitch_amplitude as f32,
+        pitch_phase: cmd.pitch_phase as f32,
+        pitch_offset: cmd.pitch_offset as f32,
         twist_ratio: cmd.twist_ratio as f32,
     }
 }

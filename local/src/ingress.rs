@@ -72,14 +72,14 @@ impl Controller {
     /// how many subscribers got it.
     pub fn motor(
         &mut self,
-        target_hz: f32,
+        frequency_hz: f32,
         ramp_hz_per_s: f32,
         stop: bool,
     ) -> Result<(u64, usize), LocalError> {
         self.seq += 1;
         let r = MotorRequest {
             seq: self.seq,
-            target_hz,
+            frequency_hz,
             ramp_hz_per_s,
             stop: stop as u8,
             reserved: [0; 7],
@@ -95,17 +95,17 @@ impl Controller {
     /// subscribers got it.
     pub fn servo(
         &mut self,
-        amplitude: f32,
-        phase: f32,
-        offset: f32,
+        pitch_amplitude: f32,
+        pitch_phase: f32,
+        pitch_offset: f32,
         twist_ratio: f32,
     ) -> Result<(u64, usize), LocalError> {
         self.seq += 1;
         let r = ServoRequest {
             seq: self.seq,
-            amplitude,
-            phase,
-            offset,
+            pitch_amplitude,
+            pitch_phase,
+            pitch_offset,
             twist_ratio,
         };
         let n = send(&self.servo, r).map_err(|e| LocalError::Iox {

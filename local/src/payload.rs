@@ -55,41 +55,68 @@ pub struct LocalTelemetry {
 }
 
 impl LocalTelemetry {
-    /// From a decoded protocol sample, with `header`.
+    /// From a decoded protocol sample, with `header`. The sample is taken apart field by
+    /// field, so a field added to `Telemetry` fails to compile here until it is carried.
     pub fn from_protocol(header: Header, t: &Telemetry) -> Self {
+        let Telemetry {
+            seq,
+            rig_time_ns,
+            crank_angle,
+            crank_rate,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
+            balance,
+            flags,
+            command_seq,
+        } = *t;
         Self {
             header,
-            seq: t.seq,
-            rig_time_ns: t.rig_time_ns,
-            crank_angle: t.crank_angle,
-            crank_rate: t.crank_rate,
-            flap_angle: t.flap_angle,
-            motor_current: t.motor_current,
-            bus_voltage: t.bus_voltage,
-            servo_angle: t.servo_angle,
-            balance: t.balance,
-            command_seq: t.command_seq,
-            flags: t.flags,
+            seq,
+            rig_time_ns,
+            crank_angle,
+            crank_rate,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
+            balance,
+            command_seq,
+            flags,
             reserved: 0,
         }
     }
-}
 
-impl LocalTelemetry {
-    /// The protocol sample it carries.
+    /// The protocol sample it carries (every field but the stream header).
     pub fn to_protocol(&self) -> Telemetry {
+        let Self {
+            header: _,
+            seq,
+            rig_time_ns,
+            crank_angle,
+            crank_rate,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
+            balance,
+            command_seq,
+            flags,
+            reserved: _,
+        } = *self;
         Telemetry {
-            seq: self.seq,
-            rig_time_ns: self.rig_time_ns,
-            crank_angle: self.crank_angle,
-            crank_rate: self.crank_rate,
-            flap_angle: self.flap_angle,
-            motor_current: self.motor_current,
-            bus_voltage: self.bus_voltage,
-            servo_angle: self.servo_angle,
-            balance: self.balance,
-            flags: self.flags,
-            command_seq: self.command_seq,
+            seq,
+            rig_time_ns,
+            crank_angle,
+            crank_rate,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
+            balance,
+            flags,
+            command_seq,
         }
     }
 }
@@ -272,15 +299,15 @@ pub struct LocalCommand {
     /// Stream header.
     pub header: Header,
     /// Motor: target frequency, Hz.
-    pub target_hz: f32,
+    pub frequency_hz: f32,
     /// Motor: ramp, Hz/s.
     pub ramp_hz_per_s: f32,
     /// Servo: pitch amplitude Θ_r, rad.
-    pub amplitude: f32,
+    pub pitch_amplitude: f32,
     /// Servo: pitch phase Θ_p, rad.
-    pub phase: f32,
+    pub pitch_phase: f32,
     /// Servo: pitch offset Θ_o, rad.
-    pub offset: f32,
+    pub pitch_offset: f32,
     /// Servo: twist ratio ξ.
     pub twist_ratio: f32,
     /// Heartbeat: sender time, ns (the bridge's monotonic clock).
@@ -354,31 +381,52 @@ pub struct LocalStatus {
 }
 
 impl LocalStatus {
-    /// From a protocol status, with `header`.
+    /// From a protocol status, with `header`. The status is taken apart field by field, so
+    /// a field added to `RigStatus` fails to compile here until it is carried or named as
+    /// left out: the rig's fixed configuration, `info` and `watchdog_ns`, is (it does not
+    /// change while the rig runs).
     pub fn from_protocol(header: Header, s: &RigStatus) -> Self {
-        let r = s.last_rejection;
+        let RigStatus {
+            seq,
+            rig_time_ns,
+            state,
+            last_rejection,
+            accepted,
+            rejected,
+            dropped,
+            sequence_gaps,
+            owner,
+            foreign,
+            stale_seq,
+            last_release,
+            watchdog_trips,
+            last_contact_ns,
+            watchdog_ns: _,
+            info: _,
+        } = *s;
+        let r = last_rejection;
         Self {
             header,
-            seq: s.seq,
-            rig_time_ns: s.rig_time_ns,
-            last_contact_ns: s.last_contact_ns,
+            seq,
+            rig_time_ns,
+            last_contact_ns,
             rejection_time_ns: r.map_or(0, |r| r.rig_time_ns),
-            accepted: s.accepted,
-            rejected: s.rejected,
-            dropped: s.dropped.total(),
-            sequence_gaps: s.sequence_gaps,
-            watchdog_trips: s.watchdog_trips,
+            accepted,
+            rejected,
+            dropped: dropped.total(),
+            sequence_gaps,
+            watchdog_trips,
             rejection_seq: r.map_or(0, |r| r.seq),
             rejection_reason: r.map_or(Reason::NONE, |r| Reason::from_protocol(&r.reason)),
-            state: s.state.code(),
+            state: state.code(),
             has_rejection: r.is_some() as u8,
             rejection_kind: r.map_or(0, |r| r.kind.code()),
-            has_owner: s.owner.is_some() as u8,
-            owner: s.owner.map_or([0; 16], |o| o.0),
-            foreign: s.foreign,
-            stale_seq: s.stale_seq,
-            released_by: s.last_release.map_or([0; 16], |r| r.by.0),
-            release: s.last_release.map_or(0, |r| 1 + r.by_owner as u8),
+            has_owner: owner.is_some() as u8,
+            owner: owner.map_or([0; 16], |o| o.0),
+            foreign,
+            stale_seq,
+            released_by: last_release.map_or([0; 16], |r| r.by.0),
+            release: last_release.map_or(0, |r| 1 + r.by_owner as u8),
             reserved: [0; 7],
         }
     }
@@ -392,7 +440,7 @@ pub struct MotorRequest {
     /// Requester's sequence number (echoed in [`LocalCommand::request_seq`]).
     pub seq: u64,
     /// Target flapping frequency, Hz.
-    pub target_hz: f32,
+    pub frequency_hz: f32,
     /// Ramp of the set point, Hz/s.
     pub ramp_hz_per_s: f32,
     /// 1 to stop (ramp to zero), else 0.
@@ -407,7 +455,7 @@ impl MotorRequest {
         MotorCommand {
             seq,
             owner,
-            target_hz: self.target_hz,
+            frequency_hz: self.frequency_hz,
             ramp_hz_per_s: self.ramp_hz_per_s,
             stop: self.stop != 0,
         }
@@ -422,11 +470,11 @@ pub struct ServoRequest {
     /// Requester's sequence number (echoed in [`LocalCommand::request_seq`]).
     pub seq: u64,
     /// Pitch amplitude Θ_r, rad.
-    pub amplitude: f32,
+    pub pitch_amplitude: f32,
     /// Pitch phase Θ_p, rad.
-    pub phase: f32,
+    pub pitch_phase: f32,
     /// Pitch offset Θ_o, rad.
-    pub offset: f32,
+    pub pitch_offset: f32,
     /// Twist ratio ξ.
     pub twist_ratio: f32,
 }
@@ -437,10 +485,29 @@ impl ServoRequest {
         ServoCommand {
             seq,
             owner,
-            amplitude: self.amplitude,
-            phase: self.phase,
-            offset: self.offset,
+            pitch_amplitude: self.pitch_amplitude,
+            pitch_phase: self.pitch_phase,
+            pitch_offset: self.pitch_offset,
             twist_ratio: self.twist_ratio,
         }
+    }
+}
+
+/// The iceoryx2 type names of every payload, each with its own layout version
+/// (`batwing::local::<Type>::v<N>`, declared once in the payload's `type_name` attribute).
+/// A reader of a log compares these to know which layouts wrote it.
+pub fn type_names() -> [&'static str; 7] {
+    // SAFETY: `type_name` only returns the derive's string literal; the safety contract of
+    // `ZeroCopySend` concerns implementing the trait, not calling it.
+    unsafe {
+        [
+            Header::type_name(),
+            LocalTelemetry::type_name(),
+            Reason::type_name(),
+            LocalCommand::type_name(),
+            LocalStatus::type_name(),
+            MotorRequest::type_name(),
+            ServoRequest::type_name(),
+        ]
     }
 }

@@ -40,16 +40,16 @@ pub struct CommandJson {
     pub wire_seq: u32,
     /// A local requester's sequence number (0 for the bridge's own).
     pub request_seq: u64,
-    /// Motor: target frequency, Hz.
-    pub target_hz: f32,
+    /// Motor: target flapping frequency, Hz.
+    pub frequency_hz: f32,
     /// Motor: ramp, Hz/s.
     pub ramp_hz_per_s: f32,
     /// Servo: pitch amplitude, rad.
-    pub amplitude: f32,
+    pub pitch_amplitude: f32,
     /// Servo: pitch phase, rad.
-    pub phase: f32,
+    pub pitch_phase: f32,
     /// Servo: pitch offset, rad.
-    pub offset: f32,
+    pub pitch_offset: f32,
     /// Servo: twist ratio.
     pub twist_ratio: f32,
     /// Motor stop / arm / e-stop reset flag.
@@ -60,22 +60,40 @@ pub struct CommandJson {
 
 impl From<&LocalCommand> for CommandJson {
     fn from(c: &LocalCommand) -> Self {
+        // Field by field, so that a field added to `LocalCommand` fails to compile here.
+        let LocalCommand {
+            header,
+            frequency_hz,
+            ramp_hz_per_s,
+            pitch_amplitude,
+            pitch_phase,
+            pitch_offset,
+            twist_ratio,
+            sender_time_ns,
+            request_seq,
+            wire_seq,
+            reason,
+            kind,
+            source,
+            outcome,
+            flag,
+        } = *c;
         Self {
-            local_seq: c.header.seq,
-            kind: code_name::<CommandKind>(c.kind),
-            source: code_name::<Source>(c.source),
-            outcome: code_name::<Outcome>(c.outcome),
-            reason: c.reason.text(),
-            wire_seq: c.wire_seq,
-            request_seq: c.request_seq,
-            target_hz: c.target_hz,
-            ramp_hz_per_s: c.ramp_hz_per_s,
-            amplitude: c.amplitude,
-            phase: c.phase,
-            offset: c.offset,
-            twist_ratio: c.twist_ratio,
-            flag: c.flag != 0,
-            sender_time_ns: c.sender_time_ns,
+            local_seq: header.seq,
+            kind: code_name::<CommandKind>(kind),
+            source: code_name::<Source>(source),
+            outcome: code_name::<Outcome>(outcome),
+            reason: reason.text(),
+            wire_seq,
+            request_seq,
+            frequency_hz,
+            ramp_hz_per_s,
+            pitch_amplitude,
+            pitch_phase,
+            pitch_offset,
+            twist_ratio,
+            flag: flag != 0,
+            sender_time_ns,
         }
     }
 }
@@ -133,34 +151,59 @@ fn owner_hex(present: bool, id: [u8; 16]) -> String {
 
 impl From<&LocalStatus> for StatusJson {
     fn from(s: &LocalStatus) -> Self {
-        let has = s.has_rejection != 0;
+        // Field by field, so that a field added to `LocalStatus` fails to compile here.
+        let LocalStatus {
+            header,
+            seq,
+            rig_time_ns,
+            last_contact_ns,
+            rejection_time_ns: _,
+            accepted,
+            rejected,
+            dropped,
+            sequence_gaps,
+            watchdog_trips,
+            rejection_seq,
+            rejection_reason,
+            state,
+            has_rejection,
+            rejection_kind,
+            has_owner,
+            owner,
+            foreign,
+            stale_seq,
+            released_by,
+            release,
+            reserved: _,
+        } = *s;
+        let has = has_rejection != 0;
         Self {
-            local_seq: s.header.seq,
-            seq: s.seq,
-            rig_time_ns: s.rig_time_ns,
-            state: code_name::<RigState>(s.state),
-            accepted: s.accepted,
-            rejected: s.rejected,
-            dropped: s.dropped,
-            sequence_gaps: s.sequence_gaps,
-            watchdog_trips: s.watchdog_trips,
-            last_contact_ns: s.last_contact_ns,
+            local_seq: header.seq,
+            seq,
+            rig_time_ns,
+            state: code_name::<RigState>(state),
+            accepted,
+            rejected,
+            dropped,
+            sequence_gaps,
+            watchdog_trips,
+            last_contact_ns,
             rejection_kind: if has {
-                code_name::<CommandKind>(s.rejection_kind)
+                code_name::<CommandKind>(rejection_kind)
             } else {
                 String::new()
             },
-            rejection_seq: s.rejection_seq,
+            rejection_seq,
             rejection_reason: if has {
-                s.rejection_reason.text()
+                rejection_reason.text()
             } else {
                 String::new()
             },
-            owner: owner_hex(s.has_owner != 0, s.owner),
-            foreign: s.foreign,
-            stale_seq: s.stale_seq,
-            released_by: owner_hex(s.release != 0, s.released_by),
-            released_by_owner: s.release == 2,
+            owner: owner_hex(has_owner != 0, owner),
+            foreign,
+            stale_seq,
+            released_by: owner_hex(release != 0, released_by),
+            released_by_owner: release == 2,
         }
     }
 }
@@ -210,6 +253,158 @@ pub fn gap_schema() -> (&'static str, Value) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The top-level keys of a serialised value.
+    fn keys<T: Serialize>(value: &T) -> Vec<String> {
+        let v = serde_json::to_value(value).unwrap();
+        v.as_object().unwrap().keys().cloned().collect()
+    }
+
+    /// Checks that every field of a wire message reaches its JSON form: under its own
+    /// name, under the name `renamed` gives it, or `left_out` of the log on purpose.
+    fn assert_reaches(
+        wire: &str,
+        wire_keys: &[String],
+        json_schema: &Value,
+        renamed: &[(&str, &str)],
+        left_out: &[&str],
+    ) {
+        let props = json_schema["properties"].as_object().unwrap();
+        for key in wire_keys {
+            let json_key = renamed
+                .iter()
+                .find(|(w, _)| w == key)
+                .map_or(key.as_str(), |(_, j)| *j);
+            assert!(
+                props.contains_key(json_key) || left_out.contains(&key.as_str()),
+                "{wire}.{key} has no JSON form ({json_key}) and is not named as left out"
+            );
+        }
+    }
+
+    #[test]
+    fn every_wire_field_reaches_its_json_form() {
+        use batwing_protocol::{
+            ArmCommand, DropCounters, EStop, EStopAction, Heartbeat, MotorCommand, OwnerId,
+            RigInfo, RigStatus, ServoCommand, Telemetry,
+        };
+        let owner = OwnerId::default();
+        let telemetry = Telemetry {
+            seq: 0,
+            rig_time_ns: 0,
+            crank_angle: 0.0,
+            crank_rate: 0.0,
+            flap_angle: 0.0,
+            motor_current: 0.0,
+            bus_voltage: 0.0,
+            servo_angle: 0.0,
+            balance: [0.0; 6],
+            flags: 0,
+            command_seq: 0,
+        };
+        assert_reaches(
+            "Telemetry",
+            &keys(&telemetry),
+            &telemetry_schema().1,
+            &[],
+            &[],
+        );
+        let status = RigStatus {
+            seq: 0,
+            rig_time_ns: 0,
+            state: RigState::Disarmed,
+            last_rejection: None,
+            accepted: 0,
+            rejected: 0,
+            dropped: DropCounters::default(),
+            sequence_gaps: 0,
+            owner: None,
+            foreign: 0,
+            stale_seq: 0,
+            last_release: None,
+            watchdog_trips: 0,
+            last_contact_ns: 0,
+            watchdog_ns: 0,
+            info: RigInfo {
+                telemetry_hz: 0.0,
+                wind_speed: 0.0,
+                flap_amplitude: 0.0,
+                fold_amplitude: 0.0,
+                crank_torque_per_amp: 0.0,
+                max_frequency_hz: 0.0,
+                max_ramp_hz_per_s: 0.0,
+                servo_travel: 0.0,
+            },
+        };
+        assert_reaches(
+            "RigStatus",
+            &keys(&status),
+            &status_schema().1,
+            &[
+                ("last_rejection", "rejection_reason"),
+                ("last_release", "released_by"),
+            ],
+            // The rig's fixed configuration does not change while it runs.
+            &["watchdog_ns", "info"],
+        );
+        // A command's sequence number is its wire_seq; its owner is the bridge's own id.
+        let seq = [("seq", "wire_seq")];
+        let commands: [(&str, Vec<String>, &[(&str, &str)]); 5] = [
+            (
+                "MotorCommand",
+                keys(&MotorCommand {
+                    seq: 0,
+                    owner,
+                    frequency_hz: 0.0,
+                    ramp_hz_per_s: 0.0,
+                    stop: false,
+                }),
+                &[("seq", "wire_seq"), ("stop", "flag")],
+            ),
+            (
+                "ServoCommand",
+                keys(&ServoCommand {
+                    seq: 0,
+                    owner,
+                    pitch_amplitude: 0.0,
+                    pitch_phase: 0.0,
+                    pitch_offset: 0.0,
+                    twist_ratio: 0.0,
+                }),
+                &seq,
+            ),
+            (
+                "ArmCommand",
+                keys(&ArmCommand {
+                    seq: 0,
+                    owner,
+                    arm: true,
+                }),
+                &[("seq", "wire_seq"), ("arm", "flag")],
+            ),
+            (
+                "EStop",
+                keys(&EStop {
+                    seq: 0,
+                    owner,
+                    action: EStopAction::Stop,
+                }),
+                &[("seq", "wire_seq"), ("action", "flag")],
+            ),
+            (
+                "Heartbeat",
+                keys(&Heartbeat {
+                    seq: 0,
+                    owner,
+                    sender_time_ns: 0,
+                }),
+                &seq,
+            ),
+        ];
+        for (name, wire_keys, renamed) in &commands {
+            assert_reaches(name, wire_keys, &command_schema().1, renamed, &["owner"]);
+        }
+    }
 
     #[test]
     fn schemas_are_titled_and_describe_every_field() {

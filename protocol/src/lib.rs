@@ -93,8 +93,16 @@ macro_rules! wire_code {
     };
 }
 
+/// The schema version as a literal: the one source of [`SCHEMA_VERSION`] and of every
+/// [`Message::SCHEMA`] string.
+macro_rules! schema_version {
+    () => {
+        3
+    };
+}
+
 /// Version of this schema, the first byte of every payload.
-pub const SCHEMA_VERSION: u8 = 3;
+pub const SCHEMA_VERSION: u8 = schema_version!();
 
 /// Bytes before the message: the version and the CRC-32.
 pub const HEADER_LEN: usize = 5;
@@ -139,7 +147,7 @@ macro_rules! message {
     ($t:ty, $name:literal) => {
         impl Message for $t {
             const TYPE_NAME: &'static str = $name;
-            const SCHEMA: &'static str = concat!("batwing/", $name, "/v3");
+            const SCHEMA: &'static str = concat!("batwing/", $name, "/v", schema_version!());
         }
     };
 }
@@ -168,7 +176,7 @@ pub struct MotorCommand {
     /// The sender, who must own the rig ([`OwnerId`]).
     pub owner: OwnerId,
     /// Target flapping (crank) frequency, Hz, 0…20.
-    pub target_hz: f32,
+    pub frequency_hz: f32,
     /// Ramp rate of the frequency set point, Hz/s, > 0 and at most the rig's limit.
     pub ramp_hz_per_s: f32,
     /// Stop: ramp to zero at `ramp_hz_per_s` (the target is then ignored).
@@ -186,11 +194,11 @@ pub struct ServoCommand {
     /// The sender, who must own the rig.
     pub owner: OwnerId,
     /// Pitch amplitude Θ_r, rad, ≥ 0.
-    pub amplitude: f32,
+    pub pitch_amplitude: f32,
     /// Pitch phase Θ_p, rad, finite (any value; wrapped by the rig).
-    pub phase: f32,
+    pub pitch_phase: f32,
     /// Pitch offset Θ_o, rad.
-    pub offset: f32,
+    pub pitch_offset: f32,
     /// Twist ratio ξ = tip/root pitch, dimensionless.
     pub twist_ratio: f32,
 }
@@ -258,23 +266,30 @@ pub enum CommandKind {
 }
 wire_code!(CommandKind { Motor => "motor", Servo => "servo", Arm => "arm", EStop => "estop", Heartbeat => "heartbeat" });
 
-/// Which field of a command was out of range.
+/// Which field of a command was out of range; its name is the field's own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Field {
-    /// `MotorCommand::target_hz`.
-    TargetHz,
+    /// `MotorCommand::frequency_hz`.
+    FrequencyHz,
     /// `MotorCommand::ramp_hz_per_s`.
-    Ramp,
-    /// `ServoCommand::amplitude`.
-    Amplitude,
-    /// `ServoCommand::phase`.
-    Phase,
-    /// `ServoCommand::offset`, or the extreme root pitch |Θ_o| + Θ_r.
-    Offset,
+    RampHzPerS,
+    /// `ServoCommand::pitch_amplitude`.
+    PitchAmplitude,
+    /// `ServoCommand::pitch_phase`.
+    PitchPhase,
+    /// `ServoCommand::pitch_offset`, or the extreme root pitch |Θ_o| + Θ_r.
+    PitchOffset,
     /// `ServoCommand::twist_ratio`, or the extreme tip pitch ξ(|Θ_o| + Θ_r).
     TwistRatio,
 }
-wire_code!(Field { TargetHz => "target_hz", Ramp => "ramp", Amplitude => "amplitude", Phase => "phase", Offset => "offset", TwistRatio => "twist_ratio" });
+wire_code!(Field {
+    FrequencyHz => "frequency_hz",
+    RampHzPerS => "ramp_hz_per_s",
+    PitchAmplitude => "pitch_amplitude",
+    PitchPhase => "pitch_phase",
+    PitchOffset => "pitch_offset",
+    TwistRatio => "twist_ratio",
+});
 
 /// Why the rig refused a command.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -723,7 +738,7 @@ mod tests {
         let m = MotorCommand {
             seq: 7,
             owner: OWNER,
-            target_hz: 8.5,
+            frequency_hz: 8.5,
             ramp_hz_per_s: 10.0,
             stop: false,
         };
@@ -769,7 +784,7 @@ mod tests {
             &MotorCommand {
                 seq: 1,
                 owner: OWNER,
-                target_hz: 1.0,
+                frequency_hz: 1.0,
                 ramp_hz_per_s: 2.0,
                 stop: true,
             },
@@ -903,8 +918,8 @@ mod tests {
         assert_eq!(RigState::try_from(3), Ok(RigState::EStopped));
         assert_eq!(RigState::try_from(4), Err(UnknownCode(4)));
         assert_eq!(Field::try_from(5).unwrap().to_string(), "twist_ratio");
-        let r = RejectReason::NotFinite(Field::TargetHz);
-        assert_eq!(r.to_string(), "target_hz is not finite");
+        let r = RejectReason::NotFinite(Field::FrequencyHz);
+        assert_eq!(r.to_string(), "frequency_hz is not finite");
         let r = RejectReason::NotOwner(OwnerId([0x2A; 16]));
         assert_eq!(
             r.to_string(),

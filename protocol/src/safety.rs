@@ -75,11 +75,11 @@ impl Default for Limits {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ServoWave {
     /// Θ_r, rad.
-    pub amplitude: f32,
+    pub pitch_amplitude: f32,
     /// Θ_p, rad.
-    pub phase: f32,
+    pub pitch_phase: f32,
     /// Θ_o, rad.
-    pub offset: f32,
+    pub pitch_offset: f32,
     /// ξ.
     pub twist_ratio: f32,
 }
@@ -87,9 +87,9 @@ pub struct ServoWave {
 impl ServoWave {
     /// The centred servo: zero pitch, flat wing (ξ = 1).
     pub const CENTRED: ServoWave = ServoWave {
-        amplitude: 0.0,
-        phase: 0.0,
-        offset: 0.0,
+        pitch_amplitude: 0.0,
+        pitch_phase: 0.0,
+        pitch_offset: 0.0,
         twist_ratio: 1.0,
     };
 }
@@ -98,7 +98,7 @@ impl ServoWave {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Setpoints {
     /// Motor frequency target, Hz.
-    pub motor_target_hz: f32,
+    pub motor_frequency_hz: f32,
     /// Ramp of the motor set point towards the target, Hz/s.
     pub ramp_hz_per_s: f32,
     /// Servo waveform.
@@ -111,7 +111,7 @@ impl Setpoints {
     /// Everything stopped: target 0 Hz at `ramp`, servo centred.
     pub fn safe(ramp: f32) -> Self {
         Self {
-            motor_target_hz: 0.0,
+            motor_frequency_hz: 0.0,
             ramp_hz_per_s: ramp,
             servo: ServoWave::CENTRED,
             brake: false,
@@ -345,25 +345,9 @@ impl Safety {
     }
 
     fn apply(&mut self, now_ns: u64, input: Input) -> Result<(), RejectReason> {
-        let l = self.limits;
         if self.state == RigState::EStopped {
-            return match input {
-                Input::EStop(EStop {
-                    action: EStopAction::Reset,
-                    owner: by,
-                    ..
-                }) => {
-                    self.last_release = Some(Release {
-                        by,
-                        by_owner: self.owner == Some(by),
-                        rig_time_ns: now_ns,
-                    });
-                    self.disarm();
-                    Ok(())
-                }
-                // A second stop, and heartbeats, act on nothing.
-                _ => Ok(()),
-            };
+            self.apply_latched(now_ns, input);
+            return Ok(());
         }
         match input {
             Input::Heartbeat(_) => Ok(()),
@@ -372,79 +356,115 @@ impl Safety {
                     self.state = RigState::EStopped;
                     self.setpoints = Setpoints {
                         brake: true,
-                        ..Setpoints::safe(l.safe_ramp_hz_per_s)
+                        ..Setpoints::safe(self.limits.safe_ramp_hz_per_s)
                     };
                     Ok(())
                 }
                 EStopAction::Reset => Err(RejectReason::NotLatched),
             },
-            Input::Arm(a) => {
-                if a.arm {
-                    if self.owner.is_none() {
-                        // A new owner's sequence numbers are tracked afresh; the last owner
-                        // arming again goes on from its numbers (taken by `admit`).
-                        if self.tracked != Some(a.owner) {
-                            self.tracked = Some(a.owner);
-                            self.trackers = [SeqTracker::default(); 5];
-                            self.take_seq(CommandKind::Arm, a.seq)?;
-                        }
-                        self.owner = Some(a.owner);
-                        self.state = RigState::Armed;
-                        self.watchdog_tripped = false;
-                    }
-                } else {
-                    self.disarm();
-                }
-                Ok(())
-            }
-            Input::Motor(m) => {
-                self.require_armed()?;
-                let target = if m.stop { 0.0 } else { m.target_hz };
-                check(Field::TargetHz, target, 0.0, l.max_frequency_hz)?;
-                if !m.ramp_hz_per_s.is_finite() {
-                    return Err(RejectReason::NotFinite(Field::Ramp));
-                }
-                if !(m.ramp_hz_per_s > 0.0 && m.ramp_hz_per_s <= l.max_ramp_hz_per_s) {
-                    return Err(RejectReason::OutOfRange {
-                        field: Field::Ramp,
-                        value: m.ramp_hz_per_s,
-                        min: 0.0,
-                        max: l.max_ramp_hz_per_s,
-                    });
-                }
-                self.setpoints.motor_target_hz = target;
-                self.setpoints.ramp_hz_per_s = m.ramp_hz_per_s;
-                self.state = if target > 0.0 {
-                    RigState::Running
-                } else {
-                    RigState::Armed
-                };
-                Ok(())
-            }
-            Input::Servo(s) => {
-                self.require_armed()?;
-                check(Field::Amplitude, s.amplitude, 0.0, l.servo_travel)?;
-                if !s.phase.is_finite() {
-                    return Err(RejectReason::NotFinite(Field::Phase));
-                }
-                check(Field::Offset, s.offset, -l.servo_travel, l.servo_travel)?;
-                // The extreme root pitch of the waveform must stay within the travel.
-                check(
-                    Field::Offset,
-                    s.offset.abs() + s.amplitude,
-                    0.0,
-                    l.servo_travel,
-                )?;
-                check(Field::TwistRatio, s.twist_ratio, 0.0, l.max_twist_ratio)?;
-                self.setpoints.servo = ServoWave {
-                    amplitude: s.amplitude,
-                    phase: s.phase,
-                    offset: s.offset,
-                    twist_ratio: s.twist_ratio,
-                };
-                Ok(())
-            }
+            Input::Arm(a) => self.apply_arm(a),
+            Input::Motor(m) => self.apply_motor(m),
+            Input::Servo(s) => self.apply_servo(s),
         }
+    }
+
+    /// While latched only a reset acts: it records who released the e-stop and disarms.
+    /// A second stop, and heartbeats, act on nothing.
+    fn apply_latched(&mut self, now_ns: u64, input: Input) {
+        if let Input::EStop(EStop {
+            action: EStopAction::Reset,
+            owner: by,
+            ..
+        }) = input
+        {
+            self.last_release = Some(Release {
+                by,
+                by_owner: self.owner == Some(by),
+                rig_time_ns: now_ns,
+            });
+            self.disarm();
+        }
+    }
+
+    fn apply_arm(&mut self, a: ArmCommand) -> Result<(), RejectReason> {
+        if !a.arm {
+            self.disarm();
+            return Ok(());
+        }
+        if self.owner.is_none() {
+            // A new owner's sequence numbers are tracked afresh; the last owner arming
+            // again goes on from its numbers (taken by `admit`).
+            if self.tracked != Some(a.owner) {
+                self.tracked = Some(a.owner);
+                self.trackers = [SeqTracker::default(); 5];
+                self.take_seq(CommandKind::Arm, a.seq)?;
+            }
+            self.owner = Some(a.owner);
+            self.state = RigState::Armed;
+            self.watchdog_tripped = false;
+        }
+        Ok(())
+    }
+
+    fn apply_motor(&mut self, m: MotorCommand) -> Result<(), RejectReason> {
+        let l = self.limits;
+        self.require_armed()?;
+        let target = if m.stop { 0.0 } else { m.frequency_hz };
+        check(Field::FrequencyHz, target, 0.0, l.max_frequency_hz)?;
+        if !m.ramp_hz_per_s.is_finite() {
+            return Err(RejectReason::NotFinite(Field::RampHzPerS));
+        }
+        if !(m.ramp_hz_per_s > 0.0 && m.ramp_hz_per_s <= l.max_ramp_hz_per_s) {
+            return Err(RejectReason::OutOfRange {
+                field: Field::RampHzPerS,
+                value: m.ramp_hz_per_s,
+                min: 0.0,
+                max: l.max_ramp_hz_per_s,
+            });
+        }
+        self.setpoints.motor_frequency_hz = target;
+        self.setpoints.ramp_hz_per_s = m.ramp_hz_per_s;
+        self.state = if target > 0.0 {
+            RigState::Running
+        } else {
+            RigState::Armed
+        };
+        Ok(())
+    }
+
+    fn apply_servo(&mut self, s: ServoCommand) -> Result<(), RejectReason> {
+        let l = self.limits;
+        self.require_armed()?;
+        check(
+            Field::PitchAmplitude,
+            s.pitch_amplitude,
+            0.0,
+            l.servo_travel,
+        )?;
+        if !s.pitch_phase.is_finite() {
+            return Err(RejectReason::NotFinite(Field::PitchPhase));
+        }
+        check(
+            Field::PitchOffset,
+            s.pitch_offset,
+            -l.servo_travel,
+            l.servo_travel,
+        )?;
+        // The extreme root pitch of the waveform must stay within the travel.
+        check(
+            Field::PitchOffset,
+            s.pitch_offset.abs() + s.pitch_amplitude,
+            0.0,
+            l.servo_travel,
+        )?;
+        check(Field::TwistRatio, s.twist_ratio, 0.0, l.max_twist_ratio)?;
+        self.setpoints.servo = ServoWave {
+            pitch_amplitude: s.pitch_amplitude,
+            pitch_phase: s.pitch_phase,
+            pitch_offset: s.pitch_offset,
+            twist_ratio: s.twist_ratio,
+        };
+        Ok(())
     }
 
     fn require_armed(&self) -> Result<(), RejectReason> {
@@ -517,7 +537,7 @@ mod tests {
         Input::Motor(MotorCommand {
             seq,
             owner: A,
-            target_hz: hz,
+            frequency_hz: hz,
             ramp_hz_per_s: ramp,
             stop: false,
         })
@@ -526,9 +546,9 @@ mod tests {
         Input::Servo(ServoCommand {
             seq,
             owner: A,
-            amplitude: amp,
-            phase: 0.3,
-            offset: off,
+            pitch_amplitude: amp,
+            pitch_phase: 0.3,
+            pitch_offset: off,
             twist_ratio: xi,
         })
     }
@@ -558,14 +578,14 @@ mod tests {
             s.handle(1, servo(0, 0.2, 0.0, 2.0)),
             Err(RejectReason::NotArmed)
         );
-        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 0.0);
         assert_eq!(s.state(), RigState::Disarmed);
         s.handle(2, arm(0, true)).unwrap();
         assert_eq!(s.state(), RigState::Armed);
         s.handle(3, servo(1, 0.2, 0.1, 2.0)).unwrap();
         s.handle(3, motor(1, 8.0, 10.0)).unwrap();
         assert_eq!(s.state(), RigState::Running);
-        assert_eq!(s.setpoints().motor_target_hz, 8.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 8.0);
         assert_eq!(s.setpoints().servo.twist_ratio, 2.0);
         s.handle(4, motor(2, 0.0, 10.0)).unwrap();
         assert_eq!(s.state(), RigState::Armed);
@@ -581,12 +601,12 @@ mod tests {
         s.handle(0, arm(0, true)).unwrap();
         s.handle(0, motor(1, 5.0, 10.0)).unwrap();
         let cases = [
-            (motor(2, 20.5, 10.0), Field::TargetHz),
-            (motor(3, -1.0, 10.0), Field::TargetHz),
-            (motor(4, 10.0, 51.0), Field::Ramp),
-            (motor(5, 10.0, 0.0), Field::Ramp),
-            (servo(6, 1.2, 0.0, 1.0), Field::Amplitude),
-            (servo(7, 0.5, 0.6, 1.0), Field::Offset),
+            (motor(2, 20.5, 10.0), Field::FrequencyHz),
+            (motor(3, -1.0, 10.0), Field::FrequencyHz),
+            (motor(4, 10.0, 51.0), Field::RampHzPerS),
+            (motor(5, 10.0, 0.0), Field::RampHzPerS),
+            (servo(6, 1.2, 0.0, 1.0), Field::PitchAmplitude),
+            (servo(7, 0.5, 0.6, 1.0), Field::PitchOffset),
             (servo(8, 0.2, 0.0, 4.5), Field::TwistRatio),
         ];
         for (input, field) in cases {
@@ -598,10 +618,10 @@ mod tests {
         }
         assert_eq!(
             s.handle(1, motor(9, f32::NAN, 10.0)),
-            Err(RejectReason::NotFinite(Field::TargetHz))
+            Err(RejectReason::NotFinite(Field::FrequencyHz))
         );
         // Nothing moved.
-        assert_eq!(s.setpoints().motor_target_hz, 5.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 5.0);
         assert_eq!(s.setpoints().ramp_hz_per_s, 10.0);
         assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
         assert_eq!(s.state(), RigState::Running);
@@ -626,7 +646,7 @@ mod tests {
         assert_eq!(s.state(), RigState::Disarmed);
         assert!(s.watchdog_tripped());
         assert_eq!(s.watchdog_trips, 1);
-        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 0.0);
         assert_eq!(s.setpoints().ramp_hz_per_s, l.safe_ramp_hz_per_s);
         assert_eq!(s.setpoints().servo, ServoWave::CENTRED);
         assert!(!s.tick(300 * MS), "trips once");
@@ -680,7 +700,7 @@ mod tests {
         s.handle(1, estop(0, EStopAction::Stop)).unwrap();
         assert_eq!(s.state(), RigState::EStopped);
         assert!(s.setpoints().brake);
-        assert_eq!(s.setpoints().motor_target_hz, 0.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 0.0);
         for input in [
             arm(1, true),
             arm(2, false),
@@ -763,7 +783,7 @@ mod tests {
         );
         // Nothing moved, and the owner kept the rig.
         assert_eq!(s.state(), RigState::Running);
-        assert_eq!(s.setpoints().motor_target_hz, 8.0);
+        assert_eq!(s.setpoints().motor_frequency_hz, 8.0);
         assert_eq!(s.owner(), Some(A));
         // A foreign heartbeat is no contact: the owner's silence still trips the watchdog.
         for t in 1..=15 {
@@ -800,7 +820,7 @@ mod tests {
         );
         assert_eq!(s.stale_seq, 4);
         assert_eq!(
-            s.setpoints().motor_target_hz,
+            s.setpoints().motor_frequency_hz,
             8.0,
             "the replay changed nothing"
         );

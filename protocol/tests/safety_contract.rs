@@ -25,7 +25,7 @@ fn motor(seq: u32, hz: f32, ramp: f32) -> Input {
     Input::Motor(MotorCommand {
         seq,
         owner: OWNER,
-        target_hz: hz,
+        frequency_hz: hz,
         ramp_hz_per_s: ramp,
         stop: false,
     })
@@ -34,12 +34,12 @@ fn stop_motor(seq: u32) -> Input {
     Input::Motor(MotorCommand {
         seq,
         owner: OWNER,
-        target_hz: 12.0,
+        frequency_hz: 12.0,
         ramp_hz_per_s: 10.0,
         stop: true,
     })
 }
-fn servo(seq: u32, amplitude: f32, phase: f32, offset: f32, xi: f32) -> Input {
+fn servo(seq: u32, pitch_amplitude: f32, pitch_phase: f32, pitch_offset: f32, xi: f32) -> Input {
     Input::Servo(ServoCommand {
         seq,
         owner: OWNER,
@@ -86,7 +86,7 @@ fn the_limits_are_the_documented_ones() {
     );
     assert!(!s.watchdog_tripped());
     let sp = s.setpoints();
-    assert_eq!(sp.motor_target_hz, 0.0);
+    assert_eq!(sp.motor_frequency_hz, 0.0);
     assert_eq!(
         sp.ramp_hz_per_s, 400.0,
         "a fresh rig stops at the safe ramp"
@@ -96,9 +96,9 @@ fn the_limits_are_the_documented_ones() {
     assert_eq!(
         ServoWave::CENTRED,
         ServoWave {
-            amplitude: 0.0,
-            phase: 0.0,
-            offset: 0.0,
+            pitch_amplitude: 0.0,
+            pitch_phase: 0.0,
+            pitch_offset: 0.0,
             twist_ratio: 1.0
         },
         "centred: zero pitch, flat wing"
@@ -120,7 +120,7 @@ fn the_watchdog_trips_just_after_100_ms_of_silence() {
     assert_eq!(s.watchdog_trips, 1);
     assert_eq!(s.state(), RigState::Disarmed);
     assert_eq!(s.setpoints().ramp_hz_per_s, 400.0, "ramps down at 400 Hz/s");
-    assert_eq!(s.setpoints().motor_target_hz, 0.0);
+    assert_eq!(s.setpoints().motor_frequency_hz, 0.0);
     // A second run trips again and counts it.
     s.handle(200 * MS, arm(1, true)).unwrap();
     assert!(!s.watchdog_tripped(), "arming clears the trip flag");
@@ -160,7 +160,7 @@ fn counters_and_the_revision_follow_every_message() {
     assert_eq!(
         s.handle(2, motor(1, -2.0, 10.0)),
         Err(RejectReason::OutOfRange {
-            field: Field::TargetHz,
+            field: Field::FrequencyHz,
             value: -2.0,
             min: 0.0,
             max: 20.0
@@ -192,25 +192,28 @@ fn motor_commands_set_the_running_state_and_stop_means_zero() {
     s.handle(0, motor(1, 20.0, 50.0)).unwrap();
     assert_eq!(s.state(), RigState::Running);
     assert_eq!(
-        (s.setpoints().motor_target_hz, s.setpoints().ramp_hz_per_s),
+        (
+            s.setpoints().motor_frequency_hz,
+            s.setpoints().ramp_hz_per_s
+        ),
         (20.0, 50.0)
     );
     s.handle(0, stop_motor(2)).unwrap();
     assert_eq!(
         s.state(),
         RigState::Armed,
-        "stop: target 0 Hz whatever target_hz says"
+        "stop: target 0 Hz whatever frequency_hz says"
     );
-    assert_eq!(s.setpoints().motor_target_hz, 0.0);
+    assert_eq!(s.setpoints().motor_frequency_hz, 0.0);
     assert_eq!(
         s.handle(0, motor(3, 5.0, f32::INFINITY)),
-        Err(RejectReason::NotFinite(Field::Ramp))
+        Err(RejectReason::NotFinite(Field::RampHzPerS))
     );
     match s.handle(0, motor(4, 5.0, -1.0)) {
         Err(RejectReason::OutOfRange {
             field, min, max, ..
         }) => {
-            assert_eq!((field, min, max), (Field::Ramp, 0.0, 50.0))
+            assert_eq!((field, min, max), (Field::RampHzPerS, 0.0, 50.0))
         }
         other => panic!("{other:?}"),
     }
@@ -218,7 +221,7 @@ fn motor_commands_set_the_running_state_and_stop_means_zero() {
     s.handle(0, motor(5, 9.0, 10.0)).unwrap();
     s.handle(0, arm(1, true)).unwrap();
     assert_eq!(s.state(), RigState::Running);
-    assert_eq!(s.setpoints().motor_target_hz, 9.0);
+    assert_eq!(s.setpoints().motor_frequency_hz, 9.0);
 }
 
 #[test]
@@ -232,18 +235,18 @@ fn servo_commands_are_checked_field_by_field() {
     assert_eq!(
         s.setpoints().servo,
         ServoWave {
-            amplitude: travel,
-            phase: -2.0,
-            offset: 0.0,
+            pitch_amplitude: travel,
+            pitch_phase: -2.0,
+            pitch_offset: 0.0,
             twist_ratio: 4.0
         }
     );
     s.handle(0, servo(2, 0.0, 0.0, -travel, 0.0)).unwrap();
-    assert_eq!(s.setpoints().servo.offset, -travel);
+    assert_eq!(s.setpoints().servo.pitch_offset, -travel);
     let refused = [
-        (servo(3, -0.1, 0.0, 0.0, 1.0), Field::Amplitude),
-        (servo(4, 0.1, 0.0, -travel - 0.01, 1.0), Field::Offset),
-        (servo(5, 0.6, 0.0, -0.6, 1.0), Field::Offset), // |Θo| + Θr > 60°
+        (servo(3, -0.1, 0.0, 0.0, 1.0), Field::PitchAmplitude),
+        (servo(4, 0.1, 0.0, -travel - 0.01, 1.0), Field::PitchOffset),
+        (servo(5, 0.6, 0.0, -0.6, 1.0), Field::PitchOffset), // |Θo| + Θr > 60°
         (servo(6, 0.1, 0.0, 0.0, -0.5), Field::TwistRatio),
     ];
     for (input, field) in refused {
@@ -254,14 +257,14 @@ fn servo_commands_are_checked_field_by_field() {
     }
     assert_eq!(
         s.handle(0, servo(7, 0.1, f32::NAN, 0.0, 1.0)),
-        Err(RejectReason::NotFinite(Field::Phase))
+        Err(RejectReason::NotFinite(Field::PitchPhase))
     );
     assert_eq!(
         s.handle(0, servo(8, 0.1, 0.0, 0.0, f32::INFINITY)),
         Err(RejectReason::NotFinite(Field::TwistRatio))
     );
     assert_eq!(
-        s.setpoints().servo.offset,
+        s.setpoints().servo.pitch_offset,
         -travel,
         "nothing refused moved the servo"
     );
@@ -294,7 +297,7 @@ fn the_estop_brakes_from_any_state_and_a_second_stop_is_harmless() {
 #[test]
 fn wire_codes_are_the_documented_numbers() {
     // docs/protocol.md: state 0 Disarmed … 3 EStopped, kind 0 motor … 4 heartbeat,
-    // field 0 target_hz … 5 twist_ratio.
+    // field 0 frequency_hz … 5 twist_ratio.
     let states = [
         RigState::Disarmed,
         RigState::Armed,
@@ -314,11 +317,11 @@ fn wire_codes_are_the_documented_numbers() {
         assert_eq!(kind.to_string(), *name);
     }
     let fields = [
-        "target_hz",
-        "ramp",
-        "amplitude",
-        "phase",
-        "offset",
+        "frequency_hz",
+        "ramp_hz_per_s",
+        "pitch_amplitude",
+        "pitch_phase",
+        "pitch_offset",
         "twist_ratio",
     ];
     for (code, name) in fields.iter().enumerate() {
@@ -347,20 +350,20 @@ fn reasons_read_as_documented() {
     assert_eq!(RejectReason::NotArmed.field(), None);
     assert_eq!(RejectReason::EStopLatched.field(), None);
     assert_eq!(
-        RejectReason::NotFinite(Field::Phase).to_string(),
+        RejectReason::NotFinite(Field::PitchPhase).to_string(),
         "phase is not finite"
     );
     let r = RejectReason::OutOfRange {
-        field: Field::TargetHz,
+        field: Field::FrequencyHz,
         value: 25.0,
         min: 0.0,
         max: 20.0,
     };
-    assert_eq!(r.to_string(), "target_hz = 25 outside 0…20");
-    assert_eq!(r.field(), Some(Field::TargetHz));
+    assert_eq!(r.to_string(), "frequency_hz = 25 outside 0…20");
+    assert_eq!(r.field(), Some(Field::FrequencyHz));
     assert_eq!(
-        RejectReason::NotFinite(Field::Phase).field(),
-        Some(Field::Phase)
+        RejectReason::NotFinite(Field::PitchPhase).field(),
+        Some(Field::PitchPhase)
     );
     assert_eq!(RejectReason::NotLatched.field(), None);
 }

@@ -367,11 +367,26 @@ impl VirtualRig {
     /// Advances the rig by `dt` seconds under `sp`.
     pub fn step(&mut self, dt: f64, sp: &Setpoints) {
         let p = self.params;
-        // Frequency set point ramp.
+        let target = self.ramp_frequency(dt, sp);
+        let idle = !sp.brake && self.f_ref == 0.0 && target == 0.0 && self.omega.abs() < 0.5;
+        let torque_cmd = self.drive_torque(dt, sp, idle);
+        self.step_crank(dt, sp, torque_cmd, idle);
+        self.step_servo(dt, sp);
+        // Supply.
+        let electrical =
+            torque_cmd * self.omega + self.current * self.current * p.winding_resistance;
+        let bus_current = (electrical / p.supply_voltage).max(0.0);
+        self.bus_voltage = p.supply_voltage - p.source_resistance * bus_current;
+        self.loads = self.loads_at(self.alpha).0;
+    }
+
+    /// Ramps the frequency reference towards the set point (Hz, at the ramp rate in Hz/s;
+    /// to zero at once under the brake) and returns the set point.
+    fn ramp_frequency(&mut self, dt: f64, sp: &Setpoints) -> f64 {
         let target = if sp.brake {
             0.0
         } else {
-            sp.motor_target_hz as f64
+            sp.motor_frequency_hz as f64
         };
         let ramp = (sp.ramp_hz_per_s as f64).max(0.0) * dt;
         let diff = target - self.f_ref;
@@ -380,14 +395,14 @@ impl VirtualRig {
         if sp.brake {
             self.f_ref = 0.0;
         }
-        // Load torque at the crank, linear in the crank acceleration: τ = τ₀ + J_w α.
-        let (l0, dphi) = self.loads_at(0.0);
-        let (l1, _) = self.loads_at(1.0);
-        let tau0 = l0.flap_torque * dphi;
-        let j_wing = (l1.flap_torque - l0.flap_torque) * dphi;
-        // Drive.
+        target
+    }
+
+    /// The drive's torque command, N m: dynamic braking, idle, or the PI speed loop with
+    /// its current limit and anti-windup. Sets the motor current, A.
+    fn drive_torque(&mut self, dt: f64, sp: &Setpoints, idle: bool) -> f64 {
+        let p = self.params;
         let omega_ref = TAU * self.f_ref;
-        let idle = !sp.brake && self.f_ref == 0.0 && target == 0.0 && self.omega.abs() < 0.5;
         let mut torque_cmd = if sp.brake {
             // Dynamic braking: full current against the motion.
             self.integ = 0.0;
@@ -410,6 +425,17 @@ impl VirtualRig {
             }
         }
         self.current = torque_cmd / p.torque_per_amp;
+        torque_cmd
+    }
+
+    /// Integrates the crank under `torque_cmd` (N m) against the wing's load torque, linear
+    /// in the crank acceleration (τ = τ₀ + J_w α), and friction.
+    fn step_crank(&mut self, dt: f64, sp: &Setpoints, torque_cmd: f64, idle: bool) {
+        let p = self.params;
+        let (l0, dphi) = self.loads_at(0.0);
+        let (l1, _) = self.loads_at(1.0);
+        let tau0 = l0.flap_torque * dphi;
+        let j_wing = (l1.flap_torque - l0.flap_torque) * dphi;
         let friction = p.viscous_friction * self.omega
             + p.coulomb_friction * (self.omega / 0.05).clamp(-1.0, 1.0);
         let j = p.crank_inertia + j_wing.max(0.0);
@@ -430,10 +456,15 @@ impl VirtualRig {
         if self.psi >= TAU || self.psi < 0.0 {
             self.psi = self.psi.rem_euclid(TAU);
         }
-        // Servo: first-order position loop, slew- and travel-limited.
+    }
+
+    /// The servo: a first-order position loop on the root pitch waveform, slew- and
+    /// travel-limited.
+    fn step_servo(&mut self, dt: f64, sp: &Setpoints) {
+        let p = self.params;
         let w = sp.servo;
-        let target_pitch = (-(w.amplitude as f64) * (self.psi + w.phase as f64).sin()
-            + w.offset as f64)
+        let target_pitch = (-(w.pitch_amplitude as f64) * (self.psi + w.pitch_phase as f64).sin()
+            + w.pitch_offset as f64)
             .clamp(-p.servo_travel, p.servo_travel);
         let mut rate = (target_pitch - self.servo) / p.servo_time_constant.max(dt);
         self.servo_saturated = rate.abs() > p.servo_slew;
@@ -441,12 +472,6 @@ impl VirtualRig {
         self.servo = (self.servo + rate * dt).clamp(-p.servo_travel, p.servo_travel);
         self.servo_rate = rate;
         self.twist_ratio = w.twist_ratio as f64;
-        // Supply.
-        let electrical =
-            torque_cmd * self.omega + self.current * self.current * p.winding_resistance;
-        let bus_current = (electrical / p.supply_voltage).max(0.0);
-        self.bus_voltage = p.supply_voltage - p.source_resistance * bus_current;
-        self.loads = self.loads_at(self.alpha).0;
     }
 
     /// The measurements now.
@@ -520,12 +545,12 @@ mod tests {
     fn speed_loop_follows_the_ramp_and_draws_current() {
         let mut rig = VirtualRig::new(RigParams::default()).unwrap();
         let sp = Setpoints {
-            motor_target_hz: 8.0,
+            motor_frequency_hz: 8.0,
             ramp_hz_per_s: 20.0,
             servo: ServoWave {
-                amplitude: 15f32.to_radians(),
-                phase: 0.5,
-                offset: 0.05,
+                pitch_amplitude: 15f32.to_radians(),
+                pitch_phase: 0.5,
+                pitch_offset: 0.05,
                 twist_ratio: 2.0,
             },
             brake: false,
@@ -553,14 +578,14 @@ mod tests {
     fn brake_stops_the_crank_fast_and_stays() {
         let mut rig = VirtualRig::new(RigParams::default()).unwrap();
         let mut sp = Setpoints {
-            motor_target_hz: 10.0,
+            motor_frequency_hz: 10.0,
             ramp_hz_per_s: 50.0,
             ..Setpoints::safe(400.0)
         };
         run(&mut rig, &sp, 1.0);
         assert!(rig.measure().crank_rate > 50.0);
         sp.brake = true;
-        sp.motor_target_hz = 0.0;
+        sp.motor_frequency_hz = 0.0;
         run(&mut rig, &sp, 0.1);
         assert_eq!(rig.measure().crank_rate, 0.0);
         run(&mut rig, &sp, 0.5);
@@ -571,7 +596,7 @@ mod tests {
     fn safe_ramp_stops_within_a_watchdog_time() {
         let mut rig = VirtualRig::new(RigParams::default()).unwrap();
         let sp = Setpoints {
-            motor_target_hz: 12.0,
+            motor_frequency_hz: 12.0,
             ramp_hz_per_s: 50.0,
             ..Setpoints::safe(400.0)
         };
@@ -586,9 +611,9 @@ mod tests {
         let mut rig = VirtualRig::new(RigParams::default()).unwrap();
         let sp = Setpoints {
             servo: ServoWave {
-                amplitude: 0.0,
-                phase: 0.0,
-                offset: 50f32.to_radians(),
+                pitch_amplitude: 0.0,
+                pitch_phase: 0.0,
+                pitch_offset: 50f32.to_radians(),
                 twist_ratio: 1.0,
             },
             ..Setpoints::safe(400.0)

@@ -132,9 +132,9 @@ pub fn arm_and_run(c: &Arc<RigClient>, hz: f32) -> Heartbeats {
     c.arm(true).unwrap();
     state_is(c, RigState::Armed);
     c.servo(ServoWave {
-        amplitude: 0.26,
-        phase: 0.5,
-        offset: 0.05,
+        pitch_amplitude: 0.26,
+        pitch_phase: 0.5,
+        pitch_offset: 0.05,
         twist_ratio: 2.0,
     })
     .unwrap();
