@@ -7,7 +7,7 @@
 //! and refuses every other client's arming, motion, heartbeats and disarm.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
-use std::sync::mpsc::{sync_channel, Receiver};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
@@ -25,7 +25,7 @@ use crate::error::BridgeError;
 
 /// Counters of the telemetry link as the client sees it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
-pub struct LinkStats {
+pub struct LinkCounters {
     /// Telemetry samples decoded.
     pub received: u64,
     /// Missing telemetry sequence numbers.
@@ -48,7 +48,7 @@ pub struct LinkStats {
     pub local_overflow: u64,
 }
 
-impl LinkStats {
+impl LinkCounters {
     /// Payloads dropped, all reasons.
     pub fn dropped_total(&self) -> u32 {
         self.dropped_empty
@@ -61,11 +61,39 @@ impl LinkStats {
 
 #[derive(Default)]
 struct Shared {
-    stats: Mutex<(LinkStats, DropCounters)>,
+    counters: Mutex<(LinkCounters, DropCounters)>,
     status: Mutex<Option<RigStatus>>,
     status_changed: Condvar,
     rig_alive: Mutex<bool>,
     rig_alive_changed: Condvar,
+}
+
+impl Shared {
+    /// Counts one telemetry payload received at `at` (sequence gaps, drops by reason) and
+    /// queues the decoded sample on `tx` without waiting (a full queue is counted).
+    fn on_telemetry(&self, at: Instant, bytes: &[u8], tx: &SyncSender<(Instant, Telemetry)>) {
+        let mut g = self.counters.lock().unwrap();
+        match decode::<Telemetry>(bytes) {
+            Ok(t) => {
+                let (s, _) = &mut *g;
+                s.received += 1;
+                if let Some(last) = s.last_seq {
+                    if t.seq > last + 1 {
+                        s.gaps += t.seq - last - 1;
+                    }
+                }
+                s.first_seq.get_or_insert(t.seq);
+                s.last_seq = Some(t.seq);
+                if tx.try_send((at, t)).is_err() {
+                    s.local_overflow += 1;
+                }
+            }
+            Err(e) => {
+                g.1.count(&e);
+                tracing::warn!(reason = %e, "telemetry payload dropped");
+            }
+        }
+    }
 }
 
 /// A connection to rig `<id>` over a Zenoh session.
@@ -103,29 +131,7 @@ impl RigClient {
         let tsub = session
             .declare_subscriber(keys.key(keys::TELEMETRY))
             .callback(move |sample| {
-                let at = Instant::now();
-                let bytes = sample.payload().to_bytes();
-                let mut g = sh.stats.lock().unwrap();
-                match decode::<Telemetry>(&bytes) {
-                    Ok(t) => {
-                        let (s, _) = &mut *g;
-                        s.received += 1;
-                        if let Some(last) = s.last_seq {
-                            if t.seq > last + 1 {
-                                s.gaps += t.seq - last - 1;
-                            }
-                        }
-                        s.first_seq.get_or_insert(t.seq);
-                        s.last_seq = Some(t.seq);
-                        if tx.try_send((at, t)).is_err() {
-                            s.local_overflow += 1;
-                        }
-                    }
-                    Err(e) => {
-                        g.1.count(&e);
-                        tracing::warn!(reason = %e, "telemetry payload dropped");
-                    }
-                }
+                sh.on_telemetry(Instant::now(), &sample.payload().to_bytes(), &tx)
             })
             .wait()
             .map_err(z)?;
@@ -139,7 +145,7 @@ impl RigClient {
                         sh.status_changed.notify_all();
                     }
                     Err(e) => {
-                        sh.stats.lock().unwrap().1.count(&e);
+                        sh.counters.lock().unwrap().1.count(&e);
                         tracing::warn!(reason = %e, "status payload dropped");
                     }
                 },
@@ -208,8 +214,8 @@ impl RigClient {
     }
 
     /// Link counters.
-    pub fn stats(&self) -> LinkStats {
-        let g = self.shared.stats.lock().unwrap();
+    pub fn counters(&self) -> LinkCounters {
+        let g = self.shared.counters.lock().unwrap();
         let mut s = g.0;
         s.dropped_empty = g.1.empty;
         s.dropped_wrong_version = g.1.wrong_version;
@@ -295,7 +301,7 @@ impl RigClient {
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.
     pub fn motor(
         &self,
-        target_hz: f32,
+        frequency_hz: f32,
         ramp_hz_per_s: f32,
         stop: bool,
     ) -> Result<u32, BridgeError> {
@@ -305,7 +311,7 @@ impl RigClient {
             &MotorCommand {
                 seq,
                 owner: self.owner,
-                target_hz,
+                frequency_hz,
                 ramp_hz_per_s,
                 stop,
             },
@@ -321,9 +327,9 @@ impl RigClient {
             &ServoCommand {
                 seq,
                 owner: self.owner,
-                amplitude: w.amplitude,
-                phase: w.phase,
-                offset: w.offset,
+                pitch_amplitude: w.pitch_amplitude,
+                pitch_phase: w.pitch_phase,
+                pitch_offset: w.pitch_offset,
                 twist_ratio: w.twist_ratio,
             },
         )?;

@@ -17,7 +17,7 @@ use batwing_protocol::safety::Limits;
 use batwing_protocol::{CommandKind, RejectReason, RigInfo, RigState, RigStatus, Telemetry};
 use serde::Serialize;
 
-use crate::client::{LinkStats, RigClient};
+use crate::client::{LinkCounters, RigClient};
 use crate::cycle::{predict, CycleAverager, MeasuredCycle};
 use crate::error::BridgeError;
 use crate::local_link::{limits_of, LocalLink, LocalSummary};
@@ -31,7 +31,7 @@ pub struct BridgeSummary {
     /// flies.
     pub owner: String,
     /// Telemetry link counters.
-    pub link: LinkStats,
+    pub link: LinkCounters,
     /// Commands the rig accepted (its last status).
     pub rig_accepted: u32,
     /// Commands the rig refused.
@@ -109,7 +109,7 @@ pub fn run_bridge(
     let p = outcome.prediction;
     Ok(BridgeSummary {
         owner: client.owner().to_string(),
-        link: client.stats(),
+        link: client.counters(),
         rig_accepted: status.map_or(0, |s| s.accepted),
         rig_rejected: status.map_or(0, |s| s.rejected),
         rig_dropped: status.map_or(0, |s| s.dropped.total()),
@@ -168,7 +168,7 @@ fn leave_safe(client: &RigClient, local: Option<&LocalLink>) -> Option<String> {
 /// rig does not wait for an answer that cannot come.
 fn wait_state(client: &RigClient, state: RigState, timeout: Duration) -> Option<RigStatus> {
     let deadline = Instant::now() + timeout;
-    let heard = |c: &RigClient| (c.stats().received, c.status().map(|s| s.seq));
+    let heard = |c: &RigClient| (c.counters().received, c.status().map(|s| s.seq));
     let (mut last, mut last_at) = (heard(client), Instant::now());
     loop {
         let left = deadline.saturating_duration_since(Instant::now());
@@ -470,7 +470,7 @@ impl<'a> Flight<'a> {
             return;
         }
         self.last_report = Instant::now();
-        let l = self.client.stats();
+        let l = self.client.counters();
         let st = self.client.status();
         let (Some(c), true) = (self.fresh_cycle, running) else {
             eprintln!(

@@ -74,19 +74,32 @@ pub struct TelemetryJson {
 impl TelemetryJson {
     /// The JSON form of rig sample `t`, numbered `local_seq`.
     pub fn from_sample(local_seq: u64, t: &Telemetry) -> Self {
-        let b = t.balance;
+        // Field by field, so that a field added to `Telemetry` fails to compile here.
+        let Telemetry {
+            seq,
+            rig_time_ns,
+            crank_angle,
+            crank_rate,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
+            balance: b,
+            flags: f,
+            command_seq,
+        } = *t;
         Self {
             local_seq,
-            seq: t.seq,
-            rig_time_ns: t.rig_time_ns,
-            rig_time_s: t.rig_time_ns as f64 * 1e-9,
-            crank_angle: t.crank_angle,
-            crank_rate: t.crank_rate,
-            crank_hz: t.crank_rate / std::f32::consts::TAU,
-            flap_angle: t.flap_angle,
-            motor_current: t.motor_current,
-            bus_voltage: t.bus_voltage,
-            servo_angle: t.servo_angle,
+            seq,
+            rig_time_ns,
+            rig_time_s: rig_time_ns as f64 * 1e-9,
+            crank_angle,
+            crank_rate,
+            crank_hz: crank_rate / std::f32::consts::TAU,
+            flap_angle,
+            motor_current,
+            bus_voltage,
+            servo_angle,
             balance: Balance {
                 fx: b[0],
                 fy: b[1],
@@ -95,12 +108,12 @@ impl TelemetryJson {
                 my: b[4],
                 mz: b[5],
             },
-            flags: t.flags,
-            armed: t.flags & flags::ARMED != 0,
-            running: t.flags & flags::RUNNING != 0,
-            estop: t.flags & flags::ESTOP_LATCHED != 0,
-            watchdog_tripped: t.flags & flags::WATCHDOG_TRIPPED != 0,
-            command_seq: t.command_seq,
+            flags: f,
+            armed: f & flags::ARMED != 0,
+            running: f & flags::RUNNING != 0,
+            estop: f & flags::ESTOP_LATCHED != 0,
+            watchdog_tripped: f & flags::WATCHDOG_TRIPPED != 0,
+            command_seq,
         }
     }
 }

@@ -41,11 +41,12 @@ use iceoryx2::prelude::*;
 
 pub use ingress::{Controller, Ingress, Request, WAKE_TIMEOUT};
 pub use json::{Balance, TelemetryJson};
+pub use payload::type_names;
 pub use payload::{
     Header, LocalCommand, LocalStatus, LocalTelemetry, MotorRequest, Outcome, Reason, ReasonCode,
     ServoRequest, Source, NO_FIELD,
 };
-pub use republisher::{RepublishStats, Republisher};
+pub use republisher::{RepublishCounters, Republisher};
 pub use service::{leaf, node, open_stream, open_wake, publisher, subscriber, Names};
 
 /// The iceoryx2 service variant used everywhere: inter-process, with thread-safe ports
@@ -55,9 +56,6 @@ pub type Ipc = ipc_threadsafe::Service;
 
 /// Default service prefix: `batwing/<id>/...`.
 pub const DEFAULT_PREFIX: &str = "batwing";
-
-/// Version of the payload layouts below; part of every type name.
-pub const LAYOUT_VERSION: u32 = 1;
 
 /// Subscriber buffer of the telemetry service, samples (16 s at 1 kHz, 160 ms at 100 kHz).
 pub const TELEMETRY_BUFFER: usize = 16384;
@@ -111,7 +109,7 @@ mod tests {
     #[test]
     fn reason_round_trip_text() {
         let r = Reason::from_protocol(&RejectReason::OutOfRange {
-            field: Field::TargetHz,
+            field: Field::FrequencyHz,
             value: 25.0,
             min: 0.0,
             max: 20.0,
@@ -168,6 +166,6 @@ mod tests {
         assert_eq!(got[0].header.seq, 10, "the 10 oldest were lost");
         assert_eq!(got[0].balance, t.balance);
         assert_eq!(got[0].seq, 7);
-        assert_eq!(rp.stats().telemetry, (TELEMETRY_BUFFER + 10) as u64);
+        assert_eq!(rp.counters().telemetry, (TELEMETRY_BUFFER + 10) as u64);
     }
 }

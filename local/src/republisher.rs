@@ -16,7 +16,7 @@ use crate::{
 
 /// Counters of a [`Republisher`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct RepublishStats {
+pub struct RepublishCounters {
     /// Telemetry samples published.
     pub telemetry: u64,
     /// Command records published.
@@ -144,8 +144,8 @@ impl Republisher {
     }
 
     /// Counters.
-    pub fn stats(&self) -> RepublishStats {
-        RepublishStats {
+    pub fn counters(&self) -> RepublishCounters {
+        RepublishCounters {
             telemetry: self.telemetry.seq.load(Ordering::Relaxed),
             status: self.status.seq.load(Ordering::Relaxed),
             commands: self

@@ -97,14 +97,16 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
             path.display()
         )));
     }
-    let mut schemas: BTreeMap<u16, (String, String, Vec<u8>)> = BTreeMap::new();
-    let mut channels: BTreeMap<u16, ChannelInfo> = BTreeMap::new();
-    let mut saw_footer = false;
-    let mut in_data = true;
+    let mut scanner = Scanner::default();
     let reader = ChunkFlattener::new_with_options(&buf, Options::IgnoreEndMagic.into())?;
     for rec in reader {
-        let rec = match rec {
-            Ok(r) => r,
+        match rec {
+            Ok(rec) => {
+                if let Err(why) = scanner.take(rec, &mut info, &mut visit) {
+                    info.truncated = Some(why);
+                    break;
+                }
+            }
             Err(e) => {
                 info.truncated = Some(format!(
                     "the file is cut short ({e}); every complete chunk before the damage was read — \
@@ -112,10 +114,51 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
                 ));
                 break;
             }
-        };
+        }
+    }
+    info.complete = scanner.saw_footer && info.truncated.is_none() && buf.ends_with(mcap::MAGIC);
+    if !info.complete && info.truncated.is_none() {
+        info.truncated = Some(
+            "the file has no summary or end magic (the logger did not finish it); \
+             every complete chunk was read"
+                .into(),
+        );
+    }
+    info.finish(scanner.channels);
+    Ok(info)
+}
+
+/// What [`scan`] has read so far: schemas and channels by id, and where it is in the file.
+struct Scanner {
+    schemas: BTreeMap<u16, (String, String, Vec<u8>)>,
+    channels: BTreeMap<u16, ChannelInfo>,
+    saw_footer: bool,
+    in_data: bool,
+}
+
+impl Default for Scanner {
+    fn default() -> Self {
+        Self {
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+            saw_footer: false,
+            in_data: true,
+        }
+    }
+}
+
+impl Scanner {
+    /// Takes one record: schemas, channels and metadata are kept, messages counted and
+    /// visited. `Err` says why reading must stop.
+    fn take(
+        &mut self,
+        rec: Record<'_>,
+        info: &mut FileInfo,
+        visit: &mut impl FnMut(&Msg<'_>),
+    ) -> Result<(), String> {
         match rec {
             Record::Schema { header, data } => {
-                schemas.insert(
+                self.schemas.insert(
                     header.id,
                     (
                         header.name.clone(),
@@ -126,8 +169,8 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
             }
             Record::Channel(c) => {
                 let (schema, schema_encoding, schema_data) =
-                    schemas.get(&c.schema_id).cloned().unwrap_or_default();
-                channels.entry(c.id).or_insert(ChannelInfo {
+                    self.schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                self.channels.entry(c.id).or_insert(ChannelInfo {
                     id: c.id,
                     topic: c.topic.clone(),
                     encoding: c.message_encoding.clone(),
@@ -139,71 +182,77 @@ pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, Lo
                     ..ChannelInfo::default()
                 });
             }
-            Record::Message { header, data } if in_data => {
-                let Some(ch) = channels.get_mut(&header.channel_id) else {
-                    info.truncated =
-                        Some(format!("message on unknown channel {}", header.channel_id));
-                    break;
-                };
-                ch.messages += 1;
-                ch.first_log_time_ns = Some(
-                    ch.first_log_time_ns
-                        .map_or(header.log_time, |t| t.min(header.log_time)),
-                );
-                ch.last_log_time_ns = Some(
-                    ch.last_log_time_ns
-                        .map_or(header.log_time, |t| t.max(header.log_time)),
-                );
-                if ch.topic == GAPS_TOPIC {
-                    if let Ok(g) = serde_json::from_slice::<GapJson>(&data) {
-                        let e = info.gaps.entry(g.stream).or_default();
-                        e.0 += 1;
-                        e.1 += g.missing;
-                    }
-                }
-                let ch = &channels[&header.channel_id];
-                visit(&Msg {
-                    channel: ch,
-                    log_time: header.log_time,
-                    publish_time: header.publish_time,
-                    sequence: header.sequence,
-                    data: &data,
-                });
+            Record::Message { header, data } if self.in_data => {
+                self.message(&header, &data, info, visit)?;
             }
             Record::Metadata(m) => {
                 info.metadata.insert(m.name.clone(), m.metadata.clone());
             }
-            Record::MessageIndex(_) => {}
-            Record::DataEnd(_) => in_data = false,
-            Record::Footer(_) => saw_footer = true,
+            Record::DataEnd(_) => self.in_data = false,
+            Record::Footer(_) => self.saw_footer = true,
             _ => {}
         }
+        Ok(())
     }
-    info.complete = saw_footer && info.truncated.is_none() && buf.ends_with(mcap::MAGIC);
-    if !info.complete && info.truncated.is_none() {
-        info.truncated = Some(
-            "the file has no summary or end magic (the logger did not finish it); \
-             every complete chunk was read"
-                .into(),
+
+    /// Counts a message on its channel, tallies a `/gaps` record, and visits it.
+    fn message(
+        &mut self,
+        header: &mcap::records::MessageHeader,
+        data: &[u8],
+        info: &mut FileInfo,
+        visit: &mut impl FnMut(&Msg<'_>),
+    ) -> Result<(), String> {
+        let Some(ch) = self.channels.get_mut(&header.channel_id) else {
+            return Err(format!("message on unknown channel {}", header.channel_id));
+        };
+        ch.messages += 1;
+        ch.first_log_time_ns = Some(
+            ch.first_log_time_ns
+                .map_or(header.log_time, |t| t.min(header.log_time)),
         );
+        ch.last_log_time_ns = Some(
+            ch.last_log_time_ns
+                .map_or(header.log_time, |t| t.max(header.log_time)),
+        );
+        if ch.topic == GAPS_TOPIC {
+            if let Ok(g) = serde_json::from_slice::<GapJson>(data) {
+                let e = info.gaps.entry(g.stream).or_default();
+                e.0 += 1;
+                e.1 += g.missing;
+            }
+        }
+        visit(&Msg {
+            channel: &self.channels[&header.channel_id],
+            log_time: header.log_time,
+            publish_time: header.publish_time,
+            sequence: header.sequence,
+            data,
+        });
+        Ok(())
     }
-    info.channels = channels.into_values().collect();
-    info.messages = info.channels.iter().map(|c| c.messages).sum();
-    info.start_ns = info
-        .channels
-        .iter()
-        .filter_map(|c| c.first_log_time_ns)
-        .min();
-    info.end_ns = info
-        .channels
-        .iter()
-        .filter_map(|c| c.last_log_time_ns)
-        .max();
-    info.duration_s = match (info.start_ns, info.end_ns) {
-        (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
-        _ => 0.0,
-    };
-    Ok(info)
+}
+
+impl FileInfo {
+    /// Fills the totals and the time span from the channels read.
+    fn finish(&mut self, channels: BTreeMap<u16, ChannelInfo>) {
+        self.channels = channels.into_values().collect();
+        self.messages = self.channels.iter().map(|c| c.messages).sum();
+        self.start_ns = self
+            .channels
+            .iter()
+            .filter_map(|c| c.first_log_time_ns)
+            .min();
+        self.end_ns = self
+            .channels
+            .iter()
+            .filter_map(|c| c.last_log_time_ns)
+            .max();
+        self.duration_s = match (self.start_ns, self.end_ns) {
+            (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
+            _ => 0.0,
+        };
+    }
 }
 
 impl FileInfo {

@@ -30,6 +30,8 @@ use batwing_local::{
     leaf, now_ns, open_wake, subscriber, Header, Ipc, LocalCommand, LocalStatus, LocalTelemetry,
     Names, EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
 };
+use iceoryx2::node::Node;
+use iceoryx2::port::listener::Listener;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::ZeroCopySend;
 use mcap::records::{MessageHeader, Metadata};
@@ -94,7 +96,7 @@ impl RecordOptions {
 
 /// Counters of one stream.
 #[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
-pub struct StreamStats {
+pub struct StreamSummary {
     /// Samples written.
     pub received: u64,
     /// Gaps seen (each one `/gaps` message).
@@ -113,7 +115,7 @@ pub struct StreamStats {
     session: u64,
 }
 
-impl StreamStats {
+impl StreamSummary {
     /// Takes the header of a received sample; returns the gap it closes (last, next) if any,
     /// or `Err(())` for a stale sample that should not be written.
     fn observe(&mut self, h: &Header) -> Result<Option<(u64, u64)>, ()> {
@@ -163,11 +165,11 @@ pub struct RecordSummary {
     /// Output file.
     pub file: String,
     /// Telemetry stream.
-    pub telemetry: StreamStats,
+    pub telemetry: StreamSummary,
     /// Command stream.
-    pub commands: StreamStats,
+    pub commands: StreamSummary,
     /// Status stream.
-    pub status: StreamStats,
+    pub status: StreamSummary,
     /// Telemetry delivery latency: the bridge's publish time to the logger's receipt (the
     /// wall clock when the receiving thread took the sample, before it is queued, encoded or
     /// written).
@@ -222,7 +224,7 @@ impl Out {
     /// written (returns false).
     fn record<T: Serialize>(
         &mut self,
-        stats: &mut StreamStats,
+        stats: &mut StreamSummary,
         stream: &str,
         channel: u16,
         h: &Header,
@@ -305,9 +307,9 @@ fn percentile(sorted: &[u64], p: f64) -> u64 {
 
 /// What the writer thread hands back once the queue is closed and the file finished.
 struct Written {
-    telemetry: StreamStats,
-    commands: StreamStats,
-    status: StreamStats,
+    telemetry: StreamSummary,
+    commands: StreamSummary,
+    status: StreamSummary,
     latency: Latency,
     timed_flushes: u64,
     max_write_us: u64,
@@ -339,8 +341,8 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
     meta.insert("iceoryx2_prefix".to_string(), opts.prefix.clone());
     meta.insert("started_ns".to_string(), now_ns().to_string());
     meta.insert(
-        "layout_version".to_string(),
-        batwing_local::LAYOUT_VERSION.to_string(),
+        "local_types".to_string(),
+        batwing_local::type_names().join(","),
     );
     meta.insert("telemetry_buffer".to_string(), buffer.to_string());
     writer.write_metadata(&Metadata {
@@ -359,9 +361,9 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
 /// The writer thread's state: the file and the counters.
 struct WriterState {
     out: Out,
-    telemetry: StreamStats,
-    commands: StreamStats,
-    status: StreamStats,
+    telemetry: StreamSummary,
+    commands: StreamSummary,
+    status: StreamSummary,
     latencies: Vec<u64>,
     sample_delay: Option<Duration>,
 }
@@ -417,7 +419,7 @@ impl WriterState {
     fn finish(
         mut self,
         path: &str,
-    ) -> Result<(StreamStats, StreamStats, StreamStats, Latency), LogError> {
+    ) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
         let latencies = &mut self.latencies;
         latencies.sort_unstable();
         let latency = Latency {
@@ -467,9 +469,9 @@ fn write_all(
 ) -> Result<Written, LogError> {
     let mut w = WriterState {
         out,
-        telemetry: StreamStats::default(),
-        commands: StreamStats::default(),
-        status: StreamStats::default(),
+        telemetry: StreamSummary::default(),
+        commands: StreamSummary::default(),
+        status: StreamSummary::default(),
         latencies: Vec::with_capacity(1 << 16),
         sample_delay,
     };
@@ -559,38 +561,90 @@ fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
     Ok(true)
 }
 
+/// The logger's iceoryx2 ports: a subscriber per stream and the wake listener.
+struct Ports {
+    telemetry: Subscriber<Ipc, LocalTelemetry, ()>,
+    commands: Subscriber<Ipc, LocalCommand, ()>,
+    status: Subscriber<Ipc, LocalStatus, ()>,
+    wake: Listener<Ipc>,
+}
+
+impl Ports {
+    /// Subscribes to the three streams (telemetry with a `buffer`-sample buffer) and opens
+    /// the wake listener.
+    fn open(node: &Node<Ipc>, names: &Names, buffer: usize) -> Result<Self, LogError> {
+        let iox = |what: &str, e: &dyn std::fmt::Debug| {
+            LogError::Local(batwing_local::LocalError::Iox {
+                what: what.into(),
+                error: format!("{e:?}"),
+            })
+        };
+        let telemetry = batwing_local::open_stream::<LocalTelemetry>(
+            node,
+            names,
+            leaf::TELEMETRY,
+            TELEMETRY_BUFFER,
+        )?
+        .subscriber_builder()
+        .buffer_size(buffer)
+        .create()
+        .map_err(|e| iox("subscribing to telemetry", &e))?;
+        Ok(Self {
+            telemetry,
+            commands: subscriber::<LocalCommand>(node, names, leaf::COMMANDS, EVENT_BUFFER)?,
+            status: subscriber::<LocalStatus>(node, names, leaf::STATUS, EVENT_BUFFER)?,
+            wake: open_wake(node, names)?
+                .listener_builder()
+                .create()
+                .map_err(|e| iox("creating the wake listener", &e))?,
+        })
+    }
+
+    /// The receiving loop, until `stop`, `duration` after `t0`, or a closed queue: sleep on
+    /// the wake event, hand every sample to the writer. Nothing here allocates, formats or
+    /// writes.
+    fn receive(
+        &self,
+        stop: &AtomicBool,
+        duration: Option<Duration>,
+        t0: Instant,
+        handoff: &mut Handoff,
+    ) -> Result<(), LogError> {
+        let mut finishing = false;
+        loop {
+            if !finishing
+                && (stop.load(Ordering::Relaxed) || duration.is_some_and(|d| t0.elapsed() >= d))
+            {
+                // One last drain of what is already in the buffers, then stop.
+                finishing = true;
+            } else if !finishing {
+                let _ = self.wake.timed_wait(|_| {}, WAKE_TIMEOUT);
+            }
+            let open = drain(
+                &self.telemetry,
+                Sample::Telemetry,
+                "receiving telemetry",
+                handoff,
+            )? && drain(
+                &self.commands,
+                Sample::Command,
+                "receiving commands",
+                handoff,
+            )? && drain(&self.status, Sample::Status, "receiving status", handoff)?;
+            if !open || finishing {
+                return Ok(());
+            }
+        }
+    }
+}
+
 /// Records until `stop`, the duration, or an error; writes the summary section and returns
 /// the counters.
 pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, LogError> {
     let names = Names::new(&opts.prefix, &opts.id);
     let node = batwing_local::node(&format!("batwing-log-{}", std::process::id()))?;
     let buffer = opts.buffer.clamp(1, TELEMETRY_BUFFER);
-    let tsub = batwing_local::open_stream::<LocalTelemetry>(
-        &node,
-        &names,
-        leaf::TELEMETRY,
-        TELEMETRY_BUFFER,
-    )?
-    .subscriber_builder()
-    .buffer_size(buffer)
-    .create()
-    .map_err(|e| {
-        LogError::Local(batwing_local::LocalError::Iox {
-            what: "subscribing to telemetry".into(),
-            error: format!("{e:?}"),
-        })
-    })?;
-    let csub = subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, EVENT_BUFFER)?;
-    let ssub = subscriber::<LocalStatus>(&node, &names, leaf::STATUS, EVENT_BUFFER)?;
-    let wake = open_wake(&node, &names)?
-        .listener_builder()
-        .create()
-        .map_err(|e| {
-            LogError::Local(batwing_local::LocalError::Iox {
-                what: "creating the wake listener".into(),
-                error: format!("{e:?}"),
-            })
-        })?;
+    let ports = Ports::open(&node, &names, buffer)?;
 
     let out = create(opts, &names, buffer)?;
     let (tx, rx) = mpsc::sync_channel::<Receipt>(opts.queue.max(1));
@@ -604,31 +658,7 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
 
     let t0 = Instant::now();
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
-    // The receiving loop: nothing here allocates, formats or writes.
-    let received = (|| -> Result<(), LogError> {
-        let mut finishing = false;
-        loop {
-            if !finishing
-                && (stop.load(Ordering::Relaxed)
-                    || opts.duration.is_some_and(|d| t0.elapsed() >= d))
-            {
-                // One last drain of what is already in the buffers, then stop.
-                finishing = true;
-            } else if !finishing {
-                let _ = wake.timed_wait(|_| {}, WAKE_TIMEOUT);
-            }
-            let open = drain(
-                &tsub,
-                Sample::Telemetry,
-                "receiving telemetry",
-                &mut handoff,
-            )? && drain(&csub, Sample::Command, "receiving commands", &mut handoff)?
-                && drain(&ssub, Sample::Status, "receiving status", &mut handoff)?;
-            if !open || finishing {
-                return Ok(());
-            }
-        }
-    })();
+    let received = ports.receive(stop, opts.duration, t0, &mut handoff);
     let elapsed = t0.elapsed().as_secs_f64();
     let queue_full = handoff.full;
     // Closing the queue lets the writer write what is left, the summary and the end.

@@ -35,7 +35,7 @@ pub fn init_logging() -> LogGuard {
     let (writer, guard) = tracing_appender::non_blocking::NonBlockingBuilder::default()
         .lossy(true)
         .buffered_lines_limit(LOG_QUEUE_LINES)
-        .thread_name("batwing-log-writer")
+        .thread_name("batwing-logging")
         .finish(std::io::stderr());
     let installed = tracing_subscriber::fmt()
         .with_env_filter(filter)

@@ -71,7 +71,7 @@ impl SimArgs {
     pub fn config(&self) -> RigConfig {
         RigConfig {
             id: self.id.clone(),
-            rate_hz: self.rate,
+            telemetry_hz: self.rate,
             params: RigParams {
                 wind_speed: self.wind,
                 fold_amplitude: self.fold.to_radians(),

@@ -1,4 +1,4 @@
-//! The rig's log, kept off its control loop: the loop hands each event to [`RigLog`], which
+//! The rig's events as logging lines, kept off its control loop: the loop hands each event to [`RigEvents`], which
 //! rate-limits it per kind ([`PER_SECOND`] a second, then one summary line with the count)
 //! and queues it without waiting ([`QUEUE`] lines; a full queue loses the line and counts
 //! it). A writer thread turns the queued lines into tracing events. A slow or blocked
@@ -25,7 +25,7 @@ pub enum Event {
     /// The rig is up.
     Up {
         /// Telemetry rate, Hz.
-        rate_hz: f64,
+        telemetry_hz: f64,
     },
     /// A command was refused.
     Refused {
@@ -105,7 +105,7 @@ impl Event {
     /// Writes the event as a tracing event (on the writer thread).
     fn emit(&self) {
         match *self {
-            Event::Up { rate_hz } => tracing::info!(rate = rate_hz, "virtual rig up"),
+            Event::Up { telemetry_hz } => tracing::info!(rate = telemetry_hz, "virtual rig up"),
             Event::Refused { kind, seq, reason } => {
                 tracing::warn!(%kind, seq, %reason, "command refused")
             }
@@ -181,8 +181,8 @@ struct Window {
     suppressed: u32,
 }
 
-/// The rig's log: rate limiter and queue on the loop's side, a writer thread on the other.
-pub struct RigLog {
+/// The rig's logging: rate limiter and queue on the loop's side, a writer thread on the other.
+pub struct RigEvents {
     tx: Option<SyncSender<Line>>,
     windows: [Window; KINDS],
     /// Lines lost to a full queue and not yet reported.
@@ -194,12 +194,12 @@ pub struct RigLog {
     writer: Option<JoinHandle<()>>,
 }
 
-impl RigLog {
+impl RigEvents {
     /// Starts the writer thread.
     pub fn start() -> std::io::Result<Self> {
         let (tx, rx) = sync_channel::<Line>(QUEUE);
         let writer = std::thread::Builder::new()
-            .name("rig-log".into())
+            .name("rig-logging".into())
             .spawn(move || write_lines(rx))?;
         Ok(Self {
             tx: Some(tx),
@@ -213,7 +213,7 @@ impl RigLog {
 
     /// Logs `event` at rig time `now_ns`, unless its kind already wrote [`PER_SECOND`]
     /// lines in the current window. Never waits.
-    pub fn log(&mut self, now_ns: u64, event: Event) {
+    pub fn report(&mut self, now_ns: u64, event: Event) {
         let kind = event.kind();
         self.roll(kind, now_ns);
         let w = &mut self.windows[kind];
@@ -308,27 +308,27 @@ mod tests {
 
     #[test]
     fn a_flood_writes_a_few_lines_a_second_and_counts_the_rest() {
-        let mut log = RigLog::start().unwrap();
+        let mut events = RigEvents::start().unwrap();
         let ms = 1_000_000;
         for i in 0..10_000u32 {
-            log.log(i as u64 * ms / 10, refused(i));
+            events.report(i as u64 * ms / 10, refused(i));
         }
         // 1 s of events: 5 written in the first window, the rest counted.
-        assert_eq!(log.windows[1].written, PER_SECOND);
-        assert_eq!(log.suppressed_total, 10_000 - PER_SECOND as u64);
-        log.flush(2_000 * ms);
-        assert_eq!(log.windows[1].suppressed, 0, "the summary was sent");
+        assert_eq!(events.windows[1].written, PER_SECOND);
+        assert_eq!(events.suppressed_total, 10_000 - PER_SECOND as u64);
+        events.flush(2_000 * ms);
+        assert_eq!(events.windows[1].suppressed, 0, "the summary was sent");
         // Another kind has its own budget.
-        log.log(2_000 * ms, Event::FellBehind);
-        assert_eq!(log.windows[4].written, 1);
-        log.close(Duration::from_secs(1));
+        events.report(2_000 * ms, Event::FellBehind);
+        assert_eq!(events.windows[4].written, 1);
+        events.close(Duration::from_secs(1));
     }
 
     #[test]
     fn a_full_queue_loses_lines_without_waiting() {
         // No writer thread: nothing drains the queue.
         let (tx, _rx) = sync_channel::<Line>(QUEUE);
-        let mut log = RigLog {
+        let mut events = RigEvents {
             tx: Some(tx),
             windows: [Window::default(); KINDS],
             lost: 0,
@@ -338,8 +338,8 @@ mod tests {
         };
         // Each event in its own window, so none is rate-limited.
         for i in 0..(QUEUE as u64 + 100) {
-            log.log(i * WINDOW_NS, refused(i as u32));
+            events.report(i * WINDOW_NS, refused(i as u32));
         }
-        assert!(log.lost_total >= 100, "{}", log.lost_total);
+        assert!(events.lost_total >= 100, "{}", events.lost_total);
     }
 }

@@ -5,12 +5,12 @@
 //!   balance, whose loads come from the model's clamped-body mode ([`VirtualRig`]).
 //! - [`node`]: the rig as a Zenoh node ([`RigNode`]): commands in, the safety contract of
 //!   `batwing_protocol::safety`, physics on the rig's clock, telemetry and status out.
-//! - [`log`]: the rig's log, rate-limited and off the control loop ([`log::RigLog`]).
+//! - [`events`]: the rig's events as logging lines, rate-limited and off the control loop ([`events::RigEvents`]).
 //! - [`cli`]: `batwing rig sim`.
 
 pub mod cli;
 pub mod error;
-pub mod log;
+pub mod events;
 pub mod node;
 pub mod physics;
 

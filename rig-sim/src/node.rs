@@ -8,7 +8,7 @@
 //!
 //! The loop never blocks on the network: telemetry and status are published with
 //! congestion control Drop, so a frozen subscriber cannot stall the control loop. Nor on
-//! its log: lines go through [`RigLog`] (rate-limited, queued, written by its own thread).
+//! its logging: lines go through [`RigEvents`] (rate-limited, queued, written by its own thread).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
@@ -26,7 +26,7 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::{Session, Wait};
 
 use crate::error::RigError;
-use crate::log::{Event, RigLog};
+use crate::events::{Event, RigEvents};
 use crate::physics::{Measurements, RigParams, VirtualRig};
 
 /// Physics step of the virtual rig, s.
@@ -45,7 +45,7 @@ pub struct RigConfig {
     /// Rig id (key chunk).
     pub id: String,
     /// Telemetry rate, Hz.
-    pub rate_hz: f64,
+    pub telemetry_hz: f64,
     /// Physical parameters.
     pub params: RigParams,
     /// Safety limits.
@@ -191,7 +191,7 @@ pub struct RigNode {
     links: Links,
     clock: Clock,
     counters: Counters,
-    log: RigLog,
+    events: RigEvents,
     /// Rig time up to which the physics has run, ns.
     sim_ns: u64,
     duration: Option<Duration>,
@@ -200,24 +200,24 @@ pub struct RigNode {
 impl RigNode {
     /// Checks the configuration, builds the physics and opens the Zenoh side.
     pub fn open(zenoh: &ZenohArgs, cfg: &RigConfig) -> Result<Self, RigError> {
-        if !(cfg.rate_hz.is_finite() && (1.0..=10_000.0).contains(&cfg.rate_hz)) {
+        if !(cfg.telemetry_hz.is_finite() && (1.0..=10_000.0).contains(&cfg.telemetry_hz)) {
             return Err(RigError::InvalidOption {
                 name: "rate",
-                value: cfg.rate_hz,
+                value: cfg.telemetry_hz,
                 allowed: "1 to 10000 Hz",
             });
         }
         let keys = RigKeys::new(&cfg.id)?;
         let rig = VirtualRig::new(cfg.params)?;
         let links = Links::open(zenoh, &keys)?;
-        let mut log = RigLog::start()?;
-        log.log(
+        let mut events = RigEvents::start()?;
+        events.report(
             0,
             Event::Up {
-                rate_hz: cfg.rate_hz,
+                telemetry_hz: cfg.telemetry_hz,
             },
         );
-        let period = Duration::from_secs_f64(1.0 / cfg.rate_hz);
+        let period = Duration::from_secs_f64(1.0 / cfg.telemetry_hz);
         let start = Instant::now();
         Ok(Self {
             rig,
@@ -233,7 +233,7 @@ impl RigNode {
                 last_pass: start,
             },
             counters: Counters::default(),
-            log,
+            events,
             sim_ns: 0,
             duration: cfg.duration,
         })
@@ -250,7 +250,7 @@ impl RigNode {
         }
         let summary = self.summary();
         let _ = self.links.session.close().wait();
-        self.log.close(Duration::from_millis(500));
+        self.events.close(Duration::from_millis(500));
         Ok(summary)
     }
 
@@ -283,7 +283,7 @@ impl RigNode {
         if gap > STALL {
             let excused = self.safety.excuse(gap.as_nanos() as u64);
             let now = self.clock.ns(Instant::now());
-            self.log.log(
+            self.events.report(
                 now,
                 Event::Stalled {
                     stall_ms: gap.as_millis() as u64,
@@ -331,11 +331,12 @@ impl RigNode {
         let (owner, release) = (self.safety.owner(), self.safety.last_release);
         let result = self.safety.handle(now, input);
         if let Err(reason) = result {
-            self.log.log(now, Event::Refused { kind, seq, reason });
+            self.events
+                .report(now, Event::Refused { kind, seq, reason });
         }
         if self.safety.last_release != release {
             if let Some(r) = self.safety.last_release {
-                self.log.log(
+                self.events.report(
                     now,
                     Event::Released {
                         by: r.by,
@@ -345,7 +346,7 @@ impl RigNode {
             }
         }
         if self.safety.owner() != owner {
-            self.log.log(now, Event::Owner(self.safety.owner()));
+            self.events.report(now, Event::Owner(self.safety.owner()));
         }
         let foreign_or_stale = matches!(
             result,
@@ -362,7 +363,7 @@ impl RigNode {
         self.dropped.count(e);
         self.counters.published_revision = None;
         let now = self.clock.ns(Instant::now());
-        self.log.log(
+        self.events.report(
             now,
             Event::Dropped {
                 kind,
@@ -383,9 +384,9 @@ impl RigNode {
         self.advance_to(t);
         self.tick_watchdog(t);
         if self.clock.advance() {
-            self.log.log(t, Event::FellBehind);
+            self.events.report(t, Event::FellBehind);
         }
-        self.log.flush(t);
+        self.events.flush(t);
         self.publish_sample(t, false)?;
         self.maybe_status(t)
     }
@@ -394,14 +395,14 @@ impl RigNode {
     fn tick_watchdog(&mut self, t_ns: u64) {
         let owner = self.safety.owner();
         if self.safety.tick(t_ns) {
-            self.log.log(
+            self.events.report(
                 t_ns,
                 Event::WatchdogTripped {
                     last_contact_ns: self.safety.last_contact_ns(),
                 },
             );
             if owner.is_some() {
-                self.log.log(t_ns, Event::Owner(None));
+                self.events.report(t_ns, Event::Owner(None));
             }
         }
     }
@@ -508,7 +509,7 @@ impl RigNode {
 /// The fixed configuration a rig reports in every status.
 fn rig_info(cfg: &RigConfig) -> RigInfo {
     RigInfo {
-        telemetry_hz: cfg.rate_hz as f32,
+        telemetry_hz: cfg.telemetry_hz as f32,
         wind_speed: cfg.params.wind_speed as f32,
         flap_amplitude: cfg.params.flap_amplitude as f32,
         fold_amplitude: cfg.params.fold_amplitude as f32,

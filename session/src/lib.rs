@@ -184,7 +184,8 @@ impl RigKeys {
     }
 }
 
-/// The Zenoh encoding of a message type: `application/octet-stream;batwing/<type>/v1`.
+/// The Zenoh encoding of a message type: `application/octet-stream;` then its [`Message::SCHEMA`]
+/// (`batwing/<type>/v<SCHEMA_VERSION>`).
 pub fn encoding_of<M: Message>() -> Encoding {
     Encoding::APPLICATION_OCTET_STREAM.with_schema(M::SCHEMA)
 }
