@@ -366,11 +366,22 @@ fn count_type(msgs: &[serde_json::Value], ty: &str) -> usize {
     msgs.iter().filter(|m| m["type"] == ty).count()
 }
 
+/// Says that the test was skipped, and why, on the process's own stderr: past the test
+/// harness's output capture (which holds back `eprintln!` of a passing test), so that the
+/// line stands in every log of the run, CI's included.
+fn report_skip(why: &str) {
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "SKIP rig_router_bridge_observer_across_namespaces: {why}"
+    );
+}
+
 #[test]
 fn rig_router_bridge_observer_across_namespaces() {
     if !is_root() {
         if std::env::var("BATWING_SKIP_NETNS").as_deref() == Ok("1") {
-            eprintln!("netns test skipped: not root and BATWING_SKIP_NETNS=1");
+            report_skip("not root and BATWING_SKIP_NETNS=1");
             return;
         }
         panic!(
