@@ -4,6 +4,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export BATWING_PYTHON="$PWD/.venv/bin/python"
+# Format and lints before the long build and the tests.
+cargo fmt --all --check
+cargo clippy --release --workspace --all-targets -- -D warnings
 # The same profile and features as scripts/paper.sh's build (workspace-hack/ unifies them), so
 # nothing that the main job compiled is compiled again.
 cargo test --release --workspace --no-fail-fast

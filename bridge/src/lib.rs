@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-bridge`: the commanding side of a rig over Zenoh.
 //!
 //! - [`client`]: the connection to one rig: a publisher per command key, the telemetry and

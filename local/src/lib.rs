@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-local`: the bridge's local, zero-copy interface over iceoryx2 — the one place
 //! that defines the shared-memory payload types, the service names and how every party
 //! opens the services (so the bridge, the MCAP logger, the benchmark and any local

@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-log`: the MCAP logger of a bridge's local iceoryx2 streams and the tools that
 //! read its files. It depends on `batwing-local` and `mcap`, not on Zenoh or the model.
 //!

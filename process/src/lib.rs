@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-process`: the start-up every BatWing binary shares, so that it is written once.
 //!
 //! - [`init_logging`]: tracing to stderr, filtered by `RUST_LOG` or [`DEFAULT_FILTER`], written
@@ -13,28 +14,28 @@ use std::sync::{Arc, OnceLock};
 pub const DEFAULT_FILTER: &str =
     "warn,batwing_rig_sim=info,batwing_bridge=info,batwing_log=info,batwing_local=info";
 
-/// Lines the log queue holds for a slow stderr before it drops new ones (and counts them).
-pub const LOG_QUEUE_LINES: usize = 16_384;
+/// Lines the logging queue holds for a slow stderr before it drops new ones (and counts them).
+pub const LOGGING_QUEUE_LINES: usize = 16_384;
 
-/// Keeps the log writer thread of [`init_logging`] alive; dropping it writes out the lines
+/// Keeps the logging writer thread of [`init_logging`] alive; dropping it writes out the lines
 /// still queued. Hold it in `main` and drop it before printing the final error line.
-#[must_use = "dropping the guard stops the log writer"]
-pub struct LogGuard {
+#[must_use = "dropping the guard stops the logging writer"]
+pub struct LoggingGuard {
     _writer: Option<tracing_appender::non_blocking::WorkerGuard>,
 }
 
 /// Initialises tracing to stderr with `RUST_LOG` or [`DEFAULT_FILTER`]. The binary calls it
 /// once at the start of `main`; a second call changes nothing.
 ///
-/// Lines go through a queue of [`LOG_QUEUE_LINES`] to a writer thread (tracing-appender,
-/// lossy): a full or stalled stderr pipe loses log lines instead of stopping the thread
+/// Lines go through a queue of [`LOGGING_QUEUE_LINES`] to a writer thread (tracing-appender,
+/// lossy): a full or stalled stderr pipe loses logging lines instead of stopping the thread
 /// that logs, which for the rig's control loop would stop telemetry and the watchdog.
-pub fn init_logging() -> LogGuard {
+pub fn init_logging() -> LoggingGuard {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(DEFAULT_FILTER));
     let (writer, guard) = tracing_appender::non_blocking::NonBlockingBuilder::default()
         .lossy(true)
-        .buffered_lines_limit(LOG_QUEUE_LINES)
+        .buffered_lines_limit(LOGGING_QUEUE_LINES)
         .thread_name("batwing-logging")
         .finish(std::io::stderr());
     let installed = tracing_subscriber::fmt()
@@ -42,7 +43,7 @@ pub fn init_logging() -> LogGuard {
         .with_writer(writer)
         .try_init()
         .is_ok();
-    LogGuard {
+    LoggingGuard {
         _writer: installed.then_some(guard),
     }
 }

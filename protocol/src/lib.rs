@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! The BatWing rig protocol: the messages exchanged between a rig controller (the virtual
 //! rig here, Rust firmware on a microcontroller with zenoh-pico on the real rig), the
 //! bridge, the tail and the logger.

@@ -43,9 +43,9 @@ fn servo(seq: u32, pitch_amplitude: f32, pitch_phase: f32, pitch_offset: f32, xi
     Input::Servo(ServoCommand {
         seq,
         owner: OWNER,
-        amplitude,
-        phase,
-        offset,
+        pitch_amplitude,
+        pitch_phase,
+        pitch_offset,
         twist_ratio: xi,
     })
 }

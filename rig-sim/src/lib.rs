@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-rig-sim`: the virtual wind-tunnel rig that stands in for the real one behind the
 //! rig protocol.
 //!

@@ -1,3 +1,4 @@
+#![doc = include_str!("../README.md")]
 //! `batwing-session`: Zenoh sessions for every BatWing program that opens one (the virtual
 //! rig, the bridge, the tail, the benchmarks): the one set of connection options every
 //! command flattens in, the embedded default configuration, the key space of a rig and the
