@@ -47,7 +47,7 @@ if [ ! -f "$root/.batwing-debian11" ]; then
   echo "fmu portable check: making the Debian 11 root $root (debootstrap, about two minutes)"
   command -v debootstrap >/dev/null || { apt-get update -qq && apt-get install -y -qq debootstrap; }
   rm -rf "$root.tmp" && mkdir -p "$(dirname "$root")"
-  debootstrap --variant=minbase bullseye "$root.tmp" http://deb.debian.org/debian >"$work/debootstrap.log" 2>&1 \
+  debootstrap --variant=minbase bullseye "$root.tmp" >"$work/debootstrap.log" 2>&1 \
     || { tail -20 "$work/debootstrap.log"; fail "debootstrap"; }
   rm -rf "$root" && mv "$root.tmp" "$root" && touch "$root/.batwing-debian11"
 fi
