@@ -33,7 +33,7 @@ enum Command {
     /// The paper's study: maps, time-series plots and a findings report.
     Paper(commands::paper::PaperArgs),
     /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
-    Fmu(batwing_fmu::cli::FmuArgs),
+    Fmu(batwing_fmu_pack::cli::FmuArgs),
     /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
     Rig(batwing_rig_sim::cli::RigArgs),
     /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.

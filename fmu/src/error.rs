@@ -1,75 +1,18 @@
-//! Errors of the FMU layer and the FMI status each one is reported with.
+//! Why the BatWing simulation refuses settings, a start or a step; each reason becomes the
+//! framework's [`FmuError`] with the same message.
 
+use batwing_fmi::FmuError;
 use thiserror::Error;
 
-use crate::ffi::{fmi2Status, FMI2_DISCARD, FMI2_ERROR, FMI2_FATAL};
-
-/// Why an FMI call was refused or failed. Every variant is logged through the host's logger
-/// and returned as the status of [`FmuError::status`].
+/// Why the simulation refused.
 #[derive(Debug, Error, Clone, PartialEq)]
-pub enum FmuError {
-    /// A pointer argument the call needs was NULL.
-    #[error("{0} is NULL")]
-    NullPointer(&'static str),
-    /// The call is not allowed in the instance's current state (FMI 2.0 state machine).
-    #[error("not allowed in state {state} (FMI 2.0 call sequence)")]
-    IllegalCall {
-        /// The state the instance was in.
-        state: &'static str,
-    },
-    /// The function belongs to the other interface type (a Co-Simulation call on a Model
-    /// Exchange instance or the reverse).
-    #[error("not a function of a {kind} instance")]
-    WrongInterface {
-        /// The instance's interface type.
-        kind: &'static str,
-    },
-    /// No variable of that type has this value reference.
-    #[error("unknown value reference {vr} for a {kind} variable")]
-    UnknownValueReference {
-        /// The value reference given.
-        vr: u32,
-        /// The type that was asked for (Real, Integer, Boolean, String).
-        kind: &'static str,
-    },
-    /// The variable cannot be set in this state (or never: an output or calculated value).
-    #[error("variable {name} (vr {vr}) cannot be set {when}")]
-    NotSettable {
-        /// Variable name.
-        name: &'static str,
-        /// Value reference.
-        vr: u32,
-        /// In which situation, in words.
-        when: &'static str,
-    },
-    /// A value is NaN, infinite or outside the variable's min/max.
-    #[error("{name} = {value} is out of range: {allowed}")]
-    OutOfRange {
-        /// Variable or argument name.
-        name: String,
-        /// The value given.
-        value: f64,
-        /// What is allowed, in words.
-        allowed: String,
-    },
+pub enum SimError {
     /// The parameters or inputs are inconsistent (the model's own validation refused them).
     #[error("invalid model input: {0}")]
     Model(#[from] batwing_model::ModelError),
     /// The trim asked for by `start_on_trim` found no periodic orbit.
     #[error("start_on_trim: {0}")]
     Trim(String),
-    /// A serialised FMU state was refused.
-    #[error("serialized FMU state refused: {0}")]
-    BadState(String),
-    /// The function is not provided by this FMU.
-    #[error("{0} is not supported by this FMU")]
-    Unsupported(&'static str),
-    /// The simulation left the finite numbers (the model's domain); see `fmi2Discard`.
-    #[error("the state became non-finite at t = {time} s; last good time kept")]
-    Diverged {
-        /// Simulated time reached before the failure, s.
-        time: f64,
-    },
     /// A co-simulation step would need more internal sub-steps than one call may take.
     #[error("a step of {step} s needs {needed} sub-steps of at most step_size = {step_size} s; one fmi2DoStep takes at most {max}: call it with shorter steps")]
     TooManySubsteps {
@@ -82,20 +25,19 @@ pub enum FmuError {
         /// The bound.
         max: usize,
     },
-    /// A Rust panic was caught at the C boundary (a bug in the FMU).
-    #[error("internal error (panic caught): {0}")]
-    Panic(String),
+    /// The simulation left the finite numbers at `time` s (the last finite state is kept).
+    #[error("the state became non-finite at t = {time} s")]
+    Diverged {
+        /// Simulated time reached before the failure, s.
+        time: f64,
+    },
 }
 
-impl FmuError {
-    /// The FMI status the error is returned with: fmi2Discard for a diverged step (the host
-    /// may retry with a smaller step or from a saved state), fmi2Fatal for a panic, fmi2Error
-    /// otherwise.
-    pub fn status(&self) -> fmi2Status {
-        match self {
-            FmuError::Diverged { .. } => FMI2_DISCARD,
-            FmuError::Panic(_) => FMI2_FATAL,
-            _ => FMI2_ERROR,
+impl From<SimError> for FmuError {
+    fn from(e: SimError) -> Self {
+        match e {
+            SimError::Diverged { time } => FmuError::Diverged { time },
+            other => FmuError::Model(other.to_string()),
         }
     }
 }

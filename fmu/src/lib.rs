@@ -1,29 +1,42 @@
-//! # batwing-fmu
-//!
-//! BatWing as an FMI 2.0 FMU for Co-Simulation and Model Exchange (model identifier
-//! `BatWing`). The FMU is `batwing-model`, not a second implementation: this crate is the
-//! framework layer around it.
-//!
-//! - [`ffi`]: the FMI 2.0 C types; [`export`]: the 44 `extern "C"` functions;
-//! - [`instance`]: the state machine, logger, get/set and FMU states;
-//! - [`sim`]: the simulation an instance runs (CS step, ME derivatives, outputs, wingbeat
-//!   averages);
-//! - [`variables`]: the one table of variables that drives get/set, [`xml`] (the
-//!   modelDescription.xml writer) and [`doc`] (documentation/index.html, the README table);
-//! - [`package`]: the packer of BatWing.fmu; [`cli`]: `batwing fmu …`.
-//!
-//! SI units inside; degrees only as display units.
+#![doc = include_str!("../README.md")]
 
-pub mod calls;
-pub mod cli;
+pub mod config;
 pub mod doc;
 pub mod error;
 pub mod export;
-pub mod ffi;
-pub mod instance;
-pub mod package;
+pub mod model;
+pub mod saved;
 pub mod sim;
 pub mod variables;
-pub mod xml;
+pub mod wingbeat;
 
-pub use error::FmuError;
+pub use error::SimError;
+pub use model::{MODEL_IDENTIFIER, STATE_TAG, STATE_VERSION};
+pub use sim::Sim;
+
+/// An FMI 2.0 instance of BatWing.
+pub type Instance = batwing_fmi::fmi2::Instance<Sim>;
+
+/// A saved FMU state of BatWing.
+pub type Snapshot = batwing_fmi::fmi2::Snapshot<Sim>;
+
+/// The GUID of BatWing.fmu (a hash of its model description).
+pub fn guid() -> &'static str {
+    batwing_fmi::fmi2::xml::guid::<Sim>()
+}
+
+/// BatWing.fmu's modelDescription.xml.
+pub fn model_description() -> String {
+    batwing_fmi::fmi2::xml::model_description::<Sim>()
+}
+
+/// BatWing.fmu's documentation/index.html.
+pub fn index_html() -> String {
+    batwing_fmi::fmi2::doc::index_html::<Sim>()
+}
+
+/// Name of the cargo package that builds the cdylib.
+pub const PACKAGE: &str = env!("CARGO_PKG_NAME");
+
+/// Name of the cdylib's crate (`libbatwing_fmu.so` on Linux).
+pub const LIB_NAME: &str = env!("CARGO_CRATE_NAME");

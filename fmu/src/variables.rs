@@ -1,16 +1,47 @@
-//! The one table of variables. It drives `fmi2Get*`/`fmi2Set*`, the modelDescription.xml
-//! writer ([`crate::xml`]), the documentation page ([`crate::doc`]) and the README table.
-//! A variable's value reference is its position in [`variables`]; its ModelVariables index
-//! is that plus one.
+//! BatWing's table of variables. Through the framework it drives `fmi2Get*`/`fmi2Set*`,
+//! the range checks, modelDescription.xml, documentation/index.html and the table of
+//! docs/fmu.md. A variable's value reference is its position in [`variables`]; its
+//! ModelVariables index is that plus one.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::LazyLock;
 
+use batwing_fmi::variable::{table, Causality, Row, VarType};
 use batwing_model::integrate::STATE_LEN;
 use batwing_model::WingCommand;
 
-use crate::error::FmuError;
-use crate::sim::{BodyMode, Config, Sim};
+use crate::config::{BodyMode, Config};
+use crate::sim::{Sim, DERIVATIVE_NAMES};
+
+/// A variable of BatWing.fmu.
+pub type Variable = batwing_fmi::Var<Sim>;
+
+/// How a variable of BatWing.fmu is read and written.
+pub type Access = batwing_fmi::variable::Access<Config, WingCommand, Sim>;
+
+/// A row of the table under construction.
+type R = Row<Config, WingCommand, Sim>;
+
+fn param(name: &'static str, d: &'static str, get: fn(&Config) -> f64, set: fn(&mut Config, f64)) -> R {
+    Row::param(name, d, get, set)
+}
+fn input(
+    name: &'static str,
+    d: &'static str,
+    get: fn(&WingCommand) -> f64,
+    set: fn(&mut WingCommand, f64),
+) -> R {
+    Row::input(name, d, get, set)
+}
+fn state(name: &'static str, causality: Causality, d: &'static str, i: usize) -> R {
+    Row::state(name, causality, d, i)
+}
+fn output(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> R {
+    Row::output(name, d, f)
+}
+fn local(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> R {
+    Row::local(name, d, f)
+}
 
 /// Smallest total mass the FMU accepts, kg (the model needs m > 0).
 pub const MIN_MASS: f64 = 1e-4;
@@ -41,307 +72,10 @@ pub const MIN_TRIM_SPEED: f64 = 0.1;
 /// in a release build; the model itself allows up to 1e6).
 pub const MAX_STEPS_PER_WINGBEAT: f64 = 2_000.0;
 
-/// FMI base type of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2Boolean.
-    Boolean,
-}
-
-impl VarType {
-    /// The XML element name.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        }
-    }
-}
-
-/// FMI 2.0 causality.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// Set before initialisation, fixed afterwards.
-    Parameter,
-    /// Set by the host at any communication point.
-    Input,
-    /// Computed by the FMU.
-    Output,
-    /// Computed, not for connection (states' derivatives, internal states).
-    Local,
-}
-
-/// FMI 2.0 variability.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    /// Changes only before initialisation.
-    Fixed,
-    /// Changes continuously in time.
-    Continuous,
-}
-
-/// FMI 2.0 `initial`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    /// The start value is the initial value.
-    Exact,
-    /// Computed at initialisation.
-    Calculated,
-}
-
-impl Causality {
-    /// The XML attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-        }
-    }
-}
-impl Variability {
-    /// The XML attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Fixed => "fixed",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
-impl Initial {
-    /// The XML attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Calculated => "calculated",
-        }
-    }
-}
-
-/// How a variable's value is read and written.
-#[derive(Clone, Copy)]
-pub enum Access {
-    /// A field of the [`Config`], settable before initialisation.
-    Param {
-        /// Reads the field (SI).
-        get: fn(&Config) -> f64,
-        /// Writes the field (SI), after the range check.
-        set: fn(&mut Config, f64),
-    },
-    /// A field of the wing command, settable at any communication point.
-    Input {
-        /// Reads the field (SI).
-        get: fn(&WingCommand) -> f64,
-        /// Writes the field (SI).
-        set: fn(&mut WingCommand, f64),
-    },
-    /// Component `i` of the continuous state [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
-    State(usize),
-    /// A value computed from the running simulation.
-    Computed(fn(&mut Sim) -> f64),
-}
-
-/// One FMI variable.
-#[derive(Clone, Copy)]
-pub struct Variable {
-    /// Name (flat naming convention).
-    pub name: &'static str,
-    /// Value reference (= position in the table).
-    pub vr: u32,
-    /// Base type.
-    pub ty: VarType,
-    /// Causality.
-    pub causality: Causality,
-    /// Variability.
-    pub variability: Variability,
-    /// `initial`, where the standard allows one to be given.
-    pub initial: Option<Initial>,
-    /// SI unit, as declared in UnitDefinitions.
-    pub unit: Option<&'static str>,
-    /// Display unit (deg, deg/s).
-    pub display_unit: Option<&'static str>,
-    /// Smallest allowed value (inclusive), SI.
-    pub min: Option<f64>,
-    /// Largest allowed value (inclusive), SI.
-    pub max: Option<f64>,
-    /// What it is.
-    pub description: &'static str,
-    /// Name of the state this variable is the time derivative of.
-    pub derivative_of: Option<&'static str>,
-    /// Reader and writer.
-    pub access: Access,
-}
-
-impl Variable {
-    /// The start value of the XML: the default configuration's or default inputs' value.
-    pub fn start(&self) -> Option<f64> {
-        match self.access {
-            Access::Param { get, .. } => Some(get(&Config::default())),
-            Access::Input { get, .. } => Some(get(&crate::sim::default_command())),
-            _ => None,
-        }
-    }
-
-    /// Checks a value against the type and min/max; returns the allowed range in words when
-    /// it is refused.
-    pub fn check(&self, value: f64) -> Result<(), String> {
-        let range = || match (self.min, self.max) {
-            (Some(a), Some(b)) => format!("finite, from {a} to {b}"),
-            (Some(a), None) => format!("finite, ≥ {a}"),
-            (None, Some(b)) => format!("finite, ≤ {b}"),
-            (None, None) => "finite".to_string(),
-        };
-        if !value.is_finite() {
-            return Err(range());
-        }
-        if self.min.is_some_and(|m| value < m) || self.max.is_some_and(|m| value > m) {
-            return Err(range());
-        }
-        Ok(())
-    }
-
-    /// Checks a value the host or a saved state gives this variable: finite, within
-    /// min/max, and a whole number for an Integer. The error names the variable.
-    pub fn check_value(&self, value: f64) -> Result<(), FmuError> {
-        let refuse = |allowed: String| FmuError::OutOfRange {
-            name: self.name.to_string(),
-            value,
-            allowed,
-        };
-        self.check(value).map_err(refuse)?;
-        if self.ty == VarType::Integer && value.fract() != 0.0 {
-            return Err(refuse("an integer".into()));
-        }
-        Ok(())
-    }
-
-    /// 1-based index in ModelVariables.
-    pub fn index(&self) -> usize {
-        self.vr as usize + 1
-    }
-}
-
-struct B {
-    v: Variable,
-}
-
-impl B {
-    fn new(
-        name: &'static str,
-        causality: Causality,
-        description: &'static str,
-        access: Access,
-    ) -> Self {
-        let (variability, initial) = match causality {
-            Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
-            Causality::Input => (Variability::Continuous, None),
-            _ => (Variability::Continuous, Some(Initial::Calculated)),
-        };
-        B {
-            v: Variable {
-                name,
-                vr: 0,
-                ty: VarType::Real,
-                causality,
-                variability,
-                initial,
-                unit: None,
-                display_unit: None,
-                min: None,
-                max: None,
-                description,
-                derivative_of: None,
-                access,
-            },
-        }
-    }
-    fn unit(mut self, u: &'static str) -> Self {
-        self.v.unit = Some(u);
-        if u == "rad" {
-            self.v.display_unit = Some("deg");
-        } else if u == "rad/s" {
-            self.v.display_unit = Some("deg/s");
-        }
-        self
-    }
-    fn min(mut self, m: f64) -> Self {
-        self.v.min = Some(m);
-        self
-    }
-    fn max(mut self, m: f64) -> Self {
-        self.v.max = Some(m);
-        self
-    }
-    fn ty(mut self, t: VarType) -> Self {
-        self.v.ty = t;
-        self
-    }
-    fn der(mut self, of: &'static str) -> Self {
-        self.v.derivative_of = Some(of);
-        self
-    }
-}
-
-fn param(
-    name: &'static str,
-    d: &'static str,
-    get: fn(&Config) -> f64,
-    set: fn(&mut Config, f64),
-) -> B {
-    B::new(name, Causality::Parameter, d, Access::Param { get, set })
-}
-fn input(
-    name: &'static str,
-    d: &'static str,
-    get: fn(&WingCommand) -> f64,
-    set: fn(&mut WingCommand, f64),
-) -> B {
-    B::new(name, Causality::Input, d, Access::Input { get, set })
-}
-fn state(name: &'static str, causality: Causality, d: &'static str, i: usize) -> B {
-    B::new(name, causality, d, Access::State(i))
-}
-fn output(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> B {
-    B::new(name, Causality::Output, d, Access::Computed(f))
-}
-fn local(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> B {
-    B::new(name, Causality::Local, d, Access::Computed(f))
-}
-
-/// Names of the continuous states in state-vector order, [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
-pub const STATE_NAMES: [&str; STATE_LEN] = [
-    "x",
-    "z",
-    "pitch",
-    "vx",
-    "vz",
-    "pitch_rate",
-    "phase",
-    "positive_work",
-];
-
-/// Names of the state derivatives in state order.
-pub const DERIVATIVE_NAMES: [&str; STATE_LEN] = [
-    "vx",
-    "vz",
-    "pitch_rate",
-    "ax",
-    "az",
-    "pitch_accel",
-    "phase_rate",
-    "positive_power",
-];
-
 fn build() -> Vec<Variable> {
     use Causality::{Local, Output};
     let i = VarType::Integer;
-    let rows: Vec<B> = vec![
+    let rows: Vec<R> = vec![
         // Inputs: the wing command.
         input("frequency", "Flapping frequency f; the wingbeat phase integrates ψ' = 2πf", |c| c.frequency_hz, |c, v| c.frequency_hz = v)
             .unit("Hz").min(0.0).max(WingCommand::MAX_FREQUENCY_HZ),
@@ -423,13 +157,7 @@ fn build() -> Vec<Variable> {
         param("trim_twist", "Trim: twist ratio ξ", |c| c.trim_twist, |c, v| c.trim_twist = v).min(0.0).max(10.0),
         param("trim_fold", "Trim: fold amplitude Σ", |c| c.trim_fold, |c, v| c.trim_fold = v).unit("rad").min(0.0).max(PI),
     ];
-    rows.into_iter()
-        .enumerate()
-        .map(|(k, b)| Variable {
-            vr: k as u32,
-            ..b.v
-        })
-        .collect()
+    table(rows)
 }
 
 static TABLE: LazyLock<Vec<Variable>> = LazyLock::new(build);
@@ -456,7 +184,10 @@ pub fn derivative_vrs() -> [u32; STATE_LEN] {
 
 #[cfg(test)]
 mod tests {
+    use batwing_fmi::model::start_value;
+
     use super::*;
+    use crate::sim::STATE_NAMES;
 
     #[test]
     fn names_are_unique_and_derivatives_resolve() {
@@ -484,7 +215,7 @@ mod tests {
     #[test]
     fn start_values_are_in_range() {
         for v in variables() {
-            if let Some(s) = v.start() {
+            if let Some(s) = start_value::<Sim>(v) {
                 v.check(s)
                     .unwrap_or_else(|e| panic!("{} start {s}: {e}", v.name));
             }

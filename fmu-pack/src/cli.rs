@@ -45,7 +45,9 @@ pub struct BuildArgs {
 impl BuildArgs {
     /// Packs the FMU and returns its path.
     pub fn run(&self) -> anyhow::Result<PathBuf> {
-        use crate::package::{build_portable, default_output, find_library, pack, target_dir};
+        use crate::locate::{default_output, find_library, target_dir};
+        use crate::pack::pack;
+        use crate::zigbuild::build_portable;
         let lib = match (&self.lib, self.native) {
             (Some(l), _) => l.clone(),
             (None, true) => find_library()?,
@@ -69,7 +71,7 @@ impl FmuArgs {
                 println!("{}", path.display());
             }
             FmuCommand::Describe { out } => {
-                let xml = crate::xml::model_description();
+                let xml = batwing_fmu::model_description();
                 match out {
                     Some(p) => std::fs::write(p, xml)?,
                     None => print!("{xml}"),

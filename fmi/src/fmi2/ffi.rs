@@ -1,5 +1,5 @@
 //! The C types of FMI 2.0 (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), written out by hand
-//! so that the FMU needs no bindgen. Enumerations cross the boundary as `c_int`, never as
+//! so that an FMU needs no bindgen. Enumerations cross the boundary as `c_int`, never as
 //! Rust enums, so that a bad value from a host is an error and not undefined behaviour.
 #![allow(non_camel_case_types, non_snake_case)]
 
@@ -110,4 +110,9 @@ pub struct fmi2EventInfo {
     pub nextEventTimeDefined: fmi2Boolean,
     /// Time of the next time event, s.
     pub nextEventTime: fmi2Real,
+}
+
+/// The fmi2Status of a [`Status`] (the same numbers).
+pub const fn fmi2_status(status: crate::status::Status) -> fmi2Status {
+    status as fmi2Status
 }
