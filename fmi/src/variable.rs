@@ -245,7 +245,12 @@ impl<C, I, S> Row<C, I, S> {
         get: fn(&C) -> f64,
         set: fn(&mut C, f64),
     ) -> Self {
-        Self::new(name, Causality::Parameter, description, Access::Param { get, set })
+        Self::new(
+            name,
+            Causality::Parameter,
+            description,
+            Access::Param { get, set },
+        )
     }
 
     /// An input: a field of the inputs.
@@ -255,7 +260,12 @@ impl<C, I, S> Row<C, I, S> {
         get: fn(&I) -> f64,
         set: fn(&mut I, f64),
     ) -> Self {
-        Self::new(name, Causality::Input, description, Access::Input { get, set })
+        Self::new(
+            name,
+            Causality::Input,
+            description,
+            Access::Input { get, set },
+        )
     }
 
     /// Component `i` of the continuous state, as an output or a local.

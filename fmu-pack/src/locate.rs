@@ -77,5 +77,7 @@ pub fn default_output(library: &Path) -> PathBuf {
         dir = dir.parent().unwrap_or(dir);
     }
     let target = dir.parent().unwrap_or(dir);
-    target.join("fmu").join(format!("{}.fmu", batwing_fmu::MODEL_IDENTIFIER))
+    target
+        .join("fmu")
+        .join(format!("{}.fmu", batwing_fmu::MODEL_IDENTIFIER))
 }

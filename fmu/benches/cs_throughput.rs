@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use batwing_fmu::sim::Config;
+use batwing_fmu::config::{default_command, Config};
 use batwing_fmu::variables::by_name;
 use batwing_model::integrate::PoseCache;
 use batwing_model::{Params, WingBody, WingCommand};
@@ -23,12 +23,12 @@ fn vr(n: &str) -> u32 {
 }
 
 fn main() {
-    let lib = batwing_fmu::package::find_library().expect("build the cdylib first");
+    let lib = batwing_fmu_pack::locate::find_library().expect("build the cdylib first");
     let out = std::env::temp_dir().join(format!("BatWing-bench-{}.fmu", std::process::id()));
-    let fmu = batwing_fmu::package::pack(&lib, &out).expect("pack");
+    let fmu = batwing_fmu_pack::pack(&lib, &out).expect("pack");
     let imp: Fmi2Import = fmi::import::from_path(&fmu).expect("import");
     let steps = (SIM_SECONDS / H).round() as usize;
-    let cmd = batwing_fmu::sim::default_command();
+    let cmd = default_command();
     println!(
         "BatWing CS benchmark: {SIM_SECONDS} s simulated, communication step {H} s, internal step {H} s,"
     );

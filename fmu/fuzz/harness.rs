@@ -19,10 +19,12 @@ use std::ffi::{c_void, CString};
 use std::ptr;
 use std::time::{Duration, Instant};
 
+use batwing_fmi::fmi2::ffi::*;
+use batwing_fmi::fmi2::Mode;
+use batwing_fmi::Kind;
 use batwing_fmu::export::*;
-use batwing_fmu::ffi::*;
-use batwing_fmu::instance::{Instance, Kind, Mode};
 use batwing_fmu::variables::variables;
+use batwing_fmu::Instance;
 
 /// The longest any single call may take (a DoStep at the sub-step bound takes about a
 /// second in a release build; instrumented fuzz builds are a few times slower).
@@ -201,7 +203,7 @@ pub fn run(data: &[u8]) {
         stepFinished: None,
         componentEnvironment: ptr::null_mut(),
     };
-    let guid = CString::new(batwing_fmu::xml::guid()).unwrap();
+    let guid = CString::new(batwing_fmu::guid()).unwrap();
     let name = CString::new("fuzz").unwrap();
     let mut slots: Vec<Slot> = Vec::new();
     let mut blobs: Vec<Vec<u8>> = Vec::new();

@@ -22,7 +22,12 @@ pub type Access = batwing_fmi::variable::Access<Config, WingCommand, Sim>;
 /// A row of the table under construction.
 type R = Row<Config, WingCommand, Sim>;
 
-fn param(name: &'static str, d: &'static str, get: fn(&Config) -> f64, set: fn(&mut Config, f64)) -> R {
+fn param(
+    name: &'static str,
+    d: &'static str,
+    get: fn(&Config) -> f64,
+    set: fn(&mut Config, f64),
+) -> R {
     Row::param(name, d, get, set)
 }
 fn input(

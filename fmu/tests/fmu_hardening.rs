@@ -50,7 +50,7 @@ fn started(imp: &Fmi2Import, name: &str, setup: impl FnOnce(&mut InstanceCS)) ->
 }
 
 /// The FMU's continuous states, in state-vector order.
-const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
+const STATE: [&str; 8] = batwing_fmu::sim::STATE_NAMES;
 
 fn state(inst: &mut impl Common) -> [f64; 8] {
     let mut v = [0.0; 8];
@@ -259,7 +259,7 @@ fn zeros_the_model_refuses_are_refused_when_set() {
         // Every declared min and max is accepted, so the ranges are honest both ways.
         for v in batwing_fmu::variables::variables() {
             if !matches!(v.access, batwing_fmu::variables::Access::Param { .. })
-                || v.ty != batwing_fmu::variables::VarType::Real
+                || v.ty != batwing_fmi::variable::VarType::Real
             {
                 continue;
             }

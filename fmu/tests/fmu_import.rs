@@ -5,7 +5,8 @@ mod common;
 
 use std::f64::consts::TAU;
 
-use batwing_fmu::sim::{Config, PHASE_TOLERANCE};
+use batwing_fmu::config::Config;
+use batwing_fmu::wingbeat::PHASE_TOLERANCE;
 use batwing_model::integrate::substeps;
 use batwing_model::{FlightState, Params, WingBody, WingCommand};
 use fmi::fmi2::import::Fmi2Import;
@@ -48,7 +49,7 @@ fn set_inputs(inst: &mut impl Common, c: &WingCommand) {
 }
 
 /// The FMU's continuous states, in state-vector order.
-const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
+const STATE: [&str; 8] = batwing_fmu::sim::STATE_NAMES;
 
 fn get_state(inst: &mut impl Common) -> [f64; 8] {
     let vrs = STATE.map(vr);
@@ -405,7 +406,7 @@ mod raw {
         c_int,
         *const c_char,
         *const c_char,
-        *const batwing_fmu::ffi::fmi2CallbackFunctions,
+        *const batwing_fmi::fmi2::ffi::fmi2CallbackFunctions,
         c_int,
         c_int,
     ) -> *mut c_void;
@@ -418,7 +419,7 @@ mod raw {
 
 #[test]
 fn calls_of_the_other_interface_type_are_refused() {
-    use batwing_fmu::ffi::{
+    use batwing_fmi::fmi2::ffi::{
         fmi2CallbackFunctions, FMI2_CO_SIMULATION, FMI2_ERROR, FMI2_MODEL_EXCHANGE, FMI2_OK,
     };
     let lib = unsafe { libloading::Library::new(common::library()) }.expect("load the library");
@@ -440,7 +441,7 @@ fn calls_of_the_other_interface_type_are_refused() {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         };
-        let guid = std::ffi::CString::new(batwing_fmu::xml::guid()).unwrap();
+        let guid = std::ffi::CString::new(batwing_fmu::guid()).unwrap();
         let make = |kind| {
             let c = instantiate(
                 c"raw".as_ptr(),

@@ -7,7 +7,7 @@ use std::path::Path;
 fn checked_in_model_description_is_current() {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/modelDescription.xml");
-    let xml = batwing_fmu::xml::model_description();
+    let xml = batwing_fmu::model_description();
     if std::env::var_os("BATWING_BLESS").is_some() {
         std::fs::write(&path, &xml).unwrap();
     }
@@ -29,7 +29,7 @@ fn checked_in_model_description_is_current() {
 #[test]
 fn indices_and_units_are_consistent() {
     use batwing_fmu::variables::variables;
-    let xml = batwing_fmu::xml::model_description();
+    let xml = batwing_fmu::model_description();
     // Every unit a variable uses is defined.
     for v in variables() {
         if let Some(u) = v.unit {
@@ -68,8 +68,8 @@ fn scalar_variables(xml: &str) -> Vec<(String, Option<usize>)> {
 
 #[test]
 fn derivative_indices_point_at_the_states_in_order() {
-    use batwing_fmu::variables::{DERIVATIVE_NAMES, STATE_NAMES};
-    let xml = batwing_fmu::xml::model_description();
+    use batwing_fmu::sim::{DERIVATIVE_NAMES, STATE_NAMES};
+    let xml = batwing_fmu::model_description();
     let vars = scalar_variables(&xml);
     // 1-based positions in ModelVariables.
     let position = |name: &str| vars.iter().position(|(n, _)| n == name).unwrap() + 1;
@@ -116,7 +116,7 @@ fn docs_page_has_the_current_tables() {
     let want = fill(
         &fill(&text, "variables", &batwing_fmu::doc::markdown_table()),
         "refusals",
-        &batwing_fmu::doc::markdown_refusals(),
+        &batwing_fmu::doc::markdown_refusals_table(),
     );
     if std::env::var_os("BATWING_BLESS").is_some() {
         std::fs::write(&path, &want).unwrap();

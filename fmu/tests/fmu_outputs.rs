@@ -22,7 +22,7 @@ fn import() -> Fmi2Import {
 }
 
 /// The FMU's continuous states, in state-vector order.
-const STATE: [&str; 8] = batwing_fmu::variables::STATE_NAMES;
+const STATE: [&str; 8] = batwing_fmu::sim::STATE_NAMES;
 const INPUTS: [&str; 5] = [
     "frequency",
     "pitch_phase",

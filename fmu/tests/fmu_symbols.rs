@@ -22,7 +22,7 @@ fn all_44_fmi2_functions_are_exported() {
             (kind == "T" && name.starts_with("fmi2")).then_some(name)
         })
         .collect();
-    for name in batwing_fmu::export::EXPORTED {
+    for name in batwing_fmi::fmi2::EXPORTED {
         assert!(
             exported.contains(name),
             "{name} is not exported by {}",

@@ -3,10 +3,12 @@
 //! snapshot and its byte form. The FMI-level tests (fmu_import, fmu_hardening) go through
 //! the exported C functions; this pins what each call does to the instance.
 
-use batwing_fmu::instance::{
-    Instance, Kind, Logger, Mode, Snapshot, LOG_CATEGORIES, STATE_MAGIC, STATE_VERSION,
-};
-use batwing_fmu::variables::{by_name, VarType};
+use batwing_fmi::fmi2::{Logger, Mode};
+use batwing_fmi::log::LOG_CATEGORIES;
+use batwing_fmi::variable::VarType;
+use batwing_fmi::Kind;
+use batwing_fmu::variables::by_name;
+use batwing_fmu::{Instance, Snapshot, STATE_TAG as STATE_MAGIC, STATE_VERSION};
 
 fn vr(name: &str) -> u32 {
     by_name(name)
@@ -174,7 +176,7 @@ fn model_exchange_states_time_and_derivatives() {
     let mut i = instance(Kind::ModelExchange);
     i.enter_initialization().unwrap();
     i.exit_initialization().unwrap();
-    let n = batwing_fmu::variables::STATE_NAMES.len();
+    let n = batwing_fmu::sim::STATE_NAMES.len();
     let x: Vec<f64> = (0..n).map(|k| 0.1 * k as f64).collect();
     i.set_states(&x).unwrap();
     let mut back = vec![0.0; n];
@@ -245,4 +247,48 @@ fn a_snapshot_restores_exactly_and_its_bytes_are_checked() {
     let e = me.restore(&snap).unwrap_err().to_string();
     assert!(e.contains("mode"), "{e}");
     assert_eq!(me.mode, Mode::Instantiated);
+}
+
+fn refusal(edit: impl FnOnce(&mut Snapshot)) -> String {
+    let mut inst = instance(Kind::CoSimulation);
+    inst.mode = Mode::InitializationMode;
+    inst.exit_initialization().unwrap();
+    let mut snap = inst.snapshot();
+    snap.validate(Kind::CoSimulation)
+        .expect("a state the FMU saved is valid");
+    edit(&mut snap);
+    let bytes = snap.to_bytes();
+    let back = Snapshot::from_bytes(&bytes).unwrap();
+    let before = inst.snapshot();
+    let e = inst.restore(&back).unwrap_err().to_string();
+    assert_eq!(
+        inst.snapshot(),
+        before,
+        "a refused state changed the instance"
+    );
+    e
+}
+
+#[test]
+fn a_refused_state_names_the_field() {
+    for bad in [0.0, 1e-300, 2.9e-42] {
+        let e = refusal(|s| s.config.step_size = bad);
+        assert!(e.contains("config") && e.contains("step_size"), "{e}");
+    }
+    for bad in [0, 1, 3, 66, 200, 1 << 40] {
+        let e = refusal(|s| s.config.params.segments = bad);
+        assert!(e.contains("segments"), "{e}");
+    }
+    let e = refusal(|s| s.sim.state.body.vx = f64::NAN);
+    assert!(e.contains("state.vx"), "{e}");
+    let e = refusal(|s| s.sim.command.frequency_hz = 1e3);
+    assert!(e.contains("command.frequency"), "{e}");
+    let e = refusal(|s| s.sim.wingbeat.next = 1 << 50);
+    assert!(e.contains("wingbeat.next"), "{e}");
+    let e = refusal(|s| s.sim.state.phase = 6e16);
+    assert!(e.contains("state.phase"), "{e}");
+    let e = refusal(|s| s.mode = Mode::EventMode);
+    assert!(e.contains("mode"), "{e}");
+    let e = refusal(|s| s.sim.time = f64::INFINITY);
+    assert!(e.contains("time"), "{e}");
 }

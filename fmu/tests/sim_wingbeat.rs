@@ -5,7 +5,9 @@
 
 use std::f64::consts::TAU;
 
-use batwing_fmu::sim::{next_boundary, segment_at, BodyMode, Config, Sim, Wingbeat};
+use batwing_fmu::config::{BodyMode, Config};
+use batwing_fmu::sim::{segment_at, Sim};
+use batwing_fmu::wingbeat::{next_boundary, Wingbeat};
 use batwing_model::{BodyState, FlightState, WingBody, WingCommand};
 
 /// Table I weight m g, N.

@@ -72,12 +72,20 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// fmi2GetStatus: no asynchronous step is ever pending, so no status to report.
-pub unsafe fn get_status<M: Model>(c: fmi2Component, s: c_int, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     status_query::<M, _>(c, "fmi2GetStatus", s, value, |_, _, _| Status::Discard)
 }
 
 /// fmi2GetRealStatus: the last successful time.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, s: c_int, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     status_query::<M, _>(c, "fmi2GetRealStatus", s, value, |inst, s, v| {
         if s == FMI2_LAST_SUCCESSFUL_TIME {
             *v = inst.sim.last_successful_time();
@@ -94,7 +102,9 @@ pub unsafe fn get_integer_status<M: Model>(
     s: c_int,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    status_query::<M, _>(c, "fmi2GetIntegerStatus", s, value, |_, _, _| Status::Discard)
+    status_query::<M, _>(c, "fmi2GetIntegerStatus", s, value, |_, _, _| {
+        Status::Discard
+    })
 }
 
 /// fmi2GetBooleanStatus: the slave never asks to stop.
@@ -119,5 +129,7 @@ pub unsafe fn get_string_status<M: Model>(
     s: c_int,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    status_query::<M, _>(c, "fmi2GetStringStatus", s, value, |_, _, _| Status::Discard)
+    status_query::<M, _>(c, "fmi2GetStringStatus", s, value, |_, _, _| {
+        Status::Discard
+    })
 }

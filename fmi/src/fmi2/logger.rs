@@ -70,3 +70,17 @@ impl Logger {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_calls_category_is_found_by_index() {
+        assert_eq!(LOG_CATEGORIES[LOG_CALLS].0, "logCalls");
+        let mut logger = Logger::new(None, "t", false);
+        assert!(!logger.calls_enabled());
+        logger.set(true, &["logCalls".to_string()]).unwrap();
+        assert!(logger.calls_enabled() && logger.enabled("logCalls"));
+    }
+}

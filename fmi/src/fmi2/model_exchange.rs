@@ -168,4 +168,3 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
         },
     )
 }
-

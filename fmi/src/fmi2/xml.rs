@@ -43,7 +43,12 @@ fn unit_definitions<M: Model>(w: &mut String) {
                 write!(base, " {k}=\"{e}\"").unwrap();
             }
         }
-        write!(w, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>", esc(name)).unwrap();
+        write!(
+            w,
+            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>",
+            esc(name)
+        )
+        .unwrap();
         if display.is_empty() {
             writeln!(w, "\n    </Unit>").unwrap();
             continue;

@@ -18,7 +18,7 @@ pub fn profile_dir() -> PathBuf {
 /// The built shared library, built with cargo into the same target dir if missing.
 pub fn library() -> PathBuf {
     let dir = profile_dir();
-    let name = batwing_fmu::package::library_file_name();
+    let name = batwing_fmu_pack::locate::library_file_name();
     // `cargo test` builds the cdylib into deps/ without copying it up; `cargo build` copies
     // it up. Take the newer of the two, so that the test loads this build's code.
     let newest = |dir: &Path| {
@@ -50,7 +50,7 @@ pub fn fmu() -> PathBuf {
             .unwrap()
             .join("fmu-test")
             .join(format!("BatWing-{}.fmu", std::process::id()));
-        batwing_fmu::package::pack(&library(), &out).expect("pack the FMU")
+        batwing_fmu_pack::pack(&library(), &out).expect("pack the FMU")
     })
     .clone()
 }
