@@ -203,8 +203,6 @@ pub fn run(data: &[u8]) {
         stepFinished: None,
         componentEnvironment: ptr::null_mut(),
     };
-    let guid = CString::new(batwing_fmu::guid()).unwrap();
-    let name = CString::new("fuzz").unwrap();
     let mut slots: Vec<Slot> = Vec::new();
     let mut blobs: Vec<Vec<u8>> = Vec::new();
     let mut calls = 0;
@@ -214,34 +212,7 @@ pub fn run(data: &[u8]) {
         // 0..=9: instantiate / free; otherwise a call on an instance.
         if op < 6 || slots.is_empty() {
             if slots.len() < 3 {
-                let kind_code = if op % 2 == 0 {
-                    FMI2_CO_SIMULATION
-                } else {
-                    FMI2_MODEL_EXCHANGE
-                };
-                let c = unsafe {
-                    fmi2Instantiate(
-                        name.as_ptr(),
-                        kind_code,
-                        guid.as_ptr(),
-                        ptr::null(),
-                        &callbacks,
-                        FMI2_FALSE,
-                        (op % 3 == 0) as fmi2Boolean,
-                    )
-                };
-                assert!(!c.is_null(), "fmi2Instantiate refused a valid call");
-                assert_eq!(mode_of(c), Mode::Instantiated);
-                let kind = if kind_code == FMI2_CO_SIMULATION {
-                    Kind::CoSimulation
-                } else {
-                    Kind::ModelExchange
-                };
-                slots.push(Slot {
-                    c,
-                    kind,
-                    states: Vec::new(),
-                });
+                slots.push(instantiate(op, &callbacks));
             }
             continue;
         }
@@ -260,6 +231,59 @@ pub fn run(data: &[u8]) {
         let took = started.elapsed();
         let after = mode_of(slots[k].c);
         let what = format!("call {calls}: function {f} on a {kind:?} instance in {before:?} -> status {status}, now {after:?}");
+        check_call(&what, f, kind, (before, after), status, saved_mode, took);
+    }
+    for s in slots {
+        unsafe { fmi2FreeInstance(s.c) };
+    }
+}
+
+/// A new instance of the kind `op` picks (Co-Simulation for even `op`), logging on for
+/// `op` a multiple of 3.
+fn instantiate(op: u8, callbacks: &fmi2CallbackFunctions) -> Slot {
+    let guid = CString::new(batwing_fmu::guid()).unwrap();
+    let name = CString::new("fuzz").unwrap();
+    let kind_code = if op % 2 == 0 {
+        FMI2_CO_SIMULATION
+    } else {
+        FMI2_MODEL_EXCHANGE
+    };
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            kind_code,
+            guid.as_ptr(),
+            ptr::null(),
+            callbacks,
+            FMI2_FALSE,
+            (op % 3 == 0) as fmi2Boolean,
+        )
+    };
+    assert!(!c.is_null(), "fmi2Instantiate refused a valid call");
+    assert_eq!(mode_of(c), Mode::Instantiated);
+    let kind = if kind_code == FMI2_CO_SIMULATION {
+        Kind::CoSimulation
+    } else {
+        Kind::ModelExchange
+    };
+    Slot {
+        c,
+        kind,
+        states: Vec::new(),
+    }
+}
+
+/// The checks after call `f` on an instance of `kind` that went from mode `before` to
+/// `after` with `status` in `took`; `what` describes the call.
+fn check_call(
+    what: &str,
+    f: u8,
+    kind: Kind,
+    (before, after): (Mode, Mode),
+    status: fmi2Status,
+    saved_mode: Option<Mode>,
+    took: Duration,
+) {
         assert!(took <= CALL_TIME_BOUND, "{what}: took {took:?}");
         assert!(
             (FMI2_OK..=FMI2_FATAL).contains(&status),
@@ -267,14 +291,14 @@ pub fn run(data: &[u8]) {
         );
         if before == Mode::Fatal {
             assert!(f == 5 || status == FMI2_FATAL, "{what}");
-            continue;
+            return;
         }
         assert_ne!(status, FMI2_FATAL, "{what}: fmi2Fatal (a caught panic)");
         assert_ne!(after, Mode::Fatal, "{what}");
         if !allowed(f, kind, before) {
             assert_eq!(status, FMI2_ERROR, "{what}: not allowed in this state");
             assert_eq!(after, before, "{what}: a refused call changed the state");
-            continue;
+            return;
         }
         let expected = match (f, status) {
             (_, FMI2_ERROR) => before,
@@ -296,10 +320,6 @@ pub fn run(data: &[u8]) {
         if status == FMI2_ERROR && f == 35 {
             assert_eq!(after, before, "{what}");
         }
-    }
-    for s in slots {
-        unsafe { fmi2FreeInstance(s.c) };
-    }
 }
 
 /// Makes call `f` on `slot` with arguments from `input`; returns its status and, for

@@ -1,6 +1,6 @@
-//! Regression tests of issue 12 through the `fmi` importer: the legal calls that hung
-//! BatWing.fmu (a huge phase, a huge communication step, saved states with a zero or
-//! denormal step size) and the values it accepted but could not run (segment counts in a
+//! Hardening tests through the `fmi` importer: legal calls that must not hang BatWing.fmu
+//! (a huge phase, a huge communication step, saved states with a zero or denormal step
+//! size) and values it must refuse because it could not run them (segment counts in a
 //! saved state, zeros where the model needs a positive value). Each call runs on a thread
 //! with a time limit, so that a hang fails the test instead of stopping the run.
 
