@@ -284,42 +284,42 @@ fn check_call(
     saved_mode: Option<Mode>,
     took: Duration,
 ) {
-        assert!(took <= CALL_TIME_BOUND, "{what}: took {took:?}");
-        assert!(
-            (FMI2_OK..=FMI2_FATAL).contains(&status),
-            "{what}: not an FMI status"
-        );
-        if before == Mode::Fatal {
-            assert!(f == 5 || status == FMI2_FATAL, "{what}");
-            return;
-        }
-        assert_ne!(status, FMI2_FATAL, "{what}: fmi2Fatal (a caught panic)");
-        assert_ne!(after, Mode::Fatal, "{what}");
-        if !allowed(f, kind, before) {
-            assert_eq!(status, FMI2_ERROR, "{what}: not allowed in this state");
-            assert_eq!(after, before, "{what}: a refused call changed the state");
-            return;
-        }
-        let expected = match (f, status) {
-            (_, FMI2_ERROR) => before,
-            (2, FMI2_OK) => Mode::InitializationMode,
-            (3, FMI2_OK) => match kind {
-                Kind::CoSimulation => Mode::StepComplete,
-                Kind::ModelExchange => Mode::EventMode,
-            },
-            (4, FMI2_OK) => Mode::Terminated,
-            (5, FMI2_OK) => Mode::Instantiated,
-            (23, FMI2_OK) => Mode::EventMode,
-            (25, FMI2_OK) => Mode::ContinuousTimeMode,
-            (35, FMI2_OK) => Mode::StepComplete,
-            (35, FMI2_DISCARD) => Mode::StepFailed,
-            (18, FMI2_OK) => saved_mode.unwrap_or(after),
-            _ => before,
-        };
-        assert_eq!(after, expected, "{what}: expected {expected:?}");
-        if status == FMI2_ERROR && f == 35 {
-            assert_eq!(after, before, "{what}");
-        }
+    assert!(took <= CALL_TIME_BOUND, "{what}: took {took:?}");
+    assert!(
+        (FMI2_OK..=FMI2_FATAL).contains(&status),
+        "{what}: not an FMI status"
+    );
+    if before == Mode::Fatal {
+        assert!(f == 5 || status == FMI2_FATAL, "{what}");
+        return;
+    }
+    assert_ne!(status, FMI2_FATAL, "{what}: fmi2Fatal (a caught panic)");
+    assert_ne!(after, Mode::Fatal, "{what}");
+    if !allowed(f, kind, before) {
+        assert_eq!(status, FMI2_ERROR, "{what}: not allowed in this state");
+        assert_eq!(after, before, "{what}: a refused call changed the state");
+        return;
+    }
+    let expected = match (f, status) {
+        (_, FMI2_ERROR) => before,
+        (2, FMI2_OK) => Mode::InitializationMode,
+        (3, FMI2_OK) => match kind {
+            Kind::CoSimulation => Mode::StepComplete,
+            Kind::ModelExchange => Mode::EventMode,
+        },
+        (4, FMI2_OK) => Mode::Terminated,
+        (5, FMI2_OK) => Mode::Instantiated,
+        (23, FMI2_OK) => Mode::EventMode,
+        (25, FMI2_OK) => Mode::ContinuousTimeMode,
+        (35, FMI2_OK) => Mode::StepComplete,
+        (35, FMI2_DISCARD) => Mode::StepFailed,
+        (18, FMI2_OK) => saved_mode.unwrap_or(after),
+        _ => before,
+    };
+    assert_eq!(after, expected, "{what}: expected {expected:?}");
+    if status == FMI2_ERROR && f == 35 {
+        assert_eq!(after, before, "{what}");
+    }
 }
 
 /// Makes call `f` on `slot` with arguments from `input`; returns its status and, for
