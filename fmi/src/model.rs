@@ -133,7 +133,7 @@ pub trait Model: Clone + Sized + 'static {
     /// What an FMU state saves of the simulation.
     fn save(&self) -> Self::Saved;
     /// Checks a saved part before an instance of `kind` takes it; the error names the field
-    /// (see [`crate::fmu_state::refuse`]).
+    /// (the framework's `fmu_state` module has the helpers for this).
     fn check_saved(saved: &Self::Saved, kind: Kind) -> Result<(), FmuError>;
     /// The simulation of a checked saved part, with its settings.
     fn restore(config: &Self::Config, saved: &Self::Saved) -> Self;

@@ -172,11 +172,6 @@ pub fn variables() -> &'static [Variable] {
     &TABLE
 }
 
-/// The variable with value reference `vr`.
-pub fn by_vr(vr: u32) -> Option<&'static Variable> {
-    variables().get(vr as usize)
-}
-
 /// The variable named `name`.
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     variables().iter().find(|v| v.name == name)

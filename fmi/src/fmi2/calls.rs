@@ -1,7 +1,7 @@
 //! The FMI 2.0 call sequence as one table: for every function that takes an instance, the
 //! interface types and the instance states it may be called in (FMI 2.0.4, §3.2.3 and
-//! §4.2.4; the pattern of the Reference FMUs' `fmi2Functions.c`). [`super::guard`] checks
-//! the table in one place, before the function runs.
+//! §4.2.4; the pattern of the Reference FMUs' `fmi2Functions.c`). The prologue every C
+//! function shares (`guard`) checks the table in one place, before the function runs.
 
 use super::mode::Mode;
 use crate::model::Kind;

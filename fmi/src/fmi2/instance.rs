@@ -74,7 +74,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Moves to `mode`, logging the change.
-    pub fn go(&mut self, mode: Mode) {
+    fn go(&mut self, mode: Mode) {
         if self.mode != mode {
             self.event(&format!("{} -> {}", self.mode.name(), mode.name()));
             self.mode = mode;
