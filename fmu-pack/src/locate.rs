@@ -28,7 +28,7 @@ pub fn library_file_name() -> String {
 }
 
 /// Where to look for the cdylib, in order: `$BATWING_FMU_LIB`; the directory of the running
-/// executable and its parent (target/<profile>/ and target/<profile>/deps/);
+/// executable and its parent (`target/<profile>/` and `target/<profile>/deps/`);
 /// `$CARGO_TARGET_DIR/release`; `target/release` beside this crate's workspace.
 pub fn library_candidates() -> Vec<PathBuf> {
     let name = library_file_name();
@@ -70,7 +70,7 @@ pub fn find_library() -> Result<PathBuf, PackageError> {
 }
 
 /// The default output, `target/fmu/BatWing.fmu`, next to the target directory that holds
-/// `library` (target/<profile>/libbatwing_fmu.so).
+/// `library` (`target/<profile>/libbatwing_fmu.so`).
 pub fn default_output(library: &Path) -> PathBuf {
     let mut dir = library.parent().unwrap_or(Path::new("."));
     if dir.file_name().is_some_and(|n| n == "deps") {

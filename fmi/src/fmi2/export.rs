@@ -1,4 +1,4 @@
-//! [`export_fmi2!`]: the 44 C functions of FMI 2.0 for one model, each a one-line call of
+//! [`crate::export_fmi2!`]: the 44 C functions of FMI 2.0 for one model, each a one-line call of
 //! the framework's generic function of the same name; and [`EXPORTED`], their names.
 
 /// Defines the 44 `#[no_mangle] extern "C"` functions of FMI 2.0 for the model type given
@@ -505,7 +505,7 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The names of the 44 functions [`export_fmi2!`] defines.
+/// The names of the 44 functions [`crate::export_fmi2!`] defines.
 pub const EXPORTED: [&str; 44] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",

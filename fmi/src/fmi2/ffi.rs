@@ -112,7 +112,7 @@ pub struct fmi2EventInfo {
     pub nextEventTime: fmi2Real,
 }
 
-/// The fmi2Status of a [`Status`] (the same numbers).
+/// The fmi2Status of a [`crate::Status`] (the same numbers).
 pub const fn fmi2_status(status: crate::status::Status) -> fmi2Status {
     status as fmi2Status
 }
