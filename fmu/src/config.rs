@@ -28,7 +28,7 @@ pub struct Config {
     /// Initial body state in free flight (m, rad, m/s, rad/s).
     pub initial_body: BodyState,
     /// Initial wingbeat phase ψ(0), rad.
-    pub initial_phase: f64,
+    pub initial_wingbeat_phase: f64,
     /// Largest internal RK4 sub-step, s.
     pub step_size: f64,
     /// Free flight or clamped body.
@@ -53,7 +53,7 @@ impl Default for Config {
                 vx: 5.0,
                 ..BodyState::default()
             },
-            initial_phase: 0.0,
+            initial_wingbeat_phase: 0.0,
             step_size: 1e-3,
             body_mode: BodyMode::Free,
             mount: Mount {
@@ -107,7 +107,7 @@ impl Config {
         };
         FlightState {
             body,
-            phase: self.initial_phase,
+            phase: self.initial_wingbeat_phase,
             positive_work: 0.0,
         }
     }

@@ -150,7 +150,7 @@ fn build() -> Vec<Variable> {
         param("vx0", "Initial forward velocity", |c| c.initial_body.vx, |c, v| c.initial_body.vx = v).unit("m/s"),
         param("vz0", "Initial vertical velocity", |c| c.initial_body.vz, |c, v| c.initial_body.vz = v).unit("m/s"),
         param("pitch_rate0", "Initial body pitch rate", |c| c.initial_body.pitch_rate, |c, v| c.initial_body.pitch_rate = v).unit("rad/s"),
-        param("phase0", "Initial wingbeat phase ψ (0 = top of the stroke)", |c| c.initial_phase, |c, v| c.initial_phase = v).unit("rad").min(-TAU).max(TAU),
+        param("phase0", "Initial wingbeat phase ψ (0 = top of the stroke)", |c| c.initial_wingbeat_phase, |c, v| c.initial_wingbeat_phase = v).unit("rad").min(-TAU).max(TAU),
         // Numerics and body mode.
         param("step_size", "Largest internal RK4 sub-step of a co-simulation step (a DoStep may take at most MAX_SUBSTEPS = 100000 of them)", |c| c.step_size, |c, v| c.step_size = v).unit("s").min(MIN_STEP_SIZE).max(MAX_STEP_SIZE),
         param("body_mode", "Body mode: 0 = free flight, 1 = clamped on a balance in a wind tunnel", |c| c.body_mode as i32 as f64, |c, v| c.body_mode = if v == 1.0 { BodyMode::Clamped } else { BodyMode::Free }).ty(i).min(0.0).max(1.0),

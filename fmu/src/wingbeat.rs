@@ -32,10 +32,10 @@ pub struct Wingbeat {
 /// rounding of 2πk, on either side.
 pub const PHASE_TOLERANCE: f64 = 1e-9;
 
-/// The index of the first boundary 2πk above `phase` (rad), with a phase within
+/// The index of the first boundary 2πk above `wingbeat_phase` ψ (rad), with a phase within
 /// [`PHASE_TOLERANCE`] of a boundary counted as on it (saturating for huge phases).
-pub fn next_boundary(phase: f64) -> i64 {
-    ((phase + PHASE_TOLERANCE) / TAU).floor() as i64 + 1
+pub fn next_boundary(wingbeat_phase: f64) -> i64 {
+    ((wingbeat_phase + PHASE_TOLERANCE) / TAU).floor() as i64 + 1
 }
 
 impl Wingbeat {
@@ -103,13 +103,13 @@ impl Wingbeat {
         self.next = last.saturating_add(1);
     }
 
-    /// Wraps `phase` by the whole wingbeats it has passed in this tracker's frame (ψ − 2πm,
+    /// Wraps `wingbeat_phase` ψ by the whole wingbeats it has passed in this tracker's frame (ψ − 2πm,
     /// m = next − 1), so that the integrated phase stays within a turn of [0, 2π) and keeps
     /// its precision at any time; the tracker's next boundary becomes 2π.
-    pub fn wrap(&mut self, phase: &mut f64) {
+    pub fn wrap(&mut self, wingbeat_phase: &mut f64) {
         let m = self.next - 1;
         if m != 0 {
-            *phase -= TAU * m as f64;
+            *wingbeat_phase -= TAU * m as f64;
             self.next = 1;
         }
     }
