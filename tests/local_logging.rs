@@ -687,7 +687,7 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
     assert!(ok.wire_seq > 0);
     let bad = find(bad_seq);
     assert_eq!(bad.outcome, local::Outcome::Refused.code());
-    assert_eq!(bad.reason.text(), "target_hz = 30 outside 0…20");
+    assert_eq!(bad.reason.text(), "frequency_hz = 30 outside 0…20");
     assert_eq!(find(servo_seq).outcome, local::Outcome::Sent.code());
     // The rig follows the local request: 6 Hz after a 40 Hz/s ramp.
     let mut last = None;

@@ -116,7 +116,7 @@ mod tests {
             max: 20.0,
         });
         assert_eq!(r.code, 5);
-        assert_eq!(r.text(), "target_hz = 25 outside 0…20");
+        assert_eq!(r.text(), "frequency_hz = 25 outside 0…20");
         assert_eq!(
             Reason::from_protocol(&RejectReason::NotArmed).text(),
             "not armed"

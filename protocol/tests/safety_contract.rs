@@ -351,7 +351,7 @@ fn reasons_read_as_documented() {
     assert_eq!(RejectReason::EStopLatched.field(), None);
     assert_eq!(
         RejectReason::NotFinite(Field::PitchPhase).to_string(),
-        "phase is not finite"
+        "pitch_phase is not finite"
     );
     let r = RejectReason::OutOfRange {
         field: Field::FrequencyHz,
