@@ -1,11 +1,12 @@
 //! `batwing`: the command line of the BatWing tool set. Thin: it parses arguments and
-//! calls into the crates; degrees appear only here, at the edge.
+//! calls into the crates and prints; degrees appear only here and in batwing-paper, at
+//! the edge.
 
+mod args;
 mod commands;
 mod common;
 #[cfg(test)]
 mod doc_examples;
-mod plots;
 
 use std::process::ExitCode;
 
@@ -29,7 +30,8 @@ enum Command {
     /// Every periodic-orbit branch of one case, its minima and the trim's choice (CSV, JSON, PNG).
     Atlas(commands::atlas::AtlasArgs),
     /// One trimmed wingbeat's time series as CSV and plots.
-    Cycle(commands::cycle::CycleArgs),
+    #[command(alias = "cycle")]
+    Wingbeat(commands::wingbeat::WingbeatArgs),
     /// The paper's study: maps, time-series plots and a findings report.
     Paper(commands::paper::PaperArgs),
     /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
@@ -66,7 +68,7 @@ fn main() -> ExitCode {
         Command::Trim(a) => a.run(),
         Command::Sweep(a) => a.run(),
         Command::Atlas(a) => a.run(),
-        Command::Cycle(a) => a.run(),
+        Command::Wingbeat(a) => a.run(),
         Command::Paper(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Rig(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),

@@ -10,8 +10,8 @@ use std::sync::mpsc::Receiver;
 use std::time::Instant;
 
 use batwing_bridge::client::RigClient;
-use batwing_model::clamped::{cycle_average, ClampedCycle, Mount};
-use batwing_model::trim::{trim, TrimCase};
+use batwing_model::clamped::{wingbeat_average, ClampedWingbeat, Mount};
+use batwing_model::{trim::trim, FlightCase};
 use batwing_model::{Params, WingBody, WingCommand};
 use batwing_protocol::{flags, Telemetry};
 use batwing_session::{RigKeys, Role, ZenohArgs};
@@ -77,7 +77,7 @@ fn observer(zenoh: &ZenohArgs, id: &str) -> (RigClient, Receiver<(Instant, Telem
 fn trimmed(speed: f64, twist: f64) -> WingCommand {
     trim(
         &Params::default(),
-        &TrimCase::level(speed, twist, FOLD_DEG.to_radians()),
+        &FlightCase::level(speed, twist, FOLD_DEG.to_radians()),
     )
     .unwrap()
     .command()
@@ -226,12 +226,12 @@ fn a_broken_zenoh_config_file_is_a_clear_error() {
 
 /// The model's clamped-body cycle averages for `cmd` in the rig's wind, body level, with
 /// `samples` phases.
-fn prediction(cmd: &WingCommand, samples: usize) -> ClampedCycle {
+fn prediction(cmd: &WingCommand, samples: usize) -> ClampedWingbeat {
     let mount = Mount {
         wind_speed: WIND,
         pitch: 0.0,
     };
-    cycle_average(&WingBody::new(Params::default()), &mount, cmd, samples).unwrap()
+    wingbeat_average(&WingBody::new(Params::default()), &mount, cmd, samples).unwrap()
 }
 
 /// Where a measured cycle may lie around a clamped-body prediction. The virtual rig has no
@@ -243,7 +243,7 @@ fn prediction(cmd: &WingCommand, samples: usize) -> ClampedCycle {
 /// 2e-3 N m × ω + 2e-5 N m s × ω² ≈ 0.18 W at 9 Hz), and the revolution's frequency within
 /// 2e-6 of the set point (the speed loop integrates the rate error; 1e-3 leaves room for
 /// its ripple over one revolution).
-fn within_rig_tolerance(measured: &serde_json::Value, p: &ClampedCycle, f_hz: f64) -> bool {
+fn within_rig_tolerance(measured: &serde_json::Value, p: &ClampedWingbeat, f_hz: f64) -> bool {
     let m = |k: &str| measured[k].as_f64().unwrap();
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     rel(m("frequency_hz"), f_hz) < 1e-3
@@ -297,14 +297,14 @@ fn the_balance_is_compared_with_the_models_clamped_body_prediction() {
         cmd.frequency_hz
     );
     // The tolerance tells a wrong prediction from the right one.
-    let swapped = ClampedCycle {
+    let swapped = ClampedWingbeat {
         mean_balance_x: fine.mean_balance_z,
         mean_balance_z: fine.mean_balance_x,
         ..fine
     };
     assert!(!within_rig_tolerance(measured, &swapped, cmd.frequency_hz));
     for wind in [WIND - 1.0, WIND + 1.0] {
-        let off = cycle_average(
+        let off = wingbeat_average(
             &WingBody::new(Params::default()),
             &Mount {
                 wind_speed: wind,

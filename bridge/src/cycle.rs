@@ -1,7 +1,7 @@
 //! Cycle averages: the telemetry split into crank revolutions and averaged, and the
 //! model's clamped-body prediction of the same averages.
 
-use batwing_model::clamped::{cycle_average, ClampedCycle, Mount};
+use batwing_model::clamped::{wingbeat_average, ClampedWingbeat, Mount};
 use batwing_model::{Params, WingBody, WingCommand};
 use batwing_protocol::Telemetry;
 use serde::Serialize;
@@ -79,9 +79,9 @@ impl CycleAverager {
 
 /// The model's clamped-body cycle averages for `cmd` in a tunnel wind of `wind` m/s (body
 /// level on the balance).
-pub fn predict(wind: f64, cmd: &WingCommand) -> Result<ClampedCycle, BridgeError> {
+pub fn predict(wind: f64, cmd: &WingCommand) -> Result<ClampedWingbeat, BridgeError> {
     let model = WingBody::new(Params::default());
-    Ok(cycle_average(
+    Ok(wingbeat_average(
         &model,
         &Mount {
             wind_speed: wind,

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use batwing_model::clamped::ClampedCycle;
+use batwing_model::clamped::ClampedWingbeat;
 use batwing_protocol::safety::Limits;
 use batwing_protocol::{CommandKind, RejectReason, RigInfo, RigState, RigStatus, Telemetry};
 use serde::Serialize;
@@ -78,7 +78,7 @@ pub struct RunOptions {
 struct Outcome {
     cycles: u64,
     last_cycle: Option<MeasuredCycle>,
-    prediction: Option<ClampedCycle>,
+    prediction: Option<ClampedWingbeat>,
 }
 
 /// Runs the bridge on `client` until `stop`, the duration, or the rig is lost; then stops
@@ -485,7 +485,7 @@ impl<'a> Flight<'a> {
             return;
         };
         let p = self.outcome.prediction;
-        let model = |f: fn(&ClampedCycle) -> f64| p.as_ref().map_or(f64::NAN, f);
+        let model = |f: fn(&ClampedWingbeat) -> f64| p.as_ref().map_or(f64::NAN, f);
         eprintln!(
             "{:>6.1}s f {:5.2} Hz | lift {:+.4} N (model {:+.4}) | thrust {:+.4} N (model {:+.4}) | power {:.3} W (model {:.3}) | rx {} gaps {} dropped {} | rejected {} | {:?}",
             self.t0.elapsed().as_secs_f64(),

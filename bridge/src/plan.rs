@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use batwing_model::trim::{trim, TrimCase};
+use batwing_model::{trim::trim, FlightCase};
 use batwing_model::{Params, WingCommand};
 use batwing_protocol::safety::ServoWave;
 use serde::{Deserialize, Serialize};
@@ -91,7 +91,7 @@ pub fn trim_plan(plan: &Plan) -> Result<Vec<TrimmedStep>, BridgeError> {
         .map(|s| {
             let r = trim(
                 &params,
-                &TrimCase::level(s.speed, s.twist, s.fold.to_radians()),
+                &FlightCase::level(s.speed, s.twist, s.fold.to_radians()),
             )?;
             let cmd = r.command().ok_or(BridgeError::NoTrim {
                 speed: s.speed,

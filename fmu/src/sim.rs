@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 use batwing_model::clamped::Mount;
 use batwing_model::dynamics::SegmentLoad;
 use batwing_model::integrate::{substeps, PoseCache, STATE_LEN};
-use batwing_model::trim::{trim, TrimCase};
+use batwing_model::{trim::trim, FlightCase};
 use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand};
 use serde::{Deserialize, Serialize};
 
@@ -104,7 +104,7 @@ impl Config {
         self.params.validate()?;
         self.mount.validate()?;
         if self.start_on_trim {
-            TrimCase::level(self.trim_speed, self.trim_twist, self.trim_fold).validate()?;
+            FlightCase::level(self.trim_speed, self.trim_twist, self.trim_fold).validate()?;
         }
         Ok(())
     }
@@ -313,7 +313,7 @@ impl Sim {
         let mut command = command;
         let mut state = config.initial_state();
         if config.start_on_trim {
-            let case = TrimCase::level(config.trim_speed, config.trim_twist, config.trim_fold);
+            let case = FlightCase::level(config.trim_speed, config.trim_twist, config.trim_fold);
             let result = trim(&config.params, &case)?;
             let orbit = result.orbit.ok_or_else(|| {
                 FmuError::Trim(format!(

@@ -7,8 +7,9 @@
 use std::hint::black_box;
 use std::time::Duration;
 
+use batwing_model::orbit::FlightCase;
 use batwing_model::sweep::{sweep, SweepGrid};
-use batwing_model::trim::{trim_with, TrimCase, TrimMethod, TrimOptions};
+use batwing_model::trim::{trim_with, TrimMethod, TrimOptions};
 use batwing_model::{FlightState, Params, WingBody, WingCommand};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -43,7 +44,7 @@ fn benches(c: &mut Criterion) {
         parallel: false,
         ..TrimOptions::default()
     };
-    let case = TrimCase::level(5.0, 1.0, 0.0);
+    let case = FlightCase::level(5.0, 1.0, 0.0);
     g.bench_function("atlas_trim_5ms_flat_one_core", |b| {
         b.iter(|| one_core.install(|| trim_with(&model, &case, &serial, &[]).unwrap()))
     });

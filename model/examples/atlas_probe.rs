@@ -5,7 +5,8 @@
 use std::time::Instant;
 
 use batwing_model::atlas::{atlas, AtlasOptions};
-use batwing_model::trim::{choose, TrimCase, TrimOptions};
+use batwing_model::orbit::FlightCase;
+use batwing_model::trim::{choose, TrimOptions};
 use batwing_model::{Params, WingBody};
 
 fn main() {
@@ -31,19 +32,27 @@ fn main() {
             opts.parallel = false;
         } else {
             let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
-            cases.push(TrimCase::level(v[0], v[1], v[2].to_radians()));
+            cases.push(FlightCase::level(v[0], v[1], v[2].to_radians()));
         }
     }
     let model = WingBody::new(Params::default());
     for c in cases {
         let t0 = Instant::now();
-        let a = atlas(&model, &c, &opts, &[]).unwrap();
+        let a = atlas(
+            &model,
+            &c,
+            &opts.tolerances,
+            &opts.atlas,
+            opts.parallel,
+            &[],
+        )
+        .unwrap();
         let wall = t0.elapsed().as_secs_f64();
         let t = choose(&a);
         println!(
-            "case {} m/s xi {} fold {:.0}: seeds {} conv {} branches {} minima {} wall {:.3} s wingbeats seeds {:.0} tracing {:.0} profiles {:.0}",
-            c.speed, c.twist_ratio, c.fold_amplitude.to_degrees(), a.seeds, a.seeds_converged,
-            a.branches.len(), a.minima.len(), wall, a.wingbeats.seeds, a.wingbeats.tracing, a.wingbeats.profiles
+            "case {} m/s xi {} fold {:.0}: starts {} conv {} branches {} minima {} wall {:.3} s wingbeats starts {:.0} tracing {:.0} profiles {:.0}",
+            c.speed, c.twist_ratio, c.fold_amplitude.to_degrees(), a.starts, a.starts_converged,
+            a.branches.len(), a.minima.len(), wall, a.wingbeats.starts, a.wingbeats.tracing, a.wingbeats.profiles
         );
         for b in &a.branches {
             let fmin = b
@@ -53,10 +62,10 @@ fn main() {
                 .fold(f64::INFINITY, f64::min);
             let fmax = b.points.iter().map(|p| p.frequency_hz).fold(0.0, f64::max);
             println!(
-                "  branch {} points {} seeds {} ends {:?}/{:?} f {:.3}..{:.3}",
+                "  branch {} points {} starts {} ends {:?}/{:?} f {:.3}..{:.3}",
                 b.id,
                 b.points.len(),
-                b.seeds,
+                b.starts,
                 b.forward_end,
                 b.backward_end,
                 fmin,

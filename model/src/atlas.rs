@@ -1,14 +1,14 @@
 //! The atlas of periodic-orbit branches of one case (docs/model.md §6): every family of
-//! periodic orbits the seeds reach, traced over the whole circle of Θ_p, with every
+//! periodic orbits the starts reach, traced over the whole circle of Θ_p, with every
 //! minimum of f on it and whether each orbit is flyable.
 //!
-//! 1. **Seeds.** A lattice of guesses (Θ_p, f, Θ_o) over the whole Θ_p circle
+//! 1. **Starts.** A lattice of guesses (Θ_p, f, Θ_o) over the whole Θ_p circle
 //!    ([`AtlasOptions`]), plus any warm orbits, each solved by Newton at fixed Θ_p
 //!    ([`crate::shooting`]), in parallel.
-//! 2. **Merge.** Converged seeds are taken in order of rising f; one that lies on a branch
+//! 2. **Merge.** Converged starts are taken in order of rising f; one that lies on a branch
 //!    already traced (within 0.03 of its polyline in the weighted (f, Θ_p) plane and 5 % in
 //!    every unknown) is a duplicate and is dropped.
-//! 3. **Trace.** Each new seed's family is followed by pseudo-arclength continuation
+//! 3. **Trace.** Each new start's family is followed by pseudo-arclength continuation
 //!    ([`crate::continuation`]) in both directions until it closes on itself, leaves the
 //!    physical box (f, Θ_o or the body state out of range), stalls, runs onto a branch
 //!    traced before (then it is that branch) or takes [`AtlasOptions::max_steps`] steps.
@@ -26,31 +26,37 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::continuation::{
-    phase_tangent, tangent_f, Continuation, CorrectorFailure, FREQUENCY_WEIGHT,
+    phase_tangent, tangent_f, Continuation, CorrectorFailure, Minimum, FREQUENCY_WEIGHT,
 };
 use crate::dynamics::{BodyState, WingBody};
 use crate::integrate::FlightState;
-use crate::shooting::{unknowns, Point, Shooting};
-use crate::trim::{wrap_phase, Orbit, TrimCase, TrimOptions, TrimStart};
+use crate::orbit::{
+    wrap_phase, FlightCase, Orbit, SolverTolerances, StartGuess, FLYABLE_BODY_PITCH_LIMIT,
+};
+use crate::shooting::{solve_guesses, unknowns, Point, Shooting};
 
-/// The seed lattice and the tracing limits of an atlas.
+/// The start lattice, the tracing limits and the flyable limit of an atlas.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AtlasOptions {
     /// Number of pitch phases Θ_p of the lattice, equally spaced over [0, 2π).
     pub phases: usize,
-    /// Seed flapping frequencies, Hz.
+    /// Start flapping frequencies, Hz.
     pub frequencies_hz: Vec<f64>,
-    /// Seed pitch offsets Θ_o, rad.
+    /// Start pitch offsets Θ_o, rad.
     pub pitch_offsets: Vec<f64>,
     /// Continuation steps allowed in each direction of a branch.
     pub max_steps: usize,
     /// Longest continuation step in the weighted (f/10 Hz, Θ_p) plane.
     pub max_step: f64,
+    /// Flyable limit on |θ_b(t)| over the wingbeat, rad (default
+    /// [`FLYABLE_BODY_PITCH_LIMIT`]).
+    pub max_body_pitch: f64,
 }
 
 impl Default for AtlasOptions {
     /// The lattice measured to find every branch of the documented cases (docs/model.md):
-    /// 12 phases (30° apart) × f ∈ {7, 12, 20} Hz × Θ_o = 10°.
+    /// 12 phases (π/6 apart) × f ∈ {7, 12, 20} Hz × Θ_o = π/18, flyable below
+    /// [`FLYABLE_BODY_PITCH_LIMIT`].
     fn default() -> Self {
         Self {
             phases: 12,
@@ -58,20 +64,21 @@ impl Default for AtlasOptions {
             pitch_offsets: vec![10f64.to_radians()],
             max_steps: 200,
             max_step: 0.2,
+            max_body_pitch: FLYABLE_BODY_PITCH_LIMIT,
         }
     }
 }
 
 impl AtlasOptions {
     /// The lattice's starts, phase-major.
-    pub fn lattice(&self) -> Vec<TrimStart> {
+    pub fn lattice(&self) -> Vec<StartGuess> {
         let mut out = Vec::new();
         for i in 0..self.phases {
-            let phase = TAU * i as f64 / self.phases as f64;
+            let pitch_phase = TAU * i as f64 / self.phases as f64;
             for &f in &self.frequencies_hz {
                 for &o in &self.pitch_offsets {
-                    out.push(TrimStart {
-                        pitch_phase: phase,
+                    out.push(StartGuess {
+                        pitch_phase,
                         pitch_offset: o,
                         frequency_hz: f,
                         body_pitch: 0.0,
@@ -187,12 +194,12 @@ pub struct Branch {
     pub id: usize,
     /// Traced points in order along the branch.
     pub points: Vec<AtlasPoint>,
-    /// How the walk along +Θ_p (at the seed) ended.
+    /// How the walk along +Θ_p (at the start) ended.
     pub forward_end: BranchEnd,
     /// How the walk along −Θ_p ended (None when the branch closed in the forward walk).
     pub backward_end: Option<BranchEnd>,
-    /// Seeds that converged onto this branch.
-    pub seeds: usize,
+    /// Starts that converged onto this branch.
+    pub starts: usize,
 }
 
 impl Branch {
@@ -219,19 +226,19 @@ pub struct AtlasMinimum {
 
 /// Wingbeats integrated by an atlas, by where they went (RK4 steps / steps_per_wingbeat).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct WingbeatCount {
-    /// Newton solves of the seeds.
-    pub seeds: f64,
+pub struct WingbeatSummary {
+    /// Newton solves of the starts.
+    pub starts: f64,
     /// Continuation along the branches and the minima's location.
     pub tracing: f64,
     /// Body-pitch profiles of the traced points and minima.
     pub profiles: f64,
 }
 
-impl WingbeatCount {
+impl WingbeatSummary {
     /// All wingbeats.
     pub fn total(&self) -> f64 {
-        self.seeds + self.tracing + self.profiles
+        self.starts + self.tracing + self.profiles
     }
 }
 
@@ -239,19 +246,19 @@ impl WingbeatCount {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Atlas {
     /// The case.
-    pub case: TrimCase,
+    pub case: FlightCase,
     /// The flyable limit on |θ_b| used, rad.
     pub max_body_pitch: f64,
-    /// Seeds tried (lattice plus warm orbits).
-    pub seeds: usize,
-    /// Seeds whose Newton solve converged.
-    pub seeds_converged: usize,
+    /// Starts tried (lattice plus warm orbits).
+    pub starts: usize,
+    /// Starts whose Newton solve converged.
+    pub starts_converged: usize,
     /// The branches.
     pub branches: Vec<Branch>,
     /// Every minimum of f found, by rising f.
     pub minima: Vec<AtlasMinimum>,
     /// Cost.
-    pub wingbeats: WingbeatCount,
+    pub wingbeats: WingbeatSummary,
 }
 
 impl Atlas {
@@ -267,8 +274,8 @@ struct Trace {
     tangents_f: Vec<f64>,
     forward_end: BranchEnd,
     backward_end: Option<BranchEnd>,
-    minima: Vec<crate::continuation::Minimum>,
-    seeds: usize,
+    minima: Vec<Minimum>,
+    starts: usize,
 }
 
 /// Where a walk ended.
@@ -281,9 +288,9 @@ enum WalkEnd {
 /// True when point `s` lies near the segment a–b of a path: within 0.03 in the weighted
 /// (f, Θ_p mod 2π) plane, and every unknown within 5 % of the segment's interpolation.
 fn near_segment(s: &Point, a: &Point, b: &Point) -> bool {
-    let bx = wrap_phase(b.phase - a.phase);
+    let bx = wrap_phase(b.pitch_phase - a.pitch_phase);
     let by = FREQUENCY_WEIGHT * (b.frequency() - a.frequency());
-    let sx = wrap_phase(s.phase - a.phase);
+    let sx = wrap_phase(s.pitch_phase - a.pitch_phase);
     let sy = FREQUENCY_WEIGHT * (s.frequency() - a.frequency());
     let len2 = bx * bx + by * by;
     let u = if len2 > 0.0 {
@@ -312,7 +319,7 @@ fn near_path(s: &Point, path: &[Point]) -> bool {
 struct Walk {
     points: Vec<Point>,
     tangents_f: Vec<f64>,
-    minima: Vec<crate::continuation::Minimum>,
+    minima: Vec<Minimum>,
     end: WalkEnd,
 }
 
@@ -378,21 +385,59 @@ fn walk(
     }
 }
 
-/// Builds the atlas of `case`: seeds from `opts.atlas`'s lattice and the `warm` orbits.
+/// Builds the atlas of `case`: starts from `options`'s lattice and the `warm` orbits,
+/// solved with `tolerances` (in parallel with `parallel`), each new one traced into a
+/// branch; then the profile and flyability of every traced point and minimum.
 pub fn atlas(
     model: &WingBody,
-    case: &TrimCase,
-    opts: &TrimOptions,
+    case: &FlightCase,
+    tolerances: &SolverTolerances,
+    options: &AtlasOptions,
+    parallel: bool,
     warm: &[Orbit],
 ) -> Result<Atlas, crate::ModelError> {
     case.validate()?;
     let sh = Shooting::new(model, *case);
-    let cont = Continuation {
-        shooting: &sh,
-        tolerance: opts.tolerance,
-        max_iterations: opts.max_locator_iterations,
-        bracket_tolerance: opts.bracket_tolerance,
+    let cont = Continuation::new(&sh, tolerances);
+    let guesses = start_guesses(&sh, options, warm);
+    let starts = solve_starts(&sh, &guesses, tolerances, parallel);
+    let starts_converged = starts.len();
+    let after_starts = sh.wingbeats_integrated();
+    let traces = trace_branches(&cont, options, starts);
+    let after_tracing = sh.wingbeats_integrated();
+    let (branches, profiled) = profile_branches(model, &sh, case, options, &traces);
+    let minima = profile_minima(model, case, options, traces);
+    sh.count_wingbeats(profiled + minima.len());
+    let total = sh.wingbeats_integrated();
+    let wingbeats = WingbeatSummary {
+        starts: after_starts,
+        tracing: after_tracing - after_starts,
+        profiles: total - after_tracing,
     };
+    tracing::debug!(
+        ?wingbeats,
+        branches = branches.len(),
+        minima = minima.len(),
+        "atlas"
+    );
+    Ok(Atlas {
+        case: *case,
+        max_body_pitch: options.max_body_pitch,
+        starts: guesses.len(),
+        starts_converged,
+        branches,
+        minima,
+        wingbeats,
+    })
+}
+
+/// The guesses (Θ_p, unknowns) of an atlas: the `warm` orbits that fit the shooting grid,
+/// then the lattice of `options`.
+fn start_guesses(
+    sh: &Shooting<'_>,
+    options: &AtlasOptions,
+    warm: &[Orbit],
+) -> Vec<(f64, DVector<f64>)> {
     let mut guesses: Vec<(f64, DVector<f64>)> = warm
         .iter()
         .filter(|o| o.nodes.len() == sh.intervals)
@@ -404,83 +449,51 @@ pub fn atlas(
         })
         .collect();
     guesses.extend(
-        opts.atlas
+        options
             .lattice()
             .iter()
             .map(|s| (s.pitch_phase, sh.initial_unknowns(s))),
     );
-    let solve = |(phase, y0): &(f64, DVector<f64>)| {
-        sh.solve(y0.clone(), *phase, opts.tolerance, opts.max_newton)
-    };
-    let mut seeds: Vec<Point> = if opts.parallel {
-        guesses.par_iter().map(solve).collect::<Vec<_>>()
-    } else {
-        guesses.iter().map(solve).collect::<Vec<_>>()
-    }
-    .into_iter()
-    .flatten()
-    .collect();
-    let seeds_converged = seeds.len();
-    let after_seeds = sh.wingbeats_integrated();
-    seeds.sort_by(|a, b| {
+    guesses
+}
+
+/// The converged starts by rising f (ties: rising wrapped Θ_p).
+fn solve_starts(
+    sh: &Shooting<'_>,
+    guesses: &[(f64, DVector<f64>)],
+    tolerances: &SolverTolerances,
+    parallel: bool,
+) -> Vec<Point> {
+    let mut starts = solve_guesses(sh, guesses, tolerances, parallel);
+    starts.sort_by(|a, b| {
         a.frequency()
             .total_cmp(&b.frequency())
-            .then(wrap_phase(a.phase).total_cmp(&wrap_phase(b.phase)))
+            .then(wrap_phase(a.pitch_phase).total_cmp(&wrap_phase(b.pitch_phase)))
     });
+    starts
+}
 
+/// Traces a branch from every start that lies on none traced before; a start whose walk
+/// runs onto an earlier branch adds to that branch.
+fn trace_branches(
+    cont: &Continuation<'_, '_>,
+    options: &AtlasOptions,
+    starts: Vec<Point>,
+) -> Vec<Trace> {
     let mut traces: Vec<Trace> = Vec::new();
-    for seed in seeds {
-        if let Some(k) = traces.iter().position(|b| near_path(&seed, &b.path)) {
-            traces[k].seeds += 1;
+    for start in starts {
+        if let Some(k) = traces.iter().position(|b| near_path(&start, &b.path)) {
+            traces[k].starts += 1;
             continue;
         }
-        let Some(t0) = phase_tangent(&seed) else {
+        let Some((trace, joined)) = trace_from(cont, options, &start, &traces) else {
             continue;
         };
-        let fwd = walk(&cont, &opts.atlas, &seed, t0.clone(), &[], &traces);
-        let mut trace = Trace {
-            path: vec![seed.clone()],
-            tangents_f: vec![tangent_f(&t0)],
-            forward_end: BranchEnd::StepLimit,
-            backward_end: None,
-            minima: fwd.minima,
-            seeds: 1,
-        };
-        trace.path.extend(fwd.points);
-        trace.tangents_f.extend(fwd.tangents_f);
-        let joined = match fwd.end {
-            WalkEnd::Joined(k) => Some(k),
-            WalkEnd::Branch(e) => {
-                trace.forward_end = e;
-                None
-            }
-        };
-        let joined = match (joined, trace.forward_end) {
-            (Some(k), _) => Some(k),
-            (None, BranchEnd::Closed) => None,
-            (None, _) => {
-                let bwd = walk(&cont, &opts.atlas, &seed, -t0, &trace.path, &traces);
-                trace.minima.extend(bwd.minima);
-                let mut path: Vec<Point> = bwd.points.into_iter().rev().collect();
-                let mut tf: Vec<f64> = bwd.tangents_f.into_iter().rev().map(|g| -g).collect();
-                path.append(&mut trace.path);
-                tf.append(&mut trace.tangents_f);
-                trace.path = path;
-                trace.tangents_f = tf;
-                match bwd.end {
-                    WalkEnd::Joined(k) => Some(k),
-                    WalkEnd::Branch(e) => {
-                        trace.backward_end = Some(e);
-                        None
-                    }
-                }
-            }
-        };
         match joined {
-            // The same family as branch k, reached from a seed off its traced polyline.
+            // The same family as branch k, reached from a start off its traced polyline.
             Some(k) => {
                 let b = &mut traces[k];
-                b.seeds += 1;
+                b.starts += 1;
                 b.minima.extend(trace.minima);
                 b.path.extend(trace.path);
                 b.tangents_f.extend(trace.tangents_f);
@@ -488,10 +501,76 @@ pub fn atlas(
             None => traces.push(trace),
         }
     }
-    let after_tracing = sh.wingbeats_integrated();
+    traces
+}
 
-    let max_pitch = opts.max_body_pitch;
-    // Profiles of every traced point and every minimum, in parallel.
+/// The branch through `start`: the walk along +Θ_p, then (unless it closed or joined an
+/// earlier branch) the walk along −Θ_p. Returns the trace and the earlier branch it ran
+/// onto, if any; None where the tangent at `start` is singular.
+fn trace_from(
+    cont: &Continuation<'_, '_>,
+    options: &AtlasOptions,
+    start: &Point,
+    traces: &[Trace],
+) -> Option<(Trace, Option<usize>)> {
+    let t0 = phase_tangent(start)?;
+    let fwd = walk(cont, options, start, t0.clone(), &[], traces);
+    let mut trace = Trace {
+        path: vec![start.clone()],
+        tangents_f: vec![tangent_f(&t0)],
+        forward_end: BranchEnd::StepLimit,
+        backward_end: None,
+        minima: fwd.minima,
+        starts: 1,
+    };
+    trace.path.extend(fwd.points);
+    trace.tangents_f.extend(fwd.tangents_f);
+    let joined = match fwd.end {
+        WalkEnd::Joined(k) => Some(k),
+        WalkEnd::Branch(e) => {
+            trace.forward_end = e;
+            None
+        }
+    };
+    let joined = match (joined, trace.forward_end) {
+        (Some(k), _) => Some(k),
+        (None, BranchEnd::Closed) => None,
+        (None, _) => {
+            let bwd = walk(cont, options, start, -t0, &trace.path, traces);
+            prepend_backward(&mut trace, bwd)
+        }
+    };
+    Some((trace, joined))
+}
+
+/// Puts the backward walk `bwd` in front of `trace` (reversed, its tangents turned
+/// round); returns the earlier branch it ran onto, if any.
+fn prepend_backward(trace: &mut Trace, bwd: Walk) -> Option<usize> {
+    trace.minima.extend(bwd.minima);
+    let mut path: Vec<Point> = bwd.points.into_iter().rev().collect();
+    let mut tf: Vec<f64> = bwd.tangents_f.into_iter().rev().map(|g| -g).collect();
+    path.append(&mut trace.path);
+    tf.append(&mut trace.tangents_f);
+    trace.path = path;
+    trace.tangents_f = tf;
+    match bwd.end {
+        WalkEnd::Joined(k) => Some(k),
+        WalkEnd::Branch(e) => {
+            trace.backward_end = Some(e);
+            None
+        }
+    }
+}
+
+/// The branches of `traces` with the profile of every traced point (in parallel), and the
+/// number of profiles integrated.
+fn profile_branches(
+    model: &WingBody,
+    sh: &Shooting<'_>,
+    case: &FlightCase,
+    options: &AtlasOptions,
+    traces: &[Trace],
+) -> (Vec<Branch>, usize) {
     let point_orbits: Vec<(usize, Orbit)> = traces
         .iter()
         .enumerate()
@@ -503,9 +582,10 @@ pub fn atlas(
         })
         .map(|(k, (p, g))| (k, sh.orbit(p, g)))
         .collect();
-    let profile = |o: &Orbit| orbit_profile(model, o, case.speed);
-    let point_profiles: Vec<OrbitProfile> =
-        point_orbits.par_iter().map(|(_, o)| profile(o)).collect();
+    let point_profiles: Vec<OrbitProfile> = point_orbits
+        .par_iter()
+        .map(|(_, o)| orbit_profile(model, o, case.speed))
+        .collect();
     let mut branches: Vec<Branch> = traces
         .iter()
         .enumerate()
@@ -514,7 +594,7 @@ pub fn atlas(
             points: Vec::with_capacity(b.path.len()),
             forward_end: b.forward_end,
             backward_end: b.backward_end,
-            seeds: b.seeds,
+            starts: b.starts,
         })
         .collect();
     for ((k, o), pr) in point_orbits.iter().zip(&point_profiles) {
@@ -523,9 +603,19 @@ pub fn atlas(
             frequency_hz: o.command.frequency_hz,
             pitch_offset: o.command.pitch_offset,
             profile: *pr,
-            flyable: pr.flyable(max_pitch),
+            flyable: pr.flyable(options.max_body_pitch),
         });
     }
+    (branches, point_profiles.len())
+}
+
+/// The distinct minima of all branches with their profiles and flyability, by rising f.
+fn profile_minima(
+    model: &WingBody,
+    case: &FlightCase,
+    options: &AtlasOptions,
+    traces: Vec<Trace>,
+) -> Vec<AtlasMinimum> {
     let mut minima: Vec<AtlasMinimum> = Vec::new();
     for (k, b) in traces.into_iter().enumerate() {
         for m in b.minima {
@@ -535,18 +625,16 @@ pub fn atlas(
                         < 1e-7 * m.orbit.command.frequency_hz
             });
             if !dup {
+                let profile = orbit_profile(model, &m.orbit, case.speed);
                 minima.push(AtlasMinimum {
                     branch: k,
-                    profile: profile(&m.orbit),
-                    flyable: false,
+                    flyable: profile.flyable(options.max_body_pitch),
+                    profile,
                     converged: m.converged,
                     orbit: m.orbit,
                 });
             }
         }
-    }
-    for m in &mut minima {
-        m.flyable = m.profile.flyable(max_pitch);
     }
     minima.sort_by(|a, b| {
         a.orbit
@@ -554,26 +642,5 @@ pub fn atlas(
             .frequency_hz
             .total_cmp(&b.orbit.command.frequency_hz)
     });
-    sh.count_wingbeats(point_profiles.len() + minima.len());
-    let total = sh.wingbeats_integrated();
-    let wingbeats = WingbeatCount {
-        seeds: after_seeds,
-        tracing: after_tracing - after_seeds,
-        profiles: total - after_tracing,
-    };
-    tracing::debug!(
-        ?wingbeats,
-        branches = branches.len(),
-        minima = minima.len(),
-        "atlas"
-    );
-    Ok(Atlas {
-        case: *case,
-        max_body_pitch: max_pitch,
-        seeds: guesses.len(),
-        seeds_converged,
-        branches,
-        minima,
-        wingbeats,
-    })
+    minima
 }

@@ -65,9 +65,9 @@ pub fn loads_at_phase(
     loads_at_pose(model, mount, &pose)
 }
 
-/// Cycle averages of the clamped-body loads over one wingbeat.
+/// Averages of the clamped-body loads over one wingbeat.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ClampedCycle {
+pub struct ClampedWingbeat {
     /// Mean aerodynamic lift (Z force on both wings), N.
     pub mean_lift: f64,
     /// Mean aerodynamic thrust (X force on both wings), N.
@@ -90,16 +90,16 @@ pub struct ClampedCycle {
 
 /// Averages the clamped-body loads over one wingbeat of `cmd` with `samples` equally spaced
 /// phases (the trapezoidal rule, spectrally accurate for these periodic signals).
-pub fn cycle_average(
+pub fn wingbeat_average(
     model: &WingBody,
     mount: &Mount,
     cmd: &WingCommand,
     samples: usize,
-) -> Result<ClampedCycle, ModelError> {
+) -> Result<ClampedWingbeat, ModelError> {
     mount.validate()?;
     cmd.validate()?;
     let n = samples.max(8);
-    let mut acc = ClampedCycle {
+    let mut acc = ClampedWingbeat {
         mean_lift: 0.0,
         mean_thrust: 0.0,
         mean_balance_x: 0.0,
@@ -158,7 +158,7 @@ mod tests {
             twist_ratio: 1.0,
             fold_amplitude: 0.0,
         };
-        let c = cycle_average(&model, &mount, &cmd, 256).unwrap();
+        let c = wingbeat_average(&model, &mount, &cmd, 256).unwrap();
         assert!(c.mean_balance_z.abs() < 1e-9, "{c:?}");
         assert!(c.mean_balance_x.abs() < 1e-9, "{c:?}");
         let l = loads_at_phase(&model, &mount, &cmd, 0.0);

@@ -12,8 +12,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::orbit::{wrap_phase, Orbit, SolverTolerances};
 use crate::shooting::{Lu, Point, Shooting};
-use crate::trim::{wrap_phase, Orbit};
 
 /// Weight of f (per Hz) against Θ_p (per rad) in the arclength of the continuation.
 pub(crate) const FREQUENCY_WEIGHT: f64 = 0.1;
@@ -135,7 +135,17 @@ pub(crate) struct Continuation<'s, 'a> {
     pub(crate) bracket_tolerance: f64,
 }
 
-impl Continuation<'_, '_> {
+impl<'s, 'a> Continuation<'s, 'a> {
+    /// Continuation on `shooting` with the tolerances and iteration limits of `tolerances`.
+    pub(crate) fn new(shooting: &'s Shooting<'a>, tolerances: &SolverTolerances) -> Self {
+        Self {
+            shooting,
+            tolerance: tolerances.tolerance,
+            max_iterations: tolerances.max_locator_iterations,
+            bracket_tolerance: tolerances.bracket_tolerance,
+        }
+    }
+
     /// Corrector: Newton (chord iterations with `chord`, refreshed at most four times when
     /// they stop contracting by 0.3) on F(z) = 0 with the arclength row of `t` through
     /// `z_pred`.
@@ -236,7 +246,7 @@ impl Continuation<'_, '_> {
             let Some((r, tr)) = trial else { break };
             let g = tangent_f(&tr);
             let f = r.frequency();
-            tracing::trace!(phase = r.phase, f, tangent_f = g, s, "locate");
+            tracing::trace!(pitch_phase = r.pitch_phase, f, tangent_f = g, s, "locate");
             // f is stationary at the turning point: once successive trials agree to
             // 1e-11 relative, the minimum is found to the noise of the FD tangent.
             let stationary = (f - previous_f).abs() <= 1e-11 * f;
@@ -278,7 +288,7 @@ impl Continuation<'_, '_> {
     /// when it runs onto one of the `seen` paths.
     pub(crate) fn descend(&self, start: Point, seen: &[Vec<(f64, DVector<f64>)>]) -> Descent {
         let sh = self.shooting;
-        let mut path = vec![(start.phase, start.y.clone())];
+        let mut path = vec![(start.pitch_phase, start.y.clone())];
         let end = |orbit, converged, merged, path| Descent {
             orbit,
             converged,
@@ -303,8 +313,8 @@ impl Continuation<'_, '_> {
                         let m = self.locate(p, t, q, tq);
                         return end(m.orbit, m.converged, false, path);
                     }
-                    path.push((q.phase, q.y.clone()));
-                    if on_a_seen_path(seen, q.phase, &q.y) {
+                    path.push((q.pitch_phase, q.y.clone()));
+                    if on_a_seen_path(seen, q.pitch_phase, &q.y) {
                         return end(sh.orbit(&q, tangent_f(&tq)), false, true, path);
                     }
                     p = q;
@@ -325,7 +335,7 @@ impl Continuation<'_, '_> {
 
 /// True when (Θ_p, y) is within 2 % of one of the earlier descent paths: of a point on it,
 /// or of the straight line between two neighbouring points whose Θ_p bracket this one.
-fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64>) -> bool {
+fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], pitch_phase: f64, y: &DVector<f64>) -> bool {
     let close = |yy: &DVector<f64>| {
         yy.iter()
             .zip(y.iter())
@@ -333,11 +343,11 @@ fn on_a_seen_path(seen: &[Vec<(f64, DVector<f64>)>], phase: f64, y: &DVector<f64
     };
     seen.iter().any(|path| {
         path.iter()
-            .any(|(ph, yy)| wrap_phase(ph - phase).abs() < 0.02 && close(yy))
+            .any(|(ph, yy)| wrap_phase(ph - pitch_phase).abs() < 0.02 && close(yy))
             || path.windows(2).any(|w| {
                 let ((p0, y0), (p1, y1)) = (&w[0], &w[1]);
                 let span = wrap_phase(p1 - p0);
-                let at = wrap_phase(phase - p0);
+                let at = wrap_phase(pitch_phase - p0);
                 span != 0.0 && (0.0..=1.0).contains(&(at / span)) && {
                     let u = at / span;
                     close(&(y0 * (1.0 - u) + y1 * u))

@@ -1,6 +1,6 @@
 //! Floquet multipliers of a periodic orbit (docs/model.md §6, stability): the eigenvalues of the
 //! monodromy of the reduced wingbeat map r = (θ_b, Ẋ, Ż, θ̇_b) ↦ r after one wingbeat, at
-//! fixed kinematics (f, Θ_p, Θ_o held). The trim assembles the monodromy as the product of
+//! fixed kinematics (f, Θ_p, Θ_o held). The shooting solver assembles the monodromy as the product of
 //! its shooting intervals' 4×4 state Jacobians; [`finite_difference_monodromy`] builds it
 //! independently from whole-wingbeat integrations. |μ| > 1 is an unstable mode (the body
 //! pitch has no stiffness, so one is expected).
@@ -8,8 +8,9 @@
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::WingBody;
-use crate::trim::Orbit;
+use crate::dynamics::{BodyState, WingBody};
+use crate::integrate::FlightState;
+use crate::kinematics::WingCommand;
 
 /// One Floquet multiplier μ in polar form.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -49,21 +50,28 @@ pub fn max_modulus(multipliers: &[FloquetMultiplier]) -> f64 {
         .fold(f64::NAN, f64::max)
 }
 
-/// The monodromy of `orbit` by central differences of whole-wingbeat RK4 integrations
-/// (steps_per_wingbeat steps from ψ = 0) in each reduced state, relative step `eps`.
-pub fn finite_difference_monodromy(model: &WingBody, orbit: &Orbit, eps: f64) -> Matrix4<f64> {
+/// The monodromy of the orbit under `command` through the reduced state `start`
+/// (θ_b rad, Ẋ m/s, Ż m/s, θ̇_b rad/s at ψ = 0) by central differences of
+/// whole-wingbeat RK4 integrations (steps_per_wingbeat steps from ψ = 0) in each reduced
+/// state, relative step `eps`.
+pub fn finite_difference_monodromy(
+    model: &WingBody,
+    command: &WingCommand,
+    start: &[f64; 4],
+    eps: f64,
+) -> Matrix4<f64> {
     let steps = model.params().steps_per_wingbeat;
-    let h = 1.0 / (orbit.command.frequency_hz * steps as f64);
+    let h = 1.0 / (command.frequency_hz * steps as f64);
     let end = |r: [f64; 4]| {
-        let mut s = orbit.initial_state();
-        s.body.pitch = r[0];
-        s.body.vx = r[1];
-        s.body.vz = r[2];
-        s.body.pitch_rate = r[3];
-        let b = model.integrate_steps(&orbit.command, &s, h, steps).body;
+        let s = FlightState {
+            body: BodyState::from_reduced(&r, 0.0, 0.0),
+            phase: 0.0,
+            positive_work: 0.0,
+        };
+        let b = model.integrate_steps(command, &s, h, steps).body;
         [b.pitch, b.vx, b.vz, b.pitch_rate]
     };
-    let r0 = orbit.nodes[0];
+    let r0 = *start;
     let mut m = Matrix4::zeros();
     for k in 0..4 {
         let dk = eps * (1.0 + r0[k].abs());

@@ -1,14 +1,22 @@
-//! # batwing-model
+#![doc = include_str!("../README.md")]
 //!
-//! The wing–body model of a bat-scale flapping-wing robot with wing twist and fold, as
-//! stated in docs/model.md: prescribed flapping, pitching, linear twist and
-//! handwing fold ([`kinematics`]); quasi-steady blade elements ([`aero`]); the Lagrangian
-//! equations of motion of the free body ([`dynamics`]) integrated by RK4 ([`integrate`]);
-//! periodic steady flight by multiple shooting ([`shooting`]), continuation of the family
-//! of orbits ([`continuation`]), the atlas of its branches ([`atlas`]), the lowest flyable
-//! minimum-frequency trim ([`trim`]) and the orbits' Floquet multipliers ([`floquet`]);
-//! power and cost of transport ([`power`]); one wingbeat's time series ([`cycle`]); the
-//! clamped-body wind-tunnel mode ([`clamped`]); and sweeps over twist and fold ([`sweep`]).
+//! ## Modules, bottom-up
+//!
+//! Each module imports only modules above it in this list:
+//!
+//! 1. [`error`], [`params`]: the model's errors and parameters.
+//! 2. [`kinematics`] (prescribed flapping, pitching, linear twist and handwing fold) and
+//!    [`aero`] (quasi-steady blade elements).
+//! 3. [`dynamics`]: the Lagrangian equations of motion of the free body.
+//! 4. [`clamped`] (the clamped-body wind-tunnel mode), [`integrate`] (RK4) and
+//!    [`floquet`] (Floquet multipliers of a wingbeat map).
+//! 5. [`orbit`]: the vocabulary of periodic flight (flight case, start guess, orbit,
+//!    solver tolerances, the flyable limit).
+//! 6. [`shooting`] (multiple shooting of one wingbeat), [`continuation`] (the family of
+//!    orbits and its minima in f), [`atlas`] (every branch of one case) and [`trim`] (the
+//!    lowest flyable minimum-frequency orbit).
+//! 7. [`wingbeat`] (one wingbeat's time series), [`power`] (power and cost of transport)
+//!    and [`sweep`] (grids of cases).
 //!
 //! SI units throughout: m, s, kg, rad, N, W.
 
@@ -16,22 +24,23 @@ pub mod aero;
 pub mod atlas;
 pub mod clamped;
 pub mod continuation;
-pub mod cycle;
 pub mod dynamics;
 pub mod error;
-pub mod findings;
 pub mod floquet;
 pub mod integrate;
 pub mod kinematics;
+pub mod orbit;
 pub mod params;
 pub mod power;
 pub mod shooting;
 pub mod sweep;
 pub mod trim;
+pub mod wingbeat;
 
 pub use dynamics::{BodyState, WingBody};
 pub use error::ModelError;
 pub use integrate::FlightState;
 pub use kinematics::{WingCommand, WingPose};
+pub use orbit::{FlightCase, Orbit};
 pub use params::Params;
-pub use trim::{trim, TrimCase, TrimResult};
+pub use trim::{trim, TrimResult};

@@ -2,12 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cycle::CycleSample;
 use crate::params::Params;
+use crate::wingbeat::WingbeatSample;
 
-/// Cycle figures of a periodic orbit.
+/// Power, COT and body-pitch figures of one wingbeat of a periodic orbit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CycleMetrics {
+pub struct WingbeatMetrics {
     /// P̄ = (1/T)∫max(P_tot, 0)dt, W (11)–(12).
     pub mean_positive_power: f64,
     /// (1/T)∫P_tot dt without the clamp, W.
@@ -26,15 +26,19 @@ pub struct CycleMetrics {
     pub mean_speed: f64,
 }
 
-/// Computes the cycle figures from one wingbeat's samples (as from [`crate::cycle::wingbeat`]:
+/// Computes the wingbeat figures from one wingbeat's samples (as from [`crate::wingbeat::wingbeat`]:
 /// equally spaced, the last at t = T) of an orbit at frequency `frequency_hz`.
-pub fn cycle_metrics(params: &Params, samples: &[CycleSample], frequency_hz: f64) -> CycleMetrics {
+pub fn wingbeat_metrics(
+    params: &Params,
+    samples: &[WingbeatSample],
+    frequency_hz: f64,
+) -> WingbeatMetrics {
     let period = 1.0 / frequency_hz;
     let (first, last) = (&samples[0], &samples[samples.len() - 1]);
     // The periodic samples (the last one repeats the first): the trapezoidal rule.
     let body = &samples[..samples.len() - 1];
     let n = body.len() as f64;
-    let mean = |g: &dyn Fn(&CycleSample) -> f64| body.iter().map(g).sum::<f64>() / n;
+    let mean = |g: &dyn Fn(&WingbeatSample) -> f64| body.iter().map(g).sum::<f64>() / n;
     let mean_positive_power = (last.state.positive_work - first.state.positive_work) / period;
     let mean_speed = (last.state.body.x - first.state.body.x) / period;
     let pitch_max = body
@@ -45,7 +49,7 @@ pub fn cycle_metrics(params: &Params, samples: &[CycleSample], frequency_hz: f64
         .iter()
         .map(|s| s.state.body.pitch)
         .fold(f64::INFINITY, f64::min);
-    CycleMetrics {
+    WingbeatMetrics {
         mean_positive_power,
         mean_power: mean(&|s| s.power),
         peak_power: body

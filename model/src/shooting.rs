@@ -20,7 +20,7 @@ use crate::dynamics::{BodyState, WingBody};
 use crate::floquet::multipliers;
 use crate::integrate::{FlightState, PoseTrack};
 use crate::kinematics::WingCommand;
-use crate::trim::{wrap_phase, Orbit, TrimCase, TrimStart};
+use crate::orbit::{wrap_phase, FlightCase, Orbit, SolverTolerances, StartGuess};
 
 /// Lowest and highest flapping frequencies the solver may visit, Hz (the physical box in f).
 pub const FREQUENCY_RANGE: (f64, f64) = (0.3, 60.0);
@@ -30,10 +30,10 @@ pub const MAX_PITCH_OFFSET: f64 = 80.0 * PI / 180.0;
 /// LU factors of a dense matrix.
 pub(crate) type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
 
-/// The multiple-shooting problem of one trim case.
+/// The multiple-shooting problem of one flight case.
 pub(crate) struct Shooting<'a> {
     pub(crate) model: &'a WingBody,
-    pub(crate) case: TrimCase,
+    pub(crate) case: FlightCase,
     /// M, the number of shooting intervals.
     pub(crate) intervals: usize,
     steps_per_interval: usize,
@@ -58,7 +58,7 @@ pub(crate) struct Linearisation {
 pub(crate) struct Point {
     pub(crate) y: DVector<f64>,
     /// Pitch phase Θ_p, rad (not wrapped: a continuation may wind round the circle).
-    pub(crate) phase: f64,
+    pub(crate) pitch_phase: f64,
     pub(crate) residual: f64,
     pub(crate) jac: DMatrix<f64>,
     pub(crate) dphase: DVector<f64>,
@@ -71,7 +71,7 @@ impl Point {
         let n = self.y.len();
         let mut z = DVector::zeros(n + 1);
         z.rows_mut(0, n).copy_from(&self.y);
-        z[n] = self.phase;
+        z[n] = self.pitch_phase;
         z
     }
 
@@ -103,7 +103,7 @@ pub(crate) fn unknowns(orbit_nodes: &[[f64; 4]], offset: f64, frequency: f64) ->
 }
 
 impl<'a> Shooting<'a> {
-    pub(crate) fn new(model: &'a WingBody, case: TrimCase) -> Self {
+    pub(crate) fn new(model: &'a WingBody, case: FlightCase) -> Self {
         let p = model.params();
         Self {
             model,
@@ -125,10 +125,10 @@ impl<'a> Shooting<'a> {
             .fetch_add(wingbeats * self.intervals, Ordering::Relaxed);
     }
 
-    pub(crate) fn command(&self, phase: f64, offset: f64, frequency: f64) -> WingCommand {
+    pub(crate) fn command(&self, pitch_phase: f64, offset: f64, frequency: f64) -> WingCommand {
         WingCommand {
             frequency_hz: frequency,
-            pitch_phase: phase,
+            pitch_phase,
             pitch_offset: offset,
             twist_ratio: self.case.twist_ratio,
             fold_amplitude: self.case.fold_amplitude,
@@ -186,11 +186,11 @@ impl<'a> Shooting<'a> {
         [y[4 * j], y[4 * j + 1], y[4 * j + 2], y[4 * j + 3]]
     }
 
-    /// Residual of the periodic problem at unknowns `y` and pitch phase `phase`.
-    pub(crate) fn residual(&self, y: &DVector<f64>, phase: f64) -> DVector<f64> {
+    /// Residual of the periodic problem at unknowns `y` and pitch phase `pitch_phase`.
+    pub(crate) fn residual(&self, y: &DVector<f64>, pitch_phase: f64) -> DVector<f64> {
         let m = self.intervals;
         let (offset, f) = (y[4 * m], y[4 * m + 1]);
-        let cmd = self.command(phase, offset, f);
+        let cmd = self.command(pitch_phase, offset, f);
         let mut res = DVector::zeros(4 * m + 2);
         let (mut dx, mut dz) = (0.0, 0.0);
         for j in 0..m {
@@ -213,7 +213,7 @@ impl<'a> Shooting<'a> {
         &self,
         j: usize,
         y: &DVector<f64>,
-        phase: f64,
+        pitch_phase: f64,
         with_phase: bool,
     ) -> ([f64; 6], [[f64; 6]; 7]) {
         let m = self.intervals;
@@ -221,7 +221,7 @@ impl<'a> Shooting<'a> {
         let r = Self::node(y, j);
         // The base and the four node-state columns share one pose track (the pose depends
         // on the phase only); Θ_o, f and Θ_p move it.
-        let cmd = self.command(phase, offset, f);
+        let cmd = self.command(pitch_phase, offset, f);
         let track = self.model.pose_track(
             &cmd,
             self.node_phase(j),
@@ -234,7 +234,7 @@ impl<'a> Shooting<'a> {
         let kinds = if with_phase { 7 } else { 6 };
         for (k, column) in columns.iter_mut().enumerate().take(kinds) {
             let mut rr = r;
-            let (mut c_phase, mut c_offset, mut c_f) = (phase, offset, f);
+            let (mut c_phase, mut c_offset, mut c_f) = (pitch_phase, offset, f);
             let h = match k {
                 0..=3 => {
                     let h = eps * (1.0 + r[k].abs());
@@ -272,7 +272,7 @@ impl<'a> Shooting<'a> {
     pub(crate) fn linearise(
         &self,
         y: &DVector<f64>,
-        phase: f64,
+        pitch_phase: f64,
         with_phase: bool,
     ) -> Linearisation {
         let m = self.intervals;
@@ -280,7 +280,7 @@ impl<'a> Shooting<'a> {
         let f = y[4 * m + 1];
         let blocks: Vec<([f64; 6], [[f64; 6]; 7])> = (0..m)
             .into_par_iter()
-            .map(|j| self.interval_derivatives(j, y, phase, with_phase))
+            .map(|j| self.interval_derivatives(j, y, pitch_phase, with_phase))
             .collect();
         let mut res = DVector::zeros(n);
         let mut jac = DMatrix::zeros(n, n);
@@ -347,13 +347,13 @@ impl<'a> Shooting<'a> {
     pub(crate) fn solve(
         &self,
         mut y: DVector<f64>,
-        phase: f64,
+        pitch_phase: f64,
         tolerance: f64,
         max_iter: usize,
     ) -> Option<Point> {
         let mut fresh: Option<Lu> = None;
         let mut use_chord = false;
-        let mut res = self.residual(&y, phase);
+        let mut res = self.residual(&y, pitch_phase);
         let mut norm = res.amax();
         let initial = norm;
         let mut stalls = 0;
@@ -362,14 +362,14 @@ impl<'a> Shooting<'a> {
                 return None;
             }
             if norm <= tolerance {
-                return self.finish(y, phase, tolerance);
+                return self.finish(y, pitch_phase, tolerance);
             }
-            tracing::trace!(phase, iter, norm, "newton");
+            tracing::trace!(pitch_phase, iter, norm, "newton");
             if iter >= 10 && norm > 1e-3 * initial {
                 return None;
             }
             if fresh.is_none() {
-                fresh = Some(self.linearise(&y, phase, false).jac.lu());
+                fresh = Some(self.linearise(&y, pitch_phase, false).jac.lu());
             }
             let lu = fresh.as_ref().expect("factorised above");
             let step = lu.solve(&(-&res))?;
@@ -378,7 +378,7 @@ impl<'a> Shooting<'a> {
             while lambda >= 1.0 / 256.0 {
                 let trial = &y + &step * lambda;
                 if self.admissible(&trial) {
-                    let r = self.residual(&trial, phase);
+                    let r = self.residual(&trial, pitch_phase);
                     let rn = r.amax();
                     if rn.is_finite() && rn < (1.0 - 0.25 * lambda) * norm {
                         accepted = Some((trial, r, rn, lambda));
@@ -417,22 +417,27 @@ impl<'a> Shooting<'a> {
             }
         }
         if norm <= tolerance {
-            return self.finish(y, phase, tolerance);
+            return self.finish(y, pitch_phase, tolerance);
         }
         None
     }
 
     /// A fresh linearisation at a converged orbit: the point on the family with its
     /// Jacobian (None when the residual there exceeds 10 × `tolerance`).
-    pub(crate) fn finish(&self, y: DVector<f64>, phase: f64, tolerance: f64) -> Option<Point> {
-        let lin = self.linearise(&y, phase, true);
+    pub(crate) fn finish(
+        &self,
+        y: DVector<f64>,
+        pitch_phase: f64,
+        tolerance: f64,
+    ) -> Option<Point> {
+        let lin = self.linearise(&y, pitch_phase, true);
         let residual = lin.residual.amax();
         if residual.is_nan() || residual > tolerance * 10.0 {
             return None;
         }
         Some(Point {
             y,
-            phase,
+            pitch_phase,
             residual,
             jac: lin.jac,
             dphase: lin.dphase,
@@ -445,7 +450,7 @@ impl<'a> Shooting<'a> {
     pub(crate) fn orbit(&self, p: &Point, tangent_f: f64) -> Orbit {
         let m = self.intervals;
         Orbit {
-            command: self.command(wrap_phase(p.phase), p.y[4 * m], p.y[4 * m + 1]),
+            command: self.command(wrap_phase(p.pitch_phase), p.y[4 * m], p.y[4 * m + 1]),
             nodes: (0..m).map(|j| Self::node(&p.y, j)).collect(),
             residual: p.residual,
             frequency_tangent: tangent_f,
@@ -454,7 +459,7 @@ impl<'a> Shooting<'a> {
     }
 
     /// The unknowns of a cold start: every node at θ_b(0) with Ẋ = U_x, Ż = U_z, θ̇_b = 0.
-    pub(crate) fn initial_unknowns(&self, start: &TrimStart) -> DVector<f64> {
+    pub(crate) fn initial_unknowns(&self, start: &StartGuess) -> DVector<f64> {
         let node = [start.body_pitch, self.case.speed, self.case.climb_rate, 0.0];
         unknowns(
             &vec![node; self.intervals],
@@ -462,4 +467,28 @@ impl<'a> Shooting<'a> {
             start.frequency_hz,
         )
     }
+}
+
+/// Solves every guess (Θ_p, unknowns) by [`Shooting::solve`] with `tolerances`, in
+/// parallel with `parallel`; keeps the converged points in the order of the guesses.
+pub(crate) fn solve_guesses(
+    sh: &Shooting<'_>,
+    guesses: &[(f64, DVector<f64>)],
+    tolerances: &SolverTolerances,
+    parallel: bool,
+) -> Vec<Point> {
+    let solve = |(pitch_phase, y0): &(f64, DVector<f64>)| {
+        sh.solve(
+            y0.clone(),
+            *pitch_phase,
+            tolerances.tolerance,
+            tolerances.max_newton,
+        )
+    };
+    let points: Vec<Option<Point>> = if parallel {
+        guesses.par_iter().map(solve).collect()
+    } else {
+        guesses.iter().map(solve).collect()
+    };
+    points.into_iter().flatten().collect()
 }

@@ -1,23 +1,24 @@
-//! Trim of one case with its cycle figures, and sweeps over speed, twist and fold.
+//! Trim of one case with its wingbeat figures, and sweeps over speed, twist and fold.
 
 use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::cycle::wingbeat;
 use crate::dynamics::WingBody;
 use crate::error::ModelError;
-use crate::power::{cycle_metrics, CycleMetrics};
-use crate::trim::{trim_with, Orbit, TrimCase, TrimMethod, TrimOptions, TrimResult};
+use crate::orbit::{FlightCase, Orbit};
+use crate::power::{wingbeat_metrics, WingbeatMetrics};
+use crate::trim::{trim_with, TrimMethod, TrimOptions, TrimResult};
+use crate::wingbeat::wingbeat;
 
-/// A trimmed case: the trim and, when an orbit was found, its cycle figures.
+/// A trimmed case: the trim and, when an orbit was found, its wingbeat figures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
     /// The trim.
     pub trim: TrimResult,
     /// Power, COT and body-pitch figures of the trimmed wingbeat.
-    pub metrics: Option<CycleMetrics>,
+    pub metrics: Option<WingbeatMetrics>,
     /// Wall-clock time of the trim and the figures, s.
     pub wall_s: f64,
 }
@@ -33,10 +34,10 @@ impl CaseResult {
     }
 }
 
-/// Trims `case` ([`trim_with`], `warm` orbits as extra seeds) and computes its cycle figures.
+/// Trims `case` ([`trim_with`], `warm` orbits as extra starts) and computes its wingbeat figures.
 pub fn solve_case(
     model: &WingBody,
-    case: &TrimCase,
+    case: &FlightCase,
     opts: &TrimOptions,
     warm: &[Orbit],
 ) -> Result<CaseResult, ModelError> {
@@ -44,7 +45,7 @@ pub fn solve_case(
     let trim = trim_with(model, case, opts, warm)?;
     let metrics = trim.orbit.as_ref().map(|o| {
         let samples = wingbeat(model, o);
-        cycle_metrics(model.params(), &samples, o.command.frequency_hz)
+        wingbeat_metrics(model.params(), &samples, o.command.frequency_hz)
     });
     Ok(CaseResult {
         trim,
@@ -78,7 +79,7 @@ impl SweepGrid {
         for &u in &self.speeds {
             for &xi in &self.twists {
                 for &s in &self.folds {
-                    TrimCase::level(u, xi, s).validate()?;
+                    FlightCase::level(u, xi, s).validate()?;
                 }
             }
         }
@@ -109,7 +110,7 @@ pub fn sweep(
             let mut row = Vec::with_capacity(grid.folds.len());
             let mut warm: Vec<Orbit> = Vec::new();
             for &fold in &grid.folds {
-                let r = solve_case(model, &TrimCase::level(u, xi, fold), opts, &warm)?;
+                let r = solve_case(model, &FlightCase::level(u, xi, fold), opts, &warm)?;
                 if opts.method == TrimMethod::Local {
                     warm = r.trim.orbit.iter().cloned().collect();
                 }

@@ -4,8 +4,9 @@
 
 use batwing_model::atlas::atlas;
 use batwing_model::floquet::{finite_difference_monodromy, multipliers};
+use batwing_model::orbit::FlightCase;
 use batwing_model::sweep::{solve_case, sweep, SweepGrid};
-use batwing_model::trim::{choose, trim_with, TrimCase, TrimOptions};
+use batwing_model::trim::{choose, trim_with, TrimOptions};
 use batwing_model::{Params, WingBody};
 
 fn model() -> WingBody {
@@ -28,7 +29,7 @@ fn the_trim_reaches_every_known_orbit_and_it_is_flyable() {
     for (u, xi, fold, known) in KNOWN {
         let r = trim_with(
             &model,
-            &TrimCase::level(u, xi, fold.to_radians()),
+            &FlightCase::level(u, xi, fold.to_radians()),
             &opts,
             &[],
         )
@@ -59,8 +60,16 @@ fn the_trim_is_the_lowest_flyable_minimum_not_the_highest() {
         (8.0, 2.0, 45.0),
         (8.0, 1.0, 0.0),
     ] {
-        let case = TrimCase::level(u, xi, f64::to_radians(fold));
-        let a = atlas(&model, &case, &opts, &[]).unwrap();
+        let case = FlightCase::level(u, xi, f64::to_radians(fold));
+        let a = atlas(
+            &model,
+            &case,
+            &opts.tolerances,
+            &opts.atlas,
+            opts.parallel,
+            &[],
+        )
+        .unwrap();
         let flyable: Vec<f64> = a
             .minima
             .iter()
@@ -88,11 +97,16 @@ fn the_trim_is_the_lowest_flyable_minimum_not_the_highest() {
 fn floquet_multipliers_agree_with_a_finite_difference_monodromy() {
     let model = model();
     for (u, xi, fold) in [(5.0, 1.0, 0.0), (8.0, 2.0, 45.0), (2.0, 3.0, 90.0)] {
-        let case = TrimCase::level(u, xi, f64::to_radians(fold));
+        let case = FlightCase::level(u, xi, f64::to_radians(fold));
         let r = trim_with(&model, &case, &TrimOptions::default(), &[]).unwrap();
         let o = r.orbit.unwrap();
         assert_eq!(o.multipliers.len(), 4);
-        let fd = multipliers(&finite_difference_monodromy(&model, &o, 1e-6));
+        let fd = multipliers(&finite_difference_monodromy(
+            &model,
+            &o.command,
+            &o.initial_reduced(),
+            1e-6,
+        ));
         for (a, b) in o.multipliers.iter().zip(&fd) {
             let (za, zb) = (
                 nalgebra::Complex::from_polar(a.modulus, a.argument),
@@ -158,7 +172,17 @@ fn the_flat_wing_converges_at_every_speed_and_f_jumps_only_at_a_branch_change() 
     let speeds: Vec<f64> = (0..23).map(|k| 1.0 + 0.5 * k as f64).collect();
     let atlases: Vec<_> = speeds
         .iter()
-        .map(|&u| atlas(&model, &TrimCase::level(u, 1.0, 0.0), &opts, &[]).unwrap())
+        .map(|&u| {
+            atlas(
+                &model,
+                &FlightCase::level(u, 1.0, 0.0),
+                &opts.tolerances,
+                &opts.atlas,
+                opts.parallel,
+                &[],
+            )
+            .unwrap()
+        })
         .collect();
     let chosen: Vec<_> = atlases
         .iter()
@@ -175,7 +199,7 @@ fn the_flat_wing_converges_at_every_speed_and_f_jumps_only_at_a_branch_change() 
     let continues = |a: &batwing_model::atlas::Atlas, c: &batwing_model::WingCommand| {
         a.minima.iter().any(|m| {
             let d = &m.orbit.command;
-            batwing_model::trim::wrap_phase(d.pitch_phase - c.pitch_phase).abs()
+            batwing_model::orbit::wrap_phase(d.pitch_phase - c.pitch_phase).abs()
                 < 25f64.to_radians()
                 && (d.frequency_hz - c.frequency_hz).abs() < 0.12 * c.frequency_hz
         })
@@ -183,7 +207,7 @@ fn the_flat_wing_converges_at_every_speed_and_f_jumps_only_at_a_branch_change() 
     for i in 0..speeds.len() - 1 {
         let (c0, c1) = (&chosen[i], &chosen[i + 1]);
         let jump = (c1.frequency_hz - c0.frequency_hz).abs() > 0.08 * c0.frequency_hz
-            || batwing_model::trim::wrap_phase(c1.pitch_phase - c0.pitch_phase).abs()
+            || batwing_model::orbit::wrap_phase(c1.pitch_phase - c0.pitch_phase).abs()
                 > 25f64.to_radians();
         if jump {
             // A real branch change: both minima are in both neighbours' atlases.

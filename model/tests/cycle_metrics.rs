@@ -6,9 +6,10 @@
 
 use std::f64::consts::TAU;
 
-use batwing_model::cycle::{wingbeat, CycleSample};
-use batwing_model::power::{cycle_metrics, CycleMetrics};
-use batwing_model::trim::{trim, Orbit, TrimCase};
+use batwing_model::orbit::{FlightCase, Orbit};
+use batwing_model::power::{wingbeat_metrics, WingbeatMetrics};
+use batwing_model::trim::trim;
+use batwing_model::wingbeat::{wingbeat, WingbeatSample};
 use batwing_model::{Params, WingBody, WingPose};
 
 /// Table I: total mass 0.034 kg, g = 9.81 m/s² (docs/model.md §2).
@@ -21,8 +22,8 @@ const COT_REF: f64 = 1.16722;
 struct Flight {
     model: WingBody,
     orbit: Orbit,
-    samples: Vec<CycleSample>,
-    metrics: CycleMetrics,
+    samples: Vec<WingbeatSample>,
+    metrics: WingbeatMetrics,
 }
 
 fn flight() -> Flight {
@@ -30,12 +31,12 @@ fn flight() -> Flight {
         steps_per_wingbeat: 400,
         ..Params::default()
     };
-    let r = trim(&params, &TrimCase::level(5.0, 1.0, 0.0)).unwrap();
+    let r = trim(&params, &FlightCase::level(5.0, 1.0, 0.0)).unwrap();
     assert!(r.converged, "{:?}", r.stop_reason);
     let orbit = r.orbit.unwrap();
     let model = WingBody::new(params);
     let samples = wingbeat(&model, &orbit);
-    let metrics = cycle_metrics(model.params(), &samples, orbit.command.frequency_hz);
+    let metrics = wingbeat_metrics(model.params(), &samples, orbit.command.frequency_hz);
     Flight {
         model,
         orbit,
@@ -128,7 +129,7 @@ fn the_figures_do_not_depend_on_where_the_running_integrals_start() {
     // P̄ and the mean speed are differences of the running ∫P⁺dt and of X over the
     // wingbeat: a wingbeat that starts at X = 2 m with 3 J already done gives the same.
     let f = flight();
-    let shifted: Vec<CycleSample> = f
+    let shifted: Vec<WingbeatSample> = f
         .samples
         .iter()
         .map(|s| {
@@ -138,7 +139,7 @@ fn the_figures_do_not_depend_on_where_the_running_integrals_start() {
             s
         })
         .collect();
-    let m = cycle_metrics(f.model.params(), &shifted, f.orbit.command.frequency_hz);
+    let m = wingbeat_metrics(f.model.params(), &shifted, f.orbit.command.frequency_hz);
     let m0 = &f.metrics;
     assert!((m.mean_speed - m0.mean_speed).abs() < 1e-9 * m0.mean_speed);
     assert!((m.mean_positive_power - m0.mean_positive_power).abs() < 1e-9 * m0.mean_positive_power);

@@ -1,15 +1,16 @@
 //! Trim checks: residual, periodicity of a free re-simulation, step refinement, and the
 //! trends the paper reports that this model reproduces.
 
+use batwing_model::orbit::FlightCase;
 use batwing_model::sweep::solve_case;
-use batwing_model::trim::{trim, TrimCase, TrimOptions};
+use batwing_model::trim::{trim, TrimOptions};
 use batwing_model::{Params, WingBody};
 
 fn cot(u: f64, xi: f64, fold_deg: f64) -> f64 {
     let model = WingBody::new(Params::default());
     let r = solve_case(
         &model,
-        &TrimCase::level(u, xi, fold_deg.to_radians()),
+        &FlightCase::level(u, xi, fold_deg.to_radians()),
         &TrimOptions::default(),
         &[],
     )
@@ -25,7 +26,7 @@ fn cot(u: f64, xi: f64, fold_deg: f64) -> f64 {
 #[test]
 fn trim_converges_and_a_free_wingbeat_returns_to_the_start() {
     let p = Params::default();
-    let r = trim(&p, &TrimCase::level(5.0, 1.0, 0.0)).unwrap();
+    let r = trim(&p, &FlightCase::level(5.0, 1.0, 0.0)).unwrap();
     assert!(r.converged, "{:?}", r.stop_reason);
     let o = r.orbit.unwrap();
     assert!(o.residual <= 1e-9, "residual {}", o.residual);
@@ -60,13 +61,13 @@ fn trim_converges_and_a_free_wingbeat_returns_to_the_start() {
 fn minimum_frequency_is_stable_under_step_halving() {
     for &(u, xi, fold) in &[(5.0, 1.0, 0.0), (5.0, 2.0, 45.0), (2.0, 3.0, 45.0)] {
         let mut p = Params::default();
-        let f1 = trim(&p, &TrimCase::level(u, xi, f64::to_radians(fold)))
+        let f1 = trim(&p, &FlightCase::level(u, xi, f64::to_radians(fold)))
             .unwrap()
             .command()
             .unwrap()
             .frequency_hz;
         p.steps_per_wingbeat *= 2;
-        let f2 = trim(&p, &TrimCase::level(u, xi, f64::to_radians(fold)))
+        let f2 = trim(&p, &FlightCase::level(u, xi, f64::to_radians(fold)))
             .unwrap()
             .command()
             .unwrap()
@@ -93,7 +94,7 @@ fn fold_cuts_the_peak_power_at_5_ms() {
     let peak = |fold_deg: f64| {
         let r = solve_case(
             &model,
-            &TrimCase::level(5.0, 1.0, fold_deg.to_radians()),
+            &FlightCase::level(5.0, 1.0, fold_deg.to_radians()),
             &TrimOptions::default(),
             &[],
         )

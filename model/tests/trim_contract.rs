@@ -4,10 +4,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use batwing_model::atlas::{Atlas, WingbeatCount};
-use batwing_model::trim::{
-    choose, default_starts, trim, trim_local, wrap_phase, StopReason, TrimCase, TrimOptions,
-};
+use batwing_model::atlas::{Atlas, WingbeatSummary};
+use batwing_model::orbit::{wrap_phase, FlightCase};
+use batwing_model::trim::{choose, default_starts, trim, trim_local, StopReason, TrimOptions};
 use batwing_model::{Params, WingBody};
 
 #[test]
@@ -15,7 +14,7 @@ fn the_runner_up_is_a_different_flyable_minimum_above_the_choice() {
     // At 8 m/s with ξ = 2 and Σ = 45° the atlas holds several flyable minima of different f.
     let r = trim(
         &Params::default(),
-        &TrimCase::level(8.0, 2.0, 45f64.to_radians()),
+        &FlightCase::level(8.0, 2.0, 45f64.to_radians()),
     )
     .unwrap();
     assert!(r.converged);
@@ -46,7 +45,7 @@ fn the_runner_up_is_a_different_flyable_minimum_above_the_choice() {
 #[test]
 fn the_body_pitch_mode_is_unstable() {
     // docs/model.md §6: no pitch stiffness, so |μ| > 1 for the pitch mode; four multipliers.
-    let r = trim(&Params::default(), &TrimCase::level(5.0, 1.0, 0.0)).unwrap();
+    let r = trim(&Params::default(), &FlightCase::level(5.0, 1.0, 0.0)).unwrap();
     let o = r.orbit.unwrap();
     assert_eq!(o.multipliers.len(), 4);
     let largest = o
@@ -71,7 +70,7 @@ fn phases_wrap_into_the_half_open_circle() {
 #[test]
 fn the_local_trim_starts_from_a_warm_orbit_alone() {
     let model = WingBody::new(Params::default());
-    let case = TrimCase::level(5.0, 1.0, 0.0);
+    let case = FlightCase::level(5.0, 1.0, 0.0);
     let full = trim(model.params(), &case).unwrap();
     let warm = full.orbit.unwrap();
     let opts = TrimOptions {
@@ -96,14 +95,14 @@ fn the_local_trim_starts_from_a_warm_orbit_alone() {
 
 #[test]
 fn an_atlas_without_orbits_says_why() {
-    let empty = |seeds_converged| Atlas {
-        case: TrimCase::level(5.0, 1.0, 0.0),
+    let empty = |starts_converged| Atlas {
+        case: FlightCase::level(5.0, 1.0, 0.0),
         max_body_pitch: FRAC_PI_2,
-        seeds: 12,
-        seeds_converged,
+        starts: 12,
+        starts_converged,
         branches: Vec::new(),
         minima: Vec::new(),
-        wingbeats: WingbeatCount::default(),
+        wingbeats: WingbeatSummary::default(),
     };
     let none = choose(&empty(0));
     assert!(!none.converged && none.orbit.is_none());
@@ -117,19 +116,19 @@ fn an_atlas_without_orbits_says_why() {
 #[test]
 fn a_case_outside_its_ranges_is_refused_and_names_the_field() {
     for (case, field) in [
-        (TrimCase::level(0.0, 1.0, 0.0), "speed"),
-        (TrimCase::level(-2.0, 1.0, 0.0), "speed"),
-        (TrimCase::level(40.5, 1.0, 0.0), "speed"),
-        (TrimCase::level(f64::NAN, 1.0, 0.0), "speed"),
+        (FlightCase::level(0.0, 1.0, 0.0), "speed"),
+        (FlightCase::level(-2.0, 1.0, 0.0), "speed"),
+        (FlightCase::level(40.5, 1.0, 0.0), "speed"),
+        (FlightCase::level(f64::NAN, 1.0, 0.0), "speed"),
         (
-            TrimCase {
+            FlightCase {
                 climb_rate: 6.0,
-                ..TrimCase::level(5.0, 1.0, 0.0)
+                ..FlightCase::level(5.0, 1.0, 0.0)
             },
             "climb_rate",
         ),
-        (TrimCase::level(5.0, -1.0, 0.0), "twist_ratio"),
-        (TrimCase::level(5.0, 1.0, 3.5), "fold_amplitude"),
+        (FlightCase::level(5.0, -1.0, 0.0), "twist_ratio"),
+        (FlightCase::level(5.0, 1.0, 3.5), "fold_amplitude"),
     ] {
         let e = case.validate().expect_err(field).to_string();
         assert!(e.contains(field), "{case:?}: {e}");
@@ -138,10 +137,10 @@ fn a_case_outside_its_ranges_is_refused_and_names_the_field() {
             .to_string();
         assert!(e.contains(field), "{case:?}: {e}");
     }
-    TrimCase::level(40.0, 0.0, PI).validate().unwrap();
-    TrimCase {
+    FlightCase::level(40.0, 0.0, PI).validate().unwrap();
+    FlightCase {
         climb_rate: -5.0,
-        ..TrimCase::level(5.0, 1.0, 0.0)
+        ..FlightCase::level(5.0, 1.0, 0.0)
     }
     .validate()
     .unwrap();
@@ -151,7 +150,7 @@ fn a_case_outside_its_ranges_is_refused_and_names_the_field() {
 fn the_local_trim_from_its_six_starts_finds_the_single_minimum_at_5_ms() {
     // 5 m/s, ξ = 1, Σ = 0 has one branch with one minimum (the atlas finds no other).
     let model = WingBody::new(Params::default());
-    let case = TrimCase::level(5.0, 1.0, 0.0);
+    let case = FlightCase::level(5.0, 1.0, 0.0);
     let atlas_f = trim(model.params(), &case)
         .unwrap()
         .orbit

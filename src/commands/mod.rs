@@ -1,9 +1,10 @@
-//! One file per command.
+//! One file per command; they share argument groups from [`crate::args`] and helpers
+//! from [`crate::common`], never each other.
 
 pub mod atlas;
 pub mod certs;
-pub mod cycle;
 pub mod paper;
 pub mod router;
 pub mod sweep;
 pub mod trim;
+pub mod wingbeat;

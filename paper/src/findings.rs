@@ -1,71 +1,13 @@
-//! The paper's findings checked against a sweep of this model: for each a
-//! verdict, the numbers, and a sentence saying why (which quantity moved, on which Θ_p
-//! branch, against which neighbours). Verdicts rest on flyable orbits only.
+//! The paper's findings checked against a study of this model: for each a verdict, the
+//! numbers, and a sentence saying why (which quantity moved, on which Θ_p branch, against
+//! which neighbours). Verdicts rest on flyable orbits only.
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
+use batwing_model::wingbeat::WingbeatSample;
 use serde::{Deserialize, Serialize};
 
-use crate::cycle::{wingbeat, CycleSample};
-use crate::dynamics::WingBody;
-use crate::sweep::CaseResult;
-
-/// Largest |θ_b| a flyable orbit may reach over its wingbeat, rad (90°: the body stays upright).
-pub const FLYABLE_BODY_PITCH_LIMIT: f64 = FRAC_PI_2;
-
-/// What a trimmed case offers the findings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum CaseStatus {
-    /// A converged periodic orbit with |θ_b(t)| < [`FLYABLE_BODY_PITCH_LIMIT`] all cycle.
-    Flyable,
-    /// A converged orbit whose body pitch reaches `max_body_pitch` (rad) ≥ the limit.
-    Unflyable {
-        /// Largest |θ_b| over the wingbeat, rad.
-        max_body_pitch: f64,
-    },
-    /// The trim did not converge (see its stop reason).
-    NotConverged,
-}
-
-/// Largest |θ_b| over one wingbeat's samples, rad.
-pub fn max_body_pitch(samples: &[CycleSample]) -> f64 {
-    samples
-        .iter()
-        .map(|s| s.state.body.pitch.abs())
-        .fold(0.0, f64::max)
-}
-
-/// The status of a converged case whose largest |θ_b| over the wingbeat is `max_pitch` (rad).
-fn status_of(converged: bool, max_pitch: Option<f64>) -> CaseStatus {
-    match (converged, max_pitch) {
-        (true, Some(m)) if m < FLYABLE_BODY_PITCH_LIMIT => CaseStatus::Flyable,
-        (true, Some(m)) => CaseStatus::Unflyable { max_body_pitch: m },
-        _ => CaseStatus::NotConverged,
-    }
-}
-
-/// The status of a case: the trim's own body-pitch range where it carries one (the atlas
-/// measures it at every RK4 step of the orbit), else the largest |θ_b| of `samples`, the
-/// wingbeat of its orbit.
-fn status_from(r: &CaseResult, samples: Option<&[CycleSample]>) -> CaseStatus {
-    let max_pitch = r
-        .trim
-        .profile
-        .map(|p| p.max_abs_body_pitch())
-        .or_else(|| samples.map(max_body_pitch));
-    status_of(r.trim.converged, max_pitch)
-}
-
-/// Whether a case has a flyable orbit: converged, and |θ_b(t)| < 90° over its wingbeat.
-/// The one place flyability is decided; a trim without a body-pitch range (the local
-/// search) has its wingbeat integrated here.
-pub fn case_status(model: &WingBody, r: &CaseResult) -> CaseStatus {
-    let samples = match (&r.trim.profile, &r.trim.orbit) {
-        (None, Some(o)) => Some(wingbeat(model, o)),
-        _ => None,
-    };
-    status_from(r, samples.as_deref())
-}
+use crate::study::{Flyable, Study, StudyCase};
 
 /// One finding of the paper and whether this model reproduces it, with the numbers and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,204 +22,10 @@ pub struct Finding {
     pub why: String,
 }
 
-/// One case of a study with its status and (for converged cases) its wingbeat.
-#[derive(Debug, Clone)]
-pub struct StudyCase<'a> {
-    /// The trim and its cycle figures.
-    pub result: &'a CaseResult,
-    /// Flyable, unflyable or not converged.
-    pub status: CaseStatus,
-    /// The wingbeat of the orbit, when one was found.
-    pub samples: Option<Vec<CycleSample>>,
-}
-
-impl StudyCase<'_> {
-    /// Speed (m/s), ξ and Σ (degrees) of the case.
-    pub fn key(&self) -> (f64, f64, f64) {
-        let c = &self.result.trim.case;
-        (c.speed, c.twist_ratio, c.fold_amplitude.to_degrees())
-    }
-    /// COT of a flyable case.
-    pub fn cot(&self) -> Option<f64> {
-        (self.status == CaseStatus::Flyable)
-            .then(|| self.result.cot())
-            .flatten()
-    }
-    /// Flapping frequency of the orbit, Hz (NaN without one).
-    pub fn frequency(&self) -> f64 {
-        self.result
-            .trim
-            .orbit
-            .as_ref()
-            .map_or(f64::NAN, |o| o.command.frequency_hz)
-    }
-    /// Pitch phase Θ_p of the orbit (the branch), degrees in (−180, 180] (NaN without one).
-    pub fn pitch_phase_deg(&self) -> f64 {
-        self.result.trim.orbit.as_ref().map_or(f64::NAN, |o| {
-            crate::trim::wrap_phase(o.command.pitch_phase).to_degrees()
-        })
-    }
-    /// P̄ of the orbit, W (NaN without one).
-    pub fn mean_power(&self) -> f64 {
-        self.result
-            .metrics
-            .map_or(f64::NAN, |m| m.mean_positive_power)
-    }
-    /// "ξ = 2, Σ = 45°".
-    pub fn label(&self) -> String {
-        let (_, xi, s) = self.key();
-        format!("ξ = {xi}, Σ = {s:.0}°")
-    }
-    /// "ξ = 2, Σ = 45°: COT 0.853 (f 9.12 Hz, Θp 41°)".
-    pub fn describe(&self) -> String {
-        format!(
-            "{}: COT {:.3} (f {:.2} Hz, Θp {:.0}°)",
-            self.label(),
-            self.result.cot().unwrap_or(f64::NAN),
-            self.frequency(),
-            self.pitch_phase_deg()
-        )
-    }
-    /// Why the case is not usable, in words ("" when flyable).
-    pub fn failure(&self) -> String {
-        match self.status {
-            CaseStatus::Flyable => String::new(),
-            CaseStatus::Unflyable { max_body_pitch } => format!(
-                "unflyable: |θ_b| reaches {:.0}° (f {:.2} Hz, Θp {:.0}°)",
-                max_body_pitch.to_degrees(),
-                self.frequency(),
-                self.pitch_phase_deg()
-            ),
-            CaseStatus::NotConverged => format!(
-                "not converged: {} ({} of {} starts converged)",
-                self.result.trim.stop_reason.describe(),
-                self.result.trim.starts_converged,
-                self.result.trim.starts
-            ),
-        }
-    }
-}
-
-/// A sweep with every case's status and wingbeat: what the findings and figures read.
-#[derive(Debug, Clone)]
-pub struct Study<'a> {
-    /// Every case, in the sweep's order.
-    pub cases: Vec<StudyCase<'a>>,
-}
-
-impl<'a> Study<'a> {
-    /// Integrates every orbit's wingbeat and decides each case's status.
-    pub fn new(model: &WingBody, results: &'a [CaseResult]) -> Self {
-        let cases = results
-            .iter()
-            .map(|r| {
-                let samples = r.trim.orbit.as_ref().map(|o| wingbeat(model, o));
-                StudyCase {
-                    result: r,
-                    status: status_from(r, samples.as_deref()),
-                    samples,
-                }
-            })
-            .collect();
-        Self { cases }
-    }
-
-    /// The case (speed m/s, ξ, Σ°) of the grid, whatever its status.
-    pub fn case(&self, speed: f64, twist: f64, fold_deg: f64) -> Option<&StudyCase<'a>> {
-        self.cases.iter().find(|c| {
-            let (u, xi, s) = c.key();
-            (u - speed).abs() < 1e-9 && (xi - twist).abs() < 1e-6 && (s - fold_deg).abs() < 1e-6
-        })
-    }
-
-    /// The case (speed, ξ, Σ°) when it is flyable.
-    pub fn flyable(&self, speed: f64, twist: f64, fold_deg: f64) -> Option<&StudyCase<'a>> {
-        self.case(speed, twist, fold_deg)
-            .filter(|c| c.status == CaseStatus::Flyable)
-    }
-
-    /// Flyable cases at one speed.
-    pub fn flyable_at(&self, speed: f64) -> Vec<&StudyCase<'a>> {
-        self.cases
-            .iter()
-            .filter(|c| (c.key().0 - speed).abs() < 1e-9 && c.cot().is_some())
-            .collect()
-    }
-
-    /// The lowest-COT flyable case at `speed`.
-    pub fn best(&self, speed: f64) -> Option<&StudyCase<'a>> {
-        self.flyable_at(speed)
-            .into_iter()
-            .min_by(|a, b| a.cot().unwrap().total_cmp(&b.cot().unwrap()))
-    }
-
-    /// Cases without a flyable orbit.
-    pub fn failures(&self) -> Vec<&StudyCase<'a>> {
-        self.cases
-            .iter()
-            .filter(|c| c.status != CaseStatus::Flyable)
-            .collect()
-    }
-
-    /// The speeds of the grid, in order of first appearance.
-    pub fn speeds(&self) -> Vec<f64> {
-        let mut v: Vec<f64> = Vec::new();
-        for c in &self.cases {
-            let u = c.key().0;
-            if !v.iter().any(|x| (x - u).abs() < 1e-9) {
-                v.push(u);
-            }
-        }
-        v
-    }
-
-    /// The grid neighbours of a case at the same speed (one step in ξ or in Σ), sorted
-    /// by ξ then Σ.
-    pub fn neighbours(&self, of: &StudyCase<'_>) -> Vec<&StudyCase<'a>> {
-        let (u, xi, s) = of.key();
-        let mut xis: Vec<f64> = Vec::new();
-        let mut sigmas: Vec<f64> = Vec::new();
-        for c in &self.cases {
-            let (cu, cx, cs) = c.key();
-            if (cu - u).abs() < 1e-9 {
-                if !xis.iter().any(|v| (v - cx).abs() < 1e-9) {
-                    xis.push(cx);
-                }
-                if !sigmas.iter().any(|v| (v - cs).abs() < 1e-9) {
-                    sigmas.push(cs);
-                }
-            }
-        }
-        xis.sort_by(f64::total_cmp);
-        sigmas.sort_by(f64::total_cmp);
-        let ix = xis.iter().position(|v| (v - xi).abs() < 1e-9);
-        let is = sigmas.iter().position(|v| (v - s).abs() < 1e-9);
-        let (Some(ix), Some(is)) = (ix, is) else {
-            return Vec::new();
-        };
-        let mut keys = Vec::new();
-        if ix > 0 {
-            keys.push((xis[ix - 1], s));
-        }
-        if ix + 1 < xis.len() {
-            keys.push((xis[ix + 1], s));
-        }
-        if is > 0 {
-            keys.push((xi, sigmas[is - 1]));
-        }
-        if is + 1 < sigmas.len() {
-            keys.push((xi, sigmas[is + 1]));
-        }
-        keys.into_iter()
-            .filter_map(|(x, f)| self.case(u, x, f))
-            .collect()
-    }
-}
-
 /// Upstroke extremes of one wingbeat: (min total lift, min total thrust, min thrust of
 /// the 3/4-semispan (handwing) segment over the whole cycle), all / (m g). Lift and thrust
 /// are both wings'; the segment is one wing's.
-pub fn upstroke_extremes(samples: &[CycleSample]) -> (f64, f64, f64) {
+pub fn upstroke_extremes(samples: &[WingbeatSample]) -> (f64, f64, f64) {
     let up = samples.iter().filter(|s| in_upstroke(s));
     let min_lift = up.clone().map(|s| s.lift).fold(f64::INFINITY, f64::min);
     let min_thrust = up.map(|s| s.thrust).fold(f64::INFINITY, f64::min);
@@ -289,18 +37,18 @@ pub fn upstroke_extremes(samples: &[CycleSample]) -> (f64, f64, f64) {
 }
 
 /// True in the upstroke, ψ ∈ [π, 2π).
-pub fn in_upstroke(s: &CycleSample) -> bool {
+pub fn in_upstroke(s: &WingbeatSample) -> bool {
     s.state.phase.rem_euclid(TAU) >= PI
 }
 
 /// Mean of `g` over the upstroke samples.
-fn upstroke_mean(samples: &[CycleSample], g: impl Fn(&CycleSample) -> f64) -> f64 {
+fn upstroke_mean(samples: &[WingbeatSample], g: impl Fn(&WingbeatSample) -> f64) -> f64 {
     let v: Vec<f64> = samples.iter().filter(|s| in_upstroke(s)).map(g).collect();
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
 /// The sample where P_tot peaks.
-fn peak_sample(samples: &[CycleSample]) -> Option<&CycleSample> {
+fn peak_sample(samples: &[WingbeatSample]) -> Option<&WingbeatSample> {
     samples.iter().max_by(|a, b| a.power.total_cmp(&b.power))
 }
 
@@ -377,9 +125,9 @@ fn upstroke_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
             ));
             continue;
         };
-        let (sa, sb) = (a.samples.as_deref().unwrap(), b.samples.as_deref().unwrap());
+        let (sa, sb) = (a.samples, b.samples);
         let (ea, eb) = (upstroke_extremes(sa), upstroke_extremes(sb));
-        let alpha = |s: &[CycleSample]| upstroke_mean(s, |x| x.three_quarter.alpha.to_degrees());
+        let alpha = |s: &[WingbeatSample]| upstroke_mean(s, |x| x.three_quarter.alpha.to_degrees());
         let (aa, ab) = (alpha(sa), alpha(sb));
         let lift_shrinks = eb.0 > ea.0;
         let thrust_shrinks = eb.1 > ea.1;
@@ -400,7 +148,7 @@ fn upstroke_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
                 "{moved}: the mean upstroke eAoA at 3/4 semispan goes {aa:.1}° → {ab:.1}° and f {:.2} → {:.2} Hz; {}",
                 a.frequency(),
                 b.frequency(),
-                branch_sentence(a, b)
+                branch_sentence(&a, &b)
             ),
         });
     }
@@ -409,8 +157,8 @@ fn upstroke_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
         out.push(missing(statement, "5 m/s ξ = 1, Σ = 0° or ξ = 1, Σ = 45°"));
         return;
     };
-    let (sa, sb) = (a.samples.as_deref().unwrap(), b.samples.as_deref().unwrap());
-    let negative_share = |s: &[CycleSample]| {
+    let (sa, sb) = (a.samples, b.samples);
+    let negative_share = |s: &[WingbeatSample]| {
         100.0 * s.iter().filter(|x| x.three_quarter.thrust < 0.0).count() as f64 / s.len() as f64
     };
     let (ha, hb) = (upstroke_extremes(sa).2, upstroke_extremes(sb).2);
@@ -443,7 +191,7 @@ fn fold_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         match (study.flyable(u, 1.0, 0.0), study.flyable(u, 1.0, 45.0)) {
             (Some(a), Some(b)) => {
                 any = true;
-                let (ca, cb) = (a.cot().unwrap(), b.cot().unwrap());
+                let (ca, cb) = (a.cot, b.cot);
                 all &= cb < ca;
                 ev.push(format!("{u} m/s: Σ = 0° {ca:.3} → Σ = 45° {cb:.3}"));
                 why.push(format!(
@@ -453,7 +201,7 @@ fn fold_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
                     pct(a.mean_power(), b.mean_power()),
                     a.frequency(),
                     b.frequency(),
-                    branch_sentence(a, b)
+                    branch_sentence(&a, &b)
                 ));
             }
             _ => {
@@ -507,13 +255,13 @@ fn best_case_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
             continue;
         };
         let (_, xi, s) = best.key();
-        let paper = match study.case(u, pxi, ps) {
-            Some(p) if p.cot().is_some() => format!(
+        let paper = match study.case(u, pxi, ps).map(|p| (p, p.flyable())) {
+            Some((_, Some(pf))) => format!(
                 "the paper's case ξ = {pxi}, Σ = {ps}° has COT {:.3} ({:+.1} % above the best)",
-                p.cot().unwrap(),
-                pct(best.cot().unwrap(), p.cot().unwrap())
+                pf.cot,
+                pct(best.cot, pf.cot)
             ),
-            Some(p) => format!("the paper's case ξ = {pxi}, Σ = {ps}° is {}", p.failure()),
+            Some((p, None)) => format!("the paper's case ξ = {pxi}, Σ = {ps}° is {}", p.failure()),
             None => format!("the paper's case ξ = {pxi}, Σ = {ps}° is not in this grid"),
         };
         let n_fly = study.flyable_at(u).len();
@@ -529,7 +277,7 @@ fn best_case_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
                 "best of the {n_fly} flyable cases (of {n_all}) at {u} m/s: {}",
                 best.describe()
             ),
-            why: format!("{paper}; {}", neighbour_sentence(study, best)),
+            why: format!("{paper}; {}", neighbour_sentence(study, &best)),
         });
     }
 }
@@ -550,7 +298,7 @@ fn flat_fold_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             (u - 5.0).abs() < 1e-9 && (x - xi).abs() < 1e-9 && s > 40.0
         })
         .collect();
-    let fly: Vec<&&StudyCase<'_>> = row.iter().filter(|c| c.cot().is_some()).collect();
+    let fly: Vec<Flyable<'_>> = row.iter().filter_map(|c| c.flyable()).collect();
     let dropped: Vec<String> = row
         .iter()
         .filter(|c| c.cot().is_none())
@@ -563,15 +311,17 @@ fn flat_fold_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         ));
         return;
     }
-    let lo = fly
-        .iter()
-        .min_by(|a, b| a.cot().unwrap().total_cmp(&b.cot().unwrap()))
-        .unwrap();
-    let hi = fly
-        .iter()
-        .max_by(|a, b| a.cot().unwrap().total_cmp(&b.cot().unwrap()))
-        .unwrap();
-    let (cl, ch) = (lo.cot().unwrap(), hi.cot().unwrap());
+    let (Some(lo), Some(hi)) = (
+        fly.iter().min_by(|a, b| a.cot.total_cmp(&b.cot)),
+        fly.iter().max_by(|a, b| a.cot.total_cmp(&b.cot)),
+    ) else {
+        out.push(missing(
+            statement,
+            &format!("at ξ = {xi}, fewer than two folds above 40°"),
+        ));
+        return;
+    };
+    let (cl, ch) = (lo.cot, hi.cot);
     let spread = pct(cl, ch);
     out.push(Finding {
         statement: statement.into(),
@@ -604,7 +354,7 @@ fn optimal_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         out.push(missing(statement, "no case at 5 m/s"));
         return;
     };
-    let c = best.cot().unwrap();
+    let c = best.cot;
     out.push(Finding {
         statement: statement.into(),
         reproduced: Some((c - 1.3).abs() <= 0.3),
@@ -623,16 +373,14 @@ fn peak_power_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         out.push(missing(statement, "5 m/s ξ = 1 at Σ = 0° or 45°"));
         return;
     };
-    let (pa, pb) = (
-        a.result.metrics.unwrap().peak_power,
-        b.result.metrics.unwrap().peak_power,
-    );
+    let (pa, pb) = (a.metrics.peak_power, b.metrics.peak_power);
     let ratio = pa / pb;
-    let at = |c: &StudyCase<'_>| {
-        let s = peak_sample(c.samples.as_deref().unwrap()).unwrap();
-        (s.t_over_period, s.fold.to_degrees())
+    let at = |c: &Flyable<'_>| {
+        peak_sample(c.samples).map_or((f64::NAN, f64::NAN), |s| {
+            (s.t_over_period, s.fold.to_degrees())
+        })
     };
-    let ((ta, _), (tb, sb)) = (at(a), at(b));
+    let ((ta, _), (tb, sb)) = (at(&a), at(&b));
     out.push(Finding {
         statement: statement.into(),
         reproduced: Some(pb < pa),
@@ -643,7 +391,7 @@ fn peak_power_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             "the peak comes at t/T = {ta:.2} on the flat wing and {tb:.2} on the folded one, in the downstroke where the fold angle is small (σ = {sb:.0}° there), so fold changes the peak mainly through f ({:.2} → {:.2} Hz) and the pitch timing ({}); the paper's 80 W is not reachable with these masses",
             a.frequency(),
             b.frequency(),
-            branch_sentence(a, b)
+            branch_sentence(&a, &b)
         ),
     });
 }
@@ -680,11 +428,7 @@ fn fast_orbits(study: &Study<'_>, speed: f64) -> String {
 fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     let statement = "The range of COT at 8 m/s is much narrower than at 2 and 5 m/s";
     let range = |u: f64| {
-        let cots: Vec<f64> = study
-            .flyable_at(u)
-            .iter()
-            .map(|c| c.cot().unwrap())
-            .collect();
+        let cots: Vec<f64> = study.flyable_at(u).iter().map(|c| c.cot).collect();
         (cots.len() >= 2).then(|| {
             (
                 cots.iter().cloned().fold(f64::INFINITY, f64::min),
@@ -718,7 +462,7 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             study
                 .flyable_at(8.0)
                 .into_iter()
-                .max_by(|a, b| a.cot().unwrap().total_cmp(&b.cot().unwrap()))
+                .max_by(|a, b| a.cot.total_cmp(&b.cot))
                 .map_or(String::new(), |c| c.describe()),
             fast_orbits(study, 8.0),
             r2.2, r5.2, r8.2, dropped(2.0), dropped(5.0), dropped(8.0)
@@ -740,51 +484,6 @@ mod tests {
             folds: vec![0.0, 45f64.to_radians()],
         };
         sweep(model, &grid, &TrimOptions::default(), &|_| {}).unwrap()
-    }
-
-    #[test]
-    fn status_follows_convergence_and_body_pitch() {
-        let model = WingBody::new(Params::default());
-        let results = study_results(&model);
-        let r = &results[0];
-        assert!(
-            r.trim.profile.is_some(),
-            "the atlas trim carries its pitch range"
-        );
-        assert_eq!(case_status(&model, r), CaseStatus::Flyable);
-        // The trim's own pitch range decides where it has one.
-        let mut tumbling = r.clone();
-        tumbling.trim.profile.as_mut().unwrap().body_pitch_min = -2.0;
-        assert_eq!(
-            case_status(&model, &tumbling),
-            CaseStatus::Unflyable {
-                max_body_pitch: 2.0
-            }
-        );
-        // Without one (the local search), the wingbeat's samples decide.
-        let mut bare = r.clone();
-        bare.trim.profile = None;
-        let r = &bare;
-        let mut samples = wingbeat(&model, r.trim.orbit.as_ref().unwrap());
-        assert_eq!(status_from(r, Some(&samples)), CaseStatus::Flyable);
-        assert_eq!(case_status(&model, r), CaseStatus::Flyable);
-        let mut failed = r.clone();
-        failed.trim.converged = false;
-        assert_eq!(
-            status_from(&failed, Some(&samples)),
-            CaseStatus::NotConverged
-        );
-        assert_eq!(status_from(r, None), CaseStatus::NotConverged);
-        // One sample past the limit, on either side, makes the orbit unflyable.
-        for pitch in [FLYABLE_BODY_PITCH_LIMIT, -1.5 * FLYABLE_BODY_PITCH_LIMIT] {
-            samples[7].state.body.pitch = pitch;
-            assert_eq!(
-                status_from(r, Some(&samples)),
-                CaseStatus::Unflyable {
-                    max_body_pitch: pitch.abs()
-                }
-            );
-        }
     }
 
     #[test]

@@ -5,11 +5,11 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::{SegmentLoad, WingBody};
+use crate::dynamics::{BodyState, SegmentLoad, WingBody};
 use crate::integrate::FlightState;
 use crate::kinematics::WingPose;
+use crate::orbit::Orbit;
 use crate::params::MAX_SEGMENTS;
-use crate::trim::Orbit;
 
 /// Lift, thrust (normalised by the weight m g) and eAoA of one blade element of one wing.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -34,7 +34,7 @@ impl SegmentSample {
 
 /// Everything the model reports at one instant of a wingbeat.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CycleSample {
+pub struct WingbeatSample {
     /// Time as a fraction of the wingbeat period, t/T.
     pub t_over_period: f64,
     /// The integrated state (body, phase, ∫P⁺dt from the start of the wingbeat).
@@ -72,7 +72,7 @@ pub fn sample(
     orbit: &Orbit,
     state: &FlightState,
     t_over_period: f64,
-) -> CycleSample {
+) -> WingbeatSample {
     let p = model.params();
     let cmd = &orbit.command;
     let pose = WingPose::at_phase(p, cmd, state.phase, TAU * cmd.frequency_hz);
@@ -81,7 +81,7 @@ pub fn sample(
     let ff = WingBody::solve_free(&terms, pose.flap_accel);
     let w = p.weight();
     let (iq, i3) = reported_segments(p.segments);
-    CycleSample {
+    WingbeatSample {
         t_over_period,
         state: *state,
         flap: pose.flap,
@@ -100,7 +100,7 @@ pub fn sample(
 /// One wingbeat of `orbit`, sampled at every integration step (steps_per_wingbeat + 1
 /// samples, the last at t = T). Each shooting interval is integrated from its own node, so
 /// the unstable pitch mode cannot grow; X and Z are carried across the nodes.
-pub fn wingbeat(model: &WingBody, orbit: &Orbit) -> Vec<CycleSample> {
+pub fn wingbeat(model: &WingBody, orbit: &Orbit) -> Vec<WingbeatSample> {
     let p = model.params();
     let m = orbit.nodes.len();
     let steps = p.steps_per_wingbeat / m;
@@ -112,7 +112,7 @@ pub fn wingbeat(model: &WingBody, orbit: &Orbit) -> Vec<CycleSample> {
     let mut last = orbit.initial_state();
     for (j, node) in orbit.nodes.iter().enumerate() {
         let mut s = FlightState {
-            body: crate::dynamics::BodyState::from_reduced(node, x, z),
+            body: BodyState::from_reduced(node, x, z),
             phase: TAU * j as f64 / m as f64,
             positive_work: work,
         };

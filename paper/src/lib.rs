@@ -1,0 +1,17 @@
+#![doc = include_str!("../README.md")]
+
+pub mod atlas_plot;
+pub mod cot_map;
+pub mod error;
+pub mod figures;
+pub mod findings;
+pub mod plots;
+pub mod records;
+pub mod report;
+pub mod run;
+pub mod study;
+
+pub use error::PaperError;
+pub use report::StudySetup;
+pub use run::{write_study, StudySummary};
+pub use study::{CaseStatus, Study};

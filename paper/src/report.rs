@@ -1,0 +1,327 @@
+//! report.md: the study's set-up, each finding of the paper with its verdict, the
+//! numbers and why, the cases without a flyable orbit, the figures and the best case
+//! per speed.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use batwing_model::orbit::FLYABLE_BODY_PITCH_LIMIT;
+use batwing_model::trim::{TrimMethod, TrimOptions};
+use batwing_model::Params;
+
+use crate::error::PaperError;
+use crate::findings::Finding;
+use batwing_model::wingbeat::WingbeatSample;
+
+use crate::study::{max_body_pitch, orbit_warning, Study};
+
+/// How the study ran, as the report states it.
+#[derive(Debug, Clone, Copy)]
+pub struct StudySetup<'a> {
+    /// The speeds as given (m/s, "start:stop:step" or a list).
+    pub speeds: &'a str,
+    /// The twist ratios as given.
+    pub twist: &'a str,
+    /// The fold amplitudes as given, degrees.
+    pub fold: &'a str,
+    /// The model parameters.
+    pub params: &'a Params,
+    /// The trim options.
+    pub options: &'a TrimOptions,
+}
+
+/// One comparison figure of the paper at 5 m/s: file, title and its cases (name, ξ, Σ°).
+pub(crate) struct Figure {
+    pub(crate) file: &'static str,
+    pub(crate) paper: &'static str,
+    pub(crate) title: &'static str,
+    pub(crate) cases: Vec<(&'static str, f64, f64)>,
+}
+
+/// The case name with its ξ and Σ: "flat (ξ = 1, Σ = 0°)", or "ξ = 3, Σ = 45°" unnamed.
+pub(crate) fn case_name(name: &str, xi: f64, fold: f64) -> String {
+    if name.is_empty() {
+        format!("ξ = {xi}, Σ = {fold:.0}°")
+    } else {
+        format!("{name} (ξ = {xi}, Σ = {fold:.0}°)")
+    }
+}
+
+/// The curves a figure can draw and the warnings it must carry.
+pub(crate) fn figure_cases<'s>(
+    study: &'s Study<'_>,
+    cases: &[(String, f64, f64)],
+) -> (Vec<(String, &'s [WingbeatSample])>, Vec<String>) {
+    let mut curves = Vec::new();
+    let mut warnings = Vec::new();
+    for (name, xi, fold) in cases {
+        let label = case_name(name, *xi, *fold);
+        match study.case(5.0, *xi, *fold) {
+            None => warnings.push(format!("{label} is not in this grid; not drawn")),
+            Some(c) => match c.samples.as_deref() {
+                None => warnings.push(format!("{label}: {}; not drawn", c.failure())),
+                Some(s) => {
+                    if let Some(w) = orbit_warning(c.result, c.status, s) {
+                        warnings.push(format!("{label}: {w}"));
+                    }
+                    curves.push((label, s));
+                }
+            },
+        }
+    }
+    (curves, warnings)
+}
+
+/// A figure of the report: drawn or not, and the warnings it carries.
+pub(crate) type DrawnFigure<'f> = (&'f Figure, bool, Vec<String>);
+
+/// File stem of a figure case's CSV: "flat (ξ = 1, Σ = 0°)" → "cycle_5ms_xi1_fold0".
+pub(crate) fn stem_of(name: &str) -> String {
+    let num = |key: &str| -> String {
+        name.split(key)
+            .nth(1)
+            .map(|t| {
+                t.chars()
+                    .take_while(|c| c.is_ascii_digit() || *c == '.')
+                    .collect::<String>()
+            })
+            .unwrap_or_default()
+    };
+    format!("cycle_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
+}
+
+fn verdict(r: Option<bool>) -> &'static str {
+    match r {
+        Some(true) => "yes",
+        Some(false) => "**no**",
+        None => "n/a",
+    }
+}
+
+/// The whole report.md of a study.
+pub(crate) fn report(
+    setup: &StudySetup<'_>,
+    study: &Study<'_>,
+    found: &[Finding],
+    maps: &[(f64, String)],
+    figures: &[DrawnFigure<'_>],
+    best_files: &[String],
+    wall_s: f64,
+) -> Result<String, PaperError> {
+    let mut md = String::new();
+    setup_section(&mut md, setup, study, wall_s)?;
+    findings_section(&mut md, found)?;
+    failures_section(&mut md, study)?;
+    figures_section(&mut md, maps, figures)?;
+    best_section(&mut md, study)?;
+    files_section(&mut md, maps, figures, best_files)?;
+    Ok(md)
+}
+
+/// The title, the grid and the set-up of the run.
+fn setup_section(
+    md: &mut String,
+    setup: &StudySetup<'_>,
+    study: &Study<'_>,
+    wall_s: f64,
+) -> Result<(), PaperError> {
+    let n = study.cases.len();
+    let failures = study.failures();
+    writeln!(md, "# BatWing: the paper's study with this model\n")?;
+    writeln!(
+        md,
+        "Grid: speeds {} m/s × ξ {} × Σ {}° ({n} cases; {} with a flyable orbit, {} without). Wall time {wall_s:.1} s.\n",
+        setup.speeds,
+        setup.twist,
+        setup.fold,
+        n - failures.len(),
+        failures.len()
+    )?;
+    writeln!(md, "Set-up of this run:\n")?;
+    writeln!(
+        md,
+        "- shoulder (wing root hinge) at x = {} m, z = {} m in the body frame (x forward, z dorsal, from the centre of mass); the paper does not state it, and the body pitch depends strongly on it;",
+        setup.params.shoulder_x, setup.params.shoulder_z
+    )?;
+    writeln!(
+        md,
+        "- discretisation: {} blade elements per wing (wrist after element {}), RK4 with {} steps per wingbeat, {} shooting intervals, periodic residual ≤ {:.0e};",
+        setup.params.segments,
+        setup.params.armwing_segments(),
+        setup.params.steps_per_wingbeat,
+        setup.params.shooting_intervals,
+        setup.options.tolerances.tolerance
+    )?;
+    writeln!(
+        md,
+        "- trim: {}; the branches and minima of each case are in sweep.csv (`branches`, `minima`, `runner_up_*`), and `batwing atlas` draws them;",
+        match setup.options.method {
+            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from seeds over the whole Θp circle (global over the branches found)",
+            TrimMethod::Local => "the local search from six fixed starts (`--local`: a local minimum, not the global one)",
+        }
+    )?;
+    writeln!(
+        md,
+        "- masses: total {} kg, wings {} kg (Table I); COT = P̄ / (m g U) with P̄ the mean of max(P_tot, 0) of both wings;",
+        setup.params.total_mass, setup.params.wing_mass
+    )?;
+    writeln!(
+        md,
+        "- a case counts only if its trim converged and its orbit is flyable: |θ_b(t)| < {:.0}° over the whole wingbeat. Verdicts use flyable orbits only.\n",
+        FLYABLE_BODY_PITCH_LIMIT.to_degrees()
+    )?;
+    Ok(())
+}
+
+/// The table of verdicts and each finding with its numbers and why.
+fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError> {
+    writeln!(md, "## Findings of the paper\n")?;
+    writeln!(md, "| # | finding (paper) | reproduced |")?;
+    writeln!(md, "|---|---|---|")?;
+    for (i, f) in found.iter().enumerate() {
+        writeln!(
+            md,
+            "| {} | {} | {} |",
+            i + 1,
+            f.statement,
+            verdict(f.reproduced)
+        )?;
+    }
+    writeln!(md)?;
+    for (i, f) in found.iter().enumerate() {
+        writeln!(md, "### {}. {}\n", i + 1, f.statement)?;
+        let plain = match f.reproduced {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "n/a (no flyable cases for it)",
+        };
+        writeln!(md, "**Reproduced: {plain}.** {}.\n", f.evidence)?;
+        writeln!(md, "*Why:* {}.\n", f.why)?;
+    }
+    writeln!(md, "Magnitudes are not checks: with the Table I masses the power level is lower than the paper's. Where a trend is not reproduced, the numbers above say by how much.\n")?;
+    Ok(())
+}
+
+/// The cases without a flyable orbit and why.
+fn failures_section(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> {
+    let n = study.cases.len();
+    let failures = study.failures();
+    writeln!(md, "## Cases without a flyable orbit\n")?;
+    if failures.is_empty() {
+        writeln!(md, "None: every case converged to a flyable orbit.\n")?;
+    } else {
+        writeln!(
+            md,
+            "{} of {n} cases; they are hatched in the maps and left out of every verdict.\n",
+            failures.len()
+        )?;
+        writeln!(md, "| speed (m/s) | ξ | Σ (deg) | why |")?;
+        writeln!(md, "|---|---|---|---|")?;
+        for c in &failures {
+            let (u, xi, s) = c.key();
+            // A pipe inside a cell would end it.
+            let why = c.failure().replace('|', "\\|");
+            writeln!(md, "| {u} | {xi} | {s:.0} | {why} |")?;
+        }
+        writeln!(md)?;
+    }
+    Ok(())
+}
+
+/// The COT maps and the wingbeat figures, with their warnings.
+fn figures_section(
+    md: &mut String,
+    maps: &[(f64, String)],
+    figures: &[DrawnFigure<'_>],
+) -> Result<(), PaperError> {
+    writeln!(md, "## COT maps (the paper's Fig. 8)\n")?;
+    for (u, file) in maps {
+        let svg = Path::new(file).with_extension("svg");
+        writeln!(
+            md,
+            "![COT over twist and fold at {u} m/s]({file})\n\n(`{file}`, also as `{}`.)\n",
+            svg.display()
+        )?;
+    }
+    writeln!(md, "## Wingbeats at 5 m/s (the paper's Fig. 4–7)\n")?;
+    writeln!(md, "Segment loads are one wing's (the elements at 1/4 and 3/4 semispan, normalised by the weight m g); P_tot is both wings'. The upstroke (ψ from π to 2π, t/T from 0.5 to 1) is shaded.\n")?;
+    for (f, ok, warnings) in figures {
+        if *ok {
+            writeln!(
+                md,
+                "![{}: {}]({})\n\n({}: `{}`.)\n",
+                f.paper, f.title, f.file, f.paper, f.file
+            )?;
+        } else {
+            writeln!(
+                md,
+                "{} (`{}`) is not drawn: no case of it has an orbit.\n",
+                f.paper, f.file
+            )?;
+        }
+        for w in warnings {
+            writeln!(md, "- Warning: {w}.")?;
+        }
+        if !warnings.is_empty() {
+            writeln!(md)?;
+        }
+    }
+    Ok(())
+}
+
+/// The best case of every speed.
+fn best_section(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> {
+    writeln!(md, "## Best case per speed\n")?;
+    writeln!(md, "| speed (m/s) | ξ | Σ (deg) | f (Hz) | Θp (deg) | COT | P̄ (W) | peak P_tot (W) | body pitch mean (deg) | max abs body pitch (deg) |")?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|")?;
+    for u in study.speeds() {
+        if let Some(b) = study.best(u) {
+            let m = b.metrics;
+            let (_, xi, s) = b.key();
+            writeln!(
+                md,
+                "| {u} | {xi} | {s:.0} | {:.3} | {:.1} | {:.3} | {:.3} | {:.3} | {:.1} | {:.1} |",
+                b.frequency(),
+                b.pitch_phase_deg(),
+                m.cost_of_transport,
+                m.mean_positive_power,
+                m.peak_power,
+                m.body_pitch_mean.to_degrees(),
+                max_body_pitch(b.samples).to_degrees()
+            )?;
+        } else {
+            writeln!(
+                md,
+                "| {u} | – | – | – | – | no flyable case | – | – | – | – |"
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The files the study wrote.
+fn files_section(
+    md: &mut String,
+    maps: &[(f64, String)],
+    figures: &[DrawnFigure<'_>],
+    best_files: &[String],
+) -> Result<(), PaperError> {
+    writeln!(md, "\n## Files\n")?;
+    writeln!(
+        md,
+        "- `sweep.csv`: every case (the fields of `batwing trim --json`)."
+    )?;
+    for (_, m) in maps {
+        writeln!(md, "- `{m}` and its SVG: the COT map at one speed.")?;
+    }
+    for (f, ok, _) in figures {
+        if *ok {
+            writeln!(md, "- `{}`: {} ({}).", f.file, f.title, f.paper)?;
+        }
+    }
+    writeln!(md, "- `cycle_5ms_xi*_fold*.csv`: the wingbeats of those figures (the columns of `batwing cycle`).")?;
+    for b in best_files {
+        writeln!(md, "- `{b}` and its CSV: the best case's wingbeat, six panels (segment loads, eAoA, P_tot, total forces, kinematics).")?;
+    }
+    Ok(())
+}
