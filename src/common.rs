@@ -36,7 +36,7 @@ Exit codes (the same for every command):
      (an output folder that cannot be created or written)
   2  usage error: the command line did not parse (clap's convention)
   3  no (flyable) periodic orbit: the trim did not converge, or its orbit turns the
-     body over (|θ_b| ≥ 90°); `trim` and `cycle` still print and write what they found,
+     body over (|θ_b| ≥ 90°); `trim` and `wingbeat` still print and write what they found,
      `sweep` writes every case and exits 3 if any case has no flyable orbit, `paper`
      exits 0 once its report (which lists such cases) is written
   4  `bridge run` stopped the flight because the rig did something the bridge did not

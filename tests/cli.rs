@@ -1,6 +1,6 @@
 //! The `batwing` command line: JSON output, the exit-code contract (0 success, 1 refused
 //! value or I/O, 2 usage, 3 no flyable orbit), output folders checked before computing,
-//! refusal of bad input, and the outputs of `sweep`, `cycle` and `paper` with their values.
+//! refusal of bad input, and the outputs of `sweep`, `wingbeat` and `paper` with their values.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -221,6 +221,8 @@ fn usage_errors_exit_2() {
         vec!["trim"],
         vec!["trim", "--speed", "5", "--bogus"],
         vec!["frobnicate"],
+        vec!["wingbeat", "--speed"],
+        // The hidden alias of `wingbeat` parses the same.
         vec!["cycle", "--speed"],
     ] {
         let o = run(&args);
@@ -267,9 +269,9 @@ fn no_flyable_orbit_exits_3_and_still_reports() {
     let (code, v) = trim_json(&["--speed", "8", "--twist", "3", "--local"]);
     assert_eq!(code, Some(3), "{v}");
     assert_eq!(v["converged"], false);
-    let dir = scratch("cycle-fail");
+    let dir = scratch("wingbeat-fail");
     let o = run(&[
-        "cycle",
+        "wingbeat",
         "--speed",
         "8",
         "--twist",
@@ -317,7 +319,7 @@ fn output_folders_are_checked_before_computing() {
         for cmd in [
             vec!["paper"],
             vec!["sweep", "--speeds", "5", "--twist", "1", "--fold", "0"],
-            vec!["cycle", "--speed", "5"],
+            vec!["wingbeat", "--speed", "5"],
         ] {
             let mut a = cmd.clone();
             a.extend(["--out", out.to_str().unwrap()]);
@@ -336,7 +338,7 @@ fn output_folders_are_checked_before_computing() {
 }
 
 #[test]
-fn cycle_writes_the_trimmed_wingbeat() {
+fn wingbeat_writes_the_trimmed_wingbeat() {
     let (code, t) = trim_json(&["--speed", "5", "--twist", "1", "--fold", "45"]);
     assert_eq!(code, Some(0), "{t}");
     let f = t["frequency_hz"].as_f64().unwrap();
@@ -344,9 +346,9 @@ fn cycle_writes_the_trimmed_wingbeat() {
         t["pitch_phase_deg"].as_f64().unwrap().to_radians(),
         t["pitch_offset_deg"].as_f64().unwrap(),
     );
-    let dir = scratch("cycle");
+    let dir = scratch("wingbeat");
     let o = run(&[
-        "cycle",
+        "wingbeat",
         "--speed",
         "5",
         "--twist",

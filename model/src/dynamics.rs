@@ -387,16 +387,39 @@ impl WingBody {
         pose_terms: &PoseTerms,
         segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
-        let p = &self.params;
+        let pose = &pose_terms.geometry.pose;
+        let (sb, cb) = libm::sincos(body.pitch);
+        let sums = self.element_sums(body, (sb, cb), pose_terms, segments);
+        let (aero, fold_moment) = self.aero_forces(body, (sb, cb), pose_terms, &sums);
+        let (mass, bias) = self.mass_terms(body.pitch_rate, (sb, cb), pose_terms);
+        Terms {
+            mass,
+            bias,
+            aero,
+            velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, pose.flap_rate),
+            fold_moment,
+            fold_rate: pose.fold_rate,
+            inverse_mass: self.inverse_mass,
+            pitch_schur_inverse: pose_terms.pitch_schur_inverse,
+        }
+    }
+
+    /// The blade elements of both parts: their forces summed (and, with `segments`, each
+    /// element's load written out). `(sb, cb)` = (sin θ_b, cos θ_b).
+    #[inline(always)]
+    fn element_sums(
+        &self,
+        body: &BodyState,
+        (sb, cb): (f64, f64),
+        pose_terms: &PoseTerms,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> PartSums {
         let geometry = &pose_terms.geometry;
         let pose = &geometry.pose;
-        let (sb, cb) = libm::sincos(body.pitch);
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
         // Body velocity in B: Rᵀ (Ẋ, 0, Ż).
         let (ux, uz) = (cb * body.vx + sb * body.vz, cb * body.vz - sb * body.vx);
-        // The rotation R(θ_b) of a B-frame (x, z) pair into G.
-        let to_g = |(x, z): (f64, f64)| (cb * x - sb * z, sb * x + cb * z);
 
         // Element velocity in B along each part, V0 + ρ V1, by its components along
         // ĉ0 = x̂ and n̂0: V0 = u + w ⊥origin + φ̇ ∂origin/∂φ, V1 = w ⊥ŝ + (φ̇ + σ̇) ŝ'.
@@ -450,6 +473,23 @@ impl WingBody {
             }
             (s, c) = (s * cd + c * sd, c * cd - s * sd);
         }
+        sums
+    }
+
+    /// The generalised aerodynamic forces (X, Z, θ, φ; with the body drag) of the element
+    /// sums, and the fold-hinge moment.
+    #[inline(always)]
+    fn aero_forces(
+        &self,
+        body: &BodyState,
+        (sb, cb): (f64, f64),
+        pose_terms: &PoseTerms,
+        sums: &PartSums,
+    ) -> (Vector4<f64>, f64) {
+        let p = &self.params;
+        let proj = &pose_terms.parts;
+        // The rotation R(θ_b) of a B-frame (x, z) pair into G.
+        let to_g = |(x, z): (f64, f64)| (cb * x - sb * z, sb * x + cb * z);
         // Σ F = ĉ0 S_c + n̂0 S_n and Σ ρ F = ĉ0 T_c + n̂0 T_n of each part, and the
         // generalised forces they give (both wings: twice the left wing's X, Z, θ, φ and σ
         // parts).
@@ -470,8 +510,21 @@ impl WingBody {
             aero[0] -= k * body.vx;
             aero[1] -= k * body.vz;
         }
+        (aero, fold_moment)
+    }
 
-        // The point masses: the pose-only terms, rotated and weighted by powers of w.
+    /// The point masses: the mass matrix and the bias (gravity and velocity products) of
+    /// (9), from the pose-only terms rotated by θ_b and weighted by powers of the pitch
+    /// rate `w`.
+    #[inline(always)]
+    fn mass_terms(
+        &self,
+        w: f64,
+        (sb, cb): (f64, f64),
+        pose_terms: &PoseTerms,
+    ) -> (Matrix4<f64>, Vector4<f64>) {
+        let p = &self.params;
+        let to_g = |(x, z): (f64, f64)| (cb * x - sb * z, sb * x + cb * z);
         let (m0, g) = (self.mass_moments.0, p.gravity);
         let mb = p.body_mass();
         let pitch_column = to_g(pose_terms.pitch_column);
@@ -502,16 +555,7 @@ impl WingBody {
             poly(&pose_terms.bias_pitch) + g * pitch_column.1,
             poly(&pose_terms.bias_flap) + g * flap_column.1,
         );
-        Terms {
-            mass,
-            bias,
-            aero,
-            velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
-            fold_moment,
-            fold_rate: pose.fold_rate,
-            inverse_mass: self.inverse_mass,
-            pitch_schur_inverse: pose_terms.pitch_schur_inverse,
-        }
+        (mass, bias)
     }
 
     /// Free flight: solves (9) for the body accelerations and the joint torque.

@@ -130,6 +130,13 @@ impl Params {
 
     /// Checks every field for a finite, physically meaningful value and names the first bad one.
     pub fn validate(&self) -> Result<(), ModelError> {
+        self.validate_values()?;
+        self.validate_amplitudes()?;
+        self.validate_discretisation()
+    }
+
+    /// The physical values: finite, and > 0, ≥ 0 or within the span where they must be.
+    fn validate_values(&self) -> Result<(), ModelError> {
         let positive = [
             ("total_mass", self.total_mass),
             ("wing_mass", self.wing_mass),
@@ -169,6 +176,11 @@ impl Params {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// The wing lighter than the whole, the flap and pitch amplitudes below π/2.
+    fn validate_amplitudes(&self) -> Result<(), ModelError> {
         if self.wing_mass >= self.total_mass {
             return Err(ModelError::invalid(
                 "wing_mass",
@@ -190,6 +202,11 @@ impl Params {
                 "below π/2 rad (90°)",
             ));
         }
+        Ok(())
+    }
+
+    /// The blade elements, RK4 steps and shooting intervals.
+    fn validate_discretisation(&self) -> Result<(), ModelError> {
         if self.segments < 2 || self.segments % 2 != 0 || self.segments > MAX_SEGMENTS {
             return Err(ModelError::invalid(
                 "segments",

@@ -473,9 +473,10 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Params;
-    use crate::sweep::{sweep, SweepGrid};
-    use crate::trim::TrimOptions;
+    use batwing_model::params::Params;
+    use batwing_model::sweep::{sweep, CaseResult, SweepGrid};
+    use batwing_model::trim::TrimOptions;
+    use batwing_model::WingBody;
 
     fn study_results(model: &WingBody) -> Vec<CaseResult> {
         let grid = SweepGrid {
