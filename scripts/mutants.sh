@@ -32,6 +32,8 @@ declare -A FILES=(
   [power]="batwing-model|model/src/power.rs|1|MODEL"
   [params]="batwing-model|model/src/params.rs|3|MODEL"
   [trim]="batwing-model|model/src/trim.rs|8|MODEL"
+  [shooting]="batwing-model|model/src/shooting.rs|8|MODEL"
+  [atlas]="batwing-model|model/src/atlas.rs|8|MODEL"
   [kinematics]="batwing-model|model/src/kinematics.rs|16|MODEL"
   [aero]="batwing-model|model/src/aero.rs|12|MODEL"
   [dynamics]="batwing-model|model/src/dynamics.rs|32|MODEL"
@@ -40,14 +42,16 @@ declare -A FILES=(
   [protocol]="batwing-protocol|protocol/src/lib.rs|1|PROTOCOL"
   [safety]="batwing-protocol|protocol/src/safety.rs|1|PROTOCOL"
 )
-# Test timeout per mutant, s: a few times the unmutated run (model 3–8 s, FMU ~?, protocol ~?).
-declare -A TIMEOUT=([MODEL]=30 [FMU]=180 [PROTOCOL]=60)
-ORDER=(protocol safety power params trim kinematics aero dynamics sim instance)
+# Test timeout per mutant, s: a few times the unmutated run (the model's tests with its
+# atlas tests about 1–2 min, FMU ~1 min, protocol a few s).
+declare -A TIMEOUT=([MODEL]=300 [FMU]=180 [PROTOCOL]=60)
+ORDER=(protocol safety power params trim shooting atlas kinematics aero dynamics sim instance)
 
 # The test targets built and run against each mutant (passed to both the build and the test
-# invocation, so that nothing else is linked per mutant): the crate's unit tests and its integration tests,
-# except model/tests/atlas.rs (about a minute per run: the 27-case sweep and the branch atlas;
-# see docs/testing.md for what leaving it out costs).
+# invocation, so that nothing else is linked per mutant): the crate's unit tests and every
+# one of its integration tests, model/tests/atlas.rs included (the 27-case sweep and the
+# branch atlas: it alone catches a flyable check switched off, a Floquet product taken in
+# the wrong order and a shooting interval left out).
 test_args() {
   local set=$1 dir args=(--lib)
   case $set in
@@ -59,7 +63,6 @@ test_args() {
     for f in "$dir"/*.rs; do
       local name
       name=$(basename "$f" .rs)
-      [[ $name == atlas ]] && continue
       # BASE=<commit>: only the test files that existed there (the "before" measurement).
       if [[ -n ${BASE:-} ]] && ! git cat-file -e "$BASE:$f" 2>/dev/null; then continue; fi
       args+=(--test "$name")
