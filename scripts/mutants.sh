@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics, FMU and protocol code with cargo-mutants: the measure of
 # how much of their behaviour the tests pin (docs/testing.md has the scores and the survivors).
-# Not part of CI: a run takes about an hour on two cores.
+# Not part of CI: a run takes hours on two cores (every model mutant runs the atlas tests).
 #
 # usage: scripts/mutants.sh [FILE_KEY...]      run the sample of each named file (default: all)
 #        scripts/mutants.sh --again FILE_KEY   re-run only the mutants the BASE run missed,

@@ -17,7 +17,8 @@
 //! 5. **Flyable.** Every traced point and every minimum is integrated over one wingbeat
 //!    for its body pitch range; flyable means |θ_b(t)| < the limit over the whole wingbeat.
 //!
-//! The trim ([`crate::trim::trim_with`]) is the lowest flyable minimum over all branches.
+//! The trim (`trim::trim_with`, the module above this one) is the lowest flyable minimum
+//! over all branches.
 
 use std::f64::consts::TAU;
 

@@ -23,7 +23,7 @@ pub struct Finding {
 }
 
 /// Upstroke extremes of one wingbeat: (min total lift, min total thrust, min thrust of
-/// the 3/4-semispan (handwing) segment over the whole cycle), all / (m g). Lift and thrust
+/// the 3/4-semispan (handwing) segment over the whole wingbeat), all / (m g). Lift and thrust
 /// are both wings'; the segment is one wing's.
 pub fn upstroke_extremes(samples: &[WingbeatSample]) -> (f64, f64, f64) {
     let up = samples.iter().filter(|s| in_upstroke(s));
