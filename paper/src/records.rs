@@ -49,53 +49,98 @@ fn multiplier(orbit: Option<&Orbit>, k: usize) -> (f64, f64) {
 /// angles in degrees, with the exact Θ_p, Θ_o and initial state in SI units.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrimRecord {
+    /// Mean forward speed U_x, m/s.
     pub speed: f64,
+    /// Twist ratio ξ.
     pub twist: f64,
+    /// Fold amplitude Σ, degrees.
     pub fold_deg: f64,
+    /// The trim met df/dΘp = 0 at a converged (flyable, for the atlas) orbit.
     pub converged: bool,
+    /// Flapping frequency f, Hz.
     pub frequency_hz: f64,
+    /// Pitch phase Θp, degrees.
     pub pitch_phase_deg: f64,
+    /// Pitch offset Θo, degrees.
     pub pitch_offset_deg: f64,
+    /// Mean body pitch over the wingbeat, degrees.
     pub body_pitch_mean_deg: f64,
+    /// Peak-to-peak body pitch over the wingbeat, degrees.
     pub body_pitch_range_deg: f64,
+    /// Cost of transport P̄ / (m g U_x).
     pub cot: f64,
+    /// P̄, the mean of max(P_tot, 0), W.
     pub mean_power_w: f64,
+    /// The mean of P_tot, W.
     pub mean_power_unclamped_w: f64,
+    /// Peak of P_tot, W.
     pub peak_power_w: f64,
+    /// Mean positive fold-hinge power, W.
     pub fold_power_w: f64,
+    /// Largest residual of the periodic equations (rad, m/s, rad/s).
     pub residual: f64,
+    /// Start guesses tried.
     pub starts: usize,
+    /// Start guesses whose Newton solve converged.
     pub starts_converged: usize,
+    /// Wall-clock time of the trim and its figures, s.
     pub wall_s: f64,
     /// The search that ran: "atlas" or "local".
     pub method: &'static str,
     /// Exact Θ_p and Θ_o (rad) and the reduced state at ψ = 0 (rad, m/s, m/s, rad/s),
     /// enough to re-integrate the orbit.
+    ///
+    /// Θp, rad.
     pub pitch_phase_rad: f64,
+    /// Θo, rad.
     pub pitch_offset_rad: f64,
+    /// θ_b(0), rad.
     pub initial_body_pitch_rad: f64,
+    /// Ẋ(0), m/s.
     pub initial_vx_m_s: f64,
+    /// Ż(0), m/s.
     pub initial_vz_m_s: f64,
+    /// θ̇_b(0), rad/s.
     pub initial_pitch_rate_rad_s: f64,
+    /// Lowest body pitch over the wingbeat (atlas trim), degrees.
     pub body_pitch_min_deg: f64,
+    /// Highest body pitch over the wingbeat (atlas trim), degrees.
     pub body_pitch_max_deg: f64,
+    /// Branches found.
     pub branches: usize,
+    /// Minima of f found.
     pub minima: usize,
+    /// f of the next-lowest flyable minimum, Hz.
     pub runner_up_frequency_hz: f64,
+    /// Θp of the next-lowest flyable minimum, degrees.
     pub runner_up_pitch_phase_deg: f64,
+    /// f of the lowest unflyable minimum below the choice, Hz.
     pub lowest_unflyable_frequency_hz: f64,
+    /// Its Θp, degrees.
     pub lowest_unflyable_pitch_phase_deg: f64,
+    /// Its largest |θ_b|, degrees.
     pub lowest_unflyable_max_abs_body_pitch_deg: f64,
     /// Floquet multipliers by falling modulus: modulus and argument (degrees).
+    ///
+    /// |μ1|.
     pub mu1_modulus: f64,
+    /// arg μ1, degrees.
     pub mu1_argument_deg: f64,
+    /// |μ2|.
     pub mu2_modulus: f64,
+    /// arg μ2, degrees.
     pub mu2_argument_deg: f64,
+    /// |μ3|.
     pub mu3_modulus: f64,
+    /// arg μ3, degrees.
     pub mu3_argument_deg: f64,
+    /// |μ4|.
     pub mu4_modulus: f64,
+    /// arg μ4, degrees.
     pub mu4_argument_deg: f64,
+    /// Largest |μ|.
     pub max_multiplier: f64,
+    /// Wingbeats integrated by the search.
     pub wingbeats: f64,
 }
 
