@@ -3,7 +3,7 @@
 //! and the checks one row of the variable table cannot make.
 
 use batwing_model::clamped::Mount;
-use batwing_model::trim::TrimCase;
+use batwing_model::FlightCase;
 use batwing_model::{BodyState, FlightState, Params, WingCommand};
 use serde::{Deserialize, Serialize};
 
@@ -95,8 +95,8 @@ impl Config {
 
     /// The trim case `start_on_trim` asks for: level flight at the trim speed, twist and
     /// fold.
-    pub fn trim_case(&self) -> TrimCase {
-        TrimCase::level(self.trim_speed, self.trim_twist, self.trim_fold)
+    pub fn trim_case(&self) -> FlightCase {
+        FlightCase::level(self.trim_speed, self.trim_twist, self.trim_fold)
     }
 
     /// The state the simulation starts from when no trim is asked for.
