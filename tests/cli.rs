@@ -2,6 +2,11 @@
 //! value or I/O, 2 usage, 3 no flyable orbit), output folders checked before computing,
 //! refusal of bad input, and the outputs of `sweep`, `wingbeat` and `paper` with their values.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

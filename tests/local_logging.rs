@@ -5,6 +5,11 @@
 //! by the Python `mcap` package), a logger that cannot keep up, a file cut short, and local
 //! commands validated and forwarded by the bridge.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};

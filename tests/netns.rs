@@ -13,6 +13,11 @@
 //!
 //! Needs root (`ip netns`). Not root: the test fails, unless BATWING_SKIP_NETNS=1.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 mod common;
 
 use std::io::{BufRead, BufReader, Read};

@@ -5,6 +5,11 @@
 //! its recorded release, and a flood of refused commands while the rig's stderr is a full
 //! pipe.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 use std::io::{BufRead, Write};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

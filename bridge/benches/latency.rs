@@ -4,6 +4,11 @@
 //! QoS. Prints a table of p50/p99/max. Run: `cargo bench -p batwing-bridge --bench latency`.
 //! `BENCH_SAMPLES` (default 5000 per side) sets the sample count.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::sync_channel;

@@ -324,6 +324,10 @@ fn check_call(
 
 /// Makes call `f` on `slot` with arguments from `input`; returns its status and, for
 /// fmi2SetFMUstate of a state this harness saw saved, the mode it was saved in.
+#[allow(
+    clippy::too_many_lines,
+    reason = "a dispatch table: one arm per FMI function"
+)]
 fn call(
     f: u8,
     slot: &mut Slot,

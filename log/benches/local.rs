@@ -17,6 +17,11 @@
 //! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
 //! runs the three paths one after the other instead of interleaving them.
 
+#![allow(
+    clippy::too_many_lines,
+    reason = "each test (or bench) reads as one scenario from start to end"
+)]
+
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 

@@ -251,8 +251,15 @@ pub fn gap_schema() -> (&'static str, Value) {
 }
 
 #[cfg(test)]
+#[allow(
+    clippy::too_many_lines,
+    reason = "a test lists every wire message in full"
+)]
 mod tests {
     use super::*;
+
+    /// A wire message's name, its keys, and its keys' other names in the JSON form.
+    type WireKeys<'a> = (&'a str, Vec<String>, &'a [(&'a str, &'a str)]);
 
     /// The top-level keys of a serialised value.
     fn keys<T: Serialize>(value: &T) -> Vec<String> {
@@ -349,7 +356,7 @@ mod tests {
         );
         // A command's sequence number is its wire_seq; its owner is the bridge's own id.
         let seq = [("seq", "wire_seq")];
-        let commands: [(&str, Vec<String>, &[(&str, &str)]); 5] = [
+        let commands: [WireKeys; 5] = [
             (
                 "MotorCommand",
                 keys(&MotorCommand {
