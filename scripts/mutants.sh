@@ -12,8 +12,9 @@
 # (BASE=a1181d8 gives the "before" measurement of docs/testing.md) and the results go to
 # out/mutants/<key>-base/ instead.
 #
-# FILE_KEY is one of the keys of FILES below. Results go to out/mutants/<key>/mutants.out/
-# (outcomes.json, caught.txt, missed.txt, timeout.txt, unviable.txt).
+# FILE_KEY is one of the keys of FILES below. cargo-mutants writes to out/mutants/<key>/mutants.out/
+# (outcomes.json, caught.txt, missed.txt, timeout.txt, unviable.txt); the four lists are copied
+# to mutants/<key>/ (…-base/, …-after/), which the repo keeps: --table reads them.
 #
 # Each file is sampled with `--shard 0/N --sharding round-robin`: every N-th mutant in source
 # order, spread over the whole file. N = 1 tests every mutant.
@@ -38,14 +39,15 @@ declare -A FILES=(
   [aero]="batwing-model|model/src/aero.rs|12|MODEL"
   [dynamics]="batwing-model|model/src/dynamics.rs|32|MODEL"
   [sim]="batwing-fmu|fmu/src/sim.rs|16|FMU"
-  [instance]="batwing-fmu|fmu/src/instance.rs|16|FMU"
+  [wingbeat]="batwing-fmu|fmu/src/wingbeat.rs|4|FMU"
+  [instance]="batwing-fmi|fmi/src/fmi2/instance.rs|16|FMI"
   [protocol]="batwing-protocol|protocol/src/lib.rs|1|PROTOCOL"
   [safety]="batwing-protocol|protocol/src/safety.rs|1|PROTOCOL"
 )
 # Test timeout per mutant, s: a few times the unmutated run (the model's tests with its
 # atlas tests about 1–2 min, FMU ~1 min, protocol a few s).
-declare -A TIMEOUT=([MODEL]=300 [FMU]=180 [PROTOCOL]=60)
-ORDER=(protocol safety power params trim shooting atlas kinematics aero dynamics sim instance)
+declare -A TIMEOUT=([MODEL]=300 [FMU]=180 [FMI]=120 [PROTOCOL]=60)
+ORDER=(protocol safety power params trim shooting atlas kinematics aero dynamics sim wingbeat instance)
 
 # The test targets built and run against each mutant (passed to both the build and the test
 # invocation, so that nothing else is linked per mutant): the crate's unit tests and every
@@ -57,6 +59,7 @@ test_args() {
   case $set in
     MODEL) dir=model/tests ;;
     FMU) dir=fmu/tests ;;
+    FMI) dir=fmi/tests ;;
     PROTOCOL) dir=protocol/tests ;;
   esac
   if [[ -d $dir ]]; then
@@ -78,7 +81,7 @@ run() {
   local extra=()
   if [[ -n $again ]]; then
     # The mutants the "before" run (BASE=...) missed, against every test file of today.
-    local missed=out/mutants/$key-base/mutants.out/missed.txt
+    local missed=mutants/$key-base/missed.txt
     [[ -s $missed ]] || { echo "$key: nothing missed before"; return; }
     # The missed mutants' names, as one anchored regular expression.
     local re
@@ -96,21 +99,26 @@ run() {
   CARGO_PROFILE_RELEASE_INCREMENTAL=true nice -n 15 cargo mutants --in-place -p "$pkg" \
     -f "$file" "${extra[@]}" --profile release --baseline skip \
     --timeout "${TIMEOUT[$set]}" --build-timeout 600 --no-shuffle -o "$out" "${targs[@]}" || true
+  # The outcome lists are kept in the repo (mutants/<key>[-base|-after]/), so that the
+  # table of docs/testing.md can be rebuilt from them with --table.
+  local kept=mutants/${out#out/mutants/}
+  mkdir -p "$kept"
   for kind in caught missed timeout unviable; do
-    printf "%s %s: %s\n" "$key" "$kind" "$(count "$out/mutants.out/$kind.txt")"
+    cp "$out/mutants.out/$kind.txt" "$kept/$kind.txt" 2>/dev/null || : >"$kept/$kind.txt"
+    printf "%s %s: %s\n" "$key" "$kind" "$(count "$kept/$kind.txt")"
   done
 }
 
 count() { { cat "$1" 2>/dev/null || true; } | wc -l; }
 
-# The before/after table of docs/testing.md from out/mutants/: caught/missed/timeout/unviable
+# The before/after table of docs/testing.md from the kept lists in mutants/: caught/missed/timeout/unviable
 # of the BASE run, and after the --again run (its caught ones move from missed to caught).
 table() {
   echo "| file | tested (sample) | before: caught / missed / timeout / unviable | score | after: caught / missed / timeout | score |"
   echo "|---|---|---|---|---|---|"
   local key
   for key in "${ORDER[@]}"; do
-    local b=out/mutants/$key-base/mutants.out a=out/mutants/$key-after/mutants.out
+    local b=mutants/$key-base a=mutants/$key-after
     [[ -d $b ]] || continue
     local c m t u n ac am at
     c=$(count "$b/caught.txt"); m=$(count "$b/missed.txt")
