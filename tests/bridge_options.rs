@@ -200,7 +200,7 @@ fn a_zenoh_config_file_carries_the_session() {
     let out = bridge("configured", &["--zenoh-config", cfg, "--duration", "4"]);
     let v = summary(&out);
     assert!(v["link"]["received"].as_u64().unwrap() > 2000, "{v}");
-    assert!(v["cycles"].as_u64().unwrap() > 10, "{v}");
+    assert!(v["wingbeats"].as_u64().unwrap() > 10, "{v}");
     assert_eq!(v["final_state"], "Disarmed", "{v}");
 }
 
@@ -289,7 +289,7 @@ fn the_balance_is_compared_with_the_models_clamped_body_prediction() {
             "{key}: bridge {reported}, model {model} ± {tol}"
         );
     }
-    let measured = &v["last_cycle"];
+    let measured = &v["last_wingbeat"];
     eprintln!("measured {measured}; model {fine:?}");
     assert!(
         within_rig_tolerance(measured, &fine, cmd.frequency_hz),

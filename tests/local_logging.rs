@@ -550,7 +550,7 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
     );
     assert_eq!(b["watchdog_trips"], 0, "{b}");
     assert_eq!(b["final_state"], "Disarmed", "{b}");
-    assert!(b["cycles"].as_u64().unwrap() > 10, "{b}");
+    assert!(b["wingbeats"].as_u64().unwrap() > 10, "{b}");
     let published = b["local"]["telemetry"].as_u64().unwrap();
     assert!(published >= 3500, "{b}");
     let lt = &l["telemetry"];

@@ -84,7 +84,7 @@ fn ten_seconds_at_1khz_without_a_gap() {
         v["final_state"], "Disarmed",
         "the bridge disarms before it exits"
     );
-    assert!(v["cycles"].as_u64().unwrap() > 50, "{v}");
+    assert!(v["wingbeats"].as_u64().unwrap() > 50, "{v}");
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The flight loop: finds the rig by its liveliness token, arms it, commands the model's
 //! trimmed kinematics (one case or a plan over time), sends heartbeats, receives telemetry
-//! and compares its cycle averages with the model's clamped-body prediction.
+//! and compares its wingbeat averages with the model's clamped-body prediction.
 //!
 //! [`run_bridge`] owns the run: the heartbeat thread, the [`Flight`] and the safe stop
 //! afterwards. A [`Flight`] is one pass of the loop per [`Flight::tick`]: command the plan
@@ -18,11 +18,11 @@ use batwing_protocol::{CommandKind, RejectReason, RigInfo, RigState, RigStatus, 
 use serde::Serialize;
 
 use crate::client::{LinkCounters, RigClient};
-use crate::cycle::{predict, CycleAverager, MeasuredCycle};
 use crate::error::BridgeError;
 use crate::local_link::{limits_of, LocalLink, LocalSummary};
 use crate::plan::{servo_wave, TrimmedStep};
 use crate::watch::{RigEvent, RigWatch, RIG_SILENCE};
+use crate::wingbeat::{predict, MeasuredWingbeat, WingbeatAverager};
 
 /// What a bridge run saw, printed as JSON at the end with `--json`.
 #[derive(Debug, Clone, Serialize)]
@@ -43,9 +43,9 @@ pub struct BridgeSummary {
     /// Watchdog trips.
     pub watchdog_trips: u32,
     /// Completed crank revolutions.
-    pub cycles: u64,
-    /// Last measured cycle.
-    pub last_cycle: Option<MeasuredCycle>,
+    pub wingbeats: u64,
+    /// Last measured wingbeat.
+    pub last_wingbeat: Option<MeasuredWingbeat>,
     /// Predicted lift for the last step, N.
     pub predicted_lift: f64,
     /// Predicted thrust, N.
@@ -76,8 +76,8 @@ pub struct RunOptions {
 /// What the flight measured and predicted.
 #[derive(Debug, Clone, Copy, Default)]
 struct Outcome {
-    cycles: u64,
-    last_cycle: Option<MeasuredCycle>,
+    wingbeats: u64,
+    last_wingbeat: Option<MeasuredWingbeat>,
     prediction: Option<ClampedWingbeat>,
 }
 
@@ -115,8 +115,8 @@ pub fn run_bridge(
         rig_dropped: status.map_or(0, |s| s.dropped.total()),
         rig_sequence_gaps: status.map_or(0, |s| s.sequence_gaps),
         watchdog_trips: status.map_or(0, |s| s.watchdog_trips),
-        cycles: outcome.cycles,
-        last_cycle: outcome.last_cycle,
+        wingbeats: outcome.wingbeats,
+        last_wingbeat: outcome.last_wingbeat,
         predicted_lift: p.map_or(f64::NAN, |p| p.mean_balance_z),
         predicted_thrust: p.map_or(f64::NAN, |p| p.mean_balance_x),
         predicted_power: p.map_or(f64::NAN, |p| p.mean_positive_power),
@@ -250,12 +250,12 @@ pub struct Flight<'a> {
     initial: RigStatus,
     t0: Instant,
     next_step: usize,
-    averager: CycleAverager,
+    averager: WingbeatAverager,
     outcome: Outcome,
     last_report: Instant,
     last_rejection: Option<batwing_protocol::Rejection>,
     /// The last revolution measured while the rig was running (None once it stops).
-    fresh_cycle: Option<MeasuredCycle>,
+    fresh_wingbeat: Option<MeasuredWingbeat>,
 }
 
 impl<'a> Flight<'a> {
@@ -321,11 +321,11 @@ impl<'a> Flight<'a> {
             initial: status,
             t0: Instant::now(),
             next_step: 0,
-            averager: CycleAverager::new(status.info.crank_torque_per_amp as f64),
+            averager: WingbeatAverager::new(status.info.crank_torque_per_amp as f64),
             outcome: Outcome::default(),
             last_report: Instant::now(),
             last_rejection: status.last_rejection,
-            fresh_cycle: None,
+            fresh_wingbeat: None,
         })
     }
 
@@ -431,12 +431,12 @@ impl<'a> Flight<'a> {
             }
             watch.telemetry(at, &t, self.client.commands_sent())?;
             if let Some(c) = self.averager.push(&t) {
-                self.outcome.cycles += 1;
-                self.outcome.last_cycle = Some(c);
-                self.fresh_cycle = watch.running().then_some(c);
+                self.outcome.wingbeats += 1;
+                self.outcome.last_wingbeat = Some(c);
+                self.fresh_wingbeat = watch.running().then_some(c);
             }
             if !watch.running() {
-                self.fresh_cycle = None;
+                self.fresh_wingbeat = None;
             }
             next = self.telemetry.try_recv().ok();
         }
@@ -472,7 +472,7 @@ impl<'a> Flight<'a> {
         self.last_report = Instant::now();
         let l = self.client.counters();
         let st = self.client.status();
-        let (Some(c), true) = (self.fresh_cycle, running) else {
+        let (Some(c), true) = (self.fresh_wingbeat, running) else {
             eprintln!(
                 "{:>6.1}s no figures: rig {} | rx {} gaps {} dropped {} | rejected {}",
                 self.t0.elapsed().as_secs_f64(),

@@ -3,7 +3,7 @@
 //!
 //! - [`client`]: the connection to one rig: a publisher per command key, the telemetry and
 //!   status subscriptions with drop and gap counters, the rig's liveliness.
-//! - [`plan`]: the kinematics to fly, trimmed by the model; [`cycle`]: telemetry averaged
+//! - [`plan`]: the kinematics to fly, trimmed by the model; [`wingbeat`]: telemetry averaged
 //!   per crank revolution against the model's clamped-body prediction.
 //! - [`flight`]: the flight loop ([`flight::run_bridge`], [`flight::Flight`]).
 //! - [`local_link`]: the bridge's iceoryx2 side (republisher and local command ingress,
@@ -17,12 +17,12 @@
 
 pub mod cli;
 pub mod client;
-pub mod cycle;
 pub mod error;
 pub mod flight;
 pub mod local_link;
 pub mod plan;
 pub mod tail;
 pub mod watch;
+pub mod wingbeat;
 
 pub use error::BridgeError;

@@ -4,7 +4,7 @@ pub mod doc;
 pub mod error;
 pub mod fmi2;
 pub mod fmu_state;
-pub mod log;
+pub mod log_categories;
 pub mod model;
 pub mod platform;
 pub mod status;

@@ -107,7 +107,7 @@ impl Config {
         };
         FlightState {
             body,
-            phase: self.initial_wingbeat_phase,
+            wingbeat_phase: self.initial_wingbeat_phase,
             positive_work: 0.0,
         }
     }

@@ -61,12 +61,12 @@ impl Saved {
         check_flight_state("state", &self.state)?;
         finite("last_step.time", self.last_step.0)?;
         check_flight_state("last_step.state", &self.last_step.1)?;
-        if kind == Kind::CoSimulation && self.state.phase.abs() > 2.0 * TAU {
+        if kind == Kind::CoSimulation && self.state.wingbeat_phase.abs() > 2.0 * TAU {
             return Err(refuse(
                 "state.phase",
                 format_args!(
                     "{} rad; Co-Simulation keeps ψ within a wingbeat of [0, 2π)",
-                    self.state.phase
+                    self.state.wingbeat_phase
                 ),
             ));
         }
@@ -92,13 +92,13 @@ impl Saved {
             }
         }
         finite("wingbeat.mean_speed", w.mean_speed)?;
-        let expected = next_boundary(self.state.phase);
+        let expected = next_boundary(self.state.wingbeat_phase);
         if w.next.abs_diff(expected) > 1 {
             return Err(refuse(
                 "wingbeat.next",
                 format_args!(
                     "{} for a phase of {} rad (expected {expected} ± 1)",
-                    w.next, self.state.phase
+                    w.next, self.state.wingbeat_phase
                 ),
             ));
         }

@@ -138,7 +138,7 @@ impl Sim {
             if config.body_mode == BodyMode::Free {
                 state = orbit.initial_state();
             } else {
-                state.phase = 0.0;
+                state.wingbeat_phase = 0.0;
             }
         }
         command.validate()?;
@@ -239,7 +239,7 @@ impl Sim {
                     return Err(SimError::Diverged { time: t });
                 }
                 self.wingbeat.observe(t, &s, t_next, &next, weight);
-                self.wingbeat.wrap(&mut next.phase);
+                self.wingbeat.wrap(&mut next.wingbeat_phase);
                 s = next;
                 t = t_next;
             }
@@ -278,7 +278,7 @@ impl Sim {
         // In free flight these are the pose terms of the last sub-step's end.
         let pose = self
             .pose_cache
-            .terms(&self.model, &self.command, self.state.phase)
+            .terms(&self.model, &self.command, self.state.wingbeat_phase)
             .geometry
             .pose;
         let segs = &mut self.segments[..];
@@ -310,7 +310,7 @@ impl Sim {
             BodyMode::Clamped => {
                 let pose_terms =
                     self.pose_cache
-                        .terms(&self.model, &self.command, self.state.phase);
+                        .terms(&self.model, &self.command, self.state.wingbeat_phase);
                 let terms = self
                     .model
                     .terms_at(&self.mount.body(), pose_terms, Some(segs));

@@ -41,11 +41,11 @@ pub fn next_boundary(wingbeat_phase: f64) -> i64 {
 impl Wingbeat {
     /// A tracker that counts a wingbeat as started when ψ(0) is a multiple of 2π.
     pub fn new(time: f64, state: &FlightState) -> Self {
-        let k = (state.phase / TAU).round();
-        let on_boundary = (state.phase - TAU * k).abs() <= PHASE_TOLERANCE;
+        let k = (state.wingbeat_phase / TAU).round();
+        let on_boundary = (state.wingbeat_phase - TAU * k).abs() <= PHASE_TOLERANCE;
         Self {
             start: on_boundary.then_some((time, state.body.x, state.positive_work)),
-            next: next_boundary(state.phase),
+            next: next_boundary(state.wingbeat_phase),
             ..Self::default()
         }
     }
@@ -55,7 +55,7 @@ impl Wingbeat {
     /// linear in t within a sub-step) and closes a wingbeat. Only the last two boundaries
     /// of a move can set the averages; the ones before are counted without being visited.
     pub fn observe(&mut self, t0: f64, s0: &FlightState, t1: f64, s1: &FlightState, weight: f64) {
-        let (p0, p1) = (s0.phase, s1.phase);
+        let (p0, p1) = (s0.wingbeat_phase, s1.wingbeat_phase);
         // Only forward steps count (a NaN phase counts as none).
         if p0.is_nan() || p1.is_nan() || p1 <= p0 {
             return;
@@ -129,7 +129,7 @@ mod tests {
                 x,
                 ..BodyState::default()
             },
-            phase,
+            wingbeat_phase: phase,
             positive_work: w,
         }
     }

@@ -98,8 +98,8 @@ fn co_simulation_equals_the_models_own_advance() {
         let n = substeps(h, 1e-3);
         for _ in 0..n {
             s = model.integrate_steps(&c, &s, h / n as f64, 1);
-            if s.phase >= TAU - PHASE_TOLERANCE {
-                s.phase -= TAU;
+            if s.wingbeat_phase >= TAU - PHASE_TOLERANCE {
+                s.wingbeat_phase -= TAU;
             }
         }
         t += h;

@@ -63,7 +63,7 @@ fn element_at(fraction: f64, n: usize) -> usize {
 fn reference(model: &WingBody, c: &WingCommand, state: &FlightState) -> Vec<(&'static str, f64)> {
     let p = model.params();
     let weight = p.total_mass * p.gravity;
-    let pose_terms = model.pose_terms_at(c, state.phase);
+    let pose_terms = model.pose_terms_at(c, state.wingbeat_phase);
     let pose = pose_terms.geometry.pose;
     let mut segs = vec![SegmentLoad::default(); p.segments];
     let terms = model.terms_at(&state.body, &pose_terms, Some(&mut segs));
@@ -172,7 +172,7 @@ fn model_exchange_outputs_equal_the_models_at_the_same_state() {
         };
         let s = FlightState {
             body,
-            phase: TAU * a + 0.01,
+            wingbeat_phase: TAU * a + 0.01,
             positive_work: a,
         };
         ModelExchange::set_time(&mut inst, a / 9.5).unwrap();

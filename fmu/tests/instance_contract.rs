@@ -4,7 +4,7 @@
 //! the exported C functions; this pins what each call does to the instance.
 
 use batwing_fmi::fmi2::{Logger, Mode};
-use batwing_fmi::log::LOG_CATEGORIES;
+use batwing_fmi::log_categories::LOG_CATEGORIES;
 use batwing_fmi::variable::VarType;
 use batwing_fmi::Kind;
 use batwing_fmu::variables::by_name;
@@ -285,7 +285,7 @@ fn a_refused_state_names_the_field() {
     assert!(e.contains("command.frequency"), "{e}");
     let e = refusal(|s| s.sim.wingbeat.next = 1 << 50);
     assert!(e.contains("wingbeat.next"), "{e}");
-    let e = refusal(|s| s.sim.state.phase = 6e16);
+    let e = refusal(|s| s.sim.state.wingbeat_phase = 6e16);
     assert!(e.contains("state.phase"), "{e}");
     let e = refusal(|s| s.mode = Mode::EventMode);
     assert!(e.contains("mode"), "{e}");

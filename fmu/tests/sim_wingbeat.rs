@@ -21,7 +21,7 @@ fn uniform(t: f64, f: f64, psi0: f64, u: f64, p: f64) -> FlightState {
             vx: u,
             ..BodyState::default()
         },
-        phase: TAU * f * t + psi0,
+        wingbeat_phase: TAU * f * t + psi0,
         positive_work: p * t,
     }
 }
@@ -129,7 +129,7 @@ fn backward_still_and_nan_moves_count_nothing_and_reverse_flight_has_no_cot() {
     b.observe(0.2, &s(0.2), 0.1, &s(0.1), WEIGHT);
     b.observe(0.2, &s(0.2), 0.3, &s(0.2), WEIGHT);
     let mut nan = s(0.3);
-    nan.phase = f64::NAN;
+    nan.wingbeat_phase = f64::NAN;
     b.observe(0.0, &s(0.0), 0.3, &nan, WEIGHT);
     assert_eq!(b, before);
     // Flying backwards at 2 m/s: the speed is reported, the COT is 0.
@@ -173,16 +173,16 @@ fn wrapping_the_phase_keeps_the_averages() {
         let (s0, s1) = (uniform(t0, f, 0.0, u, p), uniform(t1, f, 0.0, u, p));
         plain.observe(t0, &s0, t1, &s1, WEIGHT);
         let (mut a, mut b) = (s0, s1);
-        a.phase -= shift;
-        b.phase -= shift;
+        a.wingbeat_phase -= shift;
+        b.wingbeat_phase -= shift;
         wrapped.observe(t0, &a, t1, &b, WEIGHT);
-        let before = b.phase;
-        wrapped.wrap(&mut b.phase);
-        shift += before - b.phase;
+        let before = b.wingbeat_phase;
+        wrapped.wrap(&mut b.wingbeat_phase);
+        shift += before - b.wingbeat_phase;
         assert!(
-            (0.0..TAU + 1e-9).contains(&b.phase),
+            (0.0..TAU + 1e-9).contains(&b.wingbeat_phase),
             "ψ wrapped to {}",
-            b.phase
+            b.wingbeat_phase
         );
     }
     assert!(
@@ -258,7 +258,7 @@ fn a_step_is_the_models_integration_in_equal_substeps() {
         for (x, y) in a.body.to_array().iter().zip(b.body.to_array()) {
             assert!((x - y).abs() < 1e-12, "{mode:?}: {a:?} vs {b:?}");
         }
-        assert!((a.phase - b.phase).abs() < 1e-12);
+        assert!((a.wingbeat_phase - b.wingbeat_phase).abs() < 1e-12);
         assert!((a.positive_work - b.positive_work).abs() < 1e-15);
         assert!(a.positive_work > 0.0);
         assert_eq!(sim.last_step, (sim.time, sim.state));

@@ -23,7 +23,7 @@ fn main() {
     }
     let mut acc = 0.0;
     for k in 0..n {
-        s.phase = k as f64 * 1e-3;
+        s.wingbeat_phase = k as f64 * 1e-3;
         acc += model.derivative(&cmd, &s)[3];
     }
     println!("{acc}");

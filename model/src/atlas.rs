@@ -128,7 +128,7 @@ pub fn orbit_profile(model: &WingBody, orbit: &Orbit, speed: f64) -> OrbitProfil
     for (j, node) in orbit.nodes.iter().enumerate() {
         let mut s = FlightState {
             body: BodyState::from_reduced(node, 0.0, 0.0),
-            phase: TAU * j as f64 / m as f64,
+            wingbeat_phase: TAU * j as f64 / m as f64,
             positive_work: 0.0,
         };
         for _ in 0..steps {

@@ -65,7 +65,7 @@ pub fn finite_difference_monodromy(
     let end = |r: [f64; 4]| {
         let s = FlightState {
             body: BodyState::from_reduced(&r, 0.0, 0.0),
-            phase: 0.0,
+            wingbeat_phase: 0.0,
             positive_work: 0.0,
         };
         let b = model.integrate_steps(command, &s, h, steps).body;

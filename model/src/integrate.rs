@@ -24,7 +24,7 @@ pub struct FlightState {
     /// Body state [X, Z, θ, Ẋ, Ż, θ̇].
     pub body: BodyState,
     /// Wingbeat phase ψ, rad (ψ̇ = 2πf).
-    pub phase: f64,
+    pub wingbeat_phase: f64,
     /// ∫ P⁺ dt since the start, J.
     pub positive_work: f64,
 }
@@ -46,7 +46,7 @@ impl FlightState {
             b[3],
             b[4],
             b[5],
-            self.phase,
+            self.wingbeat_phase,
             self.positive_work,
         ]
     }
@@ -54,7 +54,7 @@ impl FlightState {
     pub fn from_array(a: [f64; STATE_LEN]) -> Self {
         Self {
             body: BodyState::from_array([a[0], a[1], a[2], a[3], a[4], a[5]]),
-            phase: a[6],
+            wingbeat_phase: a[6],
             positive_work: a[7],
         }
     }
@@ -67,7 +67,7 @@ impl FlightState {
 impl WingBody {
     /// Time derivative of the flight state under command `cmd` (its frequency sets ψ̇).
     pub fn derivative(&self, cmd: &WingCommand, state: &FlightState) -> [f64; STATE_LEN] {
-        self.derivative_at(cmd, state, &self.pose_terms_at(cmd, state.phase))
+        self.derivative_at(cmd, state, &self.pose_terms_at(cmd, state.wingbeat_phase))
     }
 
     /// The pose-only terms at phase ψ = `phase` (rad) under command `cmd`.
@@ -105,7 +105,7 @@ impl WingBody {
         mount: &Mount,
         state: &FlightState,
     ) -> [f64; STATE_LEN] {
-        self.held_derivative_at(cmd, mount, &self.pose_terms_at(cmd, state.phase))
+        self.held_derivative_at(cmd, mount, &self.pose_terms_at(cmd, state.wingbeat_phase))
     }
 
     /// [`WingBody::held_derivative`] with the pose-only terms at the state's phase given.
@@ -168,7 +168,7 @@ impl WingBody {
         let s2 = add(&k1, 0.5 * h);
         let k2 = derivative(&s2, middle);
         let s3 = add(&k2, 0.5 * h);
-        debug_assert_eq!(s3.phase, s2.phase);
+        debug_assert_eq!(s3.wingbeat_phase, s2.wingbeat_phase);
         let k3 = derivative(&s3, middle);
         let s4 = add(&k3, h);
         let k4 = derivative(&s4, end);
@@ -176,7 +176,7 @@ impl WingBody {
         for i in 0..STATE_LEN {
             y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         }
-        y[PHASE_INDEX] = s4.phase;
+        y[PHASE_INDEX] = s4.wingbeat_phase;
         FlightState::from_array(y)
     }
 
@@ -205,7 +205,7 @@ impl WingBody {
     /// the same result as [`WingBody::integrate_steps`], bit for bit.
     pub fn integrate_on_track(&self, state: &FlightState, track: &PoseTrack) -> FlightState {
         assert_eq!(
-            state.phase.to_bits(),
+            state.wingbeat_phase.to_bits(),
             track.phase.to_bits(),
             "the state starts at the track's phase"
         );
@@ -254,7 +254,7 @@ impl WingBody {
         steps: usize,
         cache: &mut PoseCache,
     ) -> FlightState {
-        let slots = cache.slots_at(self, cmd, state.phase);
+        let slots = cache.slots_at(self, cmd, state.wingbeat_phase);
         let mut s = *state;
         for _ in 0..steps {
             s = slots.step(self, &s, h, held);
@@ -405,7 +405,7 @@ impl PoseSlots {
         h: f64,
         held: Option<&Mount>,
     ) -> FlightState {
-        debug_assert_eq!(state.phase.to_bits(), self.phase.to_bits());
+        debug_assert_eq!(state.wingbeat_phase.to_bits(), self.phase.to_bits());
         let start = self.start;
         let first_stage = match self.first_stage.take() {
             Some((at, k1)) if same_bits(&at, state) => Some(k1),
@@ -420,7 +420,7 @@ impl PoseSlots {
             first_stage.as_ref(),
             held,
         );
-        debug_assert_eq!(next.phase.to_bits(), self.phase.to_bits());
+        debug_assert_eq!(next.wingbeat_phase.to_bits(), self.phase.to_bits());
         next
     }
 }
@@ -445,7 +445,7 @@ impl PoseCache {
         state: &FlightState,
         segments: Option<&mut [SegmentLoad]>,
     ) -> FreeFlight {
-        let slots = self.slots_at(model, cmd, state.phase);
+        let slots = self.slots_at(model, cmd, state.wingbeat_phase);
         let pose_terms = &slots.ends[slots.start];
         let terms = model.terms_at(&state.body, pose_terms, segments);
         let ff = WingBody::solve_free(&terms, pose_terms.geometry.pose.flap_accel);
@@ -512,7 +512,7 @@ mod tests {
         };
         let mut start = FlightState::default();
         start.body.vx = 5.0;
-        start.phase = 1.3;
+        start.wingbeat_phase = 1.3;
         (WingBody::new(Params::default()), cmd, start)
     }
 
@@ -521,7 +521,7 @@ mod tests {
         let (model, cmd, start) = flapping_case();
         let h = 1.0 / (9.0 * 120.0);
         let plain = model.integrate_steps(&cmd, &start, h, 30);
-        let track = model.pose_track(&cmd, start.phase, h, 30);
+        let track = model.pose_track(&cmd, start.wingbeat_phase, h, 30);
         assert_eq!(model.integrate_on_track(&start, &track), plain);
         // One step at a time through a cache equals one call.
         let mut cache = PoseCache::default();

@@ -109,7 +109,7 @@ impl Orbit {
     pub fn initial_state(&self) -> FlightState {
         FlightState {
             body: self.initial_body(),
-            phase: 0.0,
+            wingbeat_phase: 0.0,
             positive_work: 0.0,
         }
     }

@@ -149,7 +149,7 @@ impl<'a> Shooting<'a> {
     fn interval_start(&self, j: usize, r: &[f64; 4]) -> FlightState {
         FlightState {
             body: BodyState::from_reduced(r, 0.0, 0.0),
-            phase: self.node_phase(j),
+            wingbeat_phase: self.node_phase(j),
             positive_work: 0.0,
         }
     }

@@ -75,7 +75,7 @@ pub fn sample(
 ) -> WingbeatSample {
     let p = model.params();
     let cmd = &orbit.command;
-    let pose = WingPose::at_phase(p, cmd, state.phase, TAU * cmd.frequency_hz);
+    let pose = WingPose::at_phase(p, cmd, state.wingbeat_phase, TAU * cmd.frequency_hz);
     let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
     let terms = model.terms(&state.body, &pose, Some(&mut segs[..]));
     let ff = WingBody::solve_free(&terms, pose.flap_accel);
@@ -113,7 +113,7 @@ pub fn wingbeat(model: &WingBody, orbit: &Orbit) -> Vec<WingbeatSample> {
     for (j, node) in orbit.nodes.iter().enumerate() {
         let mut s = FlightState {
             body: BodyState::from_reduced(node, x, z),
-            phase: TAU * j as f64 / m as f64,
+            wingbeat_phase: TAU * j as f64 / m as f64,
             positive_work: work,
         };
         for k in 0..steps {

@@ -28,13 +28,18 @@ fn start() -> FlightState {
             vz: 0.3,
             pitch_rate: 1.0,
         },
-        phase: 0.0,
+        wingbeat_phase: 0.0,
         positive_work: 0.0,
     }
 }
 
 fn pose(model: &WingBody, cmd: &WingCommand, s: &FlightState) -> WingPose {
-    WingPose::at_phase(model.params(), cmd, s.phase, TAU * cmd.frequency_hz)
+    WingPose::at_phase(
+        model.params(),
+        cmd,
+        s.wingbeat_phase,
+        TAU * cmd.frequency_hz,
+    )
 }
 
 #[test]
@@ -144,7 +149,7 @@ fn pitch_moment_is_twice_the_left_wings_moment_about_the_centre_of_mass() {
     for (fold_deg, twist, phase) in [(45.0, 1.0, 0.3), (80.0, 2.5, 2.0), (0.0, 3.0, 4.4)] {
         let cmd = command(fold_deg, twist);
         let mut s = start();
-        s.phase = phase;
+        s.wingbeat_phase = phase;
         let pz = pose(&model, &cmd, &s);
         let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
         let t = model.terms(&s.body, &pz, Some(&mut segs[..]));
@@ -216,7 +221,7 @@ fn mass_matrix_matches_its_closed_form_for_every_segment_count_and_mass() {
             let cmd = command(30.0, 1.5);
             let mut s = start();
             s.body.pitch = 0.0;
-            s.phase = 0.9;
+            s.wingbeat_phase = 0.9;
             let pz = pose(&model, &cmd, &s);
             let t = model.terms(&s.body, &pz, None);
             let d = t.mass;

@@ -32,7 +32,7 @@ fn reference_run() -> String {
             vz: 0.0,
             pitch_rate: 0.0,
         },
-        phase: 0.0,
+        wingbeat_phase: 0.0,
         positive_work: 0.0,
     };
     let steps = 120;
@@ -40,7 +40,12 @@ fn reference_run() -> String {
     let mut out = String::from(COLUMNS);
     out.push('\n');
     for k in 0..=steps {
-        let pose = WingPose::at_phase(model.params(), &cmd, s.phase, TAU * cmd.frequency_hz);
+        let pose = WingPose::at_phase(
+            model.params(),
+            &cmd,
+            s.wingbeat_phase,
+            TAU * cmd.frequency_hz,
+        );
         let mut segs = [SegmentLoad::default(); MAX_SEGMENTS];
         let t = model.terms(&s.body, &pose, Some(&mut segs[..]));
         let ff = WingBody::solve_free(&t, pose.flap_accel);
@@ -48,7 +53,7 @@ fn reference_run() -> String {
         writeln!(
             out,
             "{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}",
-            k as f64 * h, b.x, b.z, b.pitch, b.vx, b.vz, b.pitch_rate, s.phase, s.positive_work,
+            k as f64 * h, b.x, b.z, b.pitch, b.vx, b.vz, b.pitch_rate, s.wingbeat_phase, s.positive_work,
             ff.power, ff.aero_force[1], ff.aero_force[0], segs[2].alpha(), segs[7].alpha()
         )
         .unwrap();

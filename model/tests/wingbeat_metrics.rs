@@ -84,7 +84,7 @@ fn mean_joint_power_cancels_the_mean_power_of_the_air() {
     let aero_mean = body
         .iter()
         .map(|s| {
-            let pose = WingPose::at_phase(p, cmd, s.state.phase, TAU * cmd.frequency_hz);
+            let pose = WingPose::at_phase(p, cmd, s.state.wingbeat_phase, TAU * cmd.frequency_hz);
             f.model.free_flight(&s.state.body, &pose).aero_power
         })
         .sum::<f64>()

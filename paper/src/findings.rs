@@ -38,7 +38,7 @@ pub fn upstroke_extremes(samples: &[WingbeatSample]) -> (f64, f64, f64) {
 
 /// True in the upstroke, ψ ∈ [π, 2π).
 pub fn in_upstroke(s: &WingbeatSample) -> bool {
-    s.state.phase.rem_euclid(TAU) >= PI
+    s.state.wingbeat_phase.rem_euclid(TAU) >= PI
 }
 
 /// Mean of `g` over the upstroke samples.

@@ -4,7 +4,7 @@ use std::ffi::CString;
 
 use super::ffi::{fmi2CallbackFunctions, fmi2Status};
 use crate::error::FmuError;
-use crate::log::{Categories, LOG_CALLS, LOG_CATEGORIES};
+use crate::log_categories::{Categories, LOG_CALLS, LOG_CATEGORIES};
 
 /// The host's logger and which categories are on.
 #[derive(Debug, Clone)]

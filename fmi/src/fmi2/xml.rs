@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::fmt::Write;
 use std::sync::{Mutex, OnceLock};
 
-use crate::log::LOG_CATEGORIES;
+use crate::log_categories::LOG_CATEGORIES;
 use crate::model::{by_name, start_value, Model, ModelInfo, Var};
 use crate::units::UNITS;
 use crate::variable::{Causality, Initial, VarType};

@@ -1,4 +1,4 @@
-//! Cycle averages: the telemetry split into crank revolutions and averaged, and the
+//! Wingbeat averages: the telemetry split into crank revolutions (one wingbeat each) and averaged, and the
 //! model's clamped-body prediction of the same averages.
 
 use batwing_model::clamped::{wingbeat_average, ClampedWingbeat, Mount};
@@ -8,9 +8,9 @@ use serde::Serialize;
 
 use crate::error::BridgeError;
 
-/// Cycle averages measured from telemetry over one crank revolution.
+/// Wingbeat averages measured from telemetry over one crank revolution.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct MeasuredCycle {
+pub struct MeasuredWingbeat {
     /// Flapping frequency, Hz (mean crank rate over the revolution / 2π).
     pub frequency_hz: f64,
     /// Mean balance force along X (thrust), N.
@@ -24,7 +24,7 @@ pub struct MeasuredCycle {
 /// Splits telemetry into crank revolutions (at the wrap of the crank phase) and averages
 /// each, weighting every sample by the time to the next one.
 #[derive(Debug, Clone, Default)]
-pub struct CycleAverager {
+pub struct WingbeatAverager {
     torque_per_amp: f64,
     start_ns: Option<u64>,
     last: Option<Telemetry>,
@@ -32,7 +32,7 @@ pub struct CycleAverager {
     dur: f64,
 }
 
-impl CycleAverager {
+impl WingbeatAverager {
     /// An averager for a rig with `torque_per_amp` N m/A at the crank.
     pub fn new(torque_per_amp: f64) -> Self {
         Self {
@@ -42,7 +42,7 @@ impl CycleAverager {
     }
 
     /// Adds a sample; returns the averages when it closes a revolution.
-    pub fn push(&mut self, t: &Telemetry) -> Option<MeasuredCycle> {
+    pub fn push(&mut self, t: &Telemetry) -> Option<MeasuredWingbeat> {
         let mut out = None;
         if let Some(prev) = self.last {
             if t.rig_time_ns <= prev.rig_time_ns {
@@ -60,7 +60,7 @@ impl CycleAverager {
                 prev.crank_rate > 0.0 && t.crank_angle < prev.crank_angle - std::f32::consts::PI;
             if wrapped {
                 if self.start_ns.is_some() && self.dur > 0.0 {
-                    out = Some(MeasuredCycle {
+                    out = Some(MeasuredWingbeat {
                         frequency_hz: self.acc[3] / self.dur / std::f64::consts::TAU,
                         mean_thrust: self.acc[0] / self.dur,
                         mean_lift: self.acc[1] / self.dur,
@@ -77,7 +77,7 @@ impl CycleAverager {
     }
 }
 
-/// The model's clamped-body cycle averages for `cmd` in a tunnel wind of `wind` m/s (body
+/// The model's clamped-body wingbeat averages for `cmd` in a tunnel wind of `wind` m/s (body
 /// level on the balance).
 pub fn predict(wind: f64, cmd: &WingCommand) -> Result<ClampedWingbeat, BridgeError> {
     let model = WingBody::new(Params::default());
