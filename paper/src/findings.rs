@@ -473,19 +473,9 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::tests::study_results;
     use batwing_model::params::Params;
-    use batwing_model::sweep::{sweep, CaseResult, SweepGrid};
-    use batwing_model::trim::TrimOptions;
     use batwing_model::WingBody;
-
-    fn study_results(model: &WingBody) -> Vec<CaseResult> {
-        let grid = SweepGrid {
-            speeds: vec![5.0],
-            twists: vec![1.0],
-            folds: vec![0.0, 45f64.to_radians()],
-        };
-        sweep(model, &grid, &TrimOptions::default(), &|_| {}).unwrap()
-    }
 
     #[test]
     fn findings_rest_on_the_cases_they_name() {

@@ -326,13 +326,14 @@ impl<'s> Deref for Flyable<'s> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use batwing_model::params::Params;
     use batwing_model::sweep::{sweep, SweepGrid};
     use batwing_model::trim::TrimOptions;
 
-    fn study_results(model: &WingBody) -> Vec<CaseResult> {
+    /// The study's test grid: 5 m/s, ξ = 1, Σ = 0 and 45°, trimmed.
+    pub(crate) fn study_results(model: &WingBody) -> Vec<CaseResult> {
         let grid = SweepGrid {
             speeds: vec![5.0],
             twists: vec![1.0],
