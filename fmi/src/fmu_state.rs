@@ -64,6 +64,39 @@ pub fn finite(field: &str, value: f64) -> Result<(), FmuError> {
     }
 }
 
+/// The times a saved state holds of its simulation ([`Model::saved_times`]), s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SavedTimes {
+    /// Simulated time, s.
+    pub time: f64,
+    /// End time of the last successful communication step, s (what Co-Simulation's
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` reads).
+    pub last_successful_time: f64,
+}
+
+/// The one check of a time an instance may hold, `name` naming it (`time` of fmi2SetTime, a
+/// saved state's time): finite, not before the start time `start_time` (s), and small
+/// enough that a step of `resolution` (s, the model's [`Model::time_resolution`]) still
+/// advances it (t + resolution > t).
+pub fn check_time(name: &str, time: f64, start_time: f64, resolution: f64) -> Result<(), FmuError> {
+    let allowed = if !time.is_finite() {
+        "finite".to_string()
+    } else if time < start_time {
+        format!("not before the start time {start_time} s")
+    } else if time + resolution <= time {
+        format!("small enough that a step of {resolution} s advances it (here t + h = t)")
+    } else {
+        return Ok(());
+    };
+    Err(FmuError::out_of_range(name, time, allowed))
+}
+
+/// How far past the stop time `stop` (s) a Co-Simulation step may end, s: rounding of the
+/// communication points, 1e-9 relative (absolute below 1 s).
+pub fn stop_tolerance(stop: f64) -> f64 {
+    1e-9 * stop.abs().max(1.0)
+}
+
 /// Checks saved inputs, the field `field`: every input against its row of the variable
 /// table, then the model's own check.
 pub fn check_inputs<M: Model>(field: &str, inputs: &M::Inputs) -> Result<(), FmuError> {

@@ -9,6 +9,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::FmuError;
+use crate::fmu_state::SavedTimes;
 use crate::variable::{Access, Variable};
 
 /// The interface type an instance was created for.
@@ -127,11 +128,19 @@ pub trait Model: Clone + Sized + 'static {
     fn do_step(&mut self, h: f64) -> Result<(), FmuError>;
     /// Model Exchange: the host accepted the current time and state as a completed step.
     fn completed_integrator_step(&mut self);
-    /// End time of the last successful communication step, s.
+    /// End time of the last successful communication step, s. In Co-Simulation it equals
+    /// the time after every step (a refused step changes neither, a failed one leaves both at
+    /// the last time reached); before initialisation both are the start time.
     fn last_successful_time(&self) -> f64;
+    /// The shortest step the model's time must be able to advance by, s (its internal step
+    /// size): a time t with t + resolution = t is refused by fmi2SetTime and in a saved state.
+    fn time_resolution(config: &Self::Config) -> f64;
 
     /// What an FMU state saves of the simulation.
     fn save(&self) -> Self::Saved;
+    /// The simulated time and the last successful time a saved part holds, s (the
+    /// framework checks them against each other and the start time).
+    fn saved_times(saved: &Self::Saved) -> SavedTimes;
     /// Checks a saved part before an instance of `kind` takes it; the error names the field
     /// (the framework's `fmu_state` module has the helpers for this).
     fn check_saved(saved: &Self::Saved, kind: Kind) -> Result<(), FmuError>;

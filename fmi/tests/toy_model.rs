@@ -142,6 +142,15 @@ impl Model for Toy {
     fn last_successful_time(&self) -> f64 {
         self.time
     }
+    fn time_resolution(_: &Config) -> f64 {
+        1e-6
+    }
+    fn saved_times(s: &Saved) -> batwing_fmi::fmu_state::SavedTimes {
+        batwing_fmi::fmu_state::SavedTimes {
+            time: s.time,
+            last_successful_time: s.time,
+        }
+    }
     fn save(&self) -> Saved {
         Saved {
             time: self.time,

@@ -2,7 +2,7 @@
 //! (what modelDescription.xml says of BatWing, its variable table, its checks, its step,
 //! its derivatives and its saved state).
 
-use batwing_fmi::fmu_state::check_inputs;
+use batwing_fmi::fmu_state::{check_inputs, SavedTimes};
 use batwing_fmi::{Documentation, FmuError, Kind, Model, ModelInfo, Var};
 use batwing_model::{FlightState, WingBody, WingCommand};
 
@@ -128,8 +128,19 @@ impl Model for Sim {
         self.last_successful_time
     }
 
+    fn time_resolution(config: &Config) -> f64 {
+        config.step_size
+    }
+
     fn save(&self) -> Saved {
         Saved::of(self)
+    }
+
+    fn saved_times(saved: &Saved) -> SavedTimes {
+        SavedTimes {
+            time: saved.time,
+            last_successful_time: saved.last_successful_time,
+        }
     }
 
     fn check_saved(saved: &Saved, kind: Kind) -> Result<(), FmuError> {

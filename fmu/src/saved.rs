@@ -52,16 +52,24 @@ impl Saved {
         sim
     }
 
-    /// Checks the times and states (finite), a Co-Simulation phase within a wingbeat, and
-    /// the wingbeat tracker consistent with the phase (the inputs in use are checked
-    /// against the variable table by the caller). The error names the field.
+    /// Checks the states (finite), in Co-Simulation a phase within a wingbeat and the last
+    /// step at the current time and state (every step ends there), and the wingbeat tracker
+    /// consistent with the phase (the framework checks the time and the last successful
+    /// time; the caller the inputs in use). The error names the field.
     pub fn check(&self, kind: Kind) -> Result<(), FmuError> {
-        finite("time", self.time)?;
-        finite("last_successful_time", self.last_successful_time)?;
         check_flight_state("state", &self.state)?;
         finite("last_step.time", self.last_step.0)?;
         check_flight_state("last_step.state", &self.last_step.1)?;
-        if kind == Kind::CoSimulation && self.state.wingbeat_phase.abs() > 2.0 * TAU {
+        if kind == Kind::CoSimulation {
+            self.check_co_simulation()?;
+        }
+        self.check_wingbeat()
+    }
+
+    /// What holds after every Co-Simulation step: ψ within a wingbeat, the last step at the
+    /// current time and state, the current wingbeat started no later than now.
+    fn check_co_simulation(&self) -> Result<(), FmuError> {
+        if self.state.wingbeat_phase.abs() > 2.0 * TAU {
             return Err(refuse(
                 "state.phase",
                 format_args!(
@@ -70,7 +78,22 @@ impl Saved {
                 ),
             ));
         }
-        self.check_wingbeat()
+        if self.last_step != (self.time, self.state) {
+            return Err(refuse(
+                "last_step",
+                format_args!(
+                    "at {} s differs from the time {} s and its state (a Co-Simulation step ends on both)",
+                    self.last_step.0, self.time
+                ),
+            ));
+        }
+        match self.wingbeat.start {
+            Some((t, _, _)) if t > self.time => Err(refuse(
+                "wingbeat.start.time",
+                format_args!("{t} s is after the time {} s", self.time),
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// Checks the wingbeat tracker: finite, non-negative averages, and its next boundary

@@ -234,6 +234,7 @@ impl Sim {
                 if !next.is_finite() {
                     self.state = s;
                     self.time = t;
+                    self.last_step = (t, s);
                     self.last_successful_time = t;
                     self.invalidate();
                     return Err(SimError::Diverged { time: t });
@@ -260,6 +261,18 @@ impl Sim {
         self.wingbeat
             .observe(t0, &s0, self.time, &self.state, weight);
         self.last_step = (self.time, self.state);
+    }
+
+    /// The wingbeat averages at the current time and state (W, m/s, s): derived from the
+    /// integrated ψ, X and ∫P⁺dt as the tracker last saw them and as they are now. When the
+    /// time or state moved since the last completed step (a Model Exchange host that reads
+    /// without calling fmi2CompletedIntegratorStep) the move is taken in first, as that call
+    /// would; in Co-Simulation and after a completed step there is nothing to take in.
+    pub fn averages(&mut self) -> &Wingbeat {
+        if self.last_step != (self.time, self.state) {
+            self.completed_integrator_step();
+        }
+        &self.wingbeat
     }
 
     /// The outputs at the current time (cached until the state, time or inputs change).

@@ -113,8 +113,8 @@ fn build() -> Vec<Variable> {
         output("fold_angle", "Handwing fold angle σ relative to the armwing", |s| s.outputs().fold).unit("rad"),
         output("joint_torque", "Flapping joint torque τφ of both wings", |s| s.outputs().flap_torque).unit("N.m"),
         output("power", "Instantaneous wing power P_tot = τ·q'", |s| s.outputs().power).unit("W"),
-        output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.wingbeat.mean_positive_power).unit("W"),
-        output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.wingbeat.cost_of_transport),
+        output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.averages().mean_positive_power).unit("W"),
+        output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.averages().cost_of_transport),
         output("fold_power", "Power the fold hinges would need (not part of P_tot)", |s| s.outputs().fold_power).unit("W"),
         // Internal states and the derivatives.
         state("phase", Local, "Wingbeat phase ψ (integrated, ψ' = 2πf)", 6).unit("rad"),

@@ -10,6 +10,7 @@ use super::logger::Logger;
 use super::mode::Mode;
 use super::snapshot::Snapshot;
 use crate::error::FmuError;
+use crate::fmu_state::{check_time, stop_tolerance};
 use crate::model::{by_vr, validate_config, Kind, Model, Var};
 use crate::variable::{Access, Causality, VarType};
 
@@ -279,7 +280,7 @@ impl<M: Model> Instance<M> {
             ));
         }
         if let Some(stop) = self.stop_time {
-            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+            if t + h > stop + stop_tolerance(stop) {
                 return Err(FmuError::out_of_range(
                     "currentCommunicationPoint + communicationStepSize",
                     t + h,
@@ -294,11 +295,15 @@ impl<M: Model> Instance<M> {
         r
     }
 
-    /// Model Exchange: fmi2SetTime.
+    /// Model Exchange: fmi2SetTime; the time must be one an instance may hold
+    /// ([`check_time`]: finite, not before the start time, advanced by a step).
     pub fn set_time(&mut self, time: f64) -> Result<(), FmuError> {
-        if !time.is_finite() {
-            return Err(FmuError::out_of_range("time", time, "finite"));
-        }
+        check_time(
+            "time",
+            time,
+            self.start_time,
+            M::time_resolution(&self.config),
+        )?;
         self.sim.set_time(time);
         Ok(())
     }

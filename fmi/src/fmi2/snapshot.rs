@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::mode::Mode;
 use crate::error::FmuError;
-use crate::fmu_state::{self, finite, refuse};
+use crate::fmu_state::{self, finite, refuse, stop_tolerance, SavedTimes};
 use crate::model::{validate_config, Kind, Model};
 
 /// A saved FMU state: everything that evolves, plus the settings.
@@ -93,7 +93,53 @@ impl<M: Model> Snapshot<M> {
                 format_args!("false in {}", self.mode.name()),
             ));
         }
+        self.check_times(kind, before_start)?;
         M::check_saved(&self.sim, kind)
+    }
+
+    /// Checks the simulation's times: each a time an instance may hold
+    /// ([`fmu_state::check_time`]); before initialisation both the start time; in
+    /// Co-Simulation the last successful time equal to the time (every step ends with both
+    /// equal) and the time not past the stop time.
+    fn check_times(&self, kind: Kind, before_start: bool) -> Result<(), FmuError> {
+        let SavedTimes {
+            time,
+            last_successful_time: last,
+        } = M::saved_times(&self.sim);
+        let resolution = M::time_resolution(&self.config);
+        let check = |name, t| {
+            fmu_state::check_time(name, t, self.start_time, resolution)
+                .map_err(|e| FmuError::BadState(e.to_string()))
+        };
+        check("time", time)?;
+        check("last_successful_time", last)?;
+        if before_start && (time != self.start_time || last != self.start_time) {
+            return Err(refuse(
+                "time",
+                format_args!(
+                    "{time} s (last successful {last} s) in {}, where both are the start time {} s",
+                    self.mode.name(),
+                    self.start_time
+                ),
+            ));
+        }
+        if kind == Kind::CoSimulation && last != time {
+            return Err(refuse(
+                "last_successful_time",
+                format_args!(
+                    "{last} s differs from the time {time} s (a Co-Simulation step ends with both equal)"
+                ),
+            ));
+        }
+        match self.stop_time {
+            Some(stop) if kind == Kind::CoSimulation && time > stop + stop_tolerance(stop) => {
+                Err(refuse(
+                    "time",
+                    format_args!("{time} s is past the stop time {stop} s"),
+                ))
+            }
+            _ => Ok(()),
+        }
     }
 
     /// Refuses a state saved in Fatal or in a mode of the other interface type.
