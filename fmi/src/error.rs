@@ -43,7 +43,7 @@ pub enum FmuError {
         when: &'static str,
     },
     /// A value is NaN, infinite or outside the variable's min/max.
-    #[error("{name} = {value} is out of range: {allowed}")]
+    #[error("{name} = {} is out of range: {allowed}", Compact(*value))]
     OutOfRange {
         /// Variable or argument name.
         name: String,
@@ -71,6 +71,21 @@ pub enum FmuError {
     /// A Rust panic was caught at the C boundary (a bug in the FMU).
     #[error("internal error (panic caught): {0}")]
     Panic(String),
+}
+
+/// A value in a message: as Rust prints it, but with an exponent when it is huge or tiny
+/// (1.8e306, not 309 digits).
+struct Compact(f64);
+
+impl std::fmt::Display for Compact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if self.0.is_finite() && a != 0.0 && !(1e-6..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 impl FmuError {

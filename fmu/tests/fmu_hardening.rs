@@ -6,34 +6,11 @@
 
 mod common;
 
-use std::sync::mpsc;
-use std::time::Duration;
-
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, ModelExchange};
 use fmi::traits::FmiInstance;
 
-use common::{fmu, vr};
-
-/// Runs `f` on its own thread and returns its result, or fails when it takes longer than
-/// `seconds` (the thread is left behind; the test process ends with the run).
-fn within<T: Send + 'static>(
-    seconds: u64,
-    what: &str,
-    f: impl FnOnce() -> T + Send + 'static,
-) -> T {
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(f());
-    });
-    match rx.recv_timeout(Duration::from_secs(seconds)) {
-        Ok(v) => v,
-        Err(mpsc::RecvTimeoutError::Timeout) => {
-            panic!("{what}: no return within {seconds} s (a hang)")
-        }
-        Err(mpsc::RecvTimeoutError::Disconnected) => panic!("{what}: the call panicked"),
-    }
-}
+use common::{fmu, vr, within};
 
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu()).expect("import BatWing.fmu")

@@ -99,8 +99,8 @@ impl<M: Model> Snapshot<M> {
 
     /// Checks the simulation's times: each a time an instance may hold
     /// ([`fmu_state::check_time`]); before initialisation both the start time; in
-    /// Co-Simulation the last successful time equal to the time (every step ends with both
-    /// equal) and the time not past the stop time.
+    /// Co-Simulation the time not past the stop time and the last successful time equal to it
+    /// (every step ends with both equal).
     fn check_times(&self, kind: Kind, before_start: bool) -> Result<(), FmuError> {
         let SavedTimes {
             time,
@@ -123,6 +123,14 @@ impl<M: Model> Snapshot<M> {
                 ),
             ));
         }
+        if let Some(stop) = self.stop_time {
+            if kind == Kind::CoSimulation && time > stop + stop_tolerance(stop) {
+                return Err(refuse(
+                    "time",
+                    format_args!("{time} s is past the stop time {stop} s"),
+                ));
+            }
+        }
         if kind == Kind::CoSimulation && last != time {
             return Err(refuse(
                 "last_successful_time",
@@ -131,15 +139,7 @@ impl<M: Model> Snapshot<M> {
                 ),
             ));
         }
-        match self.stop_time {
-            Some(stop) if kind == Kind::CoSimulation && time > stop + stop_tolerance(stop) => {
-                Err(refuse(
-                    "time",
-                    format_args!("{time} s is past the stop time {stop} s"),
-                ))
-            }
-            _ => Ok(()),
-        }
+        Ok(())
     }
 
     /// Refuses a state saved in Fatal or in a mode of the other interface type.

@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
+use std::sync::{mpsc, OnceLock};
+use std::time::Duration;
 
 /// target/<profile>: the test executable lives in target/<profile>/deps/.
 pub fn profile_dir() -> PathBuf {
@@ -67,4 +68,24 @@ pub fn python() -> PathBuf {
     std::env::var_os("BATWING_PYTHON")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python"))
+}
+
+/// Runs `f` on its own thread and returns its result, or fails when it takes longer than
+/// `seconds` (the thread is left behind; the test process ends with the run).
+pub fn within<T: Send + 'static>(
+    seconds: u64,
+    what: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> T {
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    match rx.recv_timeout(Duration::from_secs(seconds)) {
+        Ok(v) => v,
+        Err(mpsc::RecvTimeoutError::Timeout) => {
+            panic!("{what}: no return within {seconds} s (a hang)")
+        }
+        Err(mpsc::RecvTimeoutError::Disconnected) => panic!("{what}: the call panicked"),
+    }
 }
