@@ -47,12 +47,16 @@ pub const REFUSALS: &[(&str, &str)] = &[
         "`fmi2DoStep` not at the FMU's own time, or past the stop time given to `fmi2SetupExperiment`.",
     ),
     (
+        "`time = t is out of range`",
+        "`fmi2SetTime` with a time that is not finite, before the start time, or so large that a sub-step of `step_size` no longer advances it (t + h = t); a saved state's times get the same check.",
+    ),
+    (
         "`the state became non-finite at t = … s`",
         "**fmi2Discard**: the simulation left the finite numbers during a step (the state keeps the last finite sub-step; the instance goes to StepFailed, from which the host can restore a saved FMU state, read outputs or terminate); in ME, `fmi2GetDerivatives` found non-finite derivatives.",
     ),
     (
         "`serialized FMU state refused: FIELD: …`",
-        "`fmi2DeSerializeFMUstate` or `fmi2SetFMUstate` got a state that is not valid: the wrong tag (`not a BatWing state`), version or length (too short, trailing bytes, undecodable), or a field that fails the same checks a host's values get (`config: step_size = 0 is out of range`, `config: segments = 3 …`), a non-finite time or state, a Co-Simulation phase beyond a wingbeat, an inconsistent wingbeat tracker, a state saved in Fatal or by an instance of the other interface type. The message names the field.",
+        "`fmi2DeSerializeFMUstate` or `fmi2SetFMUstate` got a state that is not valid: the wrong tag (`not a BatWing state`), version or length (too short, trailing bytes, undecodable), or a field that fails the same checks a host's values get (`config: step_size = 0 is out of range`, `config: segments = 3 …`), a non-finite state, a time the instance could not hold (`time = t is out of range`: not finite, before the start time, or so large that a sub-step no longer advances it), times that disagree (before initialisation a time or last successful time other than the start time; in Co-Simulation a time past the stop time, or a last successful time or last step other than the time: every step ends with all three equal), a Co-Simulation phase beyond a wingbeat, an inconsistent wingbeat tracker, a state saved in Fatal or by an instance of the other interface type. The message names the field.",
     ),
     (
         "`… is NULL`",

@@ -138,9 +138,10 @@ fn model_exchange_averages_do_not_need_completed_integrator_step() {
         "averages after 3 wingbeats: {last:?}"
     );
     // Read after every step, the host that never calls it reads what the one that does reads.
-    assert_eq!(
-        without, with,
-        "averages without fmi2CompletedIntegratorStep"
+    assert!(
+        without == with,
+        "averages without fmi2CompletedIntegratorStep: {:?}, with: {last:?}",
+        without.last().unwrap()
     );
     // Read every 5 ms (an output grid coarser than the steps): the wingbeat boundaries are
     // found between the reads, so the averages agree to the interpolation error.
