@@ -101,6 +101,9 @@ pub struct Sim {
     pub last_step: (f64, FlightState),
     /// End time of the last successful communication step, s.
     pub last_successful_time: f64,
+    /// Whether the host has called fmi2CompletedIntegratorStep on this simulation (from
+    /// then on a read of an average takes in nothing itself; not part of a saved state).
+    pub host_completes_steps: bool,
     cache: Option<Outputs>,
     /// The model's pose-only terms at the end of the last sub-step, for the next one.
     pose_cache: PoseCache,
@@ -164,6 +167,7 @@ impl Sim {
             wingbeat: Wingbeat::new(time, &state),
             last_step: (time, state),
             last_successful_time: time,
+            host_completes_steps: false,
             state,
             command,
             cache: None,
@@ -256,6 +260,13 @@ impl Sim {
     /// Model exchange: the host accepted the current (time, state) as a completed step;
     /// updates the wingbeat averages from the previous completed step.
     pub fn completed_integrator_step(&mut self) {
+        self.host_completes_steps = true;
+        self.take_in();
+    }
+
+    /// Updates the wingbeat averages with the move from the last step taken in to the
+    /// current (time, state), which becomes the last step.
+    fn take_in(&mut self) {
         let (t0, s0) = self.last_step;
         let weight = self.model.params().weight();
         self.wingbeat
@@ -264,13 +275,13 @@ impl Sim {
     }
 
     /// The wingbeat averages at the current time and state (W, m/s, s): derived from the
-    /// integrated ψ, X and ∫P⁺dt as the tracker last saw them and as they are now. When the
-    /// time or state moved since the last completed step (a Model Exchange host that reads
-    /// without calling fmi2CompletedIntegratorStep) the move is taken in first, as that call
-    /// would; in Co-Simulation and after a completed step there is nothing to take in.
+    /// integrated ψ, X and ∫P⁺dt as the tracker last saw them and as they are now. For a
+    /// Model Exchange host that has not called fmi2CompletedIntegratorStep, a move of the
+    /// time or state since the last read is taken in first, as that call would; in
+    /// Co-Simulation a step ends with nothing left to take in.
     pub fn averages(&mut self) -> &Wingbeat {
-        if self.last_step != (self.time, self.state) {
-            self.completed_integrator_step();
+        if !self.host_completes_steps && self.last_step != (self.time, self.state) {
+            self.take_in();
         }
         &self.wingbeat
     }
