@@ -105,15 +105,34 @@ fn rk4_step(inst: &mut InstanceME, t: f64, x: &mut [f64; 8]) {
     ModelExchange::set_continuous_states(inst, x).unwrap();
 }
 
+/// How an ME host of [`me_averages`] treats the FMU.
+#[derive(Clone, Copy, PartialEq)]
+enum MeHost {
+    /// Calls fmi2CompletedIntegratorStep after every step.
+    Completes,
+    /// Calls it, and also reads the averages at a trial point inside every step.
+    CompletesAndReadsTrials,
+    /// Never calls it.
+    Never,
+}
+
 /// [mean_positive_power, cost_of_transport] read every `read_every` steps of an ME run of
-/// `steps` RK4 steps, with or without fmi2CompletedIntegratorStep after each step.
-fn me_averages(imp: &Fmi2Import, name: &str, complete: bool, read_every: usize) -> Vec<[f64; 2]> {
+/// 400 RK4 steps by a host that treats the FMU as `host` says.
+fn me_averages(imp: &Fmi2Import, name: &str, host: MeHost, read_every: usize) -> Vec<[f64; 2]> {
     let (mut inst, mut x) = started_me(imp, name);
     let vrs = [vr("mean_positive_power"), vr("cost_of_transport")];
     let mut reads = Vec::new();
     for k in 0..400 {
-        rk4_step(&mut inst, k as f64 * H, &mut x);
-        if complete {
+        let t = k as f64 * H;
+        if host == MeHost::CompletesAndReadsTrials {
+            let dx = derivatives(&mut inst, t, &x);
+            let trial: [f64; 8] = std::array::from_fn(|i| x[i] + 0.7 * H * dx[i]);
+            ModelExchange::set_time(&mut inst, t + 0.7 * H).unwrap();
+            ModelExchange::set_continuous_states(&mut inst, &trial).unwrap();
+            inst.get_real(&vrs, &mut [0.0; 2]).unwrap();
+        }
+        rk4_step(&mut inst, t, &mut x);
+        if host != MeHost::Never {
             let (mut e, mut s) = (false, false);
             ModelExchange::completed_integrator_step(&mut inst, true, &mut e, &mut s).unwrap();
         }
@@ -130,8 +149,8 @@ fn me_averages(imp: &Fmi2Import, name: &str, complete: bool, read_every: usize) 
 fn model_exchange_averages_do_not_need_completed_integrator_step() {
     let imp = import();
     // 0.4 s at 8 Hz: three complete wingbeats.
-    let with = me_averages(&imp, "me-cis", true, 1);
-    let without = me_averages(&imp, "me-no-cis", false, 1);
+    let with = me_averages(&imp, "me-cis", MeHost::Completes, 1);
+    let without = me_averages(&imp, "me-no-cis", MeHost::Never, 1);
     let last = *with.last().unwrap();
     assert!(
         last[0] > 0.0 && last[1] > 0.0,
@@ -143,9 +162,14 @@ fn model_exchange_averages_do_not_need_completed_integrator_step() {
         "averages without fmi2CompletedIntegratorStep: {:?}, with: {last:?}",
         without.last().unwrap()
     );
+    // A host that calls it reads its completed steps' averages, whatever else it reads.
+    let trials = me_averages(&imp, "me-trials", MeHost::CompletesAndReadsTrials, 1);
+    assert!(trials == with, "reads at trial points changed the averages");
     // Read every 5 ms (an output grid coarser than the steps): the wingbeat boundaries are
     // found between the reads, so the averages agree to the interpolation error.
-    let sparse = *me_averages(&imp, "me-sparse", false, 5).last().unwrap();
+    let sparse = *me_averages(&imp, "me-sparse", MeHost::Never, 5)
+        .last()
+        .unwrap();
     for i in 0..2 {
         let rel = (sparse[i] - last[i]).abs() / last[i];
         assert!(rel < 1e-2, "read every 5 ms: {sparse:?} vs {last:?}");
