@@ -24,6 +24,9 @@ use common::{fmu, vr, within};
 /// Communication and integration step of every run here, s.
 const H: f64 = 1e-3;
 
+/// Flapping frequency of the averaging runs, Hz: its wingbeats end inside the 1 ms steps.
+const FREQUENCY: f64 = 7.3;
+
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu()).expect("import BatWing.fmu")
 }
@@ -120,6 +123,7 @@ enum MeHost {
 /// 400 RK4 steps by a host that treats the FMU as `host` says.
 fn me_averages(imp: &Fmi2Import, name: &str, host: MeHost, read_every: usize) -> Vec<[f64; 2]> {
     let (mut inst, mut x) = started_me(imp, name);
+    inst.set_real(&[vr("frequency")], &[FREQUENCY]).unwrap();
     let vrs = [vr("mean_positive_power"), vr("cost_of_transport")];
     let mut reads = Vec::new();
     for k in 0..400 {
@@ -148,13 +152,13 @@ fn me_averages(imp: &Fmi2Import, name: &str, host: MeHost, read_every: usize) ->
 #[test]
 fn model_exchange_averages_do_not_need_completed_integrator_step() {
     let imp = import();
-    // 0.4 s at 8 Hz: three complete wingbeats.
+    // 0.4 s at 7.3 Hz: two complete wingbeats.
     let with = me_averages(&imp, "me-cis", MeHost::Completes, 1);
     let without = me_averages(&imp, "me-no-cis", MeHost::Never, 1);
     let last = *with.last().unwrap();
     assert!(
         last[0] > 0.0 && last[1] > 0.0,
-        "averages after 3 wingbeats: {last:?}"
+        "averages after 2 wingbeats: {last:?}"
     );
     // Read after every step, the host that never calls it reads what the one that does reads.
     assert!(
@@ -176,6 +180,7 @@ fn model_exchange_averages_do_not_need_completed_integrator_step() {
     }
     // The CS run of the same RK4 steps reads the same averages.
     let mut cs = started_cs(&imp, "cs-averages", None);
+    cs.set_real(&[vr("frequency")], &[FREQUENCY]).unwrap();
     for k in 0..400 {
         cs.do_step(k as f64 * H, H, true).unwrap();
     }
