@@ -521,3 +521,29 @@ fn every_single_bit_flip_of_a_state_is_refused_or_consistent() {
     );
     assert!(counts.iter().all(|&(f, r)| f > 4000 && r > 0));
 }
+
+#[test]
+fn set_time_refuses_a_time_the_instance_could_not_hold() {
+    let imp = import();
+    let name = "set-time";
+    let (mut inst, _) = started_me(&imp, name);
+    for (t, says) in [
+        (
+            -1e-3,
+            "time = -0.001 is out of range: not before the start time 0 s",
+        ),
+        (
+            1e300,
+            "time = 1e300 is out of range: small enough that a step of 0.001 s advances it",
+        ),
+        (f64::NAN, "time = NaN is out of range: finite"),
+    ] {
+        assert!(
+            ModelExchange::set_time(&mut inst, t).is_err(),
+            "fmi2SetTime({t})"
+        );
+        let m = last_message(name);
+        assert!(m.contains(says), "{m:?} does not say {says:?}");
+    }
+    ModelExchange::set_time(&mut inst, 1e6).expect("a time far ahead that a step advances");
+}
