@@ -67,7 +67,7 @@ impl Saved {
     }
 
     /// What holds after every Co-Simulation step: ψ within a wingbeat, the last step at the
-    /// current time and state, the current wingbeat started no later than now.
+    /// current time and state.
     fn check_co_simulation(&self) -> Result<(), FmuError> {
         if self.state.wingbeat_phase.abs() > 2.0 * TAU {
             return Err(refuse(
@@ -87,13 +87,7 @@ impl Saved {
                 ),
             ));
         }
-        match self.wingbeat.start {
-            Some((t, _, _)) if t > self.time => Err(refuse(
-                "wingbeat.start.time",
-                format_args!("{t} s is after the time {} s", self.time),
-            )),
-            _ => Ok(()),
-        }
+        Ok(())
     }
 
     /// Checks the wingbeat tracker: finite, non-negative averages, and its next boundary
