@@ -21,6 +21,12 @@ use batwing_protocol::{flags, RigState, RigStatus, Telemetry};
 /// lease (1 s).
 pub const RIG_SILENCE: Duration = Duration::from_millis(500);
 
+/// How long the rig must also have been silent before a report that its liveliness token
+/// is gone ends the flight. Through a router, a token can be reported gone while the rig's
+/// telemetry and status still arrive (seen in the network-namespace deployment test); a
+/// killed rig falls silent at once, so its loss is still named within this time.
+pub const TOKEN_CONFIRM: Duration = Duration::from_millis(200);
+
 /// A pass of the bridge's own loop later than this after the previous one means the bridge
 /// was not running (a loaded machine): the rig's silence over that time is not counted.
 pub const OWN_STALL: Duration = Duration::from_millis(100);
@@ -82,6 +88,8 @@ pub struct RigWatch {
     last_heard: Instant,
     last_pass: Instant,
     running: bool,
+    /// A token-gone report was seen while the rig was still heard (logged once).
+    token_doubted: bool,
 }
 
 impl RigWatch {
@@ -100,6 +108,7 @@ impl RigWatch {
             last_heard: now,
             last_pass: now,
             running: false,
+            token_doubted: false,
         }
     }
 
@@ -170,18 +179,27 @@ impl RigWatch {
         }
     }
 
-    /// Ends the flight when the rig's token is gone (`alive` false) or it has been silent
-    /// for [`RIG_SILENCE`]; a late pass of the bridge's own loop is excused.
+    /// Ends the flight when the rig's token is gone (`alive` false) and it has been silent
+    /// for [`TOKEN_CONFIRM`], or it has been silent for [`RIG_SILENCE`]; a late pass of the
+    /// bridge's own loop is excused.
     pub fn contact(&mut self, alive: bool) -> Result<(), RigEvent> {
         let now = Instant::now();
         if now.duration_since(self.last_pass) > OWN_STALL {
             self.last_heard = self.last_heard.max(now);
         }
         self.last_pass = now;
-        if !alive {
+        let silent = now.saturating_duration_since(self.last_heard);
+        if !alive && silent > TOKEN_CONFIRM {
             return Err(RigEvent::TokenGone(self.id.clone()));
         }
-        let silent = now.saturating_duration_since(self.last_heard);
+        if !alive && !self.token_doubted {
+            self.token_doubted = true;
+            tracing::warn!(
+                id = %self.id,
+                "the rig's liveliness token is reported gone, but the rig is still heard; \
+                 flying on while it is"
+            );
+        }
         if silent > RIG_SILENCE {
             return Err(RigEvent::Silent {
                 id: self.id.clone(),
@@ -316,6 +334,10 @@ mod tests {
             w.status(&status(RigState::EStopped, 1)),
             Err(RigEvent::EStopped)
         );
+        // A token reported gone while the rig is still heard ends nothing; once the rig
+        // is silent too, it is lost.
+        assert_eq!(w.contact(false), Ok(()));
+        w.last_heard -= TOKEN_CONFIRM * 2;
         assert_eq!(w.contact(false), Err(RigEvent::TokenGone("r".into())));
         let mut w = RigWatch::new("r", &status(RigState::Armed, 0));
         w.last_heard -= RIG_SILENCE * 2;
