@@ -56,14 +56,7 @@ fn a_huge_initial_phase_is_refused_and_never_hangs_a_step() {
 fn a_huge_phase_in_model_exchange_costs_one_step() {
     within(60, "ME: ψ = 6e16 and a completed step", || {
         let imp = import();
-        let mut inst = imp.instantiate_me("me", false, true).unwrap();
-        FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
-        FmiInstance::exit_initialization_mode(&mut inst).unwrap();
-        let mut flags = fmi::EventFlags::default();
-        ModelExchange::new_discrete_states(&mut inst, &mut flags).unwrap();
-        ModelExchange::enter_continuous_time_mode(&mut inst).unwrap();
-        let mut x = [0.0; 8];
-        ModelExchange::get_continuous_states(&mut inst, &mut x).unwrap();
+        let (mut inst, mut x) = common::started_me(&imp, "me", true);
         let (mut e, mut s) = (false, false);
         for (k, psi) in [6e16, 6e16 + 8.0, 6e16 + 16.0, 1e300]
             .into_iter()

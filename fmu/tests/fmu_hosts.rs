@@ -75,15 +75,7 @@ fn started_cs(imp: &Fmi2Import, name: &str, stop: Option<f64>) -> InstanceCS {
 
 fn started_me(imp: &Fmi2Import, name: &str) -> (InstanceME, [f64; 8]) {
     last_message(name);
-    let mut inst = imp.instantiate_me(name, false, false).unwrap();
-    FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
-    FmiInstance::exit_initialization_mode(&mut inst).unwrap();
-    let mut flags = fmi::EventFlags::default();
-    ModelExchange::new_discrete_states(&mut inst, &mut flags).unwrap();
-    ModelExchange::enter_continuous_time_mode(&mut inst).unwrap();
-    let mut x = [0.0; 8];
-    ModelExchange::get_continuous_states(&mut inst, &mut x).unwrap();
-    (inst, x)
+    common::started_me(imp, name, false)
 }
 
 fn derivatives(inst: &mut InstanceME, t: f64, x: &[f64; 8]) -> [f64; 8] {

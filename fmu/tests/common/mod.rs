@@ -89,3 +89,23 @@ pub fn within<T: Send + 'static>(
         Err(mpsc::RecvTimeoutError::Disconnected) => panic!("{what}: the call panicked"),
     }
 }
+
+/// A Model Exchange instance named `name` (with debug logging when `logging`), initialised
+/// and in continuous-time mode, and its continuous states [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
+pub fn started_me(
+    imp: &fmi::fmi2::import::Fmi2Import,
+    name: &str,
+    logging: bool,
+) -> (fmi::fmi2::instance::InstanceME, [f64; 8]) {
+    use fmi::fmi2::instance::ModelExchange;
+    use fmi::traits::FmiInstance;
+    let mut inst = imp.instantiate_me(name, false, logging).unwrap();
+    FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut inst).unwrap();
+    let mut flags = fmi::EventFlags::default();
+    ModelExchange::new_discrete_states(&mut inst, &mut flags).unwrap();
+    ModelExchange::enter_continuous_time_mode(&mut inst).unwrap();
+    let mut x = [0.0; 8];
+    ModelExchange::get_continuous_states(&mut inst, &mut x).unwrap();
+    (inst, x)
+}
