@@ -88,7 +88,7 @@ pub struct RigWatch {
     last_heard: Instant,
     last_pass: Instant,
     running: bool,
-    /// A token-gone report was seen while the rig was still heard (logged once).
+    /// Whether a token-gone report has come while the rig was heard (its warning is logged once).
     token_doubted: bool,
 }
 

@@ -64,16 +64,6 @@ pub fn finite(field: &str, value: f64) -> Result<(), FmuError> {
     }
 }
 
-/// The times a saved state holds of its simulation ([`Model::saved_times`]), s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SavedTimes {
-    /// Simulated time, s.
-    pub time: f64,
-    /// End time of the last successful communication step, s (what Co-Simulation's
-    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` reads).
-    pub last_successful_time: f64,
-}
-
 /// The one check of a time an instance may hold, `name` naming it (`time` of fmi2SetTime, a
 /// saved state's time): finite, not before the start time `start_time` (s), and small
 /// enough that a step of `resolution` (s, the model's [`Model::time_resolution`]) still

@@ -9,7 +9,6 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::FmuError;
-use crate::fmu_state::SavedTimes;
 use crate::variable::{Access, Variable};
 
 /// The interface type an instance was created for.
@@ -65,6 +64,16 @@ pub struct Documentation {
     /// What each refusal says and means: (message, meaning), Markdown inline code in
     /// backticks and **bold**.
     pub refusals: &'static [(&'static str, &'static str)],
+}
+
+/// The times a saved state holds of its simulation ([`Model::saved_times`]), s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SavedTimes {
+    /// Simulated time, s.
+    pub time: f64,
+    /// End time of the last successful communication step, s (what Co-Simulation's
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` reads).
+    pub last_successful_time: f64,
 }
 
 /// A variable of model `M`.

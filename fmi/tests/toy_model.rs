@@ -145,8 +145,8 @@ impl Model for Toy {
     fn time_resolution(_: &Config) -> f64 {
         1e-6
     }
-    fn saved_times(s: &Saved) -> batwing_fmi::fmu_state::SavedTimes {
-        batwing_fmi::fmu_state::SavedTimes {
+    fn saved_times(s: &Saved) -> batwing_fmi::model::SavedTimes {
+        batwing_fmi::model::SavedTimes {
             time: s.time,
             last_successful_time: s.time,
         }

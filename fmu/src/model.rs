@@ -2,7 +2,8 @@
 //! (what modelDescription.xml says of BatWing, its variable table, its checks, its step,
 //! its derivatives and its saved state).
 
-use batwing_fmi::fmu_state::{check_inputs, SavedTimes};
+use batwing_fmi::fmu_state::check_inputs;
+use batwing_fmi::model::SavedTimes;
 use batwing_fmi::{Documentation, FmuError, Kind, Model, ModelInfo, Var};
 use batwing_model::{FlightState, WingBody, WingCommand};
 

@@ -5,11 +5,11 @@ use serde::{Deserialize, Serialize};
 
 use super::mode::Mode;
 use crate::error::FmuError;
-use crate::fmu_state::{self, finite, refuse, stop_tolerance, SavedTimes};
-use crate::model::{validate_config, Kind, Model};
+use crate::fmu_state::{self, finite, refuse, stop_tolerance};
+use crate::model::{validate_config, Kind, Model, SavedTimes};
 
 /// A saved FMU state: everything that evolves, plus the settings.
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct Snapshot<M: Model> {
     /// The instance's state.
@@ -26,20 +26,6 @@ pub struct Snapshot<M: Model> {
     pub started: bool,
     /// What the model saves of its simulation.
     pub sim: M::Saved,
-}
-
-impl<M: Model> Clone for Snapshot<M> {
-    fn clone(&self) -> Self {
-        Self {
-            mode: self.mode,
-            config: self.config.clone(),
-            inputs: self.inputs,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            started: self.started,
-            sim: self.sim.clone(),
-        }
-    }
 }
 
 impl<M: Model> PartialEq for Snapshot<M> {
