@@ -8,6 +8,7 @@ use batwing_model::{BodyState, FlightState, Params, WingCommand};
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
+use crate::inputs::Inputs;
 
 /// How the body moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -68,8 +69,13 @@ impl Default for Config {
     }
 }
 
-/// The inputs' start values (the wing command before any trim): f = 8 Hz, Θ_p = 0,
-/// Θ_o = 0.1 rad, flat wing, no fold.
+/// The inputs' start values: [`default_command`] and no disturbance.
+pub fn default_inputs() -> Inputs {
+    default_command().into()
+}
+
+/// The wing command's start values (before any trim): f = 8 Hz, Θ_p = 0, Θ_o = 0.1 rad,
+/// flat wing, no fold.
 pub fn default_command() -> WingCommand {
     WingCommand {
         frequency_hz: 8.0,

@@ -4,6 +4,7 @@ pub mod config;
 pub mod doc;
 pub mod error;
 pub mod export;
+pub mod inputs;
 pub mod model;
 pub mod saved;
 pub mod sim;

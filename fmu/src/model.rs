@@ -5,10 +5,10 @@
 use batwing_fmi::fmu_state::check_inputs;
 use batwing_fmi::model::SavedTimes;
 use batwing_fmi::{Documentation, FmuError, Kind, Model, ModelInfo, Var};
-use batwing_model::{FlightState, WingBody, WingCommand};
+use batwing_model::{FlightState, WingBody};
 
-use crate::config::{default_command, Config};
-use crate::error::SimError;
+use crate::config::{default_inputs, Config};
+use crate::inputs::Inputs;
 use crate::saved::Saved;
 use crate::sim::{Sim, DERIVATIVE_NAMES, STATE_NAMES};
 
@@ -19,7 +19,7 @@ pub const MODEL_IDENTIFIER: &str = "BatWing";
 pub const STATE_TAG: &[u8; 8] = b"BATWING\0";
 
 /// Version of the serialised state's layout.
-pub const STATE_VERSION: u32 = 1;
+pub const STATE_VERSION: u32 = 2;
 
 /// What modelDescription.xml says of BatWing.
 const INFO: ModelInfo = ModelInfo {
@@ -36,7 +36,7 @@ const INFO: ModelInfo = ModelInfo {
 
 impl Model for Sim {
     type Config = Config;
-    type Inputs = WingCommand;
+    type Inputs = Inputs;
     type Saved = Saved;
 
     const INFO: ModelInfo = INFO;
@@ -51,31 +51,31 @@ impl Model for Sim {
         crate::doc::documentation()
     }
 
-    fn default_inputs() -> WingCommand {
-        default_command()
+    fn default_inputs() -> Inputs {
+        default_inputs()
     }
 
     fn check_config(config: &Config) -> Result<(), FmuError> {
         Ok(config.check()?)
     }
 
-    fn check_inputs(inputs: &WingCommand) -> Result<(), FmuError> {
-        inputs.validate().map_err(|e| SimError::from(e).into())
+    fn check_inputs(inputs: &Inputs) -> Result<(), FmuError> {
+        Ok(inputs.validate()?)
     }
 
-    fn preview(config: &Config, inputs: WingCommand, time: f64) -> Self {
+    fn preview(config: &Config, inputs: Inputs, time: f64) -> Self {
         let model = WingBody::new(config.params.clone());
         Sim::from_parts(config, model, time, config.initial_state(), inputs)
     }
 
     fn start(
         config: &Config,
-        inputs: WingCommand,
+        inputs: Inputs,
         time: f64,
     ) -> Result<(Self, Option<String>), FmuError> {
         let sim = Sim::start(config, inputs, time)?;
         let message = config.start_on_trim.then(|| {
-            let c = sim.command;
+            let c = sim.inputs.command;
             format!(
                 "trimmed at {} m/s: f = {} Hz, Θp = {} rad, Θo = {} rad; start state {:?}",
                 config.trim_speed, c.frequency_hz, c.pitch_phase, c.pitch_offset, sim.state
@@ -93,12 +93,12 @@ impl Model for Sim {
         self.invalidate();
     }
 
-    fn inputs(&self) -> &WingCommand {
-        &self.command
+    fn inputs(&self) -> &Inputs {
+        &self.inputs
     }
 
-    fn set_inputs(&mut self, inputs: WingCommand) {
-        self.command = inputs;
+    fn set_inputs(&mut self, inputs: Inputs) {
+        self.inputs = inputs;
         self.invalidate();
     }
 
@@ -145,7 +145,7 @@ impl Model for Sim {
     }
 
     fn check_saved(saved: &Saved, kind: Kind) -> Result<(), FmuError> {
-        check_inputs::<Sim>("command", &saved.command)?;
+        check_inputs::<Sim>("inputs", &saved.inputs)?;
         saved.check(kind)
     }
 

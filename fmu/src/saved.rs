@@ -5,10 +5,11 @@ use std::f64::consts::TAU;
 
 use batwing_fmi::fmu_state::{finite, refuse};
 use batwing_fmi::{FmuError, Kind};
-use batwing_model::{FlightState, WingCommand};
+use batwing_model::FlightState;
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
+use crate::inputs::Inputs;
 use crate::sim::{Sim, STATE_NAMES};
 use crate::wingbeat::{next_boundary, Wingbeat};
 
@@ -20,7 +21,7 @@ pub struct Saved {
     /// [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
     pub state: FlightState,
     /// The inputs in use.
-    pub command: WingCommand,
+    pub inputs: Inputs,
     /// Wingbeat averages.
     pub wingbeat: Wingbeat,
     /// Time and state at the last completed step (model exchange's wingbeat tracking).
@@ -35,7 +36,7 @@ impl Saved {
         Self {
             time: sim.time,
             state: sim.state,
-            command: sim.command,
+            inputs: sim.inputs,
             wingbeat: sim.wingbeat,
             last_step: sim.last_step,
             last_successful_time: sim.last_successful_time,
@@ -45,7 +46,7 @@ impl Saved {
     /// The simulation it was saved from, with the settings `config`.
     pub fn restore(&self, config: &Config) -> Sim {
         let model = batwing_model::WingBody::new(config.params.clone());
-        let mut sim = Sim::from_parts(config, model, self.time, self.state, self.command);
+        let mut sim = Sim::from_parts(config, model, self.time, self.state, self.inputs);
         sim.wingbeat = self.wingbeat;
         sim.last_step = self.last_step;
         sim.last_successful_time = self.last_successful_time;

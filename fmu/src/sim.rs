@@ -5,12 +5,13 @@
 
 use batwing_model::clamped::Mount;
 use batwing_model::dynamics::SegmentLoad;
-use batwing_model::integrate::{substeps, PoseCache, STATE_LEN};
+use batwing_model::integrate::{substeps, PoseCache, Surroundings, STATE_LEN};
 use batwing_model::trim::trim;
-use batwing_model::{FlightState, WingBody, WingCommand};
+use batwing_model::{FlightState, WingBody};
 
 use crate::config::{BodyMode, Config};
 use crate::error::SimError;
+use crate::inputs::Inputs;
 use crate::wingbeat::Wingbeat;
 
 /// The most RK4 sub-steps one fmi2DoStep may take (≈0.4 µs each: about 0.05 s of work in a
@@ -93,8 +94,8 @@ pub struct Sim {
     pub time: f64,
     /// [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt].
     pub state: FlightState,
-    /// The inputs.
-    pub command: WingCommand,
+    /// The inputs: the wing command and the disturbance.
+    pub inputs: Inputs,
     /// Wingbeat averages.
     pub wingbeat: Wingbeat,
     /// Time and state at the last completed step (model exchange's wingbeat tracking).
@@ -119,11 +120,12 @@ pub fn segment_at(fraction: f64, segments: usize) -> usize {
 impl Sim {
     /// A simulation at time `time` from the configuration, with the inputs `command`; runs
     /// the trim when the configuration asks for it (then the trimmed command replaces the
-    /// inputs and the body starts on the orbit at ψ = 0, X = Z = 0).
-    pub fn start(config: &Config, command: WingCommand, time: f64) -> Result<Self, SimError> {
+    /// inputs' command and the body starts on the orbit at ψ = 0, X = Z = 0; the trim is
+    /// of still air, whatever the disturbance).
+    pub fn start(config: &Config, inputs: Inputs, time: f64) -> Result<Self, SimError> {
         config.check()?;
         let model = WingBody::new(config.params.clone());
-        let mut command = command;
+        let mut inputs = inputs;
         let mut state = config.initial_state();
         if config.start_on_trim {
             let case = config.trim_case();
@@ -137,15 +139,15 @@ impl Sim {
                     result.stop_reason.describe()
                 ))
             })?;
-            command = orbit.command;
+            inputs.command = orbit.command;
             if config.body_mode == BodyMode::Free {
                 state = orbit.initial_state();
             } else {
                 state.wingbeat_phase = 0.0;
             }
         }
-        command.validate()?;
-        Ok(Self::from_parts(config, model, time, state, command))
+        inputs.validate()?;
+        Ok(Self::from_parts(config, model, time, state, inputs))
     }
 
     /// A simulation from given parts, without validation or trim (the inputs and the state
@@ -155,7 +157,7 @@ impl Sim {
         model: WingBody,
         time: f64,
         state: FlightState,
-        command: WingCommand,
+        inputs: Inputs,
     ) -> Self {
         let segments = model.params().segments;
         Self {
@@ -169,7 +171,7 @@ impl Sim {
             last_successful_time: time,
             host_completes_steps: false,
             state,
-            command,
+            inputs,
             cache: None,
             pose_cache: PoseCache::default(),
             segments: vec![SegmentLoad::default(); segments],
@@ -191,9 +193,15 @@ impl Sim {
 
     /// Derivative of [X, Z, θ_b, Ẋ, Ż, θ̇_b, ψ, ∫P⁺dt] at `state`.
     pub fn derivative_at(&self, state: &FlightState) -> [f64; STATE_LEN] {
+        let Inputs {
+            command,
+            disturbance,
+        } = &self.inputs;
         match self.held() {
-            None => self.model.derivative(&self.command, state),
-            Some(mount) => self.model.held_derivative(&self.command, mount, state),
+            None => self.model.derivative_disturbed(command, disturbance, state),
+            Some(mount) => self
+                .model
+                .held_derivative_disturbed(command, disturbance, mount, state),
         }
     }
 
@@ -201,9 +209,13 @@ impl Sim {
     /// or held on the mount.
     fn substep(&mut self, state: &FlightState, h: f64) -> FlightState {
         let held = self.held().copied();
-        self.model.integrate_steps_held(
-            &self.command,
-            held.as_ref(),
+        let around = Surroundings {
+            held: held.as_ref(),
+            disturbance: &self.inputs.disturbance,
+        };
+        self.model.integrate_disturbed(
+            &self.inputs.command,
+            around,
             state,
             h,
             1,
@@ -300,9 +312,13 @@ impl Sim {
         let params = self.model.params();
         let n = params.segments;
         // In free flight these are the pose terms of the last sub-step's end.
+        let Inputs {
+            command,
+            disturbance,
+        } = self.inputs;
         let pose = self
             .pose_cache
-            .terms(&self.model, &self.command, self.state.wingbeat_phase)
+            .terms(&self.model, &command, self.state.wingbeat_phase)
             .geometry
             .pose;
         let segs = &mut self.segments[..];
@@ -317,9 +333,10 @@ impl Sim {
         let (aero_force, flap_torque, power, fold_power, accel) = match self.body_mode {
             BodyMode::Free => {
                 // The next DoStep takes this evaluation as its first RK4 stage.
-                let ff = self.pose_cache.free_flight(
+                let ff = self.pose_cache.free_flight_disturbed(
                     &self.model,
-                    &self.command,
+                    &command,
+                    &disturbance,
                     &self.state,
                     Some(segs),
                 );
@@ -334,10 +351,13 @@ impl Sim {
             BodyMode::Clamped => {
                 let pose_terms =
                     self.pose_cache
-                        .terms(&self.model, &self.command, self.state.wingbeat_phase);
-                let terms = self
-                    .model
-                    .terms_at(&self.mount.body(), pose_terms, Some(segs));
+                        .terms(&self.model, &command, self.state.wingbeat_phase);
+                let terms = self.model.terms_disturbed(
+                    &self.mount.body(),
+                    pose_terms,
+                    &disturbance,
+                    Some(segs),
+                );
                 let cl = WingBody::solve_clamped(params, &terms, pose.flap_accel);
                 (
                     cl.aero_force,

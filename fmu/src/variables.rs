@@ -8,19 +8,20 @@ use std::sync::LazyLock;
 
 use batwing_fmi::variable::{table, Causality, Row, VarType};
 use batwing_model::integrate::STATE_LEN;
-use batwing_model::WingCommand;
+use batwing_model::{Disturbance, WingCommand};
 
 use crate::config::{BodyMode, Config};
+use crate::inputs::Inputs;
 use crate::sim::{Sim, DERIVATIVE_NAMES};
 
 /// A variable of BatWing.fmu.
 pub type Variable = batwing_fmi::Var<Sim>;
 
 /// How a variable of BatWing.fmu is read and written.
-pub type Access = batwing_fmi::variable::Access<Config, WingCommand, Sim>;
+pub type Access = batwing_fmi::variable::Access<Config, Inputs, Sim>;
 
 /// A row of the table under construction.
-type R = Row<Config, WingCommand, Sim>;
+type R = Row<Config, Inputs, Sim>;
 
 fn param(
     name: &'static str,
@@ -33,8 +34,8 @@ fn param(
 fn input(
     name: &'static str,
     d: &'static str,
-    get: fn(&WingCommand) -> f64,
-    set: fn(&mut WingCommand, f64),
+    get: fn(&Inputs) -> f64,
+    set: fn(&mut Inputs, f64),
 ) -> R {
     Row::input(name, d, get, set)
 }
@@ -77,21 +78,36 @@ pub const MIN_TRIM_SPEED: f64 = 0.1;
 /// in a release build; the model itself allows up to 1e6).
 pub const MAX_STEPS_PER_WINGBEAT: f64 = 2_000.0;
 
+#[allow(
+    clippy::too_many_lines,
+    reason = "the variable table: one row per variable"
+)]
 fn build() -> Vec<Variable> {
     use Causality::{Local, Output};
     let i = VarType::Integer;
     let rows: Vec<R> = vec![
         // Inputs: the wing command.
-        input("frequency", "Flapping frequency f; the wingbeat phase integrates ψ' = 2πf", |c| c.frequency_hz, |c, v| c.frequency_hz = v)
+        input("frequency", "Flapping frequency f; the wingbeat phase integrates ψ' = 2πf", |c| c.command.frequency_hz, |c, v| c.command.frequency_hz = v)
             .unit("Hz").min(0.0).max(WingCommand::MAX_FREQUENCY_HZ),
-        input("pitch_phase", "Pitch phase Θp in θr = −Θr sin(ψ + Θp) + Θo", |c| c.pitch_phase, |c, v| c.pitch_phase = v)
+        input("pitch_phase", "Pitch phase Θp in θr = −Θr sin(ψ + Θp) + Θo", |c| c.command.pitch_phase, |c, v| c.command.pitch_phase = v)
             .unit("rad").min(-TAU).max(TAU),
-        input("pitch_offset", "Pitch offset Θo of the root pitch", |c| c.pitch_offset, |c, v| c.pitch_offset = v)
+        input("pitch_offset", "Pitch offset Θo of the root pitch", |c| c.command.pitch_offset, |c, v| c.command.pitch_offset = v)
             .unit("rad").min(-FRAC_PI_2).max(FRAC_PI_2),
-        input("twist_ratio", "Twist ratio ξ = tip/root pitch (1 = flat wing)", |c| c.twist_ratio, |c, v| c.twist_ratio = v)
+        input("twist_ratio", "Twist ratio ξ = tip/root pitch (1 = flat wing)", |c| c.command.twist_ratio, |c, v| c.command.twist_ratio = v)
             .min(0.0).max(10.0),
-        input("fold_amplitude", "Fold amplitude Σ: σ = ½Σ(1 − sin ψ)", |c| c.fold_amplitude, |c, v| c.fold_amplitude = v)
+        input("fold_amplitude", "Fold amplitude Σ: σ = ½Σ(1 − sin ψ)", |c| c.command.fold_amplitude, |c, v| c.command.fold_amplitude = v)
             .unit("rad").min(0.0).max(PI),
+        // Inputs: the disturbance (docs/model.md §5), zero by default.
+        input("gust_vx", "Gust: velocity of the air along X in G; the blade elements and the body drag see the air relative to it", |c| c.disturbance.gust_vx, |c, v| c.disturbance.gust_vx = v)
+            .unit("m/s").min(-Disturbance::MAX_GUST).max(Disturbance::MAX_GUST),
+        input("gust_vz", "Gust: velocity of the air along Z (up) in G", |c| c.disturbance.gust_vz, |c, v| c.disturbance.gust_vz = v)
+            .unit("m/s").min(-Disturbance::MAX_GUST).max(Disturbance::MAX_GUST),
+        input("external_force_x", "External force on the body centre of mass along X in G", |c| c.disturbance.external_force_x, |c, v| c.disturbance.external_force_x = v)
+            .unit("N").min(-Disturbance::MAX_FORCE).max(Disturbance::MAX_FORCE),
+        input("external_force_z", "External force on the body centre of mass along Z (up) in G", |c| c.disturbance.external_force_z, |c, v| c.disturbance.external_force_z = v)
+            .unit("N").min(-Disturbance::MAX_FORCE).max(Disturbance::MAX_FORCE),
+        input("external_pitch_moment", "External pitch moment on the body, nose-up positive", |c| c.disturbance.external_pitch_moment, |c, v| c.disturbance.external_pitch_moment = v)
+            .unit("N.m").min(-Disturbance::MAX_MOMENT).max(Disturbance::MAX_MOMENT),
         // Body state (states and outputs).
         state("x", Output, "Body forward position X_b (global frame G)", 0).unit("m"),
         state("z", Output, "Body height Z_b (up)", 1).unit("m"),
@@ -116,13 +132,14 @@ fn build() -> Vec<Variable> {
         output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.averages().mean_positive_power).unit("W"),
         output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.averages().cost_of_transport),
         output("fold_power", "Power the fold hinges would need (not part of P_tot)", |s| s.outputs().fold_power).unit("W"),
+        output("wingbeat_phase", "Wingbeat phase ψ wrapped to [0, 2π), 0 at the top of the stroke (the state phase, wrapped)", |s| s.state.wrapped_phase()).unit("rad"),
         // Internal states and the derivatives.
         state("phase", Local, "Wingbeat phase ψ (integrated, ψ' = 2πf)", 6).unit("rad"),
         state("positive_work", Local, "Running integral of P+ = max(P_tot, 0)", 7).unit("J"),
         local("ax", "Body forward acceleration", |s| s.outputs().body_accel[0]).unit("m/s2").der("vx"),
         local("az", "Body vertical acceleration", |s| s.outputs().body_accel[1]).unit("m/s2").der("vz"),
         local("pitch_accel", "Body pitch acceleration", |s| s.outputs().body_accel[2]).unit("rad/s2").der("pitch_rate"),
-        local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.command.frequency_hz).unit("rad/s").der("phase"),
+        local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.inputs.command.frequency_hz).unit("rad/s").der("phase"),
         local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work"),
         // Parameters: morphology and aerodynamics (docs/model.md §2, Table I).
         param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(MIN_MASS),

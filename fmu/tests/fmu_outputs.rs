@@ -10,7 +10,7 @@ mod common;
 use std::f64::consts::TAU;
 
 use batwing_model::dynamics::SegmentLoad;
-use batwing_model::{BodyState, FlightState, Params, WingBody, WingCommand};
+use batwing_model::{BodyState, Disturbance, FlightState, Params, WingBody, WingCommand};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, ModelExchange};
 use fmi::traits::FmiInstance;
@@ -60,15 +60,21 @@ fn element_at(fraction: f64, n: usize) -> usize {
 }
 
 /// The model's value of every computed FMU variable at `state` under `c`, by name.
-fn reference(model: &WingBody, c: &WingCommand, state: &FlightState) -> Vec<(&'static str, f64)> {
+/// Under the disturbance `d` (none in most tests).
+fn reference_disturbed(
+    model: &WingBody,
+    c: &WingCommand,
+    d: &Disturbance,
+    state: &FlightState,
+) -> Vec<(&'static str, f64)> {
     let p = model.params();
     let weight = p.total_mass * p.gravity;
     let pose_terms = model.pose_terms_at(c, state.wingbeat_phase);
     let pose = pose_terms.geometry.pose;
     let mut segs = vec![SegmentLoad::default(); p.segments];
-    let terms = model.terms_at(&state.body, &pose_terms, Some(&mut segs));
+    let terms = model.terms_disturbed(&state.body, &pose_terms, d, Some(&mut segs));
     let ff = WingBody::solve_free(&terms, pose.flap_accel);
-    let d = model.derivative(c, state);
+    let d = model.derivative_disturbed(c, d, state);
     let (q, tq) = (element_at(0.25, p.segments), element_at(0.75, p.segments));
     vec![
         ("lift", ff.aero_force[1] / weight),
@@ -90,15 +96,27 @@ fn reference(model: &WingBody, c: &WingCommand, state: &FlightState) -> Vec<(&'s
         ("pitch_accel", d[5]),
         ("phase_rate", TAU * c.frequency_hz),
         ("positive_power", ff.power.max(0.0)),
+        ("wingbeat_phase", state.wingbeat_phase.rem_euclid(TAU)),
     ]
 }
 
 /// Checks every computed output the FMU declares against the reference; returns how many.
 fn compare(inst: &mut impl Common, model: &WingBody, c: &WingCommand, what: &str) -> usize {
+    compare_disturbed(inst, model, c, &Disturbance::NONE, what)
+}
+
+/// [`compare`] under the disturbance `d`.
+fn compare_disturbed(
+    inst: &mut impl Common,
+    model: &WingBody,
+    c: &WingCommand,
+    d: &Disturbance,
+    what: &str,
+) -> usize {
     let mut s = [0.0; 8];
     inst.get_real(&STATE.map(vr), &mut s).unwrap();
     let state = FlightState::from_array(s);
-    let want = reference(model, c, &state);
+    let want = reference_disturbed(model, c, d, &state);
     let mut n = 0;
     for v in batwing_fmu::variables::variables() {
         let computed = matches!(v.access, batwing_fmu::variables::Access::Computed(_));
@@ -144,7 +162,7 @@ fn co_simulation_outputs_equal_the_models_at_the_same_state() {
             checked += compare(&mut inst, &model, &c, &format!("CS step {k}"));
         }
     }
-    assert!(checked >= 19 * 20, "{checked} comparisons");
+    assert!(checked >= 20 * 20, "{checked} comparisons");
 }
 
 #[test]
@@ -178,7 +196,7 @@ fn model_exchange_outputs_equal_the_models_at_the_same_state() {
         ModelExchange::set_time(&mut inst, a / 9.5).unwrap();
         ModelExchange::set_continuous_states(&mut inst, &s.to_array()).unwrap();
         let n = compare(&mut inst, &model, &c, &format!("ME state {k}"));
-        assert_eq!(n, 19);
+        assert_eq!(n, 20);
         // The derivatives of GetDerivatives are the model's too.
         let mut dx = [0.0; 8];
         ModelExchange::get_derivatives(&mut inst, &mut dx).unwrap();
@@ -238,4 +256,120 @@ fn cost_of_transport_after_one_trimmed_wingbeat_is_the_independent_value() {
         "COT after one trimmed wingbeat {cot} (independent 1.16722, relative {:.2e})",
         (cot - 1.16722).abs() / 1.16722
     );
+}
+
+/// A disturbance of every kind at once (gust, force, moment), as a host sets it.
+fn disturbance() -> Disturbance {
+    Disturbance {
+        gust_vx: -1.5,
+        gust_vz: 1.0,
+        external_force_x: 0.02,
+        external_force_z: -0.05,
+        external_pitch_moment: 3e-4,
+    }
+}
+
+const DISTURBANCE: [&str; 5] = [
+    "gust_vx",
+    "gust_vz",
+    "external_force_x",
+    "external_force_z",
+    "external_pitch_moment",
+];
+
+fn disturbance_values(d: &Disturbance) -> [f64; 5] {
+    [
+        d.gust_vx,
+        d.gust_vz,
+        d.external_force_x,
+        d.external_force_z,
+        d.external_pitch_moment,
+    ]
+}
+
+#[test]
+fn outputs_and_derivatives_under_a_disturbance_are_the_models() {
+    let imp = import();
+    let (c, d) = (cmd(), disturbance());
+    let model = WingBody::new(Params::default());
+    // Co-Simulation: the disturbance set after the start, then stepped through.
+    let mut cs = imp.instantiate_cs("disturbed", false, true).unwrap();
+    cs.set_real(&INPUTS.map(vr), &inputs(&c)).unwrap();
+    FmiInstance::enter_initialization_mode(&mut cs, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut cs).unwrap();
+    cs.set_real(&DISTURBANCE.map(vr), &disturbance_values(&d))
+        .unwrap();
+    let mut t = 0.0;
+    for k in 0..60 {
+        cs.do_step(t, 1e-3, true).unwrap();
+        t += 1e-3;
+        if k % 6 == 0 {
+            assert_eq!(compare_disturbed(&mut cs, &model, &c, &d, "CS"), 20);
+        }
+    }
+    // The disturbance moves the flight: the same run without it ends elsewhere.
+    let mut z = [0.0];
+    cs.get_real(&[vr("vz")], &mut z).unwrap();
+    let mut calm = imp.instantiate_cs("calm", false, true).unwrap();
+    calm.set_real(&INPUTS.map(vr), &inputs(&c)).unwrap();
+    FmiInstance::enter_initialization_mode(&mut calm, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut calm).unwrap();
+    for k in 0..60 {
+        calm.do_step(k as f64 * 1e-3, 1e-3, true).unwrap();
+    }
+    let mut z_calm = [0.0];
+    calm.get_real(&[vr("vz")], &mut z_calm).unwrap();
+    assert!((z[0] - z_calm[0]).abs() > 1e-3, "{} vs {}", z[0], z_calm[0]);
+    // Model Exchange: the derivatives at states the host sets.
+    let mut me = imp.instantiate_me("disturbed-me", false, true).unwrap();
+    me.set_real(&INPUTS.map(vr), &inputs(&c)).unwrap();
+    me.set_real(&DISTURBANCE.map(vr), &disturbance_values(&d))
+        .unwrap();
+    FmiInstance::enter_initialization_mode(&mut me, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut me).unwrap();
+    let mut flags = fmi::EventFlags::default();
+    ModelExchange::new_discrete_states(&mut me, &mut flags).unwrap();
+    ModelExchange::enter_continuous_time_mode(&mut me).unwrap();
+    for k in 0..10 {
+        let a = k as f64 / 10.0;
+        let mut s = FlightState::default();
+        s.body.vx = 3.0 + a;
+        s.body.pitch = 0.3 * a;
+        s.wingbeat_phase = TAU * a - 3.0;
+        ModelExchange::set_continuous_states(&mut me, &s.to_array()).unwrap();
+        assert_eq!(compare_disturbed(&mut me, &model, &c, &d, "ME"), 20);
+        let mut dx = [0.0; 8];
+        ModelExchange::get_derivatives(&mut me, &mut dx).unwrap();
+        let want = model.derivative_disturbed(&c, &d, &s);
+        let calm = model.derivative(&c, &s);
+        for i in 0..8 {
+            assert!((dx[i] - want[i]).abs() <= 1e-12 * want[i].abs().max(1e-3));
+        }
+        assert!((want[3] - calm[3]).abs() > 1e-3 && (want[5] - calm[5]).abs() > 1e-3);
+        // The phase output is ψ wrapped to [0, 2π).
+        let mut psi = [0.0];
+        me.get_real(&[vr("wingbeat_phase")], &mut psi).unwrap();
+        assert!((0.0..TAU).contains(&psi[0]), "{}", psi[0]);
+        assert!((psi[0] - s.wingbeat_phase.rem_euclid(TAU)).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn a_disturbance_out_of_range_is_refused_and_changes_nothing() {
+    let imp = import();
+    let mut cs = imp.instantiate_cs("bad-disturbance", false, true).unwrap();
+    FmiInstance::enter_initialization_mode(&mut cs, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut cs).unwrap();
+    for (name, bad) in [
+        ("gust_vx", f64::NAN),
+        ("gust_vz", 41.0),
+        ("external_force_x", f64::INFINITY),
+        ("external_force_z", -101.0),
+        ("external_pitch_moment", 11.0),
+    ] {
+        assert!(cs.set_real(&[vr(name)], &[bad]).is_err(), "{name} = {bad}");
+        let mut v = [1.0];
+        cs.get_real(&[vr(name)], &mut v).unwrap();
+        assert_eq!(v[0], 0.0, "{name} kept its value");
+    }
 }

@@ -161,14 +161,14 @@ fn settings_inputs_and_outputs_are_set_only_when_allowed() {
         .to_string();
     assert!(e.contains("total_mass"), "{e}");
     i.set(real, &[vr("frequency")], &[11.0]).unwrap();
-    assert_eq!(i.sim.command.frequency_hz, 11.0);
+    assert_eq!(i.sim.inputs.command.frequency_hz, 11.0);
     assert_eq!(
-        i.inputs.frequency_hz, 9.0,
+        i.inputs.command.frequency_hz, 9.0,
         "the start value stays for a reset"
     );
     // An input that would make the command invalid is refused.
     assert!(i.set(real, &[vr("frequency")], &[150.0]).is_err());
-    assert_eq!(i.sim.command.frequency_hz, 11.0);
+    assert_eq!(i.sim.inputs.command.frequency_hz, 11.0);
 }
 
 #[test]
@@ -281,8 +281,12 @@ fn a_refused_state_names_the_field() {
     }
     let e = refusal(|s| s.sim.state.body.vx = f64::NAN);
     assert!(e.contains("state.vx"), "{e}");
-    let e = refusal(|s| s.sim.command.frequency_hz = 1e3);
-    assert!(e.contains("command.frequency"), "{e}");
+    let e = refusal(|s| s.sim.inputs.command.frequency_hz = 1e3);
+    assert!(e.contains("inputs.frequency"), "{e}");
+    let e = refusal(|s| s.sim.inputs.disturbance.gust_vz = f64::NAN);
+    assert!(e.contains("inputs.gust_vz"), "{e}");
+    let e = refusal(|s| s.sim.inputs.disturbance.external_pitch_moment = 1e3);
+    assert!(e.contains("inputs.external_pitch_moment"), "{e}");
     let e = refusal(|s| s.sim.wingbeat.next = 1 << 50);
     assert!(e.contains("wingbeat.next"), "{e}");
     let e = refusal(|s| s.sim.state.wingbeat_phase = 6e16);

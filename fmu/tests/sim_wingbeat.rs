@@ -236,7 +236,7 @@ fn a_step_is_the_models_integration_in_equal_substeps() {
             body_mode: mode,
             ..Config::default()
         };
-        let mut sim = Sim::start(&config, command(), 0.5).unwrap();
+        let mut sim = Sim::start(&config, command().into(), 0.5).unwrap();
         let s0 = sim.state;
         assert_eq!(s0, config.initial_state());
         // 10.5 ms at a 1 ms step size: 11 sub-steps of 10.5/11 ms.
@@ -273,12 +273,12 @@ fn co_simulation_and_model_exchange_report_the_same_wingbeat() {
     };
     let cmd = command();
     // Co-simulation: 30 steps of 5 ms (1.35 wingbeats at 9 Hz).
-    let mut cs = Sim::start(&config, cmd, 0.0).unwrap();
+    let mut cs = Sim::start(&config, cmd.into(), 0.0).unwrap();
     for _ in 0..30 {
         cs.do_step(0.005).unwrap();
     }
     // Model exchange: the host integrates with the same 1 ms RK4 steps and reports each.
-    let mut me = Sim::start(&config, cmd, 0.0).unwrap();
+    let mut me = Sim::start(&config, cmd.into(), 0.0).unwrap();
     let model = WingBody::new(config.params.clone());
     let mut cache = Default::default();
     for k in 1..=150 {

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use wide::f64x2;
 
 use crate::aero::ElementConstants;
+use crate::disturbance::Disturbance;
 use crate::kinematics::{span_direction, WingGeometry, WingPart, WingPose};
 use crate::params::{Params, MAX_SEGMENTS};
 
@@ -103,6 +104,9 @@ pub struct Terms {
     pub aero: Vector4<f64>,
     /// Generalised velocities [Ẋ, Ż, θ̇, φ̇].
     pub velocity: Vector4<f64>,
+    /// Generalised external forces on [X_b, Z_b, θ_b] of a [`Disturbance`] (its force on
+    /// the centre of mass and its pitch moment), N / N m; not part of `aero`.
+    pub external: Vector3<f64>,
     /// 1/M, the inverse of the X and Z diagonal of D (body and armwing masses), 1/kg.
     pub inverse_mass: f64,
     /// The inverse of the Schur complement D_θθ − (D_Xθ² + D_Zθ²)/M of the body block,
@@ -374,7 +378,20 @@ impl WingBody {
         pose_terms: &PoseTerms,
         segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
-        self.assemble_terms(body, pose_terms, segments)
+        self.assemble_terms(body, pose_terms, &Disturbance::NONE, segments)
+    }
+
+    /// [`WingBody::terms_at`] under the disturbance `disturbance`: the blade elements and
+    /// the body drag see the air moving at the gust velocity, and the external force and
+    /// moment become [`Terms::external`].
+    pub fn terms_disturbed(
+        &self,
+        body: &BodyState,
+        pose_terms: &PoseTerms,
+        disturbance: &Disturbance,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> Terms {
+        self.assemble_terms(body, pose_terms, disturbance, segments)
     }
 
     /// The body of [`WingBody::terms_at`], inlined into its callers: in free flight without
@@ -385,18 +402,27 @@ impl WingBody {
         &self,
         body: &BodyState,
         pose_terms: &PoseTerms,
+        disturbance: &Disturbance,
         segments: Option<&mut [SegmentLoad]>,
     ) -> Terms {
         let pose = &pose_terms.geometry.pose;
         let (sb, cb) = libm::sincos(body.pitch);
-        let sums = self.element_sums(body, (sb, cb), pose_terms, segments);
-        let (aero, fold_moment) = self.aero_forces(body, (sb, cb), pose_terms, &sums);
+        // The body's velocity through the air (v − W: exactly v when the gust is zero).
+        let (gx, gz) = disturbance.gust();
+        let air = (body.vx - gx, body.vz - gz);
+        let sums = self.element_sums(body, air, (sb, cb), pose_terms, segments);
+        let (aero, fold_moment) = self.aero_forces(air, (sb, cb), pose_terms, &sums);
         let (mass, bias) = self.mass_terms(body.pitch_rate, (sb, cb), pose_terms);
         Terms {
             mass,
             bias,
             aero,
             velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, pose.flap_rate),
+            external: Vector3::new(
+                disturbance.external_force_x,
+                disturbance.external_force_z,
+                disturbance.external_pitch_moment,
+            ),
             fold_moment,
             fold_rate: pose.fold_rate,
             inverse_mass: self.inverse_mass,
@@ -405,11 +431,13 @@ impl WingBody {
     }
 
     /// The blade elements of both parts: their forces summed (and, with `segments`, each
-    /// element's load written out). `(sb, cb)` = (sin θ_b, cos θ_b).
+    /// element's load written out). `(vx, vz)` is the body's velocity through the air in G
+    /// (m/s), `(sb, cb)` = (sin θ_b, cos θ_b).
     #[inline(always)]
     fn element_sums(
         &self,
         body: &BodyState,
+        (vx, vz): (f64, f64),
         (sb, cb): (f64, f64),
         pose_terms: &PoseTerms,
         segments: Option<&mut [SegmentLoad]>,
@@ -418,8 +446,8 @@ impl WingBody {
         let pose = &geometry.pose;
         let w = body.pitch_rate;
         let flap_rate = pose.flap_rate;
-        // Body velocity in B: Rᵀ (Ẋ, 0, Ż).
-        let (ux, uz) = (cb * body.vx + sb * body.vz, cb * body.vz - sb * body.vx);
+        // Body velocity through the air in B: Rᵀ (Ẋ − W_X, 0, Ż − W_Z).
+        let (ux, uz) = (cb * vx + sb * vz, cb * vz - sb * vx);
 
         // Element velocity in B along each part, V0 + ρ V1, by its components along
         // ĉ0 = x̂ and n̂0: V0 = u + w ⊥origin + φ̇ ∂origin/∂φ, V1 = w ⊥ŝ + (φ̇ + σ̇) ŝ'.
@@ -476,12 +504,13 @@ impl WingBody {
         sums
     }
 
-    /// The generalised aerodynamic forces (X, Z, θ, φ; with the body drag) of the element
-    /// sums, and the fold-hinge moment.
+    /// The generalised aerodynamic forces (X, Z, θ, φ; with the body drag on the body's
+    /// velocity through the air `(vx, vz)`, m/s in G) of the element sums, and the
+    /// fold-hinge moment.
     #[inline(always)]
     fn aero_forces(
         &self,
-        body: &BodyState,
+        (vx, vz): (f64, f64),
         (sb, cb): (f64, f64),
         pose_terms: &PoseTerms,
         sums: &PartSums,
@@ -506,9 +535,9 @@ impl WingBody {
         );
         let fold_moment = 2.0 * fold.to_array()[1];
         if p.body_drag_area > 0.0 {
-            let k = 0.5 * p.air_density * p.body_drag_area * body.vx.hypot(body.vz);
-            aero[0] -= k * body.vx;
-            aero[1] -= k * body.vz;
+            let k = 0.5 * p.air_density * p.body_drag_area * vx.hypot(vz);
+            aero[0] -= k * vx;
+            aero[1] -= k * vz;
         }
         (aero, fold_moment)
     }
@@ -566,7 +595,17 @@ impl WingBody {
 
     /// [`WingBody::free_flight`] from the precomputed pose-only terms.
     pub fn free_flight_at(&self, body: &BodyState, pose_terms: &PoseTerms) -> FreeFlight {
-        let t = self.assemble_terms(body, pose_terms, None);
+        self.free_flight_disturbed(body, pose_terms, &Disturbance::NONE)
+    }
+
+    /// [`WingBody::free_flight_at`] under the disturbance `disturbance`.
+    pub fn free_flight_disturbed(
+        &self,
+        body: &BodyState,
+        pose_terms: &PoseTerms,
+        disturbance: &Disturbance,
+    ) -> FreeFlight {
+        let t = self.assemble_terms(body, pose_terms, disturbance, None);
         Self::solve_free(&t, pose_terms.geometry.pose.flap_accel)
     }
 
@@ -575,8 +614,10 @@ impl WingBody {
     pub fn solve_free(t: &Terms, flap_accel: f64) -> FreeFlight {
         let d = &t.mass;
         let d_bw = d.fixed_view::<3, 1>(0, 3).into_owned();
-        let rhs: Vector3<f64> =
-            t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel;
+        let rhs: Vector3<f64> = with_external(
+            t.aero.fixed_rows::<3>(0) - t.bias.fixed_rows::<3>(0) - d_bw * flap_accel,
+            &t.external,
+        );
         let body_accel = solve_body_block(d, &rhs, t.inverse_mass, t.pitch_schur_inverse);
         let flap_torque = d_bw.dot(&body_accel) + d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
         let power = flap_torque * t.velocity[3];
@@ -603,12 +644,16 @@ impl WingBody {
         let d = &t.mass;
         // Constraint force the balance applies: Q_b = D_bw φ̈ + (Cq̇ + g)_b − f_aero,b.
         // The robot pushes on the balance with −Q_b; tare the static weight m g.
-        let on_balance = |k: usize| t.aero[k] - t.bias[k] - d[(k, 3)] * flap_accel;
+        // An external load on the body goes to the balance too.
+        let on_balance = with_external(
+            Vector3::from_fn(|k, _| t.aero[k] - t.bias[k] - d[(k, 3)] * flap_accel),
+            &t.external,
+        );
         let flap_torque = d[(3, 3)] * flap_accel + t.bias[3] - t.aero[3];
         ClampedLoads {
             aero_force: Vector2::new(t.aero[0], t.aero[1]),
-            balance_force: Vector2::new(on_balance(0), on_balance(1) + params.weight()),
-            balance_pitch_moment: on_balance(2),
+            balance_force: Vector2::new(on_balance[0], on_balance[1] + params.weight()),
+            balance_pitch_moment: on_balance[2],
             flap_torque,
             power: flap_torque * t.velocity[3],
             fold_power: -t.fold_moment * t.fold_rate,
@@ -635,6 +680,17 @@ impl WingBody {
             .sum();
         let potential = p.gravity * (p.total_mass * body.z + 2.0 * p.point_mass() * wing_height);
         kinetic + potential
+    }
+}
+
+/// `forces` plus the generalised external forces `external`; `forces` itself, bit for bit,
+/// when they are zero (adding +0 would turn a −0 into +0).
+#[inline(always)]
+fn with_external(forces: Vector3<f64>, external: &Vector3<f64>) -> Vector3<f64> {
+    if *external == Vector3::zeros() {
+        forces
+    } else {
+        forces + external
     }
 }
 
@@ -814,6 +870,7 @@ mod tests {
                 bias,
                 aero,
                 velocity: Vector4::new(body.vx, body.vz, body.pitch_rate, flap_rate),
+                external: Vector3::zeros(),
                 fold_moment,
                 fold_rate: pose.fold_rate,
                 inverse_mass,

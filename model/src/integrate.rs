@@ -14,6 +14,7 @@ use std::f64::consts::TAU;
 use serde::{Deserialize, Serialize};
 
 use crate::clamped::Mount;
+use crate::disturbance::Disturbance;
 use crate::dynamics::{BodyState, FreeFlight, PoseTerms, SegmentLoad, WingBody};
 use crate::kinematics::{PhaseTrig, WingCommand, WingPose};
 
@@ -62,12 +63,51 @@ impl FlightState {
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }
+    /// The wingbeat phase ψ wrapped to [0, 2π), rad (0 at the top of the stroke).
+    pub fn wrapped_phase(&self) -> f64 {
+        let p = self.wingbeat_phase.rem_euclid(TAU);
+        // rem_euclid of a tiny negative phase rounds to 2π itself.
+        if p < TAU {
+            p
+        } else {
+            0.0
+        }
+    }
+}
+
+/// What the body flies in besides the command: the mount that holds it (none in free
+/// flight) and the disturbance.
+#[derive(Debug, Clone, Copy)]
+pub struct Surroundings<'a> {
+    /// The mount of the clamped mode, or none for free flight.
+    pub held: Option<&'a Mount>,
+    /// The gust and the external load.
+    pub disturbance: &'a Disturbance,
+}
+
+impl Surroundings<'_> {
+    /// Free flight in still air with no external load.
+    pub const FREE: Surroundings<'static> = Surroundings {
+        held: None,
+        disturbance: &Disturbance::NONE,
+    };
 }
 
 impl WingBody {
     /// Time derivative of the flight state under command `cmd` (its frequency sets ψ̇).
     pub fn derivative(&self, cmd: &WingCommand, state: &FlightState) -> [f64; STATE_LEN] {
-        self.derivative_at(cmd, state, &self.pose_terms_at(cmd, state.wingbeat_phase))
+        self.derivative_disturbed(cmd, &Disturbance::NONE, state)
+    }
+
+    /// [`WingBody::derivative`] under the disturbance `disturbance`.
+    pub fn derivative_disturbed(
+        &self,
+        cmd: &WingCommand,
+        disturbance: &Disturbance,
+        state: &FlightState,
+    ) -> [f64; STATE_LEN] {
+        let pose_terms = self.pose_terms_at(cmd, state.wingbeat_phase);
+        self.derivative_at(cmd, disturbance, state, &pose_terms)
     }
 
     /// The pose-only terms at phase ψ = `phase` (rad) under command `cmd`.
@@ -86,14 +126,16 @@ impl WingBody {
         self.pose_terms_into(&pose, out);
     }
 
-    /// [`WingBody::derivative`] with the pose-only terms at the state's phase precomputed.
+    /// [`WingBody::derivative_disturbed`] with the pose-only terms at the state's phase
+    /// precomputed.
     fn derivative_at(
         &self,
         cmd: &WingCommand,
+        disturbance: &Disturbance,
         state: &FlightState,
         pose_terms: &PoseTerms,
     ) -> [f64; STATE_LEN] {
-        let ff = self.free_flight_at(&state.body, pose_terms);
+        let ff = self.free_flight_disturbed(&state.body, pose_terms, disturbance);
         derivative_from(cmd, state, &ff)
     }
 
@@ -105,17 +147,32 @@ impl WingBody {
         mount: &Mount,
         state: &FlightState,
     ) -> [f64; STATE_LEN] {
-        self.held_derivative_at(cmd, mount, &self.pose_terms_at(cmd, state.wingbeat_phase))
+        self.held_derivative_disturbed(cmd, &Disturbance::NONE, mount, state)
     }
 
-    /// [`WingBody::held_derivative`] with the pose-only terms at the state's phase given.
+    /// [`WingBody::held_derivative`] under the disturbance `disturbance` (the gust reaches
+    /// the wings; the mount takes the external load).
+    pub fn held_derivative_disturbed(
+        &self,
+        cmd: &WingCommand,
+        disturbance: &Disturbance,
+        mount: &Mount,
+        state: &FlightState,
+    ) -> [f64; STATE_LEN] {
+        let pose_terms = self.pose_terms_at(cmd, state.wingbeat_phase);
+        self.held_derivative_at(cmd, disturbance, mount, &pose_terms)
+    }
+
+    /// [`WingBody::held_derivative_disturbed`] with the pose-only terms at the state's
+    /// phase given.
     fn held_derivative_at(
         &self,
         cmd: &WingCommand,
+        disturbance: &Disturbance,
         mount: &Mount,
         pose_terms: &PoseTerms,
     ) -> [f64; STATE_LEN] {
-        let terms = self.terms_at(&mount.body(), pose_terms, None);
+        let terms = self.terms_disturbed(&mount.body(), pose_terms, disturbance, None);
         let loads = Self::solve_clamped(self.params(), &terms, pose_terms.geometry.pose.flap_accel);
         [
             mount.wind_speed,
@@ -138,8 +195,8 @@ impl WingBody {
     /// (ψ, ψ + ½hψ̇ and ψ + hψ̇). The phase rate ψ̇ = 2πf is constant over the step, so
     /// the two middle stages share one phase and one pose, and the phase is advanced
     /// exactly as ψ + hψ̇, which is bit for bit the phase of the last stage: its pose terms
-    /// are the next step's first. With `held` the body is held on that mount (the clamped
-    /// mode's right-hand side), else it flies free.
+    /// are the next step's first. With `around.held` the body is held on that mount (the
+    /// clamped mode's right-hand side), else it flies free.
     fn rk4_step_on(
         &self,
         cmd: &WingCommand,
@@ -147,11 +204,13 @@ impl WingBody {
         h: f64,
         [start, middle, end]: [&PoseTerms; 3],
         first_stage: Option<&[f64; STATE_LEN]>,
-        held: Option<&Mount>,
+        around: Surroundings<'_>,
     ) -> FlightState {
+        let d = around.disturbance;
+        let held = around.held;
         let derivative = |s: &FlightState, pose: &PoseTerms| match held {
-            None => self.derivative_at(cmd, s, pose),
-            Some(mount) => self.held_derivative_at(cmd, mount, pose),
+            None => self.derivative_at(cmd, d, s, pose),
+            Some(mount) => self.held_derivative_at(cmd, d, mount, pose),
         };
         let y0 = state.to_array();
         let add = |k: &[f64; STATE_LEN], a: f64| {
@@ -212,7 +271,7 @@ impl WingBody {
         let mut s = *state;
         for step in track.poses[..].windows(3).step_by(2) {
             let poses = [&step[0], &step[1], &step[2]];
-            s = self.rk4_step_on(&track.command, &s, track.h, poses, None, None);
+            s = self.rk4_step_on(&track.command, &s, track.h, poses, None, Surroundings::FREE);
         }
         s
     }
@@ -254,10 +313,28 @@ impl WingBody {
         steps: usize,
         cache: &mut PoseCache,
     ) -> FlightState {
+        let around = Surroundings {
+            held,
+            disturbance: &Disturbance::NONE,
+        };
+        self.integrate_disturbed(cmd, around, state, h, steps, cache)
+    }
+
+    /// [`WingBody::integrate_steps_held`] in the surroundings `around` (a mount or free
+    /// flight, and a disturbance held over the steps): what the FMU's DoStep runs.
+    pub fn integrate_disturbed(
+        &self,
+        cmd: &WingCommand,
+        around: Surroundings<'_>,
+        state: &FlightState,
+        h: f64,
+        steps: usize,
+        cache: &mut PoseCache,
+    ) -> FlightState {
         let slots = cache.slots_at(self, cmd, state.wingbeat_phase);
         let mut s = *state;
         for _ in 0..steps {
-            s = slots.step(self, &s, h, held);
+            s = slots.step(self, &s, h, around);
         }
         s
     }
@@ -347,9 +424,10 @@ struct PoseSlots {
     start: usize,
     /// The last half step ½hψ̇ (rad) and its (sin, cos).
     half_step: (f64, (f64, f64)),
-    /// A state at the start phase and its time derivative, when the outputs were
-    /// evaluated there: the next step from that state takes it as its first stage.
-    first_stage: Option<(FlightState, [f64; STATE_LEN])>,
+    /// A state at the start phase, the disturbance and its time derivative, when the
+    /// outputs were evaluated there: the next free-flight step from that state under that
+    /// disturbance takes it as its first stage.
+    first_stage: Option<(FlightState, Disturbance, [f64; STATE_LEN])>,
 }
 
 impl PoseSlots {
@@ -403,12 +481,12 @@ impl PoseSlots {
         model: &WingBody,
         state: &FlightState,
         h: f64,
-        held: Option<&Mount>,
+        around: Surroundings<'_>,
     ) -> FlightState {
         debug_assert_eq!(state.wingbeat_phase.to_bits(), self.phase.to_bits());
         let start = self.start;
         let first_stage = match self.first_stage.take() {
-            Some((at, k1)) if same_bits(&at, state) => Some(k1),
+            Some((at, d, k1)) if same_bits(&at, state) && d == *around.disturbance => Some(k1),
             _ => None,
         };
         self.advance_poses(model, h);
@@ -418,7 +496,7 @@ impl PoseSlots {
             h,
             [&self.ends[start], &self.middle, &self.ends[self.start]],
             first_stage.as_ref(),
-            held,
+            around,
         );
         debug_assert_eq!(next.wingbeat_phase.to_bits(), self.phase.to_bits());
         next
@@ -445,11 +523,25 @@ impl PoseCache {
         state: &FlightState,
         segments: Option<&mut [SegmentLoad]>,
     ) -> FreeFlight {
+        self.free_flight_disturbed(model, cmd, &Disturbance::NONE, state, segments)
+    }
+
+    /// [`PoseCache::free_flight`] under the disturbance `disturbance` (kept with the first
+    /// stage: a step under another disturbance evaluates its own).
+    pub fn free_flight_disturbed(
+        &mut self,
+        model: &WingBody,
+        cmd: &WingCommand,
+        disturbance: &Disturbance,
+        state: &FlightState,
+        segments: Option<&mut [SegmentLoad]>,
+    ) -> FreeFlight {
         let slots = self.slots_at(model, cmd, state.wingbeat_phase);
         let pose_terms = &slots.ends[slots.start];
-        let terms = model.terms_at(&state.body, pose_terms, segments);
+        let terms = model.terms_disturbed(&state.body, pose_terms, disturbance, segments);
         let ff = WingBody::solve_free(&terms, pose_terms.geometry.pose.flap_accel);
-        slots.first_stage = Some((*state, derivative_from(cmd, state, &ff)));
+        let k1 = derivative_from(cmd, state, &ff);
+        slots.first_stage = Some((*state, *disturbance, k1));
         ff
     }
 

@@ -5,8 +5,9 @@
 //! Each module imports only modules above it in this list:
 //!
 //! 1. [`error`], [`params`]: the model's errors and parameters.
-//! 2. [`kinematics`] (prescribed flapping, pitching, linear twist and handwing fold) and
-//!    [`aero`] (quasi-steady blade elements).
+//! 2. [`kinematics`] (prescribed flapping, pitching, linear twist and handwing fold),
+//!    [`aero`] (quasi-steady blade elements) and [`disturbance`] (a gust and an external
+//!    load on the body).
 //! 3. [`dynamics`]: the Lagrangian equations of motion of the free body.
 //! 4. [`clamped`] (the clamped-body wind-tunnel mode), [`integrate`] (RK4) and
 //!    [`floquet`] (Floquet multipliers of a wingbeat map).
@@ -24,6 +25,7 @@ pub mod aero;
 pub mod atlas;
 pub mod clamped;
 pub mod continuation;
+pub mod disturbance;
 pub mod dynamics;
 pub mod error;
 pub mod floquet;
@@ -37,6 +39,7 @@ pub mod sweep;
 pub mod trim;
 pub mod wingbeat;
 
+pub use disturbance::Disturbance;
 pub use dynamics::{BodyState, WingBody};
 pub use error::ModelError;
 pub use integrate::FlightState;
