@@ -94,6 +94,10 @@ pub trait Model: Clone + Sized + 'static {
     const STATES: &'static [&'static str];
     /// Names of the state derivatives, in state order.
     const DERIVATIVES: &'static [&'static str];
+    /// Whether the continuous states' start values may depend on the inputs set before
+    /// initialisation (the initial unknowns' dependencies then list them); true unless the
+    /// model says otherwise.
+    const STATES_START_FROM_INPUTS: bool = true;
 
     /// Every variable, in value-reference order.
     fn variables() -> &'static [Var<Self>];

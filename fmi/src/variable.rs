@@ -92,6 +92,51 @@ impl Initial {
     }
 }
 
+/// How a known enters an unknown's equation (FMI 2.0 `dependenciesKind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DependencyKind {
+    /// No particular structure, f(v).
+    Dependent,
+    /// A constant factor, c·v.
+    Constant,
+}
+
+impl DependencyKind {
+    /// The XML attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            DependencyKind::Dependent => "dependent",
+            DependencyKind::Constant => "constant",
+        }
+    }
+}
+
+/// One known (an input or a continuous state, by name) that an output or a derivative
+/// depends on directly, and how.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dependency {
+    /// The known's variable name.
+    pub known: &'static str,
+    /// How it enters.
+    pub kind: DependencyKind,
+}
+
+/// `known` enters with no particular structure.
+pub const fn dependent(known: &'static str) -> Dependency {
+    Dependency {
+        known,
+        kind: DependencyKind::Dependent,
+    }
+}
+
+/// `known` enters with a constant factor.
+pub const fn constant(known: &'static str) -> Dependency {
+    Dependency {
+        known,
+        kind: DependencyKind::Constant,
+    }
+}
+
 /// How a variable's value is read and written (values in SI units, as f64).
 pub enum Access<C, I, S> {
     /// A field of the settings `C`, settable before initialisation.
@@ -147,6 +192,10 @@ pub struct Variable<C, I, S> {
     pub description: &'static str,
     /// Name of the state this variable is the time derivative of.
     pub derivative_of: Option<&'static str>,
+    /// For an output or a state derivative: the inputs and continuous states its value
+    /// depends on directly at one instant (ModelStructure `dependencies`); `None` declares
+    /// nothing (the host assumes every known).
+    pub dependencies: Option<&'static [Dependency]>,
     /// Reader and writer.
     pub access: Access<C, I, S>,
 }
@@ -234,6 +283,7 @@ impl<C, I, S> Row<C, I, S> {
             max: None,
             description,
             derivative_of: None,
+            dependencies: None,
             access,
         })
     }
@@ -314,6 +364,20 @@ impl<C, I, S> Row<C, I, S> {
     /// The base type (Real unless given).
     pub fn ty(mut self, t: VarType) -> Self {
         self.0.ty = t;
+        self
+    }
+
+    /// The knowns (inputs and continuous states) this output or derivative depends on
+    /// directly, in any order; a known listed twice keeps its first kind. The list lives as
+    /// long as the program (a table is built once).
+    pub fn depends(mut self, deps: &[&[Dependency]]) -> Self {
+        let mut all: Vec<Dependency> = Vec::new();
+        for d in deps.iter().flat_map(|d| d.iter()) {
+            if !all.iter().any(|a| a.known == d.known) {
+                all.push(*d);
+            }
+        }
+        self.0.dependencies = Some(Box::leak(all.into_boxed_slice()));
         self
     }
 

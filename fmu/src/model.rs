@@ -42,6 +42,8 @@ impl Model for Sim {
     const INFO: ModelInfo = INFO;
     const STATES: &'static [&'static str] = &STATE_NAMES;
     const DERIVATIVES: &'static [&'static str] = &DERIVATIVE_NAMES;
+    /// The states start from the settings (x0 … or the trim), never from the inputs.
+    const STATES_START_FROM_INPUTS: bool = false;
 
     fn variables() -> &'static [Var<Self>] {
         crate::variables::variables()

@@ -6,7 +6,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::LazyLock;
 
-use batwing_fmi::variable::{table, Causality, Row, VarType};
+use batwing_fmi::variable::{constant, dependent, table, Causality, Dependency, Row, VarType};
 use batwing_model::integrate::STATE_LEN;
 use batwing_model::{Disturbance, WingCommand};
 
@@ -78,6 +78,39 @@ pub const MIN_TRIM_SPEED: f64 = 0.1;
 /// in a release build; the model itself allows up to 1e6).
 pub const MAX_STEPS_PER_WINGBEAT: f64 = 2_000.0;
 
+/// What the armwing's blade elements depend on directly: the command but the fold, the
+/// gust, the phase and the body's attitude and velocities (not its position, not the
+/// external load).
+const ARMWING: &[Dependency] = &[
+    dependent("frequency"),
+    dependent("pitch_phase"),
+    dependent("pitch_offset"),
+    dependent("twist_ratio"),
+    dependent("gust_vx"),
+    dependent("gust_vz"),
+    dependent("pitch"),
+    dependent("vx"),
+    dependent("vz"),
+    dependent("pitch_rate"),
+    dependent("phase"),
+];
+
+/// The handwing's elements (and so both wings) depend on the fold amplitude too.
+const FOLD: &[Dependency] = &[dependent("fold_amplitude")];
+
+/// The external load reaches the body accelerations (and through them the joint torque).
+const LOAD: &[Dependency] = &[
+    dependent("external_force_x"),
+    dependent("external_force_z"),
+    dependent("external_pitch_moment"),
+];
+
+/// The whole right-hand side: both wings and the external load.
+const WHOLE: &[&[Dependency]] = &[ARMWING, FOLD, LOAD];
+
+/// Both wings' aerodynamics (and the body drag).
+const WINGS: &[&[Dependency]] = &[ARMWING, FOLD];
+
 #[allow(
     clippy::too_many_lines,
     reason = "the variable table: one row per variable"
@@ -109,38 +142,38 @@ fn build() -> Vec<Variable> {
         input("external_pitch_moment", "External pitch moment on the body, nose-up positive", |c| c.disturbance.external_pitch_moment, |c, v| c.disturbance.external_pitch_moment = v)
             .unit("N.m").min(-Disturbance::MAX_MOMENT).max(Disturbance::MAX_MOMENT),
         // Body state (states and outputs).
-        state("x", Output, "Body forward position X_b (global frame G)", 0).unit("m"),
-        state("z", Output, "Body height Z_b (up)", 1).unit("m"),
-        state("pitch", Output, "Body pitch θ_b, nose-up positive", 2).unit("rad"),
-        state("vx", Output, "Body forward velocity dX_b/dt", 3).unit("m/s").der("x"),
-        state("vz", Output, "Body vertical velocity dZ_b/dt", 4).unit("m/s").der("z"),
-        state("pitch_rate", Output, "Body pitch rate dθ_b/dt", 5).unit("rad/s").der("pitch"),
+        state("x", Output, "Body forward position X_b (global frame G)", 0).unit("m").depends(&[&[constant("x")]]),
+        state("z", Output, "Body height Z_b (up)", 1).unit("m").depends(&[&[constant("z")]]),
+        state("pitch", Output, "Body pitch θ_b, nose-up positive", 2).unit("rad").depends(&[&[constant("pitch")]]),
+        state("vx", Output, "Body forward velocity dX_b/dt", 3).unit("m/s").der("x").depends(&[&[constant("vx")]]),
+        state("vz", Output, "Body vertical velocity dZ_b/dt", 4).unit("m/s").der("z").depends(&[&[constant("vz")]]),
+        state("pitch_rate", Output, "Body pitch rate dθ_b/dt", 5).unit("rad/s").der("pitch").depends(&[&[constant("pitch_rate")]]),
         // Loads, kinematics and power.
-        output("lift", "Total aerodynamic Z force of both wings / weight m g", |s| s.outputs().lift),
-        output("thrust", "Total aerodynamic X force of both wings / weight m g", |s| s.outputs().thrust),
-        output("lift_quarter", "Z force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_quarter),
-        output("thrust_quarter", "X force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_quarter),
-        output("aoa_quarter", "Effective angle of attack of the segment at 1/4 semispan", |s| s.outputs().aoa_quarter).unit("rad"),
-        output("lift_three_quarter", "Z force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_three_quarter),
-        output("thrust_three_quarter", "X force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_three_quarter),
-        output("aoa_three_quarter", "Effective angle of attack of the segment at 3/4 semispan", |s| s.outputs().aoa_three_quarter).unit("rad"),
-        output("flap_angle", "Root flapping angle φr = −Φr cos ψ (positive = wing down)", |s| s.outputs().flap).unit("rad"),
-        output("pitch_angle", "Root pitch angle θr (positive = leading edge up)", |s| s.outputs().pitch).unit("rad"),
-        output("fold_angle", "Handwing fold angle σ relative to the armwing", |s| s.outputs().fold).unit("rad"),
-        output("joint_torque", "Flapping joint torque τφ of both wings", |s| s.outputs().flap_torque).unit("N.m"),
-        output("power", "Instantaneous wing power P_tot = τ·q'", |s| s.outputs().power).unit("W"),
-        output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.averages().mean_positive_power).unit("W"),
-        output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.averages().cost_of_transport),
-        output("fold_power", "Power the fold hinges would need (not part of P_tot)", |s| s.outputs().fold_power).unit("W"),
-        output("wingbeat_phase", "Wingbeat phase ψ wrapped to [0, 2π), 0 at the top of the stroke (the state phase, wrapped)", |s| s.state.wrapped_phase()).unit("rad"),
+        output("lift", "Total aerodynamic Z force of both wings / weight m g", |s| s.outputs().lift).depends(WINGS),
+        output("thrust", "Total aerodynamic X force of both wings / weight m g", |s| s.outputs().thrust).depends(WINGS),
+        output("lift_quarter", "Z force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_quarter).depends(&[ARMWING]),
+        output("thrust_quarter", "X force of the segment at 1/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_quarter).depends(&[ARMWING]),
+        output("aoa_quarter", "Effective angle of attack of the segment at 1/4 semispan", |s| s.outputs().aoa_quarter).unit("rad").depends(&[ARMWING]),
+        output("lift_three_quarter", "Z force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().lift_three_quarter).depends(WINGS),
+        output("thrust_three_quarter", "X force of the segment at 3/4 semispan (one segment, one wing) / weight", |s| s.outputs().thrust_three_quarter).depends(WINGS),
+        output("aoa_three_quarter", "Effective angle of attack of the segment at 3/4 semispan", |s| s.outputs().aoa_three_quarter).unit("rad").depends(WINGS),
+        output("flap_angle", "Root flapping angle φr = −Φr cos ψ (positive = wing down)", |s| s.outputs().flap).unit("rad").depends(&[&[dependent("phase")]]),
+        output("pitch_angle", "Root pitch angle θr (positive = leading edge up)", |s| s.outputs().pitch).unit("rad").depends(&[&[dependent("phase"), dependent("pitch_phase"), constant("pitch_offset")]]),
+        output("fold_angle", "Handwing fold angle σ relative to the armwing", |s| s.outputs().fold).unit("rad").depends(&[&[dependent("phase"), dependent("fold_amplitude")]]),
+        output("joint_torque", "Flapping joint torque τφ of both wings", |s| s.outputs().flap_torque).unit("N.m").depends(WHOLE),
+        output("power", "Instantaneous wing power P_tot = τ·q'", |s| s.outputs().power).unit("W").depends(WHOLE),
+        output("mean_positive_power", "Mean of P+ = max(P_tot, 0) over the last complete wingbeat (0 before the first)", |s| s.averages().mean_positive_power).unit("W").depends(&[&[dependent("phase"), dependent("positive_work")]]),
+        output("cost_of_transport", "COT = mean P+ / (m g U) over the last complete wingbeat, U its mean forward speed (0 before the first or if U ≤ 0)", |s| s.averages().cost_of_transport).depends(&[&[dependent("x"), dependent("phase"), dependent("positive_work")]]),
+        output("fold_power", "Power the fold hinges would need (not part of P_tot)", |s| s.outputs().fold_power).unit("W").depends(WINGS),
+        output("wingbeat_phase", "Wingbeat phase ψ wrapped to [0, 2π), 0 at the top of the stroke (the state phase, wrapped)", |s| s.state.wrapped_phase()).unit("rad").depends(&[&[dependent("phase")]]),
         // Internal states and the derivatives.
         state("phase", Local, "Wingbeat phase ψ (integrated, ψ' = 2πf)", 6).unit("rad"),
         state("positive_work", Local, "Running integral of P+ = max(P_tot, 0)", 7).unit("J"),
-        local("ax", "Body forward acceleration", |s| s.outputs().body_accel[0]).unit("m/s2").der("vx"),
-        local("az", "Body vertical acceleration", |s| s.outputs().body_accel[1]).unit("m/s2").der("vz"),
-        local("pitch_accel", "Body pitch acceleration", |s| s.outputs().body_accel[2]).unit("rad/s2").der("pitch_rate"),
-        local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.inputs.command.frequency_hz).unit("rad/s").der("phase"),
-        local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work"),
+        local("ax", "Body forward acceleration", |s| s.outputs().body_accel[0]).unit("m/s2").der("vx").depends(WHOLE),
+        local("az", "Body vertical acceleration", |s| s.outputs().body_accel[1]).unit("m/s2").der("vz").depends(WHOLE),
+        local("pitch_accel", "Body pitch acceleration", |s| s.outputs().body_accel[2]).unit("rad/s2").der("pitch_rate").depends(WHOLE),
+        local("phase_rate", "Wingbeat phase rate ψ' = 2πf", |s| TAU * s.inputs.command.frequency_hz).unit("rad/s").der("phase").depends(&[&[constant("frequency")]]),
+        local("positive_power", "P+ = max(P_tot, 0)", |s| s.outputs().power.max(0.0)).unit("W").der("positive_work").depends(WHOLE),
         // Parameters: morphology and aerodynamics (docs/model.md §2, Table I).
         param("total_mass", "Total mass m (body and both wings)", |c| c.params.total_mass, |c, v| c.params.total_mass = v).unit("kg").min(MIN_MASS),
         param("wing_mass", "Mass of both wings m_w, carried by the armwing", |c| c.params.wing_mass, |c, v| c.params.wing_mass = v).unit("kg").min(MIN_WING_MASS),

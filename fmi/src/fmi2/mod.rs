@@ -4,7 +4,7 @@
 //!
 //! Bottom-up: `ffi`, `mode`, `calls`, `logger`, `snapshot`, `instance`, `guard`, then the
 //! functions by group (`common`, `values`, `fmu_states`, `model_exchange`,
-//! `co_simulation`), `xml`, `doc` and `export`.
+//! `co_simulation`), `structure` (the ModelStructure), `xml`, `doc` and `export`.
 
 pub mod calls;
 pub mod co_simulation;
@@ -19,6 +19,7 @@ pub mod logger;
 pub mod mode;
 pub mod model_exchange;
 pub mod snapshot;
+pub mod structure;
 pub mod values;
 pub mod xml;
 

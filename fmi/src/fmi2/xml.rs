@@ -6,10 +6,11 @@ use std::collections::HashMap;
 use std::fmt::Write;
 use std::sync::{Mutex, OnceLock};
 
+use super::structure::{self, Known, Unknown};
 use crate::log_categories::LOG_CATEGORIES;
 use crate::model::{by_name, start_value, Model, ModelInfo, Var};
 use crate::units::UNITS;
-use crate::variable::{Causality, Initial, VarType};
+use crate::variable::VarType;
 
 /// `s` with the XML special characters escaped.
 pub fn esc(s: &str) -> String {
@@ -148,36 +149,32 @@ fn model_variables<M: Model>(w: &mut String) {
     writeln!(w, "  </ModelVariables>").unwrap();
 }
 
-/// A list of `<Unknown index=…/>` under `tag`.
-fn unknowns(w: &mut String, tag: &str, indices: impl IntoIterator<Item = usize>) {
+/// A list of `<Unknown index=… dependencies=… dependenciesKind=…/>` under `tag`.
+fn unknowns(w: &mut String, tag: &str, list: &[Unknown]) {
     writeln!(w, "    <{tag}>").unwrap();
-    for i in indices {
-        writeln!(w, "      <Unknown index=\"{i}\"/>").unwrap();
+    for u in list {
+        write!(w, "      <Unknown index=\"{}\"", u.index).unwrap();
+        if let Some(deps) = &u.dependencies {
+            let join =
+                |f: &dyn Fn(&Known) -> String| deps.iter().map(f).collect::<Vec<_>>().join(" ");
+            write!(w, " dependencies=\"{}\"", join(&|(i, _)| i.to_string())).unwrap();
+            if deps.iter().all(|(_, k)| k.is_some()) && !deps.is_empty() {
+                let kinds = join(&|(_, k)| k.map_or("", |k| k.name()).to_string());
+                write!(w, " dependenciesKind=\"{kinds}\"").unwrap();
+            }
+        }
+        writeln!(w, "/>").unwrap();
     }
     writeln!(w, "    </{tag}>").unwrap();
 }
 
 /// ModelStructure: the outputs, the derivatives in state order, the initial unknowns.
 fn model_structure<M: Model>(w: &mut String) {
-    let vars = M::variables();
-    let index = |name: &str| by_name::<M>(name).expect("derivative").index();
+    let s = structure::model_structure::<M>();
     writeln!(w, "  <ModelStructure>").unwrap();
-    let outputs = vars.iter().filter(|v| v.causality == Causality::Output);
-    unknowns(w, "Outputs", outputs.map(|v| v.index()));
-    unknowns(w, "Derivatives", M::DERIVATIVES.iter().map(|d| index(d)));
-    let calculated = |v: &Var<M>| v.initial == Some(Initial::Calculated);
-    let mut initial: Vec<usize> = vars
-        .iter()
-        .filter(|v| {
-            (v.causality == Causality::Output && calculated(v))
-                || M::STATES.contains(&v.name) && calculated(v)
-                || M::DERIVATIVES.contains(&v.name)
-        })
-        .map(|v| v.index())
-        .collect();
-    initial.sort_unstable();
-    initial.dedup();
-    unknowns(w, "InitialUnknowns", initial);
+    unknowns(w, "Outputs", &s.outputs);
+    unknowns(w, "Derivatives", &s.derivatives);
+    unknowns(w, "InitialUnknowns", &s.initial_unknowns);
     writeln!(w, "  </ModelStructure>").unwrap();
 }
 
