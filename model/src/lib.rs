@@ -9,8 +9,9 @@
 //!    [`aero`] (quasi-steady blade elements) and [`disturbance`] (a gust and an external
 //!    load on the body).
 //! 3. [`dynamics`]: the Lagrangian equations of motion of the free body.
-//! 4. [`clamped`] (the clamped-body wind-tunnel mode), [`integrate`] (RK4) and
-//!    [`floquet`] (Floquet multipliers of a wingbeat map).
+//! 4. [`clamped`] (the clamped-body wind-tunnel mode), [`integrate`] (RK4),
+//!    [`floquet`] (Floquet multipliers of a wingbeat map) and [`tangent`] (the right-hand
+//!    side over a generic scalar, for exact derivatives by dual numbers).
 //! 5. [`orbit`]: the vocabulary of periodic flight (flight case, start guess, orbit,
 //!    solver tolerances, the flyable limit).
 //! 6. [`shooting`] (multiple shooting of one wingbeat), [`continuation`] (the family of
@@ -36,6 +37,7 @@ pub mod params;
 pub mod power;
 pub mod shooting;
 pub mod sweep;
+pub mod tangent;
 pub mod trim;
 pub mod wingbeat;
 
