@@ -59,6 +59,20 @@ pub enum FmuError {
     /// A serialised FMU state was refused.
     #[error("serialized FMU state refused: {0}")]
     BadState(String),
+    /// A value reference of fmi2GetDirectionalDerivative names a variable that cannot take
+    /// that part: an unknown must be an output, a state or a state derivative; a known an
+    /// input or (in Model Exchange) a state.
+    #[error("{name} (vr {vr}) cannot be {part} of a directional derivative in a {kind} instance")]
+    NotDifferentiable {
+        /// Variable name.
+        name: &'static str,
+        /// Value reference.
+        vr: u32,
+        /// "an unknown" or "a known".
+        part: &'static str,
+        /// The instance's interface type.
+        kind: &'static str,
+    },
     /// The function is not provided by this FMU.
     #[error("{0} is not supported by this FMU")]
     Unsupported(&'static str),

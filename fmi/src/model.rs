@@ -141,6 +141,24 @@ pub trait Model: Clone + Sized + 'static {
     fn do_step(&mut self, h: f64) -> Result<(), FmuError>;
     /// Model Exchange: the host accepted the current time and state as a completed step.
     fn completed_integrator_step(&mut self);
+    /// Whether [`Model::directional_derivative`] is provided (`providesDirectionalDerivative`
+    /// for both interface types); false unless the model says so.
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+    /// The directional derivative of the unknowns `unknowns` (value references of outputs,
+    /// states or state derivatives) along the seed `seed` over the knowns `knowns` (inputs
+    /// and states), at the current time, state and inputs, written to `out`. The framework
+    /// checks the lists, their lengths and the seed's finiteness before. Unsupported unless
+    /// the model provides it.
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        let _ = (unknowns, knowns, seed, out);
+        Err(FmuError::Unsupported("fmi2GetDirectionalDerivative"))
+    }
     /// End time of the last successful communication step, s. In Co-Simulation it equals
     /// the time after every step (a refused step changes neither, a failed one leaves both at
     /// the last time reached); before initialisation both are the start time.

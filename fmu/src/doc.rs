@@ -64,7 +64,11 @@ pub const REFUSALS: &[(&str, &str)] = &[
     ),
     (
         "`… is not supported by this FMU`",
-        "`fmi2GetDirectionalDerivative`, `fmi2SetRealInputDerivatives`, `fmi2GetRealOutputDerivatives`, `fmi2CancelStep` (declared as not provided in modelDescription.xml).",
+        "`fmi2SetRealInputDerivatives`, `fmi2GetRealOutputDerivatives`, `fmi2CancelStep` (declared as not provided in modelDescription.xml).",
+    ),
+    (
+        "`NAME (vr N) cannot be an unknown / a known of a directional derivative …`",
+        "`fmi2GetDirectionalDerivative` was given an unknown that is not an output, a state or a state derivative, or a known that is not an input or (Model Exchange only) a state; a non-finite seed is refused as out of range, an unknown value reference as unknown. Nothing is written.",
     ),
     (
         "`internal error (panic caught)`",

@@ -25,6 +25,9 @@ pub enum SimError {
         /// The bound.
         max: usize,
     },
+    /// A directional derivative was asked of a variable that has none.
+    #[error("no directional derivative of {0}")]
+    NoDerivative(String),
     /// The simulation left the finite numbers at `time` s (the last finite state is kept).
     #[error("the state became non-finite at t = {time} s")]
     Diverged {

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod config;
+pub mod directional;
 pub mod doc;
 pub mod error;
 pub mod export;

@@ -127,6 +127,18 @@ impl Model for Sim {
         Sim::completed_integrator_step(self);
     }
 
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Ok(self.directional(unknowns, knowns, seed, out)?)
+    }
+
     fn last_successful_time(&self) -> f64 {
         self.last_successful_time
     }

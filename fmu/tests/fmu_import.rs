@@ -338,15 +338,22 @@ fn bad_calls_are_refused_and_the_instance_stays_usable() {
         .expect("usable after refusals");
     inst.get_real(&[vr("x")], &mut v).unwrap();
     assert!(v[0] > 0.0);
-    // Directional derivatives are not provided.
-    assert!(Common::get_directional_derivative(
-        &inst,
-        &[vr("x")],
-        &[vr("frequency")],
-        &[1.0],
-        &mut [0.0]
-    )
-    .is_err());
+    // Directional derivatives: a state has none along an input at one instant; a state
+    // is no known in Co-Simulation, a parameter no unknown.
+    let mut dv = [1.0];
+    Common::get_directional_derivative(&inst, &[vr("x")], &[vr("frequency")], &[1.0], &mut dv)
+        .unwrap();
+    assert_eq!(dv, [0.0]);
+    for (unknown, known) in [("lift", "x"), ("span", "frequency"), ("lift", "lift")] {
+        let r = Common::get_directional_derivative(
+            &inst,
+            &[vr(unknown)],
+            &[vr(known)],
+            &[1.0],
+            &mut [0.0],
+        );
+        assert!(r.is_err(), "{unknown} along {known}");
+    }
     // Terminate, then no more steps; Reset brings back the defaults.
     FmiInstance::terminate(&mut inst).unwrap();
     assert!(inst.do_step(1e-3, 1e-3, true).is_err());

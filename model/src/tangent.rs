@@ -248,9 +248,9 @@ fn point_mass<D: Real>(
         col_pitch,
         col_flap,
     ];
-    for a in 0..4 {
-        for b in 0..4 {
-            s.mass[a][b] += cols[a].dot(cols[b]) * mw;
+    for (row, ca) in s.mass.iter_mut().zip(&cols) {
+        for (m, cb) in row.iter_mut().zip(&cols) {
+            *m += ca.dot(*cb) * mw;
         }
     }
     let pg = pos.rotate(sc);
@@ -258,8 +258,8 @@ fn point_mass<D: Real>(
         .scale(w * w)
         .add(dflap.rotate_rate(sc).scale(w * flap_rate * 2.0))
         .sub(radial.rotate(sc).scale(flap_rate * flap_rate));
-    for a in 0..4 {
-        s.bias[a] += (cols[a].dot(bias) + cols[a].0[2] * g) * mw;
+    for (b, ca) in s.bias.iter_mut().zip(&cols) {
+        *b += (ca.dot(bias) + ca.0[2] * g) * mw;
     }
 }
 

@@ -54,7 +54,7 @@ fn random_knowns(r: &mut Rng) -> Knowns<f64> {
             r.range(2.0, 8.0),
             r.range(-1.0, 1.0),
             r.range(-5.0, 5.0),
-            r.range(0.0, 6.28),
+            r.range(0.0, std::f64::consts::TAU),
             r.range(0.0, 1.0),
         ],
     }
@@ -129,11 +129,8 @@ fn with_f64_it_is_the_models_right_hand_side() {
         };
         let s = FlightState::from_array(k.state);
         let want = m.derivative_disturbed(&cmd, &d, &s);
-        for i in 0..8 {
-            assert!(
-                (e.derivative[i] - want[i]).abs() <= 1e-11 * want[i].abs().max(1.0),
-                "{i}"
-            );
+        for (i, (a, b)) in e.derivative.iter().zip(want).enumerate() {
+            assert!((a - b).abs() <= 1e-11 * b.abs().max(1.0), "{i}");
         }
         let pt = m.pose_terms_at(&cmd, s.wingbeat_phase);
         let mut segs = vec![SegmentLoad::default(); m.params().segments];
@@ -156,8 +153,8 @@ fn with_f64_it_is_the_models_right_hand_side() {
         };
         let held = evaluate(&m, Some(&mount), &k);
         let want = m.held_derivative_disturbed(&cmd, &d, &mount, &s);
-        for i in 0..8 {
-            assert!((held.derivative[i] - want[i]).abs() <= 1e-11 * want[i].abs().max(1.0));
+        for (a, b) in held.derivative.iter().zip(want) {
+            assert!((a - b).abs() <= 1e-11 * b.abs().max(1.0));
         }
     }
 }

@@ -8,7 +8,7 @@ use std::ptr;
 
 use super::calls::Func;
 use super::ffi::*;
-use super::guard::{call, ok, slice};
+use super::guard::{call, ok, slice, slice_mut};
 use super::instance::{c_str, Instance, INSTANCE_MAGIC};
 use super::logger::Logger;
 use super::xml::guid;
@@ -160,16 +160,31 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// fmi2GetDirectionalDerivative: not provided.
-pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
+/// fmi2GetDirectionalDerivative: the unknowns `(vUnknown_ref, nUnknown)` along the seed
+/// `dvKnown` over the knowns `(vKnown_ref, nKnown)`, into `dvUnknown` (refused when the
+/// model does not provide it).
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    (unknown, n_unknown): (*const fmi2ValueReference, usize),
+    (known, n_known): (*const fmi2ValueReference, usize),
+    seed: *const fmi2Real,
+    out: *mut fmi2Real,
+) -> fmi2Status {
     call::<M>(
         c,
         "fmi2GetDirectionalDerivative",
         Func::GetDirectionalDerivative,
-        |_| {
-            Err(FmuError::Unsupported(
-                "fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")",
-            ))
+        |inst| {
+            if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+                return Err(FmuError::Unsupported(
+                    "fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")",
+                ));
+            }
+            let unknowns = slice(unknown, n_unknown, "vUnknown_ref")?;
+            let knowns = slice(known, n_known, "vKnown_ref")?;
+            let seed = slice(seed, n_known, "dvKnown")?;
+            let out = slice_mut(out, n_unknown, "dvUnknown")?;
+            ok(inst.directional_derivative(unknowns, knowns, seed, out))
         },
     )
 }

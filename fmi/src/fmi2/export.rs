@@ -289,14 +289,22 @@ macro_rules! export_fmi2 {
         /// FMI 2.0 `fmi2GetDirectionalDerivative`.
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: $crate::fmi2::ffi::fmi2Component,
-            _vUnknown_ref: *const $crate::fmi2::ffi::fmi2ValueReference,
-            _nUnknown: usize,
-            _vKnown_ref: *const $crate::fmi2::ffi::fmi2ValueReference,
-            _nKnown: usize,
-            _dvKnown: *const $crate::fmi2::ffi::fmi2Real,
-            _dvUnknown: *mut $crate::fmi2::ffi::fmi2Real,
+            vUnknown_ref: *const $crate::fmi2::ffi::fmi2ValueReference,
+            nUnknown: usize,
+            vKnown_ref: *const $crate::fmi2::ffi::fmi2ValueReference,
+            nKnown: usize,
+            dvKnown: *const $crate::fmi2::ffi::fmi2Real,
+            dvUnknown: *mut $crate::fmi2::ffi::fmi2Real,
         ) -> $crate::fmi2::ffi::fmi2Status {
-            unsafe { $crate::fmi2::common::get_directional_derivative::<$m>(c) }
+            unsafe {
+                $crate::fmi2::common::get_directional_derivative::<$m>(
+                    c,
+                    (vUnknown_ref, nUnknown),
+                    (vKnown_ref, nKnown),
+                    dvKnown,
+                    dvUnknown,
+                )
+            }
         }
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]

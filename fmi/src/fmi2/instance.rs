@@ -193,6 +193,46 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi2GetDirectionalDerivative: checks that every unknown is a Real output, state or
+    /// state derivative and every known a Real input or (Model Exchange) a state, and the
+    /// seed finite, then asks the model. A refusal writes nothing.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        let refuse = |v: &Var<M>, part| FmuError::NotDifferentiable {
+            name: v.name,
+            vr: v.vr,
+            part,
+            kind: self.kind.name(),
+        };
+        for &vr in unknowns {
+            let v = self.variable(vr, VarType::Real)?;
+            let state = matches!(v.access, Access::State(_));
+            if !(v.causality == Causality::Output || state || M::DERIVATIVES.contains(&v.name)) {
+                return Err(refuse(v, "an unknown"));
+            }
+        }
+        for (&vr, &s) in knowns.iter().zip(seed) {
+            let v = self.variable(vr, VarType::Real)?;
+            let state = matches!(v.access, Access::State(_));
+            let me = self.kind == Kind::ModelExchange;
+            if !(v.causality == Causality::Input || (state && me)) {
+                return Err(refuse(v, "a known"));
+            }
+            if !s.is_finite() {
+                return Err(FmuError::out_of_range(v.name, s, "a finite seed"));
+            }
+        }
+        if self.mode == Mode::InitializationMode {
+            self.ensure_started()?;
+        }
+        self.sim.directional_derivative(unknowns, knowns, seed, out)
+    }
+
     /// Writes variables of type `ty`; checks every value first, so that a refused call
     /// changes nothing.
     pub fn set(&mut self, ty: VarType, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {

@@ -26,9 +26,9 @@ pub fn real(v: f64) -> String {
 }
 
 /// The interface types and what the framework provides of each.
-fn capabilities(w: &mut String, id: &str) {
-    writeln!(w, "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>").unwrap();
-    writeln!(w, "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>").unwrap();
+fn capabilities(w: &mut String, id: &str, directional: bool) {
+    writeln!(w, "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
+    writeln!(w, "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
 }
 
 /// UnitDefinitions: only the units the table uses.
@@ -181,7 +181,11 @@ fn model_structure<M: Model>(w: &mut String) {
 /// Everything between the root element's start and end tags.
 fn body<M: Model>() -> String {
     let mut w = String::new();
-    capabilities(&mut w, M::INFO.identifier);
+    capabilities(
+        &mut w,
+        M::INFO.identifier,
+        M::PROVIDES_DIRECTIONAL_DERIVATIVE,
+    );
     unit_definitions::<M>(&mut w);
     log_categories_and_experiment(&mut w, &M::INFO);
     model_variables::<M>(&mut w);
