@@ -300,7 +300,8 @@ fn the_reference_tells_the_aerodynamic_force_from_the_balance_force() {
 #[test]
 fn the_simpson_wingbeat_mean_is_the_models_wingbeat_average() {
     // The reference's mean P⁺ (Simpson on the grid) against clamped::wingbeat_average at
-    // 20 000 phases: the kinks of max(P, 0) limit both rules to O(h²) there.
+    // 20 000 phases: the kinks of max(P, 0) limit both rules to O(h²) there (measured:
+    // 5.5e-6 relative at h = 1 ms; the bound leaves a factor of 18).
     let r = Clamped::new();
     let (mean, _) = r.averages(STEPS);
     let avg = wingbeat_average(&r.model, &r.mount, &r.cmd, 20_000).unwrap();
