@@ -11,8 +11,8 @@
 //! constants exactly and ∫P⁺dt by Simpson's rule with the stage phases ψ, ψ + πf h, ψ + 2πf h.
 //! So FMU and reference differ only by rounding: of ψ (the FMU accumulates it step by step
 //! and wraps it by 2π; ≈1e-14 rad over these runs) and of the sums. Each value is held to
-//! 1e-11 of its largest magnitude over the run, ≥ 100 times that rounding; a value that is
-//! zero throughout must be exactly zero. The wingbeat boundaries ψ = 2πk fall on the grid
+//! 1e-11 of its largest magnitude over the run (the largest gap measured is 1.4e-13 of it,
+//! on fold_power); a value that is zero throughout must be exactly zero. The wingbeat boundaries ψ = 2πk fall on the grid
 //! (ψ₀ = π/2, 100 steps per wingbeat), so the FMU's wingbeat averages are round-off close
 //! to differences of the Simpson sum too.
 //!
