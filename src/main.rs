@@ -36,6 +36,8 @@ enum Command {
     Paper(commands::paper::PaperArgs),
     /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
     Fmu(batwing_fmu_pack::cli::FmuArgs),
+    /// The autopilot: `autopilot design` (an LQR on the once-per-wingbeat map about a trim).
+    Autopilot(commands::autopilot::AutopilotArgs),
     /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
     Rig(batwing_rig_sim::cli::RigArgs),
     /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
         Command::Wingbeat(a) => a.run(),
         Command::Paper(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Autopilot(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Rig(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Bridge(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Tail(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),

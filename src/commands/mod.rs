@@ -2,6 +2,7 @@
 //! from [`crate::common`], never each other.
 
 pub mod atlas;
+pub mod autopilot;
 pub mod certs;
 pub mod paper;
 pub mod router;

@@ -1,0 +1,210 @@
+//! The autopilot's design about one trimmed orbit: trim the case, linearise the wingbeat
+//! map there, solve the LQR, check the closed loop, and keep it all as a [`Design`] (the
+//! JSON file `batwing autopilot design` writes and the FMU's parameters come from).
+
+use std::path::Path;
+
+use batwing_model::floquet::FloquetMultiplier;
+use batwing_model::trim::trim;
+use batwing_model::{FlightCase, Params, WingBody};
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use crate::error::DesignError;
+use crate::law::Law;
+use crate::lqr::lqr;
+use crate::map::{Held, Reduced, WingbeatMap, INPUT_LEN, STATE_LEN};
+
+/// Relative step of the central differences of the wingbeat map.
+pub const DIFFERENCE_STEP: f64 = 1e-6;
+
+/// Bryson's rule: each weight is 1/(largest acceptable value)², in SI units. Q weighs the
+/// reduced state's deviation at each wingbeat start, R the inputs' change.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Weights {
+    /// Acceptable deviations of (θ_b rad, Ẋ m/s, Ż m/s, θ̇_b rad/s, Z m).
+    pub state: [f64; STATE_LEN],
+    /// Acceptable changes of (f Hz, Θ_o rad, Θ_p rad).
+    pub input: [f64; INPUT_LEN],
+    /// The autopilot's authority: largest |u − u*| of (f Hz, Θ_o rad, Θ_p rad).
+    pub authority: [f64; INPUT_LEN],
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        let deg = 1f64.to_radians();
+        Self {
+            state: [0.5 * deg, 0.02, 0.02, 10.0 * deg, 0.002],
+            input: [0.5, 2.0 * deg, 5.0 * deg],
+            authority: [3.0, 15.0 * deg, 45.0 * deg],
+        }
+    }
+}
+
+impl Weights {
+    /// Checks that every number is finite and > 0.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        let names = [
+            "pitch",
+            "vx",
+            "vz",
+            "pitch_rate",
+            "z",
+            "frequency",
+            "pitch_offset",
+            "pitch_phase",
+        ];
+        let values = self.state.iter().chain(&self.input);
+        for (name, &value) in names.iter().zip(values) {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(DesignError::Weight { name, value });
+            }
+        }
+        for (name, &value) in names[5..].iter().zip(&self.authority) {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(DesignError::Weight { name, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A matrix as rows, for the file.
+pub type Rows<const R: usize, const C: usize> = [[f64; C]; R];
+
+/// The autopilot designed about one trimmed orbit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// The trimmed case.
+    pub case: FlightCase,
+    /// The model parameters of the trim (the plant's in the system).
+    pub params: Params,
+    /// The weights the LQR was solved with.
+    pub weights: Weights,
+    /// The law the autopilot runs (gain, trim, authority).
+    pub law: Law,
+    /// A = ∂s⁺/∂s of the wingbeat map at the trim.
+    pub state_matrix: Rows<STATE_LEN, STATE_LEN>,
+    /// B = ∂s⁺/∂u at the trim.
+    pub input_matrix: Rows<STATE_LEN, INPUT_LEN>,
+    /// The trim's own Floquet multipliers (the 4×4 monodromy of θ_b, Ẋ, Ż, θ̇_b).
+    pub orbit_multipliers: Vec<FloquetMultiplier>,
+    /// Multipliers of A (the orbit's and Z's 1), by falling modulus.
+    pub open_loop: Vec<FloquetMultiplier>,
+    /// Multipliers of A − BK, by falling modulus; every |μ| < 1.
+    pub closed_loop: Vec<FloquetMultiplier>,
+}
+
+/// Eigenvalues of `m` by falling modulus.
+pub fn multipliers(m: &SMatrix<f64, STATE_LEN, STATE_LEN>) -> Vec<FloquetMultiplier> {
+    let mut mu: Vec<FloquetMultiplier> = m
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| FloquetMultiplier {
+            modulus: c.norm(),
+            argument: c.arg(),
+        })
+        .collect();
+    mu.sort_by(|a, b| {
+        b.modulus
+            .total_cmp(&a.modulus)
+            .then(a.argument.total_cmp(&b.argument))
+    });
+    mu
+}
+
+fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Rows<R, C> {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
+/// Designs the autopilot for `case` with `params` (the FMU's trim: the same atlas trim)
+/// and `weights`; refuses a closed loop that is not stable.
+pub fn design(
+    params: &Params,
+    case: &FlightCase,
+    weights: &Weights,
+) -> Result<Design, DesignError> {
+    weights.validate()?;
+    case.validate()?;
+    let result = trim(params, case)?;
+    let orbit = result.orbit.ok_or_else(|| DesignError::NoTrim {
+        speed: case.speed,
+        twist: case.twist_ratio,
+        fold_deg: case.fold_amplitude.to_degrees(),
+        why: result.stop_reason.describe().into(),
+    })?;
+    let model = WingBody::new(params.clone());
+    let c = orbit.command;
+    let map = WingbeatMap::new(model.clone(), c.twist_ratio, c.fold_amplitude);
+    let r = orbit.initial_reduced();
+    let s = Reduced::new(r[0], r[1], r[2], r[3], 0.0);
+    let u = Held::new(c.frequency_hz, c.pitch_offset, c.pitch_phase);
+    let (a, b) = map
+        .linearise(&s, &u, DIFFERENCE_STEP)
+        .ok_or(DesignError::NonFiniteMap)?;
+    let q = SVector::<f64, STATE_LEN>::from_iterator(weights.state.iter().map(|m| 1.0 / (m * m)));
+    let rw = SVector::<f64, INPUT_LEN>::from_iterator(weights.input.iter().map(|m| 1.0 / (m * m)));
+    let (_, k) = lqr(&a, &b, &q, &rw)?;
+    let closed_loop = multipliers(&(a - b * k));
+    let max_modulus = closed_loop.iter().map(|m| m.modulus).fold(0.0, f64::max);
+    if !(max_modulus < 1.0) {
+        return Err(DesignError::Unstable { max_modulus });
+    }
+    let d = model.derivative(&c, &orbit.initial_state());
+    let law = Law {
+        gain: rows(&k),
+        trim_state: rows(&s.transpose())[0],
+        trim_rate: [d[2], d[3], d[4], d[5], d[1]],
+        trim_input: rows(&u.transpose())[0],
+        authority: weights.authority,
+    };
+    Ok(Design {
+        case: *case,
+        params: params.clone(),
+        weights: *weights,
+        law,
+        state_matrix: rows(&a),
+        input_matrix: rows(&b),
+        orbit_multipliers: orbit.multipliers.clone(),
+        open_loop: multipliers(&a),
+        closed_loop,
+    })
+}
+
+impl Design {
+    /// The largest closed-loop |μ|.
+    pub fn max_closed_loop(&self) -> f64 {
+        self.closed_loop
+            .iter()
+            .map(|m| m.modulus)
+            .fold(0.0, f64::max)
+    }
+
+    /// Writes the design as pretty JSON to `path`.
+    pub fn write(&self, path: &Path) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        std::fs::write(path, text + "\n")
+    }
+
+    /// Reads a design written by [`Design::write`], refusing one whose law is not finite
+    /// or whose closed loop is not stable.
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let d: Design =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if !d.law.is_valid() {
+            return Err(format!(
+                "{}: the law has a non-finite number or a negative authority",
+                path.display()
+            ));
+        }
+        if !(d.max_closed_loop() < 1.0) {
+            return Err(format!(
+                "{}: the closed loop is not stable (|μ| = {})",
+                path.display(),
+                d.max_closed_loop()
+            ));
+        }
+        Ok(d)
+    }
+}

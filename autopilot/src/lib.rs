@@ -1,0 +1,11 @@
+#![doc = include_str!("../README.md")]
+
+pub mod design;
+pub mod error;
+pub mod law;
+pub mod lqr;
+pub mod map;
+
+pub use design::{design, Design, Weights};
+pub use error::DesignError;
+pub use law::Law;
