@@ -5,7 +5,20 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use batwing_model::WingCommand;
+
 use crate::map::{INPUT_LEN, STATE_LEN};
+
+/// The range each held input is kept in whatever the law asks, (low, high) in Hz, rad,
+/// rad: what BatWing.fmu's inputs accept (f from 0 to the model's 100 Hz, Θ_o within
+/// ±π/2, Θ_p within ±2π).
+pub const INPUT_RANGE: [(f64, f64); INPUT_LEN] = [
+    (0.0, WingCommand::MAX_FREQUENCY_HZ),
+    (-FRAC_PI_2, FRAC_PI_2),
+    (-TAU, TAU),
+];
 
 /// The autopilot's law: its gain and the trim it holds (SI units, the orders of
 /// [`crate::map::STATE_NAMES`] and [`crate::map::INPUT_NAMES`]).
@@ -31,14 +44,15 @@ impl Law {
     }
 
     /// The held inputs for the wingbeat that starts in state `s` (at ψ = 0):
-    /// u* − K (s − s*), each within u* ± authority.
+    /// u* − K (s − s*), each within u* ± authority and within [`INPUT_RANGE`].
     pub fn command(&self, s: &[f64; STATE_LEN]) -> [f64; INPUT_LEN] {
         std::array::from_fn(|j| {
             let du: f64 = (0..STATE_LEN)
                 .map(|i| self.gain[j][i] * (s[i] - self.trim_state[i]))
                 .sum();
             let limit = self.authority[j];
-            self.trim_input[j] - du.clamp(-limit, limit)
+            let (low, high) = INPUT_RANGE[j];
+            (self.trim_input[j] - du.clamp(-limit, limit)).clamp(low, high)
         })
     }
 

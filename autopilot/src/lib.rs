@@ -2,6 +2,7 @@
 
 pub mod design;
 pub mod error;
+pub mod fmu;
 pub mod law;
 pub mod lqr;
 pub mod map;

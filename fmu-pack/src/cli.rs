@@ -15,8 +15,9 @@ pub struct FmuArgs {
 /// Subcommands of `batwing fmu`.
 #[derive(Debug, Clone, Subcommand)]
 pub enum FmuCommand {
-    /// Build the portable library (cargo zigbuild, glibc 2.17 floor, stripped; debug info
-    /// in target/fmu/BatWing.so.debug) and pack target/fmu/BatWing.fmu.
+    /// Build the portable libraries (cargo zigbuild, glibc 2.17 floor, stripped; debug info
+    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu and
+    /// target/fmu/BatWingAutopilot.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -29,36 +30,47 @@ pub enum FmuCommand {
 /// Options of `batwing fmu build`.
 #[derive(Debug, Clone, Args)]
 pub struct BuildArgs {
-    /// Where to write the FMU (default: target/fmu/BatWing.fmu).
+    /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWingAutopilot.fmu
+    /// goes beside it.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Pack this built shared library instead of building the portable one.
+    /// Pack BatWing.fmu alone, with this built shared library, instead of building the
+    /// portable ones.
     #[arg(long, conflicts_with = "native")]
     pub lib: Option<PathBuf>,
-    /// Pack the library of the host build (`cargo build --release -p batwing-fmu`, searched
-    /// next to this executable and in target/release) instead of building the portable one:
-    /// it loads only where glibc is as new as this machine's.
+    /// Pack the libraries of the host build (`cargo build --release -p batwing-fmu -p
+    /// batwing-autopilot-fmu`, searched next to this executable and in target/release)
+    /// instead of building the portable ones: they load only where glibc is as new as this
+    /// machine's.
     #[arg(long)]
     pub native: bool,
 }
 
 impl BuildArgs {
-    /// Packs the FMU and returns its path.
-    pub fn run(&self) -> anyhow::Result<PathBuf> {
-        use crate::locate::{default_output, find_library, target_dir};
-        use crate::pack::pack;
+    /// Packs the FMUs and returns their paths (BatWing.fmu first).
+    pub fn run(&self) -> anyhow::Result<Vec<PathBuf>> {
+        use crate::locate::{default_output, find_autopilot_library, find_library, target_dir};
+        use crate::pack::{pack, pack_autopilot};
         use crate::zigbuild::build_portable;
-        let lib = match (&self.lib, self.native) {
-            (Some(l), _) => l.clone(),
-            (None, true) => find_library()?,
-            (None, false) => build_portable(&target_dir().join("fmu"))?,
+        let (lib, autopilot) = match (&self.lib, self.native) {
+            (Some(l), _) => (l.clone(), None),
+            (None, true) => (find_library()?, Some(find_autopilot_library()?)),
+            (None, false) => {
+                let built = build_portable(&target_dir().join("fmu"))?;
+                (built.batwing, Some(built.autopilot))
+            }
         };
         let out = match (&self.out, self.native || self.lib.is_some()) {
             (Some(o), _) => o.clone(),
             (None, true) => default_output(&lib),
             (None, false) => target_dir().join("fmu").join("BatWing.fmu"),
         };
-        Ok(pack(&lib, &out)?)
+        let mut written = vec![pack(&lib, &out)?];
+        if let Some(a) = autopilot {
+            let name = format!("{}.fmu", batwing_autopilot::fmu::MODEL_IDENTIFIER);
+            written.push(pack_autopilot(&a, &out.with_file_name(name))?);
+        }
+        Ok(written)
     }
 }
 
@@ -67,8 +79,9 @@ impl FmuArgs {
     pub fn run(&self) -> anyhow::Result<()> {
         match &self.command {
             FmuCommand::Build(b) => {
-                let path = b.run()?;
-                println!("{}", path.display());
+                for path in b.run()? {
+                    println!("{}", path.display());
+                }
             }
             FmuCommand::Describe { out } => {
                 let xml = batwing_fmu::model_description();

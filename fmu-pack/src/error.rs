@@ -8,7 +8,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum PackageError {
     /// The shared library was not found in any of the places searched.
-    #[error("the FMU library {name} was not found; build it with `cargo build --release -p batwing-fmu`, or run `batwing fmu build` without --native (searched: {searched})")]
+    #[error("the FMU library {name} was not found; build it with `cargo build --release -p batwing-fmu -p batwing-autopilot-fmu`, or run `batwing fmu build` without --native (searched: {searched})")]
     LibraryNotFound {
         /// File name looked for.
         name: String,

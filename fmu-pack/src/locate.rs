@@ -1,5 +1,5 @@
-//! Where things are: the workspace, its target directory, the built cdylib of BatWing.fmu
-//! and the default place of the packed FMU.
+//! Where things are: the workspace, its target directory, the built cdylibs of BatWing.fmu
+//! and BatWingAutopilot.fmu, and the default place of the packed FMU.
 
 use std::path::{Path, PathBuf};
 
@@ -27,11 +27,25 @@ pub fn library_file_name() -> String {
     cargo_library_file(batwing_fmu::LIB_NAME)
 }
 
+/// File name of the autopilot's cdylib (`libbatwing_autopilot_fmu.so` on Linux).
+pub fn autopilot_library_file_name() -> String {
+    cargo_library_file(batwing_autopilot::fmu::LIB_NAME)
+}
+
 /// Where to look for the cdylib, in order: `$BATWING_FMU_LIB`; the directory of the running
 /// executable and its parent (`target/<profile>/` and `target/<profile>/deps/`);
 /// `$CARGO_TARGET_DIR/release`; `target/release` beside this crate's workspace.
 pub fn library_candidates() -> Vec<PathBuf> {
-    let name = library_file_name();
+    candidates(&library_file_name(), "BATWING_FMU_LIB")
+}
+
+/// [`library_candidates`] for the autopilot's cdylib (`$BATWING_AUTOPILOT_FMU_LIB` first).
+pub fn autopilot_library_candidates() -> Vec<PathBuf> {
+    candidates(&autopilot_library_file_name(), "BATWING_AUTOPILOT_FMU_LIB")
+}
+
+/// Where to look for the cdylib `name`, the variable `env` first.
+fn candidates(name: &str, env: &str) -> Vec<PathBuf> {
     let mut dirs: Vec<PathBuf> = Vec::new();
     if let Ok(exe) = std::env::current_exe() {
         if let Some(d) = exe.parent() {
@@ -45,22 +59,34 @@ pub fn library_candidates() -> Vec<PathBuf> {
         dirs.push(PathBuf::from(t).join("release"));
     }
     dirs.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/release"));
-    let mut out: Vec<PathBuf> = std::env::var_os("BATWING_FMU_LIB")
+    let mut out: Vec<PathBuf> = std::env::var_os(env)
         .map(PathBuf::from)
         .into_iter()
         .collect();
-    out.extend(dirs.into_iter().map(|d| d.join(&name)));
+    out.extend(dirs.into_iter().map(|d| d.join(name)));
     out
 }
 
 /// The built cdylib: the first of [`library_candidates`] that exists.
 pub fn find_library() -> Result<PathBuf, PackageError> {
-    let c = library_candidates();
+    first_file(library_candidates(), library_file_name())
+}
+
+/// The autopilot's built cdylib: the first of [`autopilot_library_candidates`] that exists.
+pub fn find_autopilot_library() -> Result<PathBuf, PackageError> {
+    first_file(
+        autopilot_library_candidates(),
+        autopilot_library_file_name(),
+    )
+}
+
+/// The first of `c` that is a file, else the error naming `name` and the places searched.
+fn first_file(c: Vec<PathBuf>, name: String) -> Result<PathBuf, PackageError> {
     c.iter()
         .find(|p| p.is_file())
         .cloned()
         .ok_or_else(|| PackageError::LibraryNotFound {
-            name: library_file_name(),
+            name,
             searched: c
                 .iter()
                 .map(|p| p.display().to_string())

@@ -1,4 +1,4 @@
-//! Packs an FMU: modelDescription.xml, the library under `binaries/<platform>/` and
+//! Packs an FMU (BatWing.fmu or BatWingAutopilot.fmu): modelDescription.xml, the library under `binaries/<platform>/` and
 //! documentation/index.html, in a zip.
 
 use std::fs::File;
@@ -28,6 +28,15 @@ impl FmuFiles {
             identifier: batwing_fmu::MODEL_IDENTIFIER,
             model_description: batwing_fmu::model_description(),
             index_html: batwing_fmu::index_html(),
+        }
+    }
+
+    /// BatWingAutopilot.fmu's files.
+    pub fn autopilot() -> Self {
+        Self {
+            identifier: batwing_autopilot::fmu::MODEL_IDENTIFIER,
+            model_description: batwing_autopilot::fmu::model_description(),
+            index_html: batwing_autopilot::fmu::index_html(),
         }
     }
 }
@@ -65,4 +74,9 @@ pub fn pack_files(files: &FmuFiles, library: &Path, out: &Path) -> Result<PathBu
 /// Packs BatWing.fmu with `library` into `out`. Returns `out`.
 pub fn pack(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
     pack_files(&FmuFiles::batwing(), library, out)
+}
+
+/// Packs BatWingAutopilot.fmu with `library` into `out`. Returns `out`.
+pub fn pack_autopilot(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
+    pack_files(&FmuFiles::autopilot(), library, out)
 }

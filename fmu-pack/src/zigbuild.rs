@@ -1,4 +1,4 @@
-//! The portable build of BatWing.fmu's library: `cargo zigbuild` for the platform's target
+//! The portable build of the libraries of BatWing.fmu and BatWingAutopilot.fmu: `cargo zigbuild` for the platform's target
 //! with its glibc floor (no system C toolchain needed), split by objcopy into a stripped
 //! library and its debug info.
 
@@ -9,7 +9,7 @@ use batwing_fmi::platform::{GLIBC_FLOOR, PORTABLE_TARGET};
 use batwing_fmu::MODEL_IDENTIFIER;
 
 use crate::error::{io, PackageError};
-use crate::locate::{library_file_name, target_dir, workspace_dir};
+use crate::locate::{autopilot_library_file_name, library_file_name, target_dir, workspace_dir};
 
 /// Runs `cmd`, refusing a failure to start or a non-zero exit.
 fn run(cmd: &mut Command) -> Result<(), PackageError> {
@@ -66,11 +66,21 @@ pub fn zig_toolchain() -> Result<PathBuf, PackageError> {
     Ok(bin)
 }
 
-/// Builds the shipped library: `cargo zigbuild --release --target
-/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu --lib` (glibc 2.17 floor, no system
-/// toolchain needed), then splits it into the stripped `BatWing.so` and its debug info
-/// `BatWing.so.debug` (linked by a .gnu_debuglink) in `out_dir`. Returns the stripped one.
-pub fn build_portable(out_dir: &Path) -> Result<PathBuf, PackageError> {
+/// The stripped portable libraries of both FMUs.
+#[derive(Debug, Clone)]
+pub struct PortableLibraries {
+    /// BatWing.so.
+    pub batwing: PathBuf,
+    /// BatWingAutopilot.so.
+    pub autopilot: PathBuf,
+}
+
+/// Builds the shipped libraries: `cargo zigbuild --release --target
+/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu --lib` (glibc
+/// 2.17 floor, no system toolchain needed), then splits each into the stripped
+/// `<identifier>.so` and its debug info `<identifier>.so.debug` (linked by a
+/// .gnu_debuglink) in `out_dir`.
+pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError> {
     let bin = zig_toolchain()?;
     let path = std::env::join_paths(std::iter::once(bin.clone()).chain(std::env::split_paths(
         &std::env::var_os("PATH").unwrap_or_default(),
@@ -85,30 +95,34 @@ pub fn build_portable(out_dir: &Path) -> Result<PathBuf, PackageError> {
         .current_dir(workspace_dir())
         .env("PATH", &path)
         .env("CARGO_TARGET_DIR", target_dir())
-        .args([
-            "zigbuild",
-            "--release",
-            "-p",
-            batwing_fmu::PACKAGE,
-            "--lib",
-            "--target",
-        ])
+        .args(["zigbuild", "--release", "-p", batwing_fmu::PACKAGE])
+        .args(["-p", batwing_autopilot::fmu::PACKAGE, "--lib", "--target"])
         .arg(format!("{PORTABLE_TARGET}.{GLIBC_FLOOR}")))?;
-    let built = target_dir()
-        .join(PORTABLE_TARGET)
-        .join("release")
-        .join(library_file_name());
+    let built = target_dir().join(PORTABLE_TARGET).join("release");
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
-    let so = out_dir.join(format!("{MODEL_IDENTIFIER}.so"));
-    let debug = out_dir.join(format!("{MODEL_IDENTIFIER}.so.debug"));
+    Ok(PortableLibraries {
+        batwing: split(&built.join(library_file_name()), out_dir, MODEL_IDENTIFIER)?,
+        autopilot: split(
+            &built.join(autopilot_library_file_name()),
+            out_dir,
+            batwing_autopilot::fmu::MODEL_IDENTIFIER,
+        )?,
+    })
+}
+
+/// Splits `built` into the stripped `<identifier>.so` and `<identifier>.so.debug` in
+/// `out_dir`; returns the stripped one.
+fn split(built: &Path, out_dir: &Path, identifier: &str) -> Result<PathBuf, PackageError> {
+    let so = out_dir.join(format!("{identifier}.so"));
+    let debug = out_dir.join(format!("{identifier}.so.debug"));
     run(Command::new("objcopy")
         .arg("--only-keep-debug")
-        .arg(&built)
+        .arg(built)
         .arg(&debug))?;
     run(Command::new("objcopy")
         .arg("--strip-all")
         .arg(format!("--add-gnu-debuglink={}", debug.display()))
-        .arg(&built)
+        .arg(built)
         .arg(&so))?;
     Ok(so)
 }

@@ -148,8 +148,14 @@ fn model_variables<M: Model>(w: &mut String) {
     writeln!(w, "  </ModelVariables>").unwrap();
 }
 
-/// A list of `<Unknown index=…/>` under `tag`.
+/// A list of `<Unknown index=…/>` under `tag`; nothing for an empty list (the schema
+/// wants at least one Unknown in each list it has: a model without states has no
+/// `<Derivatives>`).
 fn unknowns(w: &mut String, tag: &str, indices: impl IntoIterator<Item = usize>) {
+    let indices: Vec<usize> = indices.into_iter().collect();
+    if indices.is_empty() {
+        return;
+    }
     writeln!(w, "    <{tag}>").unwrap();
     for i in indices {
         writeln!(w, "      <Unknown index=\"{i}\"/>").unwrap();

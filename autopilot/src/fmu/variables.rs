@@ -1,0 +1,236 @@
+//! BatWingAutopilot's table of variables: the plant's outputs as inputs, the plant's
+//! inputs as outputs, the law as parameters. A variable's value reference is its position
+//! in [`variables`].
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::sync::LazyLock;
+
+use crate::map::{INPUT_NAMES, STATE_NAMES};
+use batwing_fmi::variable::{table, Row};
+
+use crate::fmu::config::Config;
+use crate::fmu::sim::{Plant, Sim};
+
+/// A variable of BatWingAutopilot.fmu.
+pub type Variable = batwing_fmi::Var<Sim>;
+
+/// A row of the table under construction.
+type R = Row<Config, Plant, Sim>;
+
+/// SI unit of each reduced-state component.
+const STATE_UNITS: [&str; 5] = ["rad", "m/s", "m/s", "rad/s", "m"];
+/// SI unit of each held input.
+const INPUT_UNITS: [&str; 3] = ["Hz", "rad", "rad"];
+/// Unit of the orbit's rate of each reduced-state component.
+const RATE_UNITS: [&str; 5] = ["rad/s", "m/s2", "m/s2", "rad/s2", "m/s"];
+
+fn gain_get<const J: usize, const I: usize>(c: &Config) -> f64 {
+    c.law.gain[J][I]
+}
+fn gain_set<const J: usize, const I: usize>(c: &mut Config, v: f64) {
+    c.law.gain[J][I] = v;
+}
+fn state_get<const I: usize>(c: &Config) -> f64 {
+    c.law.trim_state[I]
+}
+fn state_set<const I: usize>(c: &mut Config, v: f64) {
+    c.law.trim_state[I] = v;
+}
+fn rate_get<const I: usize>(c: &Config) -> f64 {
+    c.law.trim_rate[I]
+}
+fn rate_set<const I: usize>(c: &mut Config, v: f64) {
+    c.law.trim_rate[I] = v;
+}
+fn input_get<const J: usize>(c: &Config) -> f64 {
+    c.law.trim_input[J]
+}
+fn input_set<const J: usize>(c: &mut Config, v: f64) {
+    c.law.trim_input[J] = v;
+}
+fn authority_get<const J: usize>(c: &Config) -> f64 {
+    c.law.authority[J]
+}
+fn authority_set<const J: usize>(c: &mut Config, v: f64) {
+    c.law.authority[J] = v;
+}
+fn command<const J: usize>(s: &mut Sim) -> f64 {
+    s.command[J]
+}
+
+/// The gain from state component `I` to input `J`: `gain_<input>_<state>`.
+fn gain<const J: usize, const I: usize>() -> R {
+    let name: &'static str = format!("gain_{}_{}", INPUT_NAMES[J], STATE_NAMES[I]).leak();
+    let d: &'static str = format!(
+        "Gain K from the wingbeat-start {} to {} (u = u* − K (s − s*)), {} per {}",
+        STATE_NAMES[I], INPUT_NAMES[J], INPUT_UNITS[J], STATE_UNITS[I]
+    )
+    .leak();
+    R::param(name, d, gain_get::<J, I>, gain_set::<J, I>)
+}
+
+/// The gains of input `J`, one per state component.
+fn gains<const J: usize>() -> [R; 5] {
+    [
+        gain::<J, 0>(),
+        gain::<J, 1>(),
+        gain::<J, 2>(),
+        gain::<J, 3>(),
+        gain::<J, 4>(),
+    ]
+}
+
+/// The trim's state component `I` at ψ = 0 and its rate there.
+fn trim_state<const I: usize>() -> [R; 2] {
+    let n = STATE_NAMES[I];
+    let name: &'static str = format!("trim_{n}").leak();
+    let rate: &'static str = format!("trim_rate_{n}").leak();
+    let d: &'static str = format!("Trim: {n} at the wingbeat start ψ = 0 (s*)").leak();
+    let dr: &'static str =
+        format!("Trim: d{n}/dt at ψ = 0 (takes a late sample back to the crossing)").leak();
+    [
+        R::param(name, d, state_get::<I>, state_set::<I>).unit(STATE_UNITS[I]),
+        R::param(rate, dr, rate_get::<I>, rate_set::<I>).unit(RATE_UNITS[I]),
+    ]
+}
+
+/// The trim's input `J` and the autopilot's authority over it.
+fn trim_input<const J: usize>(low: f64, high: f64) -> [R; 2] {
+    let n = INPUT_NAMES[J];
+    let name: &'static str = format!("trim_{n}").leak();
+    let auth: &'static str = format!("authority_{n}").leak();
+    let d: &'static str = format!("Trim: {n} held over the wingbeat (u*)").leak();
+    let da: &'static str =
+        format!("Largest change of {n} from its trim the autopilot commands").leak();
+    [
+        R::param(name, d, input_get::<J>, input_set::<J>)
+            .unit(INPUT_UNITS[J])
+            .min(low)
+            .max(high),
+        R::param(auth, da, authority_get::<J>, authority_set::<J>)
+            .unit(INPUT_UNITS[J])
+            .min(0.0),
+    ]
+}
+
+fn build() -> Vec<Variable> {
+    let mut rows: Vec<R> = vec![
+        // Inputs: the plant's outputs.
+        R::input(
+            "pitch",
+            "Plant body pitch θ_b",
+            |p| p.pitch,
+            |p, v| p.pitch = v,
+        )
+        .unit("rad"),
+        R::input("vx", "Plant forward velocity Ẋ", |p| p.vx, |p, v| p.vx = v).unit("m/s"),
+        R::input("vz", "Plant vertical velocity Ż", |p| p.vz, |p, v| p.vz = v).unit("m/s"),
+        R::input(
+            "pitch_rate",
+            "Plant pitch rate θ̇_b",
+            |p| p.pitch_rate,
+            |p, v| p.pitch_rate = v,
+        )
+        .unit("rad/s"),
+        R::input("z", "Plant height Z", |p| p.z, |p, v| p.z = v).unit("m"),
+        R::input(
+            "wingbeat_phase",
+            "Plant wingbeat phase ψ (wrapped or not; a wingbeat starts where it wraps past 0)",
+            |p| p.wingbeat_phase,
+            |p, v| p.wingbeat_phase = v,
+        )
+        .unit("rad"),
+        // Outputs: the plant's inputs, held over each wingbeat.
+        R::output(
+            "frequency",
+            "Flapping frequency f for the plant, held over the wingbeat",
+            command::<0>,
+        )
+        .unit("Hz"),
+        R::output(
+            "pitch_offset",
+            "Pitch offset Θo for the plant, held over the wingbeat",
+            command::<1>,
+        )
+        .unit("rad"),
+        R::output(
+            "pitch_phase",
+            "Pitch phase Θp for the plant, held over the wingbeat",
+            command::<2>,
+        )
+        .unit("rad"),
+        R::output(
+            "twist_ratio",
+            "Twist ratio ξ for the plant (the trim's)",
+            |s| s.twist_ratio,
+        ),
+        R::output(
+            "fold_amplitude",
+            "Fold amplitude Σ for the plant (the trim's)",
+            |s| s.fold_amplitude,
+        )
+        .unit("rad"),
+        R::output(
+            "updates",
+            "Wingbeat starts the autopilot has acted on",
+            |s| s.updates as f64,
+        ),
+    ];
+    rows.extend(gains::<0>());
+    rows.extend(gains::<1>());
+    rows.extend(gains::<2>());
+    rows.extend(trim_state::<0>());
+    rows.extend(trim_state::<1>());
+    rows.extend(trim_state::<2>());
+    rows.extend(trim_state::<3>());
+    rows.extend(trim_state::<4>());
+    rows.extend(trim_input::<0>(f64::MIN_POSITIVE, 100.0));
+    rows.extend(trim_input::<1>(-FRAC_PI_2, FRAC_PI_2));
+    rows.extend(trim_input::<2>(-TAU, TAU));
+    rows.push(
+        R::param(
+            "trim_twist_ratio",
+            "Twist ratio ξ passed on to the plant",
+            |c| c.twist_ratio,
+            |c, v| c.twist_ratio = v,
+        )
+        .min(0.0)
+        .max(10.0),
+    );
+    rows.push(
+        R::param(
+            "trim_fold_amplitude",
+            "Fold amplitude Σ passed on to the plant",
+            |c| c.fold_amplitude,
+            |c, v| c.fold_amplitude = v,
+        )
+        .unit("rad")
+        .min(0.0)
+        .max(PI),
+    );
+    table(rows)
+}
+
+static TABLE: LazyLock<Vec<Variable>> = LazyLock::new(build);
+
+/// Every variable, in value-reference order.
+pub fn variables() -> &'static [Variable] {
+    &TABLE
+}
+
+/// The variable named `name`.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.name == name)
+}
+
+/// The parameters of a law and its twist and fold, as (name, value) in table order: what a
+/// host or an SSP parameter set sets.
+pub fn parameters(config: &Config) -> Vec<(&'static str, f64)> {
+    variables()
+        .iter()
+        .filter_map(|v| match v.access {
+            batwing_fmi::variable::Access::Param { get, .. } => Some((v.name, get(config))),
+            _ => None,
+        })
+        .collect()
+}
