@@ -38,6 +38,8 @@ enum Command {
     Fmu(batwing_fmu_pack::cli::FmuArgs),
     /// The autopilot: `autopilot design` (an LQR on the once-per-wingbeat map about a trim).
     Autopilot(commands::autopilot::AutopilotArgs),
+    /// The closed loop as a system: `ssp build` writes an SSP 1.0 package of both FMUs.
+    Ssp(commands::ssp::SspArgs),
     /// Rig controllers: `rig sim`, the virtual wind-tunnel rig over Zenoh.
     Rig(batwing_rig_sim::cli::RigArgs),
     /// The rig bridge: `bridge run` flies the trim on the rig, `bridge estop [--reset]`.
@@ -74,6 +76,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Autopilot(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Ssp(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Rig(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Bridge(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Tail(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),

@@ -6,6 +6,7 @@ pub mod autopilot;
 pub mod certs;
 pub mod paper;
 pub mod router;
+pub mod ssp;
 pub mod sweep;
 pub mod trim;
 pub mod wingbeat;

@@ -1,0 +1,9 @@
+#![doc = include_str!("../README.md")]
+
+pub mod error;
+pub mod package;
+pub mod ssd;
+pub mod system;
+
+pub use error::SspError;
+pub use package::write_ssp;
