@@ -7,14 +7,43 @@ interfaces) and writes the flight as CSV (the columns of fly_by_hand.py).
         [--pitch-moment 0.001 --moment-start 2.0 --moment-duration 0.02]
 
 FMPy reads the parameter set of a binding but does not apply it by itself: the script passes
-the package's resources/trim.ssv as simulate_ssp's parameter_set.
+the package's resources/trim.ssv as simulate_ssp's parameter_set. FMPy 0.3 also starts every
+connection at 0.0, so the plant would fly its first step at f = 0 with a flat, unfolded wing:
+the script has its inputs start at the values their sources hold after initialisation, as
+the SSP's connections say (see start_connections_from_sources).
 """
 
 import argparse
 import csv
 
+import fmpy.ssp.simulation as runner
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd, read_ssv
+
+
+def start_connections_from_sources(ssd):
+    """Makes FMPy's first step read each connected input from its source component's value
+    after initialisation (FMPy otherwise gives every connection 0.0 until the first step
+    is over). Connections from the system's own inputs keep FMPy's handling."""
+    sources = {(c.endElement, c.endConnector): (c.startElement, c.startConnector)
+               for c in ssd.system.connections if c.startElement}
+    components = {}
+    instantiate, do_step = runner.instantiate_fmu, runner.do_step
+
+    def instantiate_fmu(component, *args, **kwargs):
+        instantiate(component, *args, **kwargs)
+        components[component.name] = component
+
+    def first_do_step(component, time, step_size):
+        if not getattr(component, "started", False):
+            component.started = True
+            for c in component.connectors:
+                source = sources.get((component.name, c.name))
+                if c.kind == "input" and source is not None:
+                    c.value = runner.get_value(components[source[0]], source[1])
+        do_step(component, time, step_size)
+
+    runner.instantiate_fmu, runner.do_step = instantiate_fmu, first_do_step
 
 
 def window(value, start, duration):
@@ -46,6 +75,7 @@ def main():
     if missing:
         raise SystemExit(f"the system has no inputs {sorted(missing)} (its plant lacks them)")
     parameters = read_ssv(args.ssp, "resources/trim.ssv")
+    start_connections_from_sources(ssd)
     result = simulate_ssp(args.ssp, stop_time=args.stop, step_size=args.step,
                           parameter_set=parameters, input=inputs)
     names = result.dtype.names
@@ -57,7 +87,8 @@ def main():
         w.writerow(["t", "x", "z", "pitch", "vx", "vz", "pitch_rate", "phase",
                     "frequency", "pitch_offset", "pitch_phase"])
         for row in result:
-            w.writerow([float(row[c]) for c in columns])
+            # FMPy records each row at the start of its step with the values after it.
+            w.writerow([float(row["time"]) + args.step] + [float(row[c]) for c in columns[1:]])
     print(f"flew {args.ssp} for {args.stop} s in steps of {args.step} s; wrote {args.csv}")
 
 
