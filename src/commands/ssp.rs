@@ -19,6 +19,46 @@ enum SspCommand {
     /// Write the SSP: SystemStructure.ssd, resources/BatWing.fmu,
     /// resources/BatWingAutopilot.fmu and the trimmed case's parameter set resources/trim.ssv.
     Build(BuildArgs),
+    /// Plot an open-loop flight against a closed-loop one (CSVs of examples/fly_by_hand.py
+    /// or examples/fly_ssp.py): pitch and height at each wingbeat start and each wingbeat's
+    /// mean speed, with the bands about the design's trim shaded (PNG).
+    Plot(PlotArgs),
+}
+
+/// Arguments of `batwing ssp plot`.
+#[derive(Debug, Args)]
+struct PlotArgs {
+    /// The design the flights were flown with (JSON).
+    #[arg(long)]
+    design: PathBuf,
+    /// The open-loop flight (CSV).
+    #[arg(long)]
+    open: PathBuf,
+    /// The closed-loop flight (CSV).
+    #[arg(long)]
+    closed: PathBuf,
+    /// Where to write the figure (PNG).
+    #[arg(long, default_value = "closed_loop.png")]
+    out: PathBuf,
+}
+
+impl PlotArgs {
+    fn run(self) -> Result<()> {
+        use batwing_ssp::flight::{Bands, Flight};
+        let d = Design::read(&self.design).map_err(|e| anyhow!(e))?;
+        let bands = Bands::of_trim(d.law.trim_state[0], d.case.speed);
+        let title = format!(
+            "BatWing at {} m/s, ξ {}, Σ {:.0}°: open loop against BatWingAutopilot.fmu",
+            d.case.speed,
+            d.case.twist_ratio,
+            d.case.fold_amplitude.to_degrees()
+        );
+        let open = Flight::read_csv(&self.open)?;
+        let closed = Flight::read_csv(&self.closed)?;
+        batwing_ssp::figure::open_closed_figure(&self.out, &title, &bands, &open, &closed)?;
+        println!("{}", self.out.display());
+        Ok(())
+    }
 }
 
 /// Arguments of `batwing ssp build`.
@@ -46,6 +86,7 @@ impl SspArgs {
     pub fn run(self) -> Result<()> {
         match self.command {
             SspCommand::Build(b) => b.run(),
+            SspCommand::Plot(p) => p.run(),
         }
     }
 }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod error;
+pub mod figure;
 pub mod flight;
 pub mod package;
 pub mod ssd;
