@@ -117,6 +117,20 @@ fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Rows<R, C> {
     std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
 
+/// Refuses a closed loop with a multiplier |μ| ≥ 1 (or one that is not a number).
+pub fn refuse_unstable(closed_loop: &[FloquetMultiplier]) -> Result<(), DesignError> {
+    let max_modulus = closed_loop
+        .iter()
+        .map(|m| m.modulus)
+        .fold(0.0, |a: f64, m| if m.is_nan() { m } else { a.max(m) });
+    let stable = max_modulus < 1.0;
+    if stable {
+        Ok(())
+    } else {
+        Err(DesignError::Unstable { max_modulus })
+    }
+}
+
 /// Designs the autopilot for `case` with `params` (the FMU's trim: the same atlas trim)
 /// and `weights`; refuses a closed loop that is not stable.
 pub fn design(
@@ -146,10 +160,7 @@ pub fn design(
     let rw = SVector::<f64, INPUT_LEN>::from_iterator(weights.input.iter().map(|m| 1.0 / (m * m)));
     let (_, k) = lqr(&a, &b, &q, &rw)?;
     let closed_loop = multipliers(&(a - b * k));
-    let max_modulus = closed_loop.iter().map(|m| m.modulus).fold(0.0, f64::max);
-    if !(max_modulus < 1.0) {
-        return Err(DesignError::Unstable { max_modulus });
-    }
+    refuse_unstable(&closed_loop)?;
     let d = model.derivative(&c, &orbit.initial_state());
     let law = Law {
         gain: rows(&k),
@@ -198,13 +209,64 @@ impl Design {
                 path.display()
             ));
         }
-        if !(d.max_closed_loop() < 1.0) {
-            return Err(format!(
-                "{}: the closed loop is not stable (|μ| = {})",
-                path.display(),
-                d.max_closed_loop()
-            ));
-        }
+        refuse_unstable(&d.closed_loop).map_err(|e| format!("{}: {e}", path.display()))?;
         Ok(d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On the real 5 m/s trim: the open loop (no gain) is refused, the LQR's loop is not.
+    #[test]
+    fn an_unstable_loop_is_refused_and_the_design_is_stable() {
+        let case = FlightCase::level(5.0, 1.0, 45f64.to_radians());
+        let d = design(&Params::default(), &case, &Weights::default()).unwrap();
+        let a = SMatrix::<f64, STATE_LEN, STATE_LEN>::from_fn(|i, j| d.state_matrix[i][j]);
+        let b = SMatrix::<f64, STATE_LEN, INPUT_LEN>::from_fn(|i, j| d.input_matrix[i][j]);
+        let k = SMatrix::<f64, INPUT_LEN, STATE_LEN>::from_fn(|i, j| d.law.gain[i][j]);
+        let open = refuse_unstable(&multipliers(&a));
+        assert!(
+            matches!(open, Err(DesignError::Unstable { max_modulus }) if max_modulus > 1.2),
+            "{open:?}"
+        );
+        refuse_unstable(&multipliers(&(a - b * k))).unwrap();
+        assert!(
+            (d.open_loop[0].modulus - d.orbit_multipliers[0].modulus).abs() < 1e-4,
+            "A's own multiplier is the orbit's: {:?} / {:?}",
+            d.open_loop,
+            d.orbit_multipliers
+        );
+        let dir = std::env::temp_dir().join(format!("batwing-design-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("d.json");
+        d.write(&path).unwrap();
+        // serde_json's parser may differ from the written number in the last bit.
+        let back = Design::read(&path).unwrap();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs()).max(1.0);
+        let (g, h) = (back.law.gain.concat(), d.law.gain.concat());
+        assert!(
+            g.iter().zip(&h).all(|(a, b)| close(*a, *b)),
+            "{g:?} / {h:?}"
+        );
+        let mut bad = d.clone();
+        bad.closed_loop[0].modulus = 1.5;
+        bad.write(&path).unwrap();
+        assert!(Design::read(&path).unwrap_err().contains("not stable"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_weight_of_zero_is_refused() {
+        let mut w = Weights::default();
+        w.input[1] = 0.0;
+        assert!(matches!(
+            w.validate(),
+            Err(DesignError::Weight {
+                name: "pitch_offset",
+                ..
+            })
+        ));
     }
 }

@@ -94,7 +94,10 @@ impl SspArgs {
 impl BuildArgs {
     fn run(self) -> Result<()> {
         if !(self.stop_time.is_finite() && self.stop_time > 0.0) {
-            anyhow::bail!("--stop-time {}: must be a finite time > 0 s", self.stop_time);
+            anyhow::bail!(
+                "--stop-time {}: must be a finite time > 0 s",
+                self.stop_time
+            );
         }
         let design = Design::read(&self.design).map_err(|e| anyhow!(e))?;
         let plant = self.plant.unwrap_or_else(|| {

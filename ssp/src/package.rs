@@ -47,8 +47,10 @@ pub fn write_ssp(
     {
         let file = File::create(&tmp).map_err(io(&tmp))?;
         let mut zip = zip::ZipWriter::new(file);
-        let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-        let stored = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        let deflate =
+            SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let stored =
+            SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
         zip.start_file("SystemStructure.ssd", deflate)?;
         zip.write_all(system_structure(design, stop_time).as_bytes())
             .map_err(io(&tmp))?;

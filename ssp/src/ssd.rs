@@ -10,9 +10,9 @@ use batwing_fmi::fmi2::xml::{esc, real};
 use batwing_fmi::variable::VarType;
 
 use crate::system::{
-    autopilot_connectors, autopilot_parameters, connections, plant_connectors,
-    plant_disturbances, plant_parameters, Connector, Value, AUTOPILOT, AUTOPILOT_SOURCE,
-    PARAMETER_SET, PLANT, PLANT_SOURCE,
+    autopilot_connectors, autopilot_parameters, connections, plant_connectors, plant_disturbances,
+    plant_parameters, Connector, Value, AUTOPILOT, AUTOPILOT_SOURCE, PARAMETER_SET, PLANT,
+    PLANT_SOURCE,
 };
 
 /// Name of the system.
@@ -75,7 +75,11 @@ pub fn system_structure(design: &Design, stop_time: f64) -> String {
     .unwrap();
     let inputs: Vec<Connector> = plant_disturbances()
         .into_iter()
-        .map(|name| Connector { name, kind: "input", ty: VarType::Real })
+        .map(|name| Connector {
+            name,
+            kind: "input",
+            ty: VarType::Real,
+        })
         .collect();
     if !inputs.is_empty() {
         write_connectors(&mut w, "    ", &inputs);
@@ -138,7 +142,11 @@ pub fn parameter_set(design: &Design) -> String {
     let all = plant_parameters(design)
         .into_iter()
         .map(|p| (PLANT, p))
-        .chain(autopilot_parameters(design).into_iter().map(|p| (AUTOPILOT, p)));
+        .chain(
+            autopilot_parameters(design)
+                .into_iter()
+                .map(|p| (AUTOPILOT, p)),
+        );
     for (element, (name, _, value)) in all {
         writeln!(
             w,

@@ -47,11 +47,19 @@ fn fmus() -> &'static (PathBuf, PathBuf) {
         if dir.file_name().is_some_and(|n| n == "release") {
             cmd.arg("--release");
         }
-        assert!(cmd.status().expect("run cargo").success(), "cargo build -p batwing-autopilot-fmu");
-        let plant_lib = newest(&batwing_fmu_pack::locate::library_file_name()).expect("libbatwing_fmu");
+        assert!(
+            cmd.status().expect("run cargo").success(),
+            "cargo build -p batwing-autopilot-fmu"
+        );
+        let plant_lib =
+            newest(&batwing_fmu_pack::locate::library_file_name()).expect("libbatwing_fmu");
         let pilot_lib = newest(&batwing_fmu_pack::locate::autopilot_library_file_name())
             .expect("libbatwing_autopilot_fmu");
-        let out = dir.parent().unwrap().join("ssp-test").join(std::process::id().to_string());
+        let out = dir
+            .parent()
+            .unwrap()
+            .join("ssp-test")
+            .join(std::process::id().to_string());
         let plant = batwing_fmu_pack::pack(&plant_lib, &out.join("BatWing.fmu")).expect("pack");
         let pilot = batwing_fmu_pack::pack_autopilot(&pilot_lib, &out.join("BatWingAutopilot.fmu"))
             .expect("pack the autopilot");
@@ -99,7 +107,12 @@ impl Case {
         design.write(&design_file).unwrap();
         let ssp = batwing_ssp::write_ssp(&design, plant, pilot, 10.0, &dir.join("closed_loop.ssp"))
             .expect("write the SSP");
-        Self { design, dir, design_file, ssp }
+        Self {
+            design,
+            dir,
+            design_file,
+            ssp,
+        }
     }
 
     fn bands(&self) -> Bands {
@@ -114,7 +127,12 @@ impl Case {
             .iter()
             .map(|p| p.display().to_string())
             .collect();
-        args.extend(["--stop".into(), stop.to_string(), "--csv".into(), csv.display().to_string()]);
+        args.extend([
+            "--stop".into(),
+            stop.to_string(),
+            "--csv".into(),
+            csv.display().to_string(),
+        ]);
         args.extend(extra.iter().map(|s| s.to_string()));
         run_example("fly_by_hand.py", &args);
         Flight::read_csv(&csv).unwrap()
@@ -151,10 +169,17 @@ fn assert_holds(case: &Case, flight: &Flight, how: &str) {
         z * 100.0,
         u * 100.0
     );
-    assert!(flight.duration() >= 10.0 - 1e-9, "{how}: flew {} s", flight.duration());
+    assert!(
+        flight.duration() >= 10.0 - 1e-9,
+        "{how}: flew {} s",
+        flight.duration()
+    );
     assert!(starts.len() > 80, "{how}: {} wingbeats", starts.len());
     let out: Vec<_> = starts.iter().filter(|w| !bands.holds(w)).collect();
-    assert!(out.is_empty(), "{how}: wingbeat starts outside the bands: {out:?}");
+    assert!(
+        out.is_empty(),
+        "{how}: wingbeat starts outside the bands: {out:?}"
+    );
 }
 
 /// The pitch moment (N m) that alone would turn the body by 5° over a pulse of `pulse` s:
@@ -178,7 +203,10 @@ fn assert_rejected(case: &Case, flight: &Flight, end: f64, how: &str) {
         z * 100.0,
         u * 100.0
     );
-    assert!(starts.iter().any(|w| !bands.holds(w)), "{how}: the disturbance never left the bands");
+    assert!(
+        starts.iter().any(|w| !bands.holds(w)),
+        "{how}: the disturbance never left the bands"
+    );
     let n = n.unwrap_or_else(|| panic!("{how}: still outside the bands at the end"));
     assert!(n <= 10, "{how}: {n} wingbeats to recover");
 }
@@ -209,13 +237,47 @@ fn holds_the_trim(speed: f64, twist: f64) {
 /// 10 wingbeats, by hand and through the SSP (the system's own inputs).
 fn rejects_disturbances(speed: f64, twist: f64) {
     let case = Case::new(speed, twist);
-    let gust = ["--gust-vz", "1", "--gust-start", "1", "--gust-duration", "0.1"];
-    assert_rejected(&case, &case.by_hand("gust", 3.0, &gust), 1.1, "gust by hand");
-    assert_rejected(&case, &case.through_ssp("gust_ssp", 3.0, &gust), 1.1, "gust SSP");
+    let gust = [
+        "--gust-vz",
+        "1",
+        "--gust-start",
+        "1",
+        "--gust-duration",
+        "0.1",
+    ];
+    assert_rejected(
+        &case,
+        &case.by_hand("gust", 3.0, &gust),
+        1.1,
+        "gust by hand",
+    );
+    assert_rejected(
+        &case,
+        &case.through_ssp("gust_ssp", 3.0, &gust),
+        1.1,
+        "gust SSP",
+    );
     let m = moment_worth_five_degrees(0.02).to_string();
-    let pulse = ["--pitch-moment", &m, "--moment-start", "1", "--moment-duration", "0.02"];
-    assert_rejected(&case, &case.by_hand("moment", 3.0, &pulse), 1.02, "moment by hand");
-    assert_rejected(&case, &case.through_ssp("moment_ssp", 3.0, &pulse), 1.02, "moment SSP");
+    let pulse = [
+        "--pitch-moment",
+        &m,
+        "--moment-start",
+        "1",
+        "--moment-duration",
+        "0.02",
+    ];
+    assert_rejected(
+        &case,
+        &case.by_hand("moment", 3.0, &pulse),
+        1.02,
+        "moment by hand",
+    );
+    assert_rejected(
+        &case,
+        &case.through_ssp("moment_ssp", 3.0, &pulse),
+        1.02,
+        "moment SSP",
+    );
 }
 
 #[test]

@@ -113,6 +113,10 @@ fn trim_input<const J: usize>(low: f64, high: f64) -> [R; 2] {
     ]
 }
 
+#[allow(
+    clippy::too_many_lines,
+    reason = "the variable table, one row per variable"
+)]
 fn build() -> Vec<Variable> {
     let mut rows: Vec<R> = vec![
         // Inputs: the plant's outputs.
