@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Portability check of the shipped BatWing.fmu, as a fresh clone makes it:
-#  1. `batwing fmu build` builds the portable library itself (cargo zigbuild, glibc 2.17 floor),
-#     strips it and packs it; the FMU is at most 1.5 MB and its binary carries no debug info;
-#  2. no symbol of the packed binary needs a GLIBC version above 2.17;
+# Portability check of the shipped BatWing.fmu and BatWingAutopilot.fmu, as a fresh clone makes them:
+#  1. `batwing fmu build` builds the portable libraries itself (cargo zigbuild, glibc 2.17 floor),
+#     strips them and packs them; each FMU is at most 1.5 MB and its binary carries no debug info;
+#  2. no symbol of either packed binary needs a GLIBC version above 2.17;
 #  3. in a Debian 11 root (glibc 2.31, `debootstrap --variant=minbase bullseye`), the dynamic
 #     loader finds every symbol version, and a small C host (built with zig cc for glibc 2.17)
-#     loads the FMU, resolves its 44 functions, trims and flies one wingbeat, with the same
-#     result as on this machine.
+#     loads BatWing.fmu, resolves its 44 functions, trims and flies one wingbeat, with the same
+#     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so too.
 # Runs as root (chroot). The Debian root is made once and cached in $BATWING_DEBIAN11_ROOT
 # (default /var/cache/batwing/debian11-root); making it takes about two minutes.
 set -euo pipefail
@@ -42,6 +42,22 @@ highest=$(objdump -T "$so" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | s
   || fail "the packed binary needs GLIBC_$highest, above the 2.17 floor"
 ok "highest GLIBC symbol version of the packed binary: $highest (floor 2.17)"
 
+[ -f "$work/BatWingAutopilot.fmu" ] || fail "batwing fmu build wrote no BatWingAutopilot.fmu beside BatWing.fmu"
+asize=$(stat -c %s "$work/BatWingAutopilot.fmu")
+[ "$asize" -le 1572864 ] || fail "BatWingAutopilot.fmu is $asize bytes, more than 1.5 MB"
+python3 - "$work" <<'PY'
+import sys, zipfile
+with zipfile.ZipFile(f"{sys.argv[1]}/BatWingAutopilot.fmu") as z:
+    z.extract("binaries/linux64/BatWingAutopilot.so", sys.argv[1])
+PY
+aso="$work/binaries/linux64/BatWingAutopilot.so"
+if readelf -S "$aso" | grep -q '\.debug_'; then fail "the packed autopilot binary carries debug info"; fi
+ahighest=$(objdump -T "$aso" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+[ -n "$ahighest" ] || fail "no GLIBC symbol versions found in $aso"
+[ "$(printf '%s\n2.17\n' "$ahighest" | sort -V | tail -1)" = "2.17" ] \
+  || fail "the packed autopilot binary needs GLIBC_$ahighest, above the 2.17 floor"
+ok "BatWingAutopilot.fmu is $asize bytes, stripped; highest GLIBC symbol version $ahighest (floor 2.17)"
+
 root=${BATWING_DEBIAN11_ROOT:-/var/cache/batwing/debian11-root}
 if [ ! -f "$root/.batwing-debian11" ]; then
   echo "fmu portable check: making the Debian 11 root $root (debootstrap, about two minutes)"
@@ -57,11 +73,14 @@ case "$glibc" in *2.31*) ;; *) fail "the Debian 11 root has $glibc, not glibc 2.
 .venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader" fmu/tests/portable/loader.c
 inside=/tmp/batwing-portable
 rm -rf "$root$inside" && mkdir -p "$root$inside"
-cp "$so" "$work/loader" "$root$inside/"
+cp "$so" "$aso" "$work/loader" "$root$inside/"
 # ld.so --list exits 0 even when a version is missing: read what it prints.
 list=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing.so" 2>&1 || true)
 if echo "$list" | grep -q "not found"; then echo "$list"; fail "missing symbols in the Debian 11 root"; fi
 ok "ld.so of the Debian 11 root ($glibc) resolves every symbol of BatWing.so"
+alist=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWingAutopilot.so" 2>&1 || true)
+if echo "$alist" | grep -q "not found"; then echo "$alist"; fail "missing symbols of BatWingAutopilot.so in the Debian 11 root"; fi
+ok "ld.so of the Debian 11 root resolves every symbol of BatWingAutopilot.so"
 
 args=$(python3 - "$work/modelDescription.xml" <<'PY'
 import sys, xml.etree.ElementTree as ET

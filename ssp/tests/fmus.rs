@@ -107,5 +107,8 @@ fn the_ssp_is_valid_against_the_ssp_schemas() {
     let check = "import sys\nfrom fmpy.ssp.ssd import read_ssd, read_ssv\nssd = read_ssd(sys.argv[1])\nps = read_ssv(sys.argv[1], 'resources/trim.ssv')\nprint(len(ssd.system.elements), 'elements', len(ssd.system.connections), 'connections', len(ps.parameters), 'parameters')\n";
     let text = run(Command::new(python()).arg("-c").arg(check).arg(&ssp));
     println!("{text}");
-    assert!(text.contains("2 elements 16 connections 37 parameters"), "{text}");
+    assert!(
+        text.contains("2 elements 16 connections 37 parameters"),
+        "{text}"
+    );
 }
