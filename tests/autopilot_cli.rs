@@ -1,0 +1,89 @@
+//! `batwing autopilot design` and `batwing ssp build` as a user runs them: the design
+//! printed and written, a refused case, and an SSP built from the written design.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn batwing() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_batwing"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "batwing-autopilot-cli-{}-{name}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn design_prints_gains_and_multipliers_and_writes_the_file() {
+    let dir = scratch("design");
+    let out = dir.join("design.json");
+    let run = batwing()
+        .args([
+            "autopilot",
+            "design",
+            "--speed",
+            "5",
+            "--twist",
+            "1",
+            "--fold",
+            "45",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for line in [
+        "gains K",
+        "orbit multipliers",
+        "open loop",
+        "closed loop:",
+        "largest closed-loop |μ| = 0.2704 < 1",
+    ] {
+        assert!(text.contains(line), "no {line:?} in:\n{text}");
+    }
+    let d = batwing_autopilot::Design::read(&out).unwrap();
+    assert!(
+        d.orbit_multipliers[0].modulus > 1.2 && d.max_closed_loop() < 0.3,
+        "{d:?}"
+    );
+
+    // An SSP from it: refused while the FMUs are missing, with the way to make them.
+    let ssp = batwing()
+        .args(["ssp", "build", "--design"])
+        .arg(&out)
+        .arg("--plant")
+        .arg(dir.join("missing/BatWing.fmu"))
+        .arg("--out")
+        .arg(dir.join("s.ssp"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&ssp.stderr);
+    assert_eq!(ssp.status.code(), Some(1), "{err}");
+    assert!(err.contains("batwing fmu build"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_case_the_model_refuses_exits_1_with_the_reason() {
+    let dir = scratch("refused");
+    let run = batwing()
+        .args(["autopilot", "design", "--speed", "0", "--out"])
+        .arg(dir.join("d.json"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{err}");
+    assert!(err.contains("speed"), "{err}");
+    assert!(!dir.join("d.json").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
