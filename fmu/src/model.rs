@@ -42,6 +42,8 @@ impl Model for Sim {
     const INFO: ModelInfo = INFO;
     const STATES: &'static [&'static str] = &STATE_NAMES;
     const DERIVATIVES: &'static [&'static str] = &DERIVATIVE_NAMES;
+    /// The states start from the settings (x0 … or the trim), never from the inputs.
+    const STATES_START_FROM_INPUTS: bool = false;
 
     fn variables() -> &'static [Var<Self>] {
         crate::variables::variables()
@@ -123,6 +125,18 @@ impl Model for Sim {
 
     fn completed_integrator_step(&mut self) {
         Sim::completed_integrator_step(self);
+    }
+
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Ok(self.directional(unknowns, knowns, seed, out)?)
     }
 
     fn last_successful_time(&self) -> f64 {

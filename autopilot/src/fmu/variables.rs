@@ -17,12 +17,23 @@ pub type Variable = batwing_fmi::Var<Sim>;
 /// A row of the table under construction.
 type R = Row<Config, Plant, Sim>;
 
+/// What each output depends on at an instant: nothing. The outputs change only where the
+/// autopilot samples (a Co-Simulation step, a completed integrator step in Model Exchange),
+/// so an input set now reaches them only through the next sample: no direct feedthrough,
+/// no algebraic loop with a plant whose outputs feed its inputs.
+const NO_FEEDTHROUGH: &[&[batwing_fmi::variable::Dependency]] = &[];
+
 /// SI unit of each reduced-state component.
 const STATE_UNITS: [&str; 5] = ["rad", "m/s", "m/s", "rad/s", "m"];
 /// SI unit of each held input.
 const INPUT_UNITS: [&str; 3] = ["Hz", "rad", "rad"];
 /// Unit of the orbit's rate of each reduced-state component.
 const RATE_UNITS: [&str; 5] = ["rad/s", "m/s2", "m/s2", "rad/s2", "m/s"];
+
+/// An output of the autopilot: no direct feedthrough ([`NO_FEEDTHROUGH`]).
+fn output(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> R {
+    R::output(name, d, f).depends(NO_FEEDTHROUGH)
+}
 
 fn gain_get<const J: usize, const I: usize>(c: &Config) -> f64 {
     c.law.gain[J][I]
@@ -145,36 +156,36 @@ fn build() -> Vec<Variable> {
         )
         .unit("rad"),
         // Outputs: the plant's inputs, held over each wingbeat.
-        R::output(
+        output(
             "frequency",
             "Flapping frequency f for the plant, held over the wingbeat",
             command::<0>,
         )
         .unit("Hz"),
-        R::output(
+        output(
             "pitch_offset",
             "Pitch offset Θo for the plant, held over the wingbeat",
             command::<1>,
         )
         .unit("rad"),
-        R::output(
+        output(
             "pitch_phase",
             "Pitch phase Θp for the plant, held over the wingbeat",
             command::<2>,
         )
         .unit("rad"),
-        R::output(
+        output(
             "twist_ratio",
             "Twist ratio ξ for the plant (the trim's)",
             |s| s.twist_ratio,
         ),
-        R::output(
+        output(
             "fold_amplitude",
             "Fold amplitude Σ for the plant (the trim's)",
             |s| s.fold_amplitude,
         )
         .unit("rad"),
-        R::output(
+        output(
             "updates",
             "Wingbeat starts the autopilot has acted on",
             |s| s.updates as f64,
@@ -237,4 +248,28 @@ pub fn parameters(config: &Config) -> Vec<(&'static str, f64)> {
             _ => None,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_the_model_structure_is_consistent() {
+        let vars = variables();
+        for (k, v) in vars.iter().enumerate() {
+            assert_eq!(v.vr as usize, k);
+            assert_eq!(
+                vars.iter().filter(|w| w.name == v.name).count(),
+                1,
+                "{}",
+                v.name
+            );
+        }
+        batwing_fmi::fmi2::structure::check::<Sim>().unwrap();
+        let s = batwing_fmi::fmi2::structure::model_structure::<Sim>();
+        assert_eq!(s.outputs.len(), 6);
+        assert!(s.outputs.iter().all(|u| u.dependencies == Some(Vec::new())));
+        assert!(s.derivatives.is_empty());
+    }
 }
