@@ -2,9 +2,11 @@
 //! from [`crate::common`], never each other.
 
 pub mod atlas;
+pub mod autopilot;
 pub mod certs;
 pub mod paper;
 pub mod router;
+pub mod ssp;
 pub mod sweep;
 pub mod trim;
 pub mod wingbeat;

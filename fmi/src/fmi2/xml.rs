@@ -149,8 +149,13 @@ fn model_variables<M: Model>(w: &mut String) {
     writeln!(w, "  </ModelVariables>").unwrap();
 }
 
-/// A list of `<Unknown index=… dependencies=… dependenciesKind=…/>` under `tag`.
+/// A list of `<Unknown index=… dependencies=… dependenciesKind=…/>` under `tag`; nothing
+/// for an empty list (the schema wants at least one Unknown in each list it has: a model
+/// without states has no `<Derivatives>`).
 fn unknowns(w: &mut String, tag: &str, list: &[Unknown]) {
+    if list.is_empty() {
+        return;
+    }
     writeln!(w, "    <{tag}>").unwrap();
     for u in list {
         write!(w, "      <Unknown index=\"{}\"", u.index).unwrap();
