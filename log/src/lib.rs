@@ -6,8 +6,10 @@
 //! - [`read`]: read a file, complete or cut short; `batwing log info`.
 //! - [`recover`]: `batwing log recover IN OUT` (a killed logger's file rewritten complete).
 //! - [`export`]: `batwing log export --csv`; [`plot`]: `batwing log plot`.
-//! - [`schema`]: the JSON messages and their JSON Schemas, one channel per stream.
+//! - [`schema`]: the JSON messages and their JSON Schemas, one channel per stream, and the
+//!   channel encodings; [`cdr`]: the binary one (ROS 2 CDR with its message definition).
 
+pub mod cdr;
 pub mod export;
 pub mod plot;
 pub mod read;
@@ -111,13 +113,22 @@ pub struct RecordArgs {
     /// Chunk compression.
     #[arg(long, value_enum, default_value = "zstd")]
     pub compression: CompressionArg,
+    /// Message encoding of /telemetry, /commands and /status (/gaps is always JSON): json
+    /// (read by every tool here) or cdr (ROS 2 CDR: far cheaper to write, for high rates).
+    #[arg(long, value_enum, default_value = "json")]
+    pub encoding: schema::Encoding,
     /// Telemetry subscriber buffer, samples (at most 16384).
     #[arg(long, default_value_t = batwing_local::TELEMETRY_BUFFER)]
     pub buffer: usize,
+    /// Telemetry rate the writer's queue is sized for, samples/s (the queue holds 0.25 s of
+    /// it; memory is taken only while the writer is behind).
+    #[arg(long, default_value_t = record::RATE)]
+    pub rate: u64,
     /// Samples the receiving thread can queue for the writer thread before it waits for it
-    /// (then the telemetry buffer fills, and what it overflows is recorded as gaps).
-    #[arg(long, default_value_t = record::QUEUE)]
-    pub queue: usize,
+    /// (then the telemetry buffer fills, and what it overflows is recorded as gaps); default:
+    /// sized from --rate.
+    #[arg(long)]
+    pub queue: Option<usize>,
     /// For tests only: the writer sleeps this many µs after every telemetry sample, to make
     /// a logger that cannot keep up (it then records gaps; the bridge is not slowed).
     #[arg(long, hide = true)]
@@ -140,7 +151,11 @@ impl RecordArgs {
             CompressionArg::None => None,
         };
         opts.buffer = self.buffer;
-        opts.queue = self.queue.max(1);
+        opts.encoding = self.encoding;
+        opts.queue = self
+            .queue
+            .unwrap_or_else(|| record::queue_for_rate(self.rate))
+            .max(1);
         opts.sample_delay = self.sample_delay_us.map(Duration::from_micros);
         let summary = record::record(&opts, stop)?;
         Ok(batwing_process::print_summary(self.json, &summary)?)

@@ -1,21 +1,26 @@
 //! `batwing log record`: subscribes to a bridge's iceoryx2 streams and writes MCAP — one
-//! channel per stream, JSON with a JSON Schema, log time (the logger's wall clock at
+//! channel per stream, CDR with a ROS 2 message definition or JSON with a JSON Schema
+//! ([`Encoding`]), log time (the logger's wall clock at
 //! receipt) and publish time (the bridge's), chunked and compressed, with every lost sample
 //! recorded on `/gaps`.
 //!
 //! Two threads. The receiving thread (the caller's) sleeps on the bridge's wake event,
 //! takes each sample out of shared memory, stamps it with the wall clock at receipt and
-//! hands a copy (a fixed-size value, no allocation) to a bounded queue. The writer thread
-//! does everything else: sequence checks and `/gaps`, JSON, MCAP framing, compression and
-//! file I/O. The receiving path therefore never waits for the encoder, the compressor or
+//! copies it (a fixed-size value) into a batch; a batch goes to a bounded queue when it is
+//! full ([`BATCH`] samples) or when the subscribers are empty, so a busy stream costs one
+//! hand-off per [`BATCH`] samples and a quiet one is handed over at once. Emptied batches
+//! come back for reuse, so nothing allocates once the pool is warm. The writer thread
+//! does everything else: sequence checks and `/gaps`, encoding, MCAP framing, compression
+//! and file I/O. The receiving path therefore never waits for the encoder, the compressor or
 //! the disk — only, when the writer has fallen a whole queue behind, for room in the queue
 //! (counted in [`RecordSummary::queue_full`]); the samples that arrive meanwhile wait in
 //! the iceoryx2 buffer, and what that overflows is counted and written as `/gaps`.
 //!
 //! Crash safety: the writer closes a chunk at most `flush_every` (default 100 ms) after it
-//! put the first message in it, and whenever it reaches `chunk_size`, and flushes it to the
-//! file; a killed logger loses the chunk it was filling and what was still queued for the
-//! writer (nothing, while the writer keeps up). The summary section is written only on a
+//! put the first message in it, and whenever it reaches `chunk_size`, and flushes
+//! everything to the file at least every `flush_every`; a killed logger loses at most the
+//! messages it wrote in the last `flush_every` and what was still queued for the writer
+//! (a batch or two, while the writer keeps up). The summary section is written only on a
 //! clean stop; `batwing log info` reads a file without one.
 
 use std::collections::BTreeMap;
@@ -23,7 +28,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, SyncSender, TrySendError};
 use std::time::{Duration, Instant};
 
 use batwing_local::{
@@ -38,16 +43,29 @@ use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
 use serde::Serialize;
 
+pub use crate::schema::Encoding;
 use crate::schema::{
     command_schema, gap_schema, status_schema, telemetry_schema, CommandJson, GapJson, StatusJson,
     TelemetryJson, COMMANDS_TOPIC, GAPS_TOPIC, STATUS_TOPIC, TELEMETRY_TOPIC,
 };
 use crate::LogError;
 
-/// Default length of the queue from the receiving thread to the writer, samples (≈ 8 MB;
-/// 0.65 s at 100 000 samples/s, 65 s at 1 kHz): how long the writer may stall on the disk
-/// before the receiving thread waits, on top of the iceoryx2 buffer.
-pub const QUEUE: usize = 65536;
+/// Samples per hand-off from the receiving thread to the writer, at most (≈ 1 ms at
+/// 1 M samples/s). A batch goes earlier whenever the subscribers are empty.
+pub const BATCH: usize = 1024;
+
+/// Default telemetry rate the queue is sized for, samples/s.
+pub const RATE: u64 = 1_000_000;
+
+/// How long the writer may stall (on the disk, or descheduled) before the receiving thread
+/// waits for it, at the rate the queue is sized for, s; on top of the iceoryx2 buffer.
+pub const QUEUE_S: f64 = 0.25;
+
+/// The queue length for a telemetry rate, samples: [`QUEUE_S`] of it, at least one batch
+/// (250 000 at 1 M/s). The memory is taken only while the writer is behind.
+pub fn queue_for_rate(rate: u64) -> usize {
+    ((rate as f64 * QUEUE_S) as usize).max(BATCH)
+}
 
 /// Options of a recording.
 #[derive(Debug, Clone)]
@@ -66,10 +84,12 @@ pub struct RecordOptions {
     pub chunk_size: u64,
     /// Chunk compression (None: uncompressed).
     pub compression: Option<Compression>,
+    /// Message encoding of the telemetry, command and status channels.
+    pub encoding: Encoding,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
     pub buffer: usize,
     /// Samples the receiving thread can hand to the writer thread before it waits for it
-    /// (at least 1; default [`QUEUE`]).
+    /// (rounded up to whole batches; default [`queue_for_rate`] of [`RATE`]).
     pub queue: usize,
     /// Test only: the writer sleeps this long after every telemetry sample, to simulate a
     /// logger that cannot keep up.
@@ -87,8 +107,9 @@ impl RecordOptions {
             flush_every: Duration::from_millis(100),
             chunk_size: 256 * 1024,
             compression: Some(Compression::Zstd),
+            encoding: Encoding::default(),
             buffer: TELEMETRY_BUFFER,
-            queue: QUEUE,
+            queue: queue_for_rate(RATE),
             sample_delay: None,
         }
     }
@@ -180,13 +201,15 @@ pub struct RecordSummary {
     pub rate_per_s: f64,
     /// Chunks flushed by time (the rest closed by size).
     pub timed_flushes: u64,
-    /// Longest single step of the writer thread, µs: one message (with the chunk it closes
+    /// Longest single step of the writer thread, µs: one batch (with the chunks it closes
     /// when full: compression and I/O) or one timed flush. The receiving thread goes on
     /// meanwhile.
     pub max_write_us: u64,
     /// Times the receiving thread found the writer's queue full and waited for room (0 while
     /// the writer keeps up).
     pub queue_full: u64,
+    /// Batches handed to the writer (samples / batches: the mean batch).
+    pub batches: u64,
 }
 
 /// A sample as the receiving thread took it out of shared memory.
@@ -214,6 +237,7 @@ struct Channels {
 struct Out {
     writer: Writer<BufWriter<File>>,
     ch: Channels,
+    encoding: Encoding,
     buf: Vec<u8>,
     gap_seq: u32,
 }
@@ -236,20 +260,28 @@ impl Out {
             Ok(Some((last, next))) => self.gap(stream, last, next, log_time)?,
             Ok(None) => {}
         }
-        self.write(channel, h.seq, log_time, h.publish_time_ns, &json())?;
+        let encoding = self.encoding;
+        self.write(
+            channel,
+            encoding,
+            h.seq,
+            log_time,
+            h.publish_time_ns,
+            &json(),
+        )?;
         Ok(true)
     }
 
     fn write<T: Serialize>(
         &mut self,
         channel: u16,
+        encoding: Encoding,
         seq: u64,
         log_time: u64,
         publish_time: u64,
         v: &T,
     ) -> Result<(), LogError> {
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, v).map_err(|e| LogError::Format(e.to_string()))?;
+        encoding.encode(v, &mut self.buf)?;
         self.writer.write_to_known_channel(
             &MessageHeader {
                 channel_id: channel,
@@ -278,23 +310,28 @@ impl Out {
             missing: next - last - 1,
         };
         let s = self.gap_seq as u64;
-        self.write(self.ch.gaps, s, log_time, log_time, &g)
+        self.write(self.ch.gaps, Encoding::Json, s, log_time, log_time, &g)
     }
 }
 
-fn add(
+/// Adds a channel on `topic` in `encoding`, its schema derived from its JSON form (the
+/// JSON Schema `schema`, or the message definition of `sample`'s type).
+fn add<T: Serialize>(
     w: &mut Writer<BufWriter<File>>,
     topic: &str,
-    (name, schema): (&str, serde_json::Value),
+    encoding: Encoding,
+    schema: (&'static str, serde_json::Value),
+    sample: &T,
     names: &Names,
 ) -> Result<u16, LogError> {
-    let sid = w.add_schema(name, "jsonschema", schema.to_string().as_bytes())?;
+    let (name, data) = encoding.schema(schema, sample)?;
+    let sid = w.add_schema(&name, encoding.schema_encoding(), &data)?;
     let mut meta = BTreeMap::new();
     meta.insert(
         "iceoryx2_service".to_string(),
         names.name(topic.trim_start_matches('/')),
     );
-    Ok(w.add_channel(sid, topic, "json", &meta)?)
+    Ok(w.add_channel(sid, topic, encoding.message_encoding(), &meta)?)
 }
 
 fn percentile(sorted: &[u64], p: f64) -> u64 {
@@ -330,11 +367,22 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
         .profile("")
         .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
         .create(BufWriter::with_capacity(1 << 20, file))?;
+    let e = opts.encoding;
+    let telemetry = TelemetryJson::from(&LocalTelemetry::default());
+    let command = CommandJson::from(&LocalCommand::default());
+    let status = StatusJson::from(&LocalStatus::default());
+    let gap = GapJson {
+        stream: String::new(),
+        last_seq: 0,
+        next_seq: 0,
+        missing: 0,
+    };
+    let w = &mut writer;
     let ch = Channels {
-        telemetry: add(&mut writer, TELEMETRY_TOPIC, telemetry_schema(), names)?,
-        commands: add(&mut writer, COMMANDS_TOPIC, command_schema(), names)?,
-        status: add(&mut writer, STATUS_TOPIC, status_schema(), names)?,
-        gaps: add(&mut writer, GAPS_TOPIC, gap_schema(), names)?,
+        telemetry: add(w, TELEMETRY_TOPIC, e, telemetry_schema(), &telemetry, names)?,
+        commands: add(w, COMMANDS_TOPIC, e, command_schema(), &command, names)?,
+        status: add(w, STATUS_TOPIC, e, status_schema(), &status, names)?,
+        gaps: add(w, GAPS_TOPIC, Encoding::Json, gap_schema(), &gap, names)?,
     };
     let mut meta = BTreeMap::new();
     meta.insert("rig_id".to_string(), opts.id.clone());
@@ -353,6 +401,7 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
     Ok(Out {
         writer,
         ch,
+        encoding: opts.encoding,
         buf: Vec::with_capacity(1024),
         gap_seq: 0,
     })
@@ -458,11 +507,16 @@ impl WriterState {
     }
 }
 
-/// The writer thread: takes receipts in order until the queue closes and writes them,
-/// closing a chunk at most `flush_every` after its first message; then finishes the file.
+/// A batch of receipts, in receipt order.
+type Batch = Vec<Receipt>;
+
+/// The writer thread: takes batches in order until the queue closes and writes them,
+/// closing a chunk at most `flush_every` after its first message; returns every emptied
+/// batch on `spare`; then finishes the file.
 fn write_all(
     out: Out,
-    queue: Receiver<Receipt>,
+    queue: Receiver<Batch>,
+    spare: Sender<Batch>,
     flush_every: Duration,
     sample_delay: Option<Duration>,
     path: String,
@@ -487,11 +541,15 @@ fn write_all(
             }
         };
         match next {
-            Ok(r) => {
+            Ok(mut batch) => {
                 let t = Instant::now();
-                w.take(r)?;
+                for r in batch.drain(..) {
+                    w.take(r)?;
+                }
                 timed(t);
                 chunk_since.get_or_insert(t);
+                // The receiving side may have stopped; then the batch is simply dropped.
+                let _ = spare.send(batch);
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
@@ -515,29 +573,59 @@ fn write_all(
     })
 }
 
-/// The receiving side's hand-off to the writer: `false` once the writer has gone (it failed;
-/// its error is reported when it is joined).
+/// The receiving side's hand-off to the writer: fills a batch and sends it when full or
+/// when asked; `false` once the writer has gone (it failed; its error is reported when it
+/// is joined).
 struct Handoff {
-    queue: SyncSender<Receipt>,
+    queue: SyncSender<Batch>,
+    spare: Receiver<Batch>,
+    batch: Batch,
     full: u64,
+    batches: u64,
 }
 
 impl Handoff {
-    fn send(&mut self, r: Receipt) -> bool {
-        match self.queue.try_send(r) {
+    fn new(queue: SyncSender<Batch>, spare: Receiver<Batch>) -> Self {
+        Self {
+            queue,
+            spare,
+            batch: Vec::with_capacity(BATCH),
+            full: 0,
+            batches: 0,
+        }
+    }
+
+    /// Adds a receipt; sends the batch once it holds [`BATCH`].
+    fn push(&mut self, r: Receipt) -> bool {
+        self.batch.push(r);
+        self.batch.len() < BATCH || self.send()
+    }
+
+    /// Sends the batch (if any) and starts the next one in a returned batch.
+    fn send(&mut self) -> bool {
+        if self.batch.is_empty() {
+            return true;
+        }
+        let next = self
+            .spare
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(BATCH));
+        let batch = std::mem::replace(&mut self.batch, next);
+        self.batches += 1;
+        match self.queue.try_send(batch) {
             Ok(()) => true,
-            Err(TrySendError::Full(r)) => {
+            Err(TrySendError::Full(batch)) => {
                 self.full += 1;
-                self.queue.send(r).is_ok()
+                self.queue.send(batch).is_ok()
             }
             Err(TrySendError::Disconnected(_)) => false,
         }
     }
 }
 
-/// Moves every sample waiting on `sub` onto the writer's queue, each stamped at its
+/// Moves every sample waiting on `sub` into the hand-off's batches, each stamped at its
 /// receipt and wrapped by `wrap`; false once the writer has gone. Allocates nothing unless
-/// iceoryx2 reports an error (`what` names the stream then).
+/// iceoryx2 reports an error (`what` names the stream then) or the batch pool grows.
 fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
     sub: &Subscriber<Ipc, T, ()>,
     wrap: fn(T) -> Sample,
@@ -554,7 +642,7 @@ fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
         let log_time = now_ns();
         let sample = wrap(*s.payload());
         drop(s);
-        if !handoff.send(Receipt { log_time, sample }) {
+        if !handoff.push(Receipt { log_time, sample }) {
             return Ok(false);
         }
     }
@@ -601,8 +689,8 @@ impl Ports {
     }
 
     /// The receiving loop, until `stop`, `duration` after `t0`, or a closed queue: sleep on
-    /// the wake event, hand every sample to the writer. Nothing here allocates, formats or
-    /// writes.
+    /// the wake event, hand every sample to the writer, the last batch as soon as the
+    /// subscribers are empty. Nothing here formats or writes.
     fn receive(
         &self,
         stop: &AtomicBool,
@@ -630,7 +718,8 @@ impl Ports {
                 Sample::Command,
                 "receiving commands",
                 handoff,
-            )? && drain(&self.status, Sample::Status, "receiving status", handoff)?;
+            )? && drain(&self.status, Sample::Status, "receiving status", handoff)?
+                && handoff.send();
             if !open || finishing {
                 return Ok(());
             }
@@ -647,20 +736,21 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
     let ports = Ports::open(&node, &names, buffer)?;
 
     let out = create(opts, &names, buffer)?;
-    let (tx, rx) = mpsc::sync_channel::<Receipt>(opts.queue.max(1));
+    let (tx, rx) = mpsc::sync_channel::<Batch>(opts.queue.div_ceil(BATCH).max(1));
+    let (spare_tx, spare_rx) = mpsc::channel::<Batch>();
     let (flush_every, sample_delay) = (opts.flush_every, opts.sample_delay);
     let path = opts.out.display().to_string();
     let writer = std::thread::Builder::new()
         .name("batwing-log-writer".into())
-        .spawn(move || write_all(out, rx, flush_every, sample_delay, path))
+        .spawn(move || write_all(out, rx, spare_tx, flush_every, sample_delay, path))
         .map_err(|e| LogError::Io("starting the writer thread".into(), e))?;
-    let mut handoff = Handoff { queue: tx, full: 0 };
+    let mut handoff = Handoff::new(tx, spare_rx);
 
     let t0 = Instant::now();
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
     let received = ports.receive(stop, opts.duration, t0, &mut handoff);
     let elapsed = t0.elapsed().as_secs_f64();
-    let queue_full = handoff.full;
+    let (queue_full, batches) = (handoff.full, handoff.batches);
     // Closing the queue lets the writer write what is left, the summary and the end.
     drop(handoff);
     let written = writer
@@ -679,6 +769,7 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
         timed_flushes: written.timed_flushes,
         max_write_us: written.max_write_us,
         queue_full,
+        batches,
     };
     tracing::info!(?summary.telemetry, "recording finished");
     Ok(summary)
@@ -717,15 +808,16 @@ mod tests {
         // A queue of one: the sender below waits for the writer, as the receiving thread does
         // when the writer falls behind.
         let (tx, rx) = mpsc::sync_channel(1);
+        let (spare, _returned) = mpsc::channel();
         let path = file.display().to_string();
-        let writer =
-            std::thread::spawn(move || write_all(out, rx, Duration::from_millis(100), None, path));
-        for seq in [0, 1, 2, 5, 4, 6] {
-            tx.send(telemetry(7, seq)).unwrap();
-        }
+        let ms100 = Duration::from_millis(100);
+        let writer = std::thread::spawn(move || write_all(out, rx, spare, ms100, None, path));
+        tx.send([0, 1, 2, 5].map(|seq| telemetry(7, seq)).to_vec())
+            .unwrap();
+        tx.send(vec![telemetry(7, 4), telemetry(7, 6)]).unwrap();
         // The bridge restarted: a new session starts again at 0; not a gap.
-        tx.send(telemetry(8, 0)).unwrap();
-        tx.send(Receipt {
+        tx.send(vec![telemetry(8, 0)]).unwrap();
+        tx.send(vec![Receipt {
             log_time: 3_000,
             sample: Sample::Command(LocalCommand {
                 header: Header {
@@ -735,7 +827,7 @@ mod tests {
                 },
                 ..LocalCommand::default()
             }),
-        })
+        }])
         .unwrap();
         drop(tx);
         let w = writer.join().unwrap().unwrap();

@@ -222,6 +222,67 @@ pub struct GapJson {
     pub missing: u64,
 }
 
+/// How the logger encodes the messages of `/telemetry`, `/commands` and `/status` (`/gaps`,
+/// the logger's own rare record, is JSON in every file so that every reader counts gaps).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Encoding {
+    /// ROS 2 CDR with a `ros2msg` message definition (about a quarter of JSON's size, and
+    /// far cheaper to write); Foxglove and Python's `mcap-ros2-support` decode it.
+    Cdr,
+    /// JSON with a JSON Schema; Foxglove and Python's `mcap` read it without a plugin, and
+    /// so do `batwing log export` and `plot`.
+    #[default]
+    Json,
+}
+
+impl Encoding {
+    /// The MCAP message encoding: `cdr` or `json`.
+    pub fn message_encoding(self) -> &'static str {
+        match self {
+            Encoding::Cdr => "cdr",
+            Encoding::Json => "json",
+        }
+    }
+
+    /// The MCAP schema encoding: `ros2msg` or `jsonschema`.
+    pub fn schema_encoding(self) -> &'static str {
+        match self {
+            Encoding::Cdr => "ros2msg",
+            Encoding::Json => "jsonschema",
+        }
+    }
+
+    /// The (schema name, schema data) of a channel whose JSON form is `sample`'s type and
+    /// whose JSON Schema is `json`: the JSON Schema itself, or the ROS 2 message definition
+    /// derived from the same type (with the JSON Schema's descriptions as comments).
+    pub fn schema<T: Serialize>(
+        self,
+        (name, json): (&'static str, Value),
+        sample: &T,
+    ) -> Result<(String, Vec<u8>), crate::LogError> {
+        match self {
+            Encoding::Json => Ok((name.to_string(), json.to_string().into_bytes())),
+            Encoding::Cdr => {
+                let (name, text) = crate::cdr::ros2msg(sample, &json)
+                    .map_err(|e| crate::LogError::Format(e.to_string()))?;
+                Ok((name, text.into_bytes()))
+            }
+        }
+    }
+
+    /// Replaces `buf` with the message `v` in this encoding.
+    pub fn encode<T: Serialize>(self, v: &T, buf: &mut Vec<u8>) -> Result<(), crate::LogError> {
+        let fmt = |e: &dyn std::fmt::Display| crate::LogError::Format(e.to_string());
+        match self {
+            Encoding::Json => {
+                buf.clear();
+                serde_json::to_writer(buf, v).map_err(|e| fmt(&e))
+            }
+            Encoding::Cdr => crate::cdr::to_cdr(v, buf).map_err(|e| fmt(&e)),
+        }
+    }
+}
+
 /// (schema name, JSON Schema) of a channel's message type, derived from the type itself:
 /// its fields, their types, and their doc comments (with the units) as descriptions.
 pub fn schema_of<T: JsonSchema>(name: &'static str) -> (&'static str, Value) {
