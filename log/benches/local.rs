@@ -4,16 +4,21 @@
 //! ping waits for the echo) and a one-way publish to a subscriber that only receives (open
 //! loop, as the bridge publishes to the logger). Every receiver is woken by an iceoryx2 event
 //! after every sample; each path runs at 1 kHz, the three interleaved 1/3 ms apart. Then the
-//! logger's sustained rate writing MCAP at 100 000 samples/s. Prints a table.
+//! logger's sustained rate writing MCAP (100 000 samples/s by default; the figure is
+//! 1 M samples/s for 10 s). Prints a table, and the load average beside each figure.
 //!
 //! Every one-way latency ends where the receiving process takes the sample (the pong before
 //! it echoes, the logger before it queues, encodes or writes it): publish-to-receipt, the
 //! same definition on every path.
 //!
 //! Run: `cargo bench -p batwing-log --bench local`. `BENCH_SAMPLES` (default 5000) sets the
-//! latency sample count, `BENCH_RATE_SAMPLES` (default 500 000) and `BENCH_RATE` (default
-//! 100 000/s) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated) adds arguments
-//! to both logger runs, e.g. `--compression none`; `BENCH_LOGGER` runs another `batwing-log`
+//! latency sample count (`BENCH_LATENCY=0` skips the latency run), `BENCH_RATE` (default
+//! 100 000/s) and `BENCH_RATE_S` (seconds, default 5) or `BENCH_RATE_SAMPLES` (samples,
+//! instead of the seconds) the throughput run; `BENCH_LOGGER_ARGS` (whitespace-separated)
+//! adds arguments to both logger runs, e.g. `--compression none`, and `BENCH_RATE_ARGS` to
+//! the throughput run only (default `--encoding cdr`); `BENCH_LOGGER_WAIT_MS` (default 700)
+//! is how long a logger gets to subscribe before the publisher starts (longer under
+//! valgrind); `BENCH_LOGGER` runs another `batwing-log`
 //! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
 //! runs the three paths one after the other instead of interleaving them.
 
@@ -254,10 +259,17 @@ impl Bare {
     }
 }
 
+/// The load average as /proc/loadavg gives it (1, 5, 15 min), for the figures' record.
+fn loadavg() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "n/a".into())
+}
+
 struct Logger(Child);
 
 impl Logger {
-    fn start(prefix: &str, out: &std::path::Path) -> Self {
+    fn start(prefix: &str, out: &std::path::Path, extra: &str) -> Self {
         let logger = std::env::var("BENCH_LOGGER").unwrap_or_else(|_| LOGGER.into());
         let c = Command::new(logger)
             .args([
@@ -275,11 +287,12 @@ impl Logger {
                     .unwrap_or_default()
                     .split_whitespace(),
             )
+            .args(extra.split_whitespace())
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(700));
+        std::thread::sleep(Duration::from_millis(env_or("BENCH_LOGGER_WAIT_MS", 700)));
         Logger(c)
     }
 
@@ -295,25 +308,11 @@ impl Logger {
     }
 }
 
-fn main() {
-    if let Ok(prefix) = std::env::var("BATWING_IOX_PONG") {
-        pong(&prefix, env_or("BENCH_SAMPLES", 5000));
-        return;
-    }
-    if let Ok(prefix) = std::env::var("BATWING_IOX_SINK") {
-        sink(&prefix, env_or("BENCH_SAMPLES", 5000));
-        return;
-    }
-    if std::env::args().any(|a| a == "--list" || a == "--test") {
-        return;
-    }
-    let n = env_or("BENCH_SAMPLES", 5000);
-    let dir = std::env::temp_dir().join(format!("batwing-bench-local-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let prefix = format!("batwing-bench-{}", std::process::id());
-
+/// The three latency paths (see the module docs); prints their table. `rp` publishes to
+/// the logger.
+fn latency(prefix: &str, dir: &std::path::Path, rp: &Republisher, n: u64) {
     let sequential = std::env::var_os("BENCH_SEQUENTIAL").is_some();
-
+    let load0 = loadavg();
     // The three paths, same payload, across processes: 1. a bare iceoryx2 ping-pong (closed
     // loop: the ping waits for the echo), 2. bare iceoryx2 one way to a subscriber that only
     // receives (open loop, as the bridge publishes to the logger), 3. the republisher → the
@@ -336,9 +335,7 @@ fn main() {
             sink.send(i);
         }
     }
-    let names = Names::new(&prefix, "bench");
-    let rp = Republisher::new(names).unwrap();
-    let logger = Logger::start(&prefix, &dir.join("latency.mcap"));
+    let logger = Logger::start(prefix, &dir.join("latency.mcap"), "");
     let mut next = Instant::now();
     let third = ms / 3;
     for i in 0..n {
@@ -362,33 +359,6 @@ fn main() {
         Some(n),
         "latency run lost samples: {s}"
     );
-
-    // 3. Sustained rate: 100 000 samples/s in bursts of 100 per ms.
-    let m = env_or("BENCH_RATE_SAMPLES", 500_000);
-    let rate = env_or("BENCH_RATE", 100_000);
-    let burst = (rate / 1000).max(1);
-    let file = dir.join("rate.mcap");
-    let logger = Logger::start(&prefix, &file);
-    let t0 = Instant::now();
-    let mut next = Instant::now();
-    let mut i = 0;
-    while i < m {
-        for _ in 0..burst.min(m - i) {
-            rp.telemetry_record(sample(i));
-            i += 1;
-        }
-        pace(&mut next, Duration::from_millis(1), true);
-    }
-    let publish_s = t0.elapsed().as_secs_f64();
-    let r = logger.stop();
-    let info = scan(&file, |_| {}).unwrap();
-    let ch = info
-        .channels
-        .iter()
-        .find(|c| c.topic == TELEMETRY_TOPIC)
-        .unwrap();
-    let span = (ch.last_log_time_ns.unwrap() - ch.first_log_time_ns.unwrap()) as f64 * 1e-9;
-
     let us = |v: u64| v as f64 / 1000.0;
     let (l50, l99, lmax) = (
         lat["p50_ns"].as_u64().unwrap(),
@@ -397,8 +367,9 @@ fn main() {
     );
     println!();
     println!(
-        "local iceoryx2 path, {n} samples each at 1 kHz, {}, 96 B payload, event wake-up, across processes",
-        if sequential { "one path after the other" } else { "the three paths interleaved" }
+        "local iceoryx2 path, {n} samples each at 1 kHz, {}, 96 B payload, event wake-up, across processes (load {load0} → {})",
+        if sequential { "one path after the other" } else { "the three paths interleaved" },
+        loadavg()
     );
     println!("| path | p50 µs | p99 µs | max µs |");
     println!("|---|---|---|---|");
@@ -450,17 +421,78 @@ fn main() {
         s.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
         s.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
     );
+}
+
+/// The sustained run: `rate` samples/s in bursts of rate/1000 per ms, for `BENCH_RATE_S`
+/// seconds (or `BENCH_RATE_SAMPLES` samples); prints what the logger wrote and lost.
+fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
+    let rate = env_or("BENCH_RATE", 100_000);
+    let m = std::env::var("BENCH_RATE_SAMPLES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| rate * env_or("BENCH_RATE_S", 5));
+    let burst = (rate / 1000).max(1);
+    let file = dir.join("rate.mcap");
+    let args = std::env::var("BENCH_RATE_ARGS").unwrap_or_else(|_| "--encoding cdr".into());
+    let load0 = loadavg();
+    let logger = Logger::start(prefix, &file, &args);
+    let t0 = Instant::now();
+    let mut next = Instant::now();
+    let mut i = 0;
+    while i < m {
+        for _ in 0..burst.min(m - i) {
+            rp.telemetry_record(sample(i));
+            i += 1;
+        }
+        pace(&mut next, Duration::from_millis(1), true);
+    }
+    let publish_s = t0.elapsed().as_secs_f64();
+    let load1 = loadavg();
+    let r = logger.stop();
+    let info = scan(&file, |_| {}).unwrap();
+    let ch = info
+        .channels
+        .iter()
+        .find(|c| c.topic == TELEMETRY_TOPIC)
+        .unwrap();
+    let span = (ch.last_log_time_ns.unwrap() - ch.first_log_time_ns.unwrap()) as f64 * 1e-9;
+    let batches = r.get("batches").and_then(serde_json::Value::as_u64);
     println!();
     println!(
-        "sustained: published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB; queue full {}, longest writer step {} µs",
+        "sustained ({args}): published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB ({:.0} B/sample); queue full {}, longest writer step {} µs, mean batch {}; load {load0} → {load1}",
         m as f64 / publish_s,
         ch.messages,
         ch.messages as f64 / span.max(1e-9),
         r["telemetry"]["gaps"],
         r["telemetry"]["missing"],
         info.bytes as f64 / 1e6,
+        info.bytes as f64 / ch.messages.max(1) as f64,
         r.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
         r.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
+        batches.map_or("n/a".into(), |b| format!("{:.0}", ch.messages as f64 / b.max(1) as f64)),
     );
+}
+
+fn main() {
+    if let Ok(prefix) = std::env::var("BATWING_IOX_PONG") {
+        pong(&prefix, env_or("BENCH_SAMPLES", 5000));
+        return;
+    }
+    if let Ok(prefix) = std::env::var("BATWING_IOX_SINK") {
+        sink(&prefix, env_or("BENCH_SAMPLES", 5000));
+        return;
+    }
+    if std::env::args().any(|a| a == "--list" || a == "--test") {
+        return;
+    }
+    let n = env_or("BENCH_SAMPLES", 5000);
+    let dir = std::env::temp_dir().join(format!("batwing-bench-local-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let prefix = format!("batwing-bench-{}", std::process::id());
+    let rp = Republisher::new(Names::new(&prefix, "bench")).unwrap();
+    if env_or("BENCH_LATENCY", 1) != 0 {
+        latency(&prefix, &dir, &rp, n);
+    }
+    sustained(&prefix, &dir, &rp);
     let _ = std::fs::remove_dir_all(&dir);
 }

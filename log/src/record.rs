@@ -240,6 +240,52 @@ struct Out {
     encoding: Encoding,
     buf: Vec<u8>,
     gap_seq: u32,
+    gap_log: GapLog,
+}
+
+/// How often the writer logs gaps, at most: a logger that falls behind sees a gap per
+/// buffer overflow, and formatting a log line for each (≈ 20 000 instructions) would only
+/// put it further behind. Every gap is still written to `/gaps` and counted.
+const GAP_LOG_EVERY: Duration = Duration::from_secs(1);
+
+/// The gaps not yet logged (and the latest of them: stream, last and next sequence
+/// number), and when the last log line was written.
+#[derive(Default)]
+struct GapLog {
+    last: Option<Instant>,
+    gaps: u64,
+    missing: u64,
+    latest: (&'static str, u64, u64),
+}
+
+impl GapLog {
+    /// Counts a gap of `missing` samples on `stream` and logs what it has counted if
+    /// [`GAP_LOG_EVERY`] has passed since the last line (the first gap at once).
+    fn note(&mut self, stream: &'static str, last: u64, next: u64, missing: u64) {
+        self.gaps += 1;
+        self.missing += missing;
+        self.latest = (stream, last, next);
+        if self.last.is_none_or(|t| t.elapsed() >= GAP_LOG_EVERY) {
+            self.flush();
+        }
+    }
+
+    /// Logs the gaps counted since the last line, if any.
+    fn flush(&mut self) {
+        let (stream, last, next) = self.latest;
+        if self.gaps > 0 {
+            tracing::warn!(
+                stream,
+                last,
+                next,
+                gaps = self.gaps,
+                missing = self.missing,
+                "samples lost (logger behind); gaps and missing since the last such line"
+            );
+        }
+        (self.gaps, self.missing) = (0, 0);
+        self.last = Some(Instant::now());
+    }
 }
 
 impl Out {
@@ -249,7 +295,7 @@ impl Out {
     fn record<T: Serialize>(
         &mut self,
         stats: &mut StreamSummary,
-        stream: &str,
+        stream: &'static str,
         channel: u16,
         h: &Header,
         log_time: u64,
@@ -294,14 +340,8 @@ impl Out {
         Ok(())
     }
 
-    fn gap(&mut self, stream: &str, last: u64, next: u64, log_time: u64) -> Result<(), LogError> {
-        tracing::warn!(
-            stream,
-            last,
-            next,
-            missing = next - last - 1,
-            "samples lost (logger behind)"
-        );
+    fn gap(&mut self, stream: &'static str, last: u64, next: u64, log_time: u64) -> Result<(), LogError> {
+        self.gap_log.note(stream, last, next, next - last - 1);
         self.gap_seq += 1;
         let g = GapJson {
             stream: stream.into(),
@@ -404,6 +444,7 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
         encoding: opts.encoding,
         buf: Vec::with_capacity(1024),
         gap_seq: 0,
+        gap_log: GapLog::default(),
     })
 }
 
@@ -478,6 +519,7 @@ impl WriterState {
             max_ns: latencies.last().copied().unwrap_or(0),
         };
         let (ts, cs, ss) = (self.telemetry, self.commands, self.status);
+        self.out.gap_log.flush();
         let mut meta = BTreeMap::new();
         for (name, s) in [("telemetry", &ts), ("commands", &cs), ("status", &ss)] {
             meta.insert(format!("{name}.received"), s.received.to_string());
