@@ -710,3 +710,320 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
         "the refused request never reached the rig: {b}"
     );
 }
+
+/// The Python readers on one file: how many messages `make_reader(f).iter_messages()` and
+/// `NonSeekingReader(f).iter_messages()` yield before they stop, and the exception that
+/// stopped them (null when they read to the end).
+const PY_READERS: &str = r#"
+import json, sys
+from mcap.reader import make_reader, NonSeekingReader
+def count(make):
+    n = 0
+    try:
+        with open(sys.argv[1], "rb") as f:
+            for _ in make(f).iter_messages():
+                n += 1
+        return {"messages": n, "error": None}
+    except Exception as e:
+        return {"messages": n, "error": type(e).__name__}
+print(json.dumps({"make_reader": count(make_reader), "NonSeekingReader": count(NonSeekingReader)}))
+"#;
+
+/// The Rust `mcap` crate's `MessageStream` on a file: messages read before it stopped, and
+/// whether it stopped on an error.
+fn rust_mcap_stream(file: &Path) -> (u64, Option<String>) {
+    let bytes = std::fs::read(file).unwrap();
+    let mut n = 0;
+    let stream = match mcap::MessageStream::new(&bytes) {
+        Ok(s) => s,
+        Err(e) => return (0, Some(e.to_string())),
+    };
+    for m in stream {
+        match m {
+            Ok(_) => n += 1,
+            Err(e) => return (n, Some(e.to_string())),
+        }
+    }
+    (n, None)
+}
+
+/// A logger killed with SIGKILL while `rate` samples/s arrive (published from this process,
+/// bursts of rate/1000 per ms): `log recover` gets back every sample published more than the
+/// crash-loss window (`--flush-ms`, 100 ms) before the kill, except those the logger never
+/// received, which are on `/gaps`. Returns the killed and the recovered file.
+fn kill_at_rate(test: &str, rate: u64, extra: &[&str]) -> (PathBuf, PathBuf) {
+    let (pre, d) = (prefix(test), dir(test));
+    let (killed, recovered) = (d.join("killed.mcap"), d.join("recovered.mcap"));
+    let rp = local::Republisher::new(Names::new(&pre, "crash")).unwrap();
+    let mut args = vec!["--flush-ms", "100"];
+    args.extend_from_slice(extra);
+    let mut l = logger(&killed, "crash", &pre, &args);
+    let window_ns = 100_000_000;
+    let burst = (rate / 1000).max(1);
+    // (wall clock after a burst, samples published by then), to find what was older than
+    // the window at the kill.
+    let mut sent: Vec<(u64, u64)> = Vec::new();
+    let (t0, mut next, mut n) = (Instant::now(), Instant::now(), 0u64);
+    let mut killed_ns = None;
+    while t0.elapsed() < Duration::from_millis(2500) {
+        for _ in 0..burst {
+            let mut v = LocalTelemetry::default();
+            v.seq = n;
+            rp.telemetry_record(v);
+            n += 1;
+        }
+        sent.push((local::now_ns(), n));
+        if killed_ns.is_none() && t0.elapsed() >= Duration::from_secs(2) {
+            killed_ns = Some(local::now_ns());
+            l.child().kill().unwrap(); // SIGKILL: no summary, no footer
+        }
+        next += Duration::from_millis(1);
+        while Instant::now() < next {
+            std::hint::spin_loop();
+        }
+    }
+    let _ = l.child().wait();
+    let cutoff = killed_ns.unwrap() - window_ns;
+    let older = sent
+        .iter()
+        .take_while(|(t, _)| *t < cutoff)
+        .last()
+        .map_or(0, |(_, n)| *n);
+
+    let out = log_command()
+        .args([
+            "recover",
+            killed.to_str().unwrap(),
+            recovered.to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let r = summary(&out);
+    assert_eq!(r["input_complete"], false, "{r}");
+    let mut seqs = Vec::new();
+    let mut lost = Vec::new();
+    let info = scan(&recovered, |m| match m.channel.topic.as_str() {
+        "/telemetry" => seqs.push(u64::from(m.sequence)),
+        "/gaps" => {
+            let g: Value = serde_json::from_slice(m.data).unwrap();
+            lost.push((
+                g["last_seq"].as_u64().unwrap(),
+                g["next_seq"].as_u64().unwrap(),
+            ));
+        }
+        _ => {}
+    })
+    .unwrap();
+    assert!(info.complete, "the recovered file is complete: {info:?}");
+    let first = *seqs.first().expect("samples recovered");
+    let in_gap = |s: u64| lost.iter().any(|(a, b)| *a < s && s < *b);
+    let have: std::collections::HashSet<u64> = seqs.iter().copied().collect();
+    let missing: Vec<u64> = (first..older)
+        .filter(|s| !have.contains(s) && !in_gap(*s))
+        .collect();
+    eprintln!(
+        "{test}: {rate}/s, published {n}, {older} older than the window at the kill; recovered {} from {first}, {} gaps ({} samples) on /gaps; lost to the crash beyond the window: {}",
+        seqs.len(),
+        lost.len(),
+        lost.iter().map(|(a, b)| b - a - 1).sum::<u64>(),
+        missing.len()
+    );
+    assert!(
+        older > first + rate / 2,
+        "the logger ran for a while: {first} {older}"
+    );
+    assert!(
+        missing.is_empty(),
+        "{} samples older than the window lost to the crash, first {:?}",
+        missing.len(),
+        missing.first()
+    );
+    (killed, recovered)
+}
+
+/// At 1 kHz: nothing older than the window is lost, and which readers open the killed file.
+#[test]
+fn a_logger_killed_at_1khz_loses_only_its_crash_window() {
+    let _s = serial();
+    let (killed, recovered) = kill_at_rate("crash-1k", 1_000, &[]);
+    // Which readers open the killed file (no summary, no footer) and which need `recover`.
+    let py = |file: &Path| -> Value {
+        let out = Command::new(python())
+            .args(["-c", PY_READERS, file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        summary(&out)
+    };
+    let (on_killed, on_recovered) = (py(&killed), py(&recovered));
+    let info = info_json(&killed);
+    assert_eq!(info["complete"], false, "{info}");
+    let kept = info["messages"].as_u64().unwrap();
+    // Python's readers both stop at once: each looks for the footer or the summary first.
+    for reader in ["make_reader", "NonSeekingReader"] {
+        assert_eq!(on_killed[reader]["messages"], 0, "{on_killed}");
+        assert_eq!(
+            on_killed[reader]["error"], "RecordLengthLimitExceeded",
+            "{on_killed}"
+        );
+        assert_eq!(
+            on_recovered[reader]["messages"].as_u64(),
+            Some(kept),
+            "{on_recovered}"
+        );
+        assert_eq!(on_recovered[reader]["error"], Value::Null, "{on_recovered}");
+    }
+    // The Rust `mcap` crate's MessageStream yields every message `log info` counts, then
+    // stops with an error at the cut; on the recovered file it reads to the end.
+    let (n, err) = rust_mcap_stream(&killed);
+    assert_eq!(n, kept);
+    assert!(
+        err.is_some(),
+        "the killed file ends in the middle of a record"
+    );
+    assert_eq!(rust_mcap_stream(&recovered), (kept, None));
+}
+
+/// At 1 M samples/s. Ignored: on the shared 2-core machine the writer falls further behind
+/// than its queue (and the publisher in this process reaches 0.4–0.8 M/s), so the samples it
+/// had received but not yet written are lost with it; it needs a logger that keeps up with
+/// 1 M/s (docs/benchmarks.md). Run with `--ignored` on an idle machine.
+#[test]
+#[ignore = "needs a logger that keeps up with 1 M/s; fails on the loaded 2-core machine"]
+fn a_logger_killed_at_1m_per_s_loses_only_its_crash_window() {
+    let _s = serial();
+    kill_at_rate("crash-1m", 1_000_000, &["--encoding", "cdr"]);
+}
+
+/// Every message of a file as Python reads it: CDR channels decoded by `mcap-ros2-support`
+/// from their `ros2msg` definitions, JSON ones by `json.loads`; every CDR channel's
+/// definition parsed, with or without messages; and each channel's encodings and schema.
+const PY_DECODE: &str = r#"
+import json, sys
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+def plain(m):
+    if hasattr(m, "__slots__"):
+        return {k: plain(getattr(m, k)) for k in m.__slots__}
+    return m
+factory, decoders, out = DecoderFactory(), {}, {"messages": {}}
+with open(sys.argv[1], "rb") as f:
+    r = make_reader(f)
+    s = r.get_summary()
+    out["channels"] = {}
+    for c in s.channels.values():
+        sc = s.schemas[c.schema_id]
+        out["channels"][c.topic] = [c.message_encoding, sc.encoding, sc.name]
+        if c.message_encoding == "cdr":
+            decoders[c.id] = factory.decoder_for("cdr", sc)
+    for schema, channel, message in r.iter_messages():
+        if channel.message_encoding == "cdr":
+            v = plain(decoders[channel.id](message.data))
+        else:
+            v = json.loads(message.data)
+        out["messages"].setdefault(channel.topic, []).append(v)
+print(json.dumps(out))
+"#;
+
+/// `a` and `b` hold the same values (numbers to 1e-6, relative: the JSON form prints an f32
+/// as its shortest decimal, the CDR decoder gives it as the f64 it widens to).
+fn assert_same(a: &Value, b: &Value, at: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{at}: fields"
+            );
+            for (k, v) in x {
+                assert_same(v, &y[k], &format!("{at}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: length");
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                assert_same(v, w, &format!("{at}[{i}]"));
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-6 * x.abs().max(1.0), "{at}: {x} ≠ {y}");
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// Two loggers on the same streams, one writing CDR and one JSON: Python decodes the CDR
+/// file (`mcap-ros2-support`) into exactly the messages it reads from the JSON one.
+#[test]
+fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
+    let _s = serial();
+    let (pre, d) = (prefix("cdr"), dir("cdr"));
+    let (cdr, json) = (d.join("cdr.mcap"), d.join("json.mcap"));
+    let rp = local::Republisher::new(Names::new(&pre, "enc")).unwrap();
+    let a = logger(&cdr, "enc", &pre, &["--encoding", "cdr"]);
+    let b = logger(&json, "enc", &pre, &["--encoding", "json"]);
+    for i in 0..2000u64 {
+        let x = i as f32;
+        rp.telemetry_record(LocalTelemetry {
+            seq: 10 + i,
+            rig_time_ns: i * 1_000_000,
+            crank_angle: (x * 0.01) % std::f32::consts::TAU,
+            crank_rate: 60.0 + x * 1e-3,
+            flap_angle: -0.3 + x * 1e-4,
+            motor_current: 1.25,
+            bus_voltage: 12.1,
+            servo_angle: 0.05,
+            balance: [0.1, -0.2, 0.3 + x * 1e-5, 1e-3, -2e-3, 3e-3],
+            flags: (i % 256) as u16,
+            command_seq: (i / 100) as u32,
+            ..LocalTelemetry::default()
+        });
+        if i % 500 == 0 {
+            rp.command(LocalCommand {
+                frequency_hz: 4.5 + x * 1e-3,
+                ramp_hz_per_s: 2.0,
+                request_seq: i,
+                ..LocalCommand::default()
+            });
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let (sa, sb) = (stop_logger(a), stop_logger(b));
+    assert_eq!(sa["telemetry"]["received"], 2000, "{sa}");
+    assert_eq!(sb["telemetry"]["received"], 2000, "{sb}");
+    let read = |file: &Path| -> Value {
+        let out = Command::new(python())
+            .args(["-c", PY_DECODE, file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        summary(&out)
+    };
+    let (c, j) = (read(&cdr), read(&json));
+    for (topic, name) in [
+        ("/telemetry", "batwing/msg/Telemetry"),
+        ("/commands", "batwing/msg/Command"),
+        ("/status", "batwing/msg/Status"),
+    ] {
+        assert_eq!(
+            c["channels"][topic],
+            serde_json::json!(["cdr", "ros2msg", name])
+        );
+    }
+    assert_eq!(c["channels"]["/gaps"][0], "json", "/gaps stays JSON");
+    assert_eq!(j["channels"]["/telemetry"][0], "json");
+    for topic in ["/telemetry", "/commands"] {
+        let (x, y) = (&c["messages"][topic], &j["messages"][topic]);
+        assert_eq!(
+            x.as_array().map(Vec::len),
+            y.as_array().map(Vec::len),
+            "{topic}"
+        );
+        assert_same(x, y, topic);
+    }
+    assert_eq!(c["messages"]["/commands"].as_array().map(Vec::len), Some(4));
+    // `log info` and `log recover` do not decode messages: they read either encoding.
+    let info = info_json(&cdr);
+    assert_eq!(info["complete"], true, "{info}");
+}

@@ -340,7 +340,13 @@ impl Out {
         Ok(())
     }
 
-    fn gap(&mut self, stream: &'static str, last: u64, next: u64, log_time: u64) -> Result<(), LogError> {
+    fn gap(
+        &mut self,
+        stream: &'static str,
+        last: u64,
+        next: u64,
+        log_time: u64,
+    ) -> Result<(), LogError> {
         self.gap_log.note(stream, last, next, next - last - 1);
         self.gap_seq += 1;
         let g = GapJson {
