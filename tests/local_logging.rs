@@ -1026,4 +1026,31 @@ fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
     // `log info` and `log recover` do not decode messages: they read either encoding.
     let info = info_json(&cdr);
     assert_eq!(info["complete"], true, "{info}");
+    // `log export` decodes both into the same CSV, `log plot` draws both.
+    for (file, sub) in [(&cdr, "cdr"), (&json, "json")] {
+        for cmd in [["export", "--csv"], ["plot", "--out"]] {
+            let out = log_command()
+                .args([cmd[0], file.to_str().unwrap(), cmd[1]])
+                .arg(d.join(sub))
+                .output()
+                .unwrap();
+            assert!(out.status.success(), "{cmd:?} {sub}: {out:?}");
+        }
+        assert!(d.join(sub).join("balance.png").exists(), "{sub}");
+    }
+    // Every column but the first, log_time_ns: each logger's own clock at receipt.
+    let rows = |path: PathBuf| -> Vec<String> {
+        let text = std::fs::read_to_string(path).unwrap();
+        text.lines()
+            .map(|l| l.split_once(',').map_or(l, |(_, rest)| rest).to_string())
+            .collect()
+    };
+    for csv in ["telemetry.csv", "commands.csv"] {
+        let (a, b) = (
+            rows(d.join("cdr").join(csv)),
+            rows(d.join("json").join(csv)),
+        );
+        assert_eq!(a.len(), b.len(), "{csv}");
+        assert!(a == b, "{csv}: the CDR export differs from the JSON one");
+    }
 }

@@ -350,6 +350,129 @@ pub fn ros2msg<T: Serialize>(
     Ok((schema_name(name), text))
 }
 
+/// A parsed ROS 2 message definition (as [`ros2msg`] writes it): the fields of the top
+/// message and of each nested one, to decode CDR messages back into JSON values.
+#[derive(Debug, Clone)]
+pub struct Definition {
+    /// (message name, its fields as (type, name)); the first is the top message.
+    messages: Vec<(String, Vec<(String, String)>)>,
+}
+
+impl Definition {
+    /// Parses a definition: `type name` lines (`#` starts a comment), nested messages after
+    /// a line of `=` and a `MSG: package/Name` line.
+    pub fn parse(text: &str) -> Result<Self, CdrError> {
+        let mut messages = vec![(String::new(), Vec::new())];
+        for line in text.lines() {
+            let line = line.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            if line.len() >= 3 && line.chars().all(|c| c == '=') {
+                messages.push((String::new(), Vec::new()));
+            } else if let Some(name) = line.strip_prefix("MSG:") {
+                if let Some(last) = messages.last_mut() {
+                    last.0 = name.trim().to_string();
+                }
+            } else {
+                let mut it = line.split_whitespace();
+                let (Some(ty), Some(name), None) = (it.next(), it.next(), it.next()) else {
+                    return Err(CdrError::Custom(format!("not a field: {line:?}")));
+                };
+                if let Some(last) = messages.last_mut() {
+                    last.1.push((ty.to_string(), name.to_string()));
+                }
+            }
+        }
+        Ok(Self { messages })
+    }
+
+    /// Decodes one CDR message (with its encapsulation header) into a JSON object.
+    pub fn decode(&self, data: &[u8]) -> Result<Value, CdrError> {
+        if data.get(..2) != Some(&CDR_LE[..2]) {
+            return Err(CdrError::Custom("not a little-endian CDR message".into()));
+        }
+        let mut r = CdrReader {
+            data,
+            at: CDR_LE.len(),
+        };
+        self.message(0, &mut r, 0)
+    }
+
+    fn message(
+        &self,
+        index: usize,
+        r: &mut CdrReader<'_>,
+        depth: usize,
+    ) -> Result<Value, CdrError> {
+        if depth > 8 {
+            return Err(CdrError::Custom("messages nested too deep".into()));
+        }
+        let mut out = serde_json::Map::new();
+        for (ty, name) in &self.messages[index].1 {
+            let v = match self.messages.iter().position(|(n, _)| n == ty) {
+                Some(i) if i > 0 => self.message(i, r, depth + 1)?,
+                _ => r.primitive(ty)?,
+            };
+            out.insert(name.clone(), v);
+        }
+        Ok(Value::Object(out))
+    }
+}
+
+/// Reads CDR primitives, each aligned to its size after the encapsulation header.
+struct CdrReader<'a> {
+    data: &'a [u8],
+    at: usize,
+}
+
+impl CdrReader<'_> {
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], CdrError> {
+        let start = self.at + (N - (self.at - CDR_LE.len()) % N) % N;
+        let bytes = self
+            .data
+            .get(start..start + N)
+            .ok_or_else(|| CdrError::Custom("message ends early".into()))?;
+        self.at = start + N;
+        let mut b = [0u8; N];
+        b.copy_from_slice(bytes);
+        Ok(b)
+    }
+
+    fn primitive(&mut self, ty: &str) -> Result<Value, CdrError> {
+        Ok(match ty {
+            "bool" => Value::from(self.take::<1>()?[0] != 0),
+            "uint8" | "byte" | "char" => Value::from(self.take::<1>()?[0]),
+            "int8" => Value::from(i8::from_le_bytes(self.take()?)),
+            "uint16" => Value::from(u16::from_le_bytes(self.take()?)),
+            "int16" => Value::from(i16::from_le_bytes(self.take()?)),
+            "uint32" => Value::from(u32::from_le_bytes(self.take()?)),
+            "int32" => Value::from(i32::from_le_bytes(self.take()?)),
+            "uint64" => Value::from(u64::from_le_bytes(self.take()?)),
+            "int64" => Value::from(i64::from_le_bytes(self.take()?)),
+            // Through its shortest decimal, so that an f32 reads as the JSON form prints it.
+            "float32" => {
+                let v = f32::from_le_bytes(self.take()?);
+                v.to_string()
+                    .parse::<f64>()
+                    .map_or(Value::Null, Value::from)
+            }
+            "float64" => Value::from(f64::from_le_bytes(self.take()?)),
+            "string" => {
+                let len = u32::from_le_bytes(self.take()?) as usize;
+                let bytes = self
+                    .data
+                    .get(self.at..self.at + len)
+                    .ok_or_else(|| CdrError::Custom("string ends early".into()))?;
+                self.at += len;
+                let text = bytes.strip_suffix(&[0]).unwrap_or(bytes);
+                Value::from(String::from_utf8_lossy(text).into_owned())
+            }
+            other => return Err(CdrError::Custom(format!("type {other} is not supported"))),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -412,6 +535,22 @@ mod tests {
             "=".repeat(80)
         );
         assert_eq!(text, want);
+    }
+
+    #[test]
+    fn a_message_decodes_back_through_its_definition() {
+        let mut out = Vec::new();
+        to_cdr(&outer(), &mut out).unwrap();
+        let (_, text) = ros2msg(&outer(), &Value::Null).unwrap();
+        let v = Definition::parse(&text).unwrap().decode(&out).unwrap();
+        let want = serde_json::json!({"flag": true, "big": 0x0102_0304_0506_0708u64,
+            "name": "ab", "inner": {"a": 1.0, "b": 9}, "small": 3});
+        assert_eq!(v, want);
+        let e = Definition::parse(&text)
+            .unwrap()
+            .decode(&out[..10])
+            .unwrap_err();
+        assert!(e.to_string().contains("ends early"), "{e}");
     }
 
     #[test]

@@ -1,13 +1,13 @@
 //! `batwing log export FILE --csv DIR`: one CSV per channel (`telemetry.csv`, ...), with
 //! `log_time_ns`, `publish_time_ns`, `sequence`, then the message's JSON fields flattened
-//! (`balance.fz`).
+//! (`balance.fz`), from JSON or CDR channels alike.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use crate::read::{scan, FileInfo};
+use crate::read::{scan, Decoder, FileInfo};
 use crate::LogError;
 
 fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
@@ -45,14 +45,15 @@ pub fn export_csv(file: &Path, dir: &Path) -> Result<(Vec<(PathBuf, u64)>, FileI
     std::fs::create_dir_all(dir).map_err(|e| LogError::Io(dir.display().to_string(), e))?;
     let mut sheets: BTreeMap<String, Sheet> = BTreeMap::new();
     let mut err: Option<LogError> = None;
+    let mut decoder = Decoder::default();
     let info = scan(file, |m| {
         if err.is_some() {
             return;
         }
-        let v: Value = match serde_json::from_slice(m.data) {
+        let v: Value = match decoder.value(m) {
             Ok(v) => v,
             Err(e) => {
-                tracing::warn!(topic = %m.channel.topic, %e, "message is not JSON; skipped");
+                tracing::warn!(%e, "message not decoded; skipped");
                 return;
             }
         };

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use crate::read::{scan, FileInfo};
+use crate::read::{scan, Decoder, FileInfo};
 use crate::schema::{TelemetryJson, TELEMETRY_TOPIC};
 use crate::LogError;
 
@@ -71,9 +71,14 @@ fn chart(
 pub fn plot(file: &Path, dir: &Path) -> Result<(Vec<PathBuf>, FileInfo), LogError> {
     std::fs::create_dir_all(dir).map_err(|e| LogError::Io(dir.display().to_string(), e))?;
     let mut samples: Vec<TelemetryJson> = Vec::new();
+    let mut decoder = Decoder::default();
     let info = scan(file, |m| {
         if m.channel.topic == TELEMETRY_TOPIC {
-            if let Ok(t) = serde_json::from_slice::<TelemetryJson>(m.data) {
+            let t = decoder.value(m).and_then(|v| {
+                serde_json::from_value::<TelemetryJson>(v)
+                    .map_err(|e| LogError::Format(e.to_string()))
+            });
+            if let Ok(t) = t {
                 samples.push(t);
             }
         }

@@ -83,6 +83,37 @@ pub struct FileInfo {
     pub truncated: Option<String>,
 }
 
+/// Turns messages of either encoding into JSON values: `json` as it is, `cdr` through its
+/// channel's `ros2msg` definition (parsed once per channel).
+#[derive(Debug, Default)]
+pub struct Decoder {
+    definitions: BTreeMap<u16, crate::cdr::Definition>,
+}
+
+impl Decoder {
+    /// The JSON value of message `m`.
+    pub fn value(&mut self, m: &Msg<'_>) -> Result<serde_json::Value, LogError> {
+        let format =
+            |e: &dyn std::fmt::Display| LogError::Format(format!("{}: {e}", m.channel.topic));
+        match m.channel.encoding.as_str() {
+            "json" => serde_json::from_slice(m.data).map_err(|e| format(&e)),
+            "cdr" => {
+                if !self.definitions.contains_key(&m.channel.id) {
+                    let text = String::from_utf8_lossy(&m.channel.schema_data);
+                    let d = crate::cdr::Definition::parse(&text).map_err(|e| format(&e))?;
+                    self.definitions.insert(m.channel.id, d);
+                }
+                self.definitions[&m.channel.id]
+                    .decode(m.data)
+                    .map_err(|e| format(&e))
+            }
+            other => Err(format(&format!(
+                "message encoding {other} is not read here"
+            ))),
+        }
+    }
+}
+
 /// Reads `path`, calling `visit` for every message in file order; returns the summary.
 pub fn scan(path: &Path, mut visit: impl FnMut(&Msg<'_>)) -> Result<FileInfo, LogError> {
     let buf = std::fs::read(path).map_err(|e| LogError::Io(path.display().to_string(), e))?;
