@@ -1045,12 +1045,25 @@ fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
             .map(|l| l.split_once(',').map_or(l, |(_, rest)| rest).to_string())
             .collect()
     };
+    // Equal fields, or numbers a last f64 digit apart (serde_json's parser, without its
+    // float_roundtrip feature, reads some f64 one ULP off; the CDR path reads the bits).
+    let same = |x: &str, y: &str| {
+        x == y
+            || matches!((x.parse::<f64>(), y.parse::<f64>()),
+                (Ok(a), Ok(b)) if (a - b).abs() <= 1e-15 * a.abs().max(1e-300))
+    };
     for csv in ["telemetry.csv", "commands.csv"] {
         let (a, b) = (
             rows(d.join("cdr").join(csv)),
             rows(d.join("json").join(csv)),
         );
         assert_eq!(a.len(), b.len(), "{csv}");
-        assert!(a == b, "{csv}: the CDR export differs from the JSON one");
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                x.split(',').count() == y.split(',').count()
+                    && x.split(',').zip(y.split(',')).all(|(u, v)| same(u, v)),
+                "{csv}: the CDR export differs from the JSON one:\n{x}\n{y}"
+            );
+        }
     }
 }
