@@ -767,9 +767,10 @@ fn kill_at_rate(test: &str, rate: u64, extra: &[&str]) -> (PathBuf, PathBuf) {
     let mut killed_ns = None;
     while t0.elapsed() < Duration::from_millis(2500) {
         for _ in 0..burst {
-            let mut v = LocalTelemetry::default();
-            v.seq = n;
-            rp.telemetry_record(v);
+            rp.telemetry_record(LocalTelemetry {
+                seq: n,
+                ..LocalTelemetry::default()
+            });
             n += 1;
         }
         sent.push((local::now_ns(), n));

@@ -297,12 +297,18 @@ fn comment(props: Option<&Value>, field: &str) -> String {
         .map_or(String::new(), |d| format!("  # {d}"))
 }
 
+/// A message's fields: (name, type).
+type FieldList = [(&'static str, Ty)];
+
+/// A nested message still to describe: its serde name, fields and JSON Schema properties.
+type Pending<'a> = (&'static str, &'a FieldList, Option<&'a Value>);
+
 /// Appends one message's field lines to `out` and queues its nested messages on `nested`.
 fn fields_of<'a>(
-    fields: &'a [(&'static str, Ty)],
+    fields: &'a FieldList,
     props: Option<&'a Value>,
     out: &mut String,
-    nested: &mut Vec<(&'static str, &'a [(&'static str, Ty)], Option<&'a Value>)>,
+    nested: &mut Vec<Pending<'a>>,
 ) {
     for (field, ty) in fields {
         let c = comment(props, field);

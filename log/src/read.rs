@@ -98,14 +98,14 @@ impl Decoder {
         match m.channel.encoding.as_str() {
             "json" => serde_json::from_slice(m.data).map_err(|e| format(&e)),
             "cdr" => {
-                if !self.definitions.contains_key(&m.channel.id) {
-                    let text = String::from_utf8_lossy(&m.channel.schema_data);
-                    let d = crate::cdr::Definition::parse(&text).map_err(|e| format(&e))?;
-                    self.definitions.insert(m.channel.id, d);
-                }
-                self.definitions[&m.channel.id]
-                    .decode(m.data)
-                    .map_err(|e| format(&e))
+                let d = match self.definitions.entry(m.channel.id) {
+                    std::collections::btree_map::Entry::Occupied(d) => d.into_mut(),
+                    std::collections::btree_map::Entry::Vacant(e) => {
+                        let text = String::from_utf8_lossy(&m.channel.schema_data);
+                        e.insert(crate::cdr::Definition::parse(&text).map_err(|e| format(&e))?)
+                    }
+                };
+                d.decode(m.data).map_err(|e| format(&e))
             }
             other => Err(format(&format!(
                 "message encoding {other} is not read here"
