@@ -2,8 +2,10 @@
 //! on loopback, the logger (`batwing log record`) over iceoryx2, a unique service prefix per
 //! test. Gap-free recording of 10 s at 1 kHz (read back by the Python `mcap` package too),
 //! a killed and restarted logger (its file recovered by `batwing log recover` and then read
-//! by the Python `mcap` package), a logger that cannot keep up, a file cut short, and local
-//! commands validated and forwarded by the bridge.
+//! by the Python `mcap` package), a logger that cannot keep up, a file cut short, local
+//! commands validated and forwarded by the bridge, a logger killed at 1 kHz (and, ignored
+//! on a loaded machine, at 1 M/s) losing nothing older than its crash window and the readers
+//! of its file, and the CDR encoding decoded by Python's `mcap-ros2-support`.
 
 #![allow(
     clippy::too_many_lines,
