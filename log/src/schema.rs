@@ -226,8 +226,9 @@ pub struct GapJson {
 /// the logger's own rare record, is JSON in every file so that every reader counts gaps).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum Encoding {
-    /// ROS 2 CDR with a `ros2msg` message definition (about a quarter of JSON's size, and
-    /// far cheaper to write); Foxglove and Python's `mcap-ros2-support` decode it.
+    /// ROS 2 CDR with a `ros2msg` message definition (a quarter of JSON's size before
+    /// compression, about the same after zstd, and a tenth of its encoding cost); Foxglove
+    /// and Python's `mcap-ros2-support` decode it.
     Cdr,
     /// JSON with a JSON Schema; Foxglove and Python's `mcap` read it without a plugin, and
     /// so do `batwing log export` and `plot`.
