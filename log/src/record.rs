@@ -86,6 +86,9 @@ pub struct RecordOptions {
     pub compression: Option<Compression>,
     /// Message encoding of the telemetry, command and status channels.
     pub encoding: Encoding,
+    /// zstd worker threads (0: the writer thread compresses; n: zstd compresses on n threads
+    /// of its own while the writer goes on).
+    pub compression_threads: u32,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
     pub buffer: usize,
     /// Samples the receiving thread can hand to the writer thread before it waits for it
@@ -108,6 +111,7 @@ impl RecordOptions {
             chunk_size: 256 * 1024,
             compression: Some(Compression::Zstd),
             encoding: Encoding::default(),
+            compression_threads: 0,
             buffer: TELEMETRY_BUFFER,
             queue: queue_for_rate(RATE),
             sample_delay: None,
@@ -406,9 +410,9 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
     let mut writer = WriteOptions::new()
         .compression(opts.compression)
         .compression_level(1)
-        // Compress on the writer thread itself: zstd's own worker pool (one per core by
-        // default) would only add threads that compete with the receiving one.
-        .compression_threads(0)
+        // By default compress on the writer thread itself: zstd's own worker pool (one per
+        // core by default) would only add threads that compete with the receiving one.
+        .compression_threads(opts.compression_threads)
         .chunk_size(Some(opts.chunk_size))
         .profile("")
         .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
