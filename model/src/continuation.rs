@@ -102,6 +102,9 @@ pub(crate) enum CorrectorFailure {
     LeftBox,
     /// Newton stopped contracting or the bordered matrix was singular.
     NoConvergence,
+    /// The corrector converged, but farther from the step's start than the step allows
+    /// (the atlas refuses such a step: it may have jumped onto another family).
+    TooFar,
 }
 
 /// A located minimum of f on the family.

@@ -13,7 +13,9 @@
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
-use crate::atlas::{atlas, Atlas, AtlasMinimum, AtlasOptions, OrbitProfile, WingbeatSummary};
+use crate::atlas::{
+    atlas, orbit_profile, Atlas, AtlasMinimum, AtlasOptions, OrbitProfile, WingbeatSummary,
+};
 use crate::continuation::Continuation;
 use crate::dynamics::WingBody;
 use crate::error::ModelError;
@@ -301,6 +303,48 @@ pub fn trim_local(
         lowest_unflyable: None,
         wingbeats,
     })
+}
+
+/// The seeded check of a trim: Newton solves from every one of `starts`, each followed
+/// downhill in f by the local trim's descent ([`Continuation::descend`], not the atlas's
+/// two-way walk) to its nearest minimum; returns the distinct located minima by rising f,
+/// each with its body-pitch profile and flyability under `opts.atlas.max_body_pitch`
+/// (`branch` numbers the minima, there are no branches). Its lowest flyable minimum is an
+/// independent answer to the question the atlas trim answers, for the starts given.
+pub fn seeded_minima(
+    model: &WingBody,
+    case: &FlightCase,
+    opts: &TrimOptions,
+    starts: &[StartGuess],
+) -> Result<Vec<AtlasMinimum>, ModelError> {
+    case.validate()?;
+    let sh = Shooting::new(model, *case);
+    let cont = Continuation::new(&sh, &opts.tolerances);
+    let guesses = local_guesses(&sh, starts, &[]);
+    let firsts = solve_guesses(&sh, &guesses, &opts.tolerances, opts.parallel);
+    let found = descend_all(&cont, firsts);
+    let mut minima: Vec<AtlasMinimum> = distinct_minima(&found)
+        .into_iter()
+        .filter(|(o, converged)| *converged && o.residual <= opts.tolerances.tolerance * 100.0)
+        .enumerate()
+        .map(|(k, (o, converged))| {
+            let profile = orbit_profile(model, o, case.speed);
+            AtlasMinimum {
+                branch: k,
+                orbit: o.clone(),
+                flyable: profile.flyable(opts.atlas.max_body_pitch),
+                profile,
+                converged: *converged,
+            }
+        })
+        .collect();
+    minima.sort_by(|a, b| {
+        a.orbit
+            .command
+            .frequency_hz
+            .total_cmp(&b.orbit.command.frequency_hz)
+    });
+    Ok(minima)
 }
 
 /// The local trim's guesses (Θ_p, unknowns): the `warm` orbits that fit the shooting

@@ -6,7 +6,7 @@ use batwing_model::atlas::atlas;
 use batwing_model::floquet::{finite_difference_monodromy, multipliers};
 use batwing_model::orbit::FlightCase;
 use batwing_model::sweep::{solve_case, sweep, SweepGrid};
-use batwing_model::trim::{choose, trim_with, TrimOptions};
+use batwing_model::trim::{choose, seeded_minima, trim_with, TrimOptions};
 use batwing_model::{Params, WingBody};
 
 fn model() -> WingBody {
@@ -223,5 +223,73 @@ fn the_flat_wing_converges_at_every_speed_and_f_jumps_only_at_a_branch_change() 
                 speeds[i + 1]
             );
         }
+    }
+}
+
+/// The seeded check's starts: 24 phases × f ∈ {6, 8, 10, 12, 16, 22} Hz × Θ_o ∈ {−10°,
+/// 10°, 30°}, each descended to its nearest minimum by the local trim's one-way walk.
+fn dense_starts() -> Vec<batwing_model::orbit::StartGuess> {
+    let mut out = Vec::new();
+    for i in 0..24 {
+        for f in [6.0, 8.0, 10.0, 12.0, 16.0, 22.0] {
+            for o in [-10.0f64, 10.0, 30.0] {
+                out.push(batwing_model::orbit::StartGuess {
+                    pitch_phase: std::f64::consts::TAU * f64::from(i) / 24.0,
+                    pitch_offset: o.to_radians(),
+                    frequency_hz: f,
+                    body_pitch: 0.0,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_atlas_steps_over_no_family_at_8_5_ms_twist_2_fold_45() {
+    // Between two traced families here lies a third whose flyable minimum is about 5 %
+    // lower in f than the next one. A continuation step whose corrector slid far along its
+    // hyperplane (0.55 in the weighted metric against the 0.2 step limit) jumped over it,
+    // and the trim kept the higher minimum. The seeded check reaches it from a dense start
+    // lattice by one-way descents, without the atlas's walk.
+    let model = model();
+    let opts = TrimOptions::default();
+    let case = FlightCase::level(8.5, 2.0, 45f64.to_radians());
+    let seeded = seeded_minima(&model, &case, &opts, &dense_starts()).unwrap();
+    let lowest = seeded
+        .iter()
+        .find(|m| m.flyable)
+        .expect("the seeded check finds a flyable minimum");
+    let f_seeded = lowest.orbit.command.frequency_hz;
+    let a = atlas(
+        &model,
+        &case,
+        &opts.tolerances,
+        &opts.atlas,
+        opts.parallel,
+        &[],
+    )
+    .unwrap();
+    let t = choose(&a);
+    let f = t.orbit.expect("a trim").command.frequency_hz;
+    assert!(
+        f <= f_seeded * (1.0 + 1e-6),
+        "atlas trim {f} Hz above the seeded check's lowest flyable minimum {f_seeded} Hz \
+         (Θp {:.1}°): the atlas skipped a family; its minima {:?}",
+        lowest.orbit.command.pitch_phase.to_degrees(),
+        a.minima
+            .iter()
+            .map(|m| (m.orbit.command.frequency_hz, m.flyable))
+            .collect::<Vec<_>>()
+    );
+    // Every located minimum of the seeded check at or below the trim is in the atlas.
+    for m in seeded.iter().filter(|m| m.orbit.command.frequency_hz <= f) {
+        let g = m.orbit.command.frequency_hz;
+        assert!(
+            a.minima
+                .iter()
+                .any(|x| (x.orbit.command.frequency_hz - g).abs() <= 1e-6 * g),
+            "seeded minimum {g} Hz missing from the atlas"
+        );
     }
 }
