@@ -9,31 +9,163 @@ use serde::{Deserialize, Serialize};
 
 use crate::study::{Flyable, Study, StudyCase};
 
-/// One finding of the paper and whether this model reproduces it, with the numbers and why.
+/// How far this model reproduces a claim of the paper, graded against [`TOLERANCES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The claim holds in the model within the tolerance of its kind.
+    Yes,
+    /// It holds in part (some of its parts, or outside the tolerance but inside a wider one).
+    Partly,
+    /// Only its direction holds (the right sign, too small or too large a size).
+    DirectionOnly,
+    /// It does not hold.
+    No,
+}
+
+impl Verdict {
+    /// "yes", "partly", "direction only" or "no".
+    pub fn label(&self) -> &'static str {
+        match self {
+            Verdict::Yes => "yes",
+            Verdict::Partly => "partly",
+            Verdict::DirectionOnly => "direction only",
+            Verdict::No => "no",
+        }
+    }
+}
+
+/// The one tolerance table every verdict is graded against: the kind of claim, then
+/// what "yes", "partly", "direction only" and "no" mean for it.
+pub const TOLERANCES: [[&str; 5]; 5] = [
+    [
+        "trend (\"A lowers / shrinks B\", each part a case pair or a speed)",
+        "every part changes the claimed way by ≥ 10 %",
+        "some parts by ≥ 10 %, the rest the claimed way by less, or more than half by ≥ 10 % and the rest against",
+        "every part the claimed way, none by 10 %",
+        "otherwise",
+    ],
+    [
+        "magnitude (a number or a factor the paper gives)",
+        "within ±25 % of the paper's",
+        "within a factor 2 of it",
+        "on the paper's side of \"no change\" (a factor > 1 where the paper has one > 1)",
+        "otherwise",
+    ],
+    [
+        "location (where the best case lies)",
+        "the best case is within one grid step of the paper's (ξ ± 0.5, Σ ± 15°)",
+        "the paper's case is within 5 % of the best COT",
+        "the paper's case is within 15 % of the best COT",
+        "otherwise",
+    ],
+    [
+        "flatness (COT flat over a range)",
+        "spread ≤ 10 %",
+        "spread ≤ 20 %",
+        "spread ≤ 40 %",
+        "spread > 40 %",
+    ],
+    [
+        "timing or sign over the wingbeat (a peak in a half-stroke, a sign throughout)",
+        "every named part holds",
+        "some parts hold, or the sign holds over ≥ 90 % of the wingbeat",
+        "the share with the claimed sign grows against the reference case",
+        "otherwise",
+    ],
+];
+
+/// The size (percent) from which a trend's change counts, [`TOLERANCES`] row 1.
+const TREND_PCT: f64 = 10.0;
+
+/// Grades a trend from its parts' signed changes in percent, each multiplied by the
+/// claimed direction (positive = the claimed way).
+pub fn grade_trend(parts: &[f64]) -> Verdict {
+    if parts.is_empty() {
+        return Verdict::No;
+    }
+    let strong = parts.iter().filter(|p| **p >= TREND_PCT).count();
+    let with = parts.iter().filter(|p| **p > 0.0).count();
+    let n = parts.len();
+    if strong == n {
+        Verdict::Yes
+    } else if (strong > 0 && with == n) || 2 * strong > n {
+        Verdict::Partly
+    } else if with == n {
+        Verdict::DirectionOnly
+    } else {
+        Verdict::No
+    }
+}
+
+/// Grades a magnitude: the model's `value` against the paper's `paper`; `direction`
+/// says whether the value lies on the paper's side of "no change".
+pub fn grade_magnitude(value: f64, paper: f64, direction: bool) -> Verdict {
+    let ratio = value / paper;
+    if (ratio - 1.0).abs() <= 0.25 {
+        Verdict::Yes
+    } else if (0.5..=2.0).contains(&ratio) {
+        Verdict::Partly
+    } else if direction {
+        Verdict::DirectionOnly
+    } else {
+        Verdict::No
+    }
+}
+
+/// Grades a location claim: `near` when the best is within one grid step of the paper's
+/// case, `excess_pct` the paper's case's COT above the best (None: not flyable or absent).
+pub fn grade_location(near: bool, excess_pct: Option<f64>) -> Verdict {
+    match (near, excess_pct) {
+        (true, _) => Verdict::Yes,
+        (false, Some(e)) if e <= 5.0 => Verdict::Partly,
+        (false, Some(e)) if e <= 15.0 => Verdict::DirectionOnly,
+        _ => Verdict::No,
+    }
+}
+
+/// Grades a flatness claim by its spread in percent.
+pub fn grade_flatness(spread_pct: f64) -> Verdict {
+    if spread_pct <= 10.0 {
+        Verdict::Yes
+    } else if spread_pct <= 20.0 {
+        Verdict::Partly
+    } else if spread_pct <= 40.0 {
+        Verdict::DirectionOnly
+    } else {
+        Verdict::No
+    }
+}
+
+/// One claim of the paper and how far this model reproduces it, with the numbers and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Finding {
     /// What the paper reports.
     pub statement: String,
-    /// True when reproduced, false when not, None when the sweep lacks flyable cases for it.
-    pub reproduced: Option<bool>,
+    /// The grade ([`TOLERANCES`]); None when the study lacks flyable cases for it.
+    pub verdict: Option<Verdict>,
     /// The numbers behind the verdict.
     pub evidence: String,
     /// Why: which quantity moved, on which branch, against which neighbours.
     pub why: String,
 }
 
-/// Upstroke extremes of one wingbeat: (min total lift, min total thrust, min thrust of
-/// the 3/4-semispan (handwing) segment over the whole wingbeat), all / (m g). Lift and thrust
-/// are both wings'; the segment is one wing's.
-pub fn upstroke_extremes(samples: &[WingbeatSample]) -> (f64, f64, f64) {
-    let up = samples.iter().filter(|s| in_upstroke(s));
-    let min_lift = up.clone().map(|s| s.lift).fold(f64::INFINITY, f64::min);
-    let min_thrust = up.map(|s| s.thrust).fold(f64::INFINITY, f64::min);
-    let hand_min = samples
+/// Upstroke impulses of one wingbeat, / (m g): the negative parts of total lift and of total
+/// thrust (both wings) integrated over the upstroke ψ ∈ [π, 2π) and divided by the period,
+/// (1/T)∫_up min(L, 0) dt and (1/T)∫_up min(T_x, 0) dt (≤ 0); and the minimum thrust of the
+/// 3/4-semispan (handwing) segment of one wing over the whole wingbeat.
+pub fn upstroke_impulses(samples: &[WingbeatSample]) -> (f64, f64, f64) {
+    // The periodic samples (the last repeats the first), equally spaced: a rectangle rule.
+    let body = &samples[..samples.len().saturating_sub(1)];
+    let n = body.len().max(1) as f64;
+    let up = body.iter().filter(|s| in_upstroke(s));
+    let lift = up.clone().map(|s| s.lift.min(0.0)).sum::<f64>() / n;
+    let thrust = up.map(|s| s.thrust.min(0.0)).sum::<f64>() / n;
+    let hand_min = body
         .iter()
         .map(|s| s.three_quarter.thrust)
         .fold(f64::INFINITY, f64::min);
-    (min_lift, min_thrust, hand_min)
+    (lift, thrust, hand_min)
 }
 
 /// True in the upstroke, ψ ∈ [π, 2π).
@@ -52,7 +184,7 @@ fn peak_sample(samples: &[WingbeatSample]) -> Option<&WingbeatSample> {
     samples.iter().max_by(|a, b| a.power.total_cmp(&b.power))
 }
 
-/// "the trim stays on the Θp ≈ 40° branch" or "the trim moves to another branch (Θp 40° → 150°)".
+/// "both orbits lie on the same branch" or "the trim moves to another branch (Θp 40° → 150°)".
 fn branch_sentence(a: &StudyCase<'_>, b: &StudyCase<'_>) -> String {
     let (pa, pb) = (a.pitch_phase_deg(), b.pitch_phase_deg());
     let d = (pb - pa + 540.0).rem_euclid(360.0) - 180.0;
@@ -86,11 +218,11 @@ fn neighbour_sentence(study: &Study<'_>, best: &StudyCase<'_>) -> String {
     }
 }
 
-/// A claim about where the best case lies: the speed (m/s), the statement, the paper's
-/// case (ξ, Σ°) and the test the best case at that speed must pass.
-type BestClaim = (f64, &'static str, (f64, f64), fn(f64, f64) -> bool);
+/// A claim about where the best case lies: the speed (m/s), the statement and the
+/// paper's case (ξ, Σ°).
+type BestClaim = (f64, &'static str, (f64, f64));
 
-/// Evaluates the paper's findings on a study, in the order of the report.
+/// Evaluates the paper's claims on a study, in the order of the report.
 pub fn evaluate(study: &Study<'_>) -> Vec<Finding> {
     let mut out = Vec::new();
     upstroke_findings(study, &mut out);
@@ -100,82 +232,124 @@ pub fn evaluate(study: &Study<'_>) -> Vec<Finding> {
     optimal_cot_finding(study, &mut out);
     peak_power_finding(study, &mut out);
     cot_range_finding(study, &mut out);
+    twist_by_speed_finding(study, &mut out);
+    synergy_finding(study, &mut out);
+    fig7_finding(study, &mut out);
     out
 }
 
+/// A claim without a verdict: `what` says, as a whole clause, what the study lacks.
 fn missing(statement: &str, what: &str) -> Finding {
     Finding {
         statement: statement.into(),
-        reproduced: None,
-        evidence: format!("{what} has no flyable orbit in this study"),
-        why: "a verdict needs flyable orbits; see the list of cases without one".into(),
+        verdict: None,
+        evidence: what.into(),
+        why: "a verdict needs flyable orbits of the cases it names".into(),
     }
 }
 
-/// With twist or fold, negative lift and thrust in the upstroke shrink; the handwing thrust.
+/// Why the case (`speed`, ξ, Σ°) has no flyable orbit here, as a clause.
+fn absent(study: &Study<'_>, speed: f64, xi: f64, fold: f64) -> String {
+    match study.case(speed, xi, fold) {
+        None => format!("{speed} m/s ξ = {xi}, Σ = {fold}° is not in this grid"),
+        Some(c) => format!("{speed} m/s {} is {}", c.label(), c.failure()),
+    }
+}
+
+/// Why `speed` has no flyable case here, as a clause.
+fn absent_speed(study: &Study<'_>, speed: f64) -> String {
+    if study.speeds().iter().any(|u| (u - speed).abs() < 1e-9) {
+        format!("no case at {speed} m/s has a flyable orbit")
+    } else {
+        format!("{speed} m/s is not in this grid")
+    }
+}
+
+/// With twist or fold, the negative lift and thrust of the upstroke shrink (impulses).
 fn upstroke_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
     let flat = study.flyable(5.0, 1.0, 0.0);
     for (name, xi, fold) in [("fold (Σ = 45°)", 1.0, 45.0), ("twist (ξ = 3)", 3.0, 0.0)] {
         let statement =
             format!("With {name}, negative lift and thrust in the upstroke shrink (5 m/s)");
         let (Some(a), Some(b)) = (flat, study.flyable(5.0, xi, fold)) else {
-            out.push(missing(
-                &statement,
-                &format!("5 m/s ξ = 1, Σ = 0° or ξ = {xi}, Σ = {fold}°"),
-            ));
+            let what = if flat.is_none() {
+                absent(study, 5.0, 1.0, 0.0)
+            } else {
+                absent(study, 5.0, xi, fold)
+            };
+            out.push(missing(&statement, &what));
             continue;
         };
         let (sa, sb) = (a.samples, b.samples);
-        let (ea, eb) = (upstroke_extremes(sa), upstroke_extremes(sb));
+        let (ea, eb) = (upstroke_impulses(sa), upstroke_impulses(sb));
         let alpha = |s: &[WingbeatSample]| upstroke_mean(s, |x| x.three_quarter.alpha.to_degrees());
         let (aa, ab) = (alpha(sa), alpha(sb));
-        let lift_shrinks = eb.0 > ea.0;
-        let thrust_shrinks = eb.1 > ea.1;
-        let moved = match (lift_shrinks, thrust_shrinks) {
-            (true, true) => "both upstroke minima rise".to_string(),
-            (true, false) => "the lift minimum rises but the thrust minimum falls".to_string(),
-            (false, true) => "the thrust minimum rises but the lift minimum falls".to_string(),
-            (false, false) => "both upstroke minima fall".to_string(),
+        // A shrink is the claimed way: −(|b| − |a|)/|a| in percent.
+        let shrink = |x: f64, y: f64| {
+            if x < 0.0 {
+                100.0 * (1.0 - y / x)
+            } else {
+                -100.0 * y.abs()
+            }
         };
+        let parts = [shrink(ea.0, eb.0), shrink(ea.1, eb.1)];
         out.push(Finding {
             statement,
-            reproduced: Some(lift_shrinks && thrust_shrinks),
+            verdict: Some(grade_trend(&parts)),
             evidence: format!(
-                "upstroke minimum of total lift/weight (both wings) {:.2} → {:.2}, of total thrust/weight {:.2} → {:.2} (flat wing → {name})",
-                ea.0, eb.0, ea.1, eb.1
+                "negative upstroke impulse (1/T)∫ min(·, 0) dt over the upstroke, / (m g), both wings: lift {:.3} → {:.3} ({:+.0} % smaller), thrust {:.3} → {:.3} ({:+.0} % smaller) (flat wing → {name})",
+                ea.0, eb.0, parts[0], ea.1, eb.1, parts[1]
             ),
             why: format!(
-                "{moved}: the mean upstroke eAoA at 3/4 semispan goes {aa:.1}° → {ab:.1}° and f {:.2} → {:.2} Hz; {}",
+                "the mean upstroke eAoA at 3/4 semispan goes {aa:.1}° → {ab:.1}° and f {:.2} → {:.2} Hz; {}",
                 a.frequency(),
                 b.frequency(),
                 branch_sentence(&a, &b)
             ),
         });
     }
+    handwing_finding(study, flat, out);
+}
+
+/// The handwing can give positive thrust throughout the wingbeat (5 m/s, Σ = 45°).
+fn handwing_finding(study: &Study<'_>, flat: Option<Flyable<'_>>, out: &mut Vec<Finding>) {
     let statement = "The handwing can give positive thrust throughout the cycle (5 m/s, Σ = 45°)";
     let (Some(a), Some(b)) = (flat, study.flyable(5.0, 1.0, 45.0)) else {
-        out.push(missing(statement, "5 m/s ξ = 1, Σ = 0° or ξ = 1, Σ = 45°"));
+        let what = if flat.is_none() {
+            absent(study, 5.0, 1.0, 0.0)
+        } else {
+            absent(study, 5.0, 1.0, 45.0)
+        };
+        out.push(missing(statement, &what));
         return;
     };
     let (sa, sb) = (a.samples, b.samples);
-    let negative_share = |s: &[WingbeatSample]| {
-        100.0 * s.iter().filter(|x| x.three_quarter.thrust < 0.0).count() as f64 / s.len() as f64
+    let positive_share = |s: &[WingbeatSample]| {
+        100.0 * s.iter().filter(|x| x.three_quarter.thrust > 0.0).count() as f64 / s.len() as f64
     };
-    let (ha, hb) = (upstroke_extremes(sa).2, upstroke_extremes(sb).2);
+    let (pa, pb) = (positive_share(sa), positive_share(sb));
+    let (ha, hb) = (upstroke_impulses(sa).2, upstroke_impulses(sb).2);
     let where_min = sb
         .iter()
         .min_by(|x, y| x.three_quarter.thrust.total_cmp(&y.three_quarter.thrust))
         .map_or(f64::NAN, |x| x.t_over_period);
+    let verdict = if hb > 0.0 {
+        Verdict::Yes
+    } else if pb >= 90.0 {
+        Verdict::Partly
+    } else if pb > pa {
+        Verdict::DirectionOnly
+    } else {
+        Verdict::No
+    };
     out.push(Finding {
         statement: statement.into(),
-        reproduced: Some(hb > 0.0),
+        verdict: Some(verdict),
         evidence: format!(
-            "minimum thrust/weight of the 3/4-semispan segment (one wing) over the cycle: flat {ha:.4}, Σ = 45° {hb:.4}"
+            "thrust of the 3/4-semispan segment (one wing) is positive over {pa:.0} % of the flat wing's wingbeat and {pb:.0} % of the folded wing's; its minimum / (m g): flat {ha:.4}, Σ = 45° {hb:.4}"
         ),
         why: format!(
-            "the handwing segment pushes backwards for {:.0} % of the flat wing's cycle and {:.0} % of the folded wing's; the folded wing's minimum is at t/T = {where_min:.2} ({})",
-            negative_share(sa),
-            negative_share(sb),
+            "the folded wing's minimum is at t/T = {where_min:.2} ({})",
             if where_min >= 0.5 { "upstroke" } else { "downstroke" }
         ),
     });
@@ -183,38 +357,41 @@ fn upstroke_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
 
 /// Σ = 45° lowers COT at every speed (ξ = 1).
 fn fold_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
-    let mut all = true;
-    let mut any = false;
+    let mut parts = Vec::new();
     let mut ev = Vec::new();
     let mut why = Vec::new();
     for u in study.speeds() {
         match (study.flyable(u, 1.0, 0.0), study.flyable(u, 1.0, 45.0)) {
             (Some(a), Some(b)) => {
-                any = true;
                 let (ca, cb) = (a.cot, b.cot);
-                all &= cb < ca;
-                ev.push(format!("{u} m/s: Σ = 0° {ca:.3} → Σ = 45° {cb:.3}"));
+                parts.push(-pct(ca, cb));
+                ev.push(format!(
+                    "{u} m/s: Σ = 0° {ca:.3} → Σ = 45° {cb:.3} ({:+.1} %)",
+                    pct(ca, cb)
+                ));
                 why.push(format!(
-                    "at {u} m/s P̄ {:.3} → {:.3} W ({:+.1} %) with f {:.2} → {:.2} Hz; {}",
+                    "at {u} m/s P̄ {:.3} → {:.3} W with f {:.2} → {:.2} Hz; {}",
                     a.mean_power(),
                     b.mean_power(),
-                    pct(a.mean_power(), b.mean_power()),
                     a.frequency(),
                     b.frequency(),
                     branch_sentence(&a, &b)
                 ));
             }
             _ => {
-                all = false;
+                // A speed without both cases cannot count for the claim.
+                parts.push(f64::NEG_INFINITY);
                 ev.push(format!(
-                    "{u} m/s: ξ = 1 at Σ = 0° or 45° has no flyable orbit"
+                    "{u} m/s: {} or {}",
+                    absent(study, u, 1.0, 0.0),
+                    absent(study, u, 1.0, 45.0)
                 ));
             }
         }
     }
     out.push(Finding {
         statement: "Fold at Σ = 45° lowers COT at every speed (ξ = 1)".into(),
-        reproduced: any.then_some(all),
+        verdict: (!why.is_empty()).then(|| grade_trend(&parts)),
         evidence: ev.join("; "),
         why: if why.is_empty() {
             "no speed has both cases flyable".into()
@@ -234,33 +411,27 @@ fn best_case_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
             8.0,
             "At 8 m/s the best is Σ ≈ 45° without twist (ξ = 1)",
             (1.0, 45.0),
-            |xi, s| (xi - 1.0).abs() < 0.26 && (s - 45.0).abs() <= 15.0,
         ),
-        (
-            2.0,
-            "At 2 m/s the best is ξ = 3 with Σ ≈ 45°",
-            (3.0, 45.0),
-            |xi, s| (xi - 3.0).abs() < 0.26 && (s - 45.0).abs() <= 15.0,
-        ),
-        (
-            5.0,
-            "At 5 m/s the best is Σ ≈ 45° with ξ ≈ 2",
-            (2.0, 45.0),
-            |xi, s| (xi - 2.0).abs() <= 0.5 && (s - 45.0).abs() <= 15.0,
-        ),
+        (2.0, "At 2 m/s the best is ξ = 3 with Σ ≈ 45°", (3.0, 45.0)),
+        (5.0, "At 5 m/s the best is Σ ≈ 45° with ξ ≈ 2", (2.0, 45.0)),
     ];
-    for (u, statement, (pxi, ps), ok) in claims {
+    for (u, statement, (pxi, ps)) in claims {
         let Some(best) = study.best(u) else {
-            out.push(missing(statement, &format!("no case at {u} m/s")));
+            out.push(missing(statement, &absent_speed(study, u)));
             continue;
         };
         let (_, xi, s) = best.key();
+        let near = (xi - pxi).abs() <= 0.5 + 1e-9 && (s - ps).abs() <= 15.0 + 1e-9;
+        let mut excess = None;
         let paper = match study.case(u, pxi, ps).map(|p| (p, p.flyable())) {
-            Some((_, Some(pf))) => format!(
-                "the paper's case ξ = {pxi}, Σ = {ps}° has COT {:.3} ({:+.1} % above the best)",
-                pf.cot,
-                pct(best.cot, pf.cot)
-            ),
+            Some((_, Some(pf))) => {
+                excess = Some(pct(best.cot, pf.cot));
+                format!(
+                    "the paper's case ξ = {pxi}, Σ = {ps}° has COT {:.3} ({:+.1} % above the best)",
+                    pf.cot,
+                    pct(best.cot, pf.cot)
+                )
+            }
             Some((p, None)) => format!("the paper's case ξ = {pxi}, Σ = {ps}° is {}", p.failure()),
             None => format!("the paper's case ξ = {pxi}, Σ = {ps}° is not in this grid"),
         };
@@ -272,7 +443,7 @@ fn best_case_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
             .count();
         out.push(Finding {
             statement: statement.into(),
-            reproduced: Some(ok(xi, s)),
+            verdict: Some(grade_location(near, excess)),
             evidence: format!(
                 "best of the {n_fly} flyable cases (of {n_all}) at {u} m/s: {}",
                 best.describe()
@@ -282,11 +453,11 @@ fn best_case_findings(study: &Study<'_>, out: &mut Vec<Finding>) {
     }
 }
 
-/// At 5 m/s COT is flat for Σ > 40° (at the best twist): spread within 10 %.
+/// At 5 m/s COT is flat for Σ > 40° (at the best twist).
 fn flat_fold_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     let statement = "At 5 m/s COT is flat for Σ > 40°";
     let Some(best) = study.best(5.0) else {
-        out.push(missing(statement, "no case at 5 m/s"));
+        out.push(missing(statement, &absent_speed(study, 5.0)));
         return;
     };
     let xi = best.key().1;
@@ -304,30 +475,30 @@ fn flat_fold_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         .filter(|c| c.cot().is_none())
         .map(|c| format!("{} ({})", c.label(), c.failure()))
         .collect();
-    if fly.len() < 2 {
-        out.push(missing(
-            statement,
-            &format!("at ξ = {xi}, fewer than two folds above 40°"),
-        ));
-        return;
-    }
     let (Some(lo), Some(hi)) = (
         fly.iter().min_by(|a, b| a.cot.total_cmp(&b.cot)),
         fly.iter().max_by(|a, b| a.cot.total_cmp(&b.cot)),
     ) else {
         out.push(missing(
             statement,
-            &format!("at ξ = {xi}, fewer than two folds above 40°"),
+            &format!("at 5 m/s ξ = {xi} no fold above 40° has a flyable orbit"),
         ));
         return;
     };
+    if fly.len() < 2 {
+        out.push(missing(
+            statement,
+            &format!("at 5 m/s ξ = {xi} fewer than two folds above 40° have a flyable orbit"),
+        ));
+        return;
+    }
     let (cl, ch) = (lo.cot, hi.cot);
     let spread = pct(cl, ch);
     out.push(Finding {
         statement: statement.into(),
-        reproduced: Some(spread <= 10.0),
+        verdict: Some(grade_flatness(spread)),
         evidence: format!(
-            "ξ = {xi} (the best twist), {} flyable folds above 40°: COT from {cl:.3} to {ch:.3} ({spread:.1} % spread; flat = within 10 %)",
+            "ξ = {xi} (the best twist), {} flyable folds above 40°: COT from {cl:.3} to {ch:.3} ({spread:.1} % spread)",
             fly.len()
         ),
         why: format!(
@@ -351,16 +522,16 @@ fn flat_fold_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
 fn optimal_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     let statement = "Optimal COT at 5 m/s ≈ 1.3";
     let Some(best) = study.best(5.0) else {
-        out.push(missing(statement, "no case at 5 m/s"));
+        out.push(missing(statement, &absent_speed(study, 5.0)));
         return;
     };
     let c = best.cot;
     out.push(Finding {
         statement: statement.into(),
-        reproduced: Some((c - 1.3).abs() <= 0.3),
-        evidence: format!("best at 5 m/s: {} (within ±0.3 of 1.3 counts)", best.describe()),
+        verdict: Some(grade_magnitude(c, 1.3, true)),
+        evidence: format!("best at 5 m/s: {} ({:.2}× the paper's 1.3)", best.describe(), c / 1.3),
         why: format!(
-            "COT = P̄ / (m g U) with P̄ = {:.3} W at U = 5 m/s; the power level depends on the mass layout and shoulder position the paper does not state, so this is a magnitude, not a trend",
+            "COT = P̄ / (m g U) with P̄ = {:.3} W at U = 5 m/s; the power level depends on the mass layout and shoulder position the paper does not state (see the model-vs-paper section)",
             best.mean_power()
         ),
     });
@@ -370,7 +541,14 @@ fn optimal_cot_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
 fn peak_power_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     let statement = "Fold cuts the peak power at 5 m/s (paper: about 80 W → 10 W, 8×)";
     let (Some(a), Some(b)) = (study.flyable(5.0, 1.0, 0.0), study.flyable(5.0, 1.0, 45.0)) else {
-        out.push(missing(statement, "5 m/s ξ = 1 at Σ = 0° or 45°"));
+        out.push(missing(
+            statement,
+            &format!(
+                "{} or {}",
+                absent(study, 5.0, 1.0, 0.0),
+                absent(study, 5.0, 1.0, 45.0)
+            ),
+        ));
         return;
     };
     let (pa, pb) = (a.metrics.peak_power, b.metrics.peak_power);
@@ -383,7 +561,7 @@ fn peak_power_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     let ((ta, _), (tb, sb)) = (at(&a), at(&b));
     out.push(Finding {
         statement: statement.into(),
-        reproduced: Some(pb < pa),
+        verdict: Some(grade_magnitude(ratio, 8.0, ratio > 1.0)),
         evidence: format!(
             "fold alone (ξ = 1, Σ 0° → 45°): peak P_tot (both wings) {pa:.2} W → {pb:.2} W, a cut of {ratio:.2}× against the paper's 8×"
         ),
@@ -402,7 +580,7 @@ fn fast_orbits(study: &Study<'_>, speed: f64) -> String {
     let fly = study.flyable_at(speed);
     let mut f: Vec<f64> = fly.iter().map(|c| c.frequency()).collect();
     if f.is_empty() {
-        return "no flyable case".into();
+        return absent_speed(study, speed);
     }
     f.sort_by(f64::total_cmp);
     let median = f[f.len() / 2];
@@ -412,9 +590,7 @@ fn fast_orbits(study: &Study<'_>, speed: f64) -> String {
         .map(|c| c.describe())
         .collect();
     if fast.is_empty() {
-        format!(
-            "no flyable case at {speed} m/s flaps faster than 1.5× the median f ({median:.2} Hz)"
-        )
+        format!("every flyable case at {speed} m/s flaps within 1.5× the median f ({median:.2} Hz)")
     } else {
         format!(
             "{} of the flyable cases at {speed} m/s flap faster than 1.5× the median f ({median:.2} Hz), on another branch of the family: {}",
@@ -438,7 +614,19 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
         })
     };
     let (Some(r2), Some(r5), Some(r8)) = (range(2.0), range(5.0), range(8.0)) else {
-        out.push(missing(statement, "2, 5 or 8 m/s (two cases each)"));
+        let lacking: Vec<String> = [2.0, 5.0, 8.0]
+            .into_iter()
+            .filter(|u| range(*u).is_none())
+            .map(|u| format!("{u} m/s"))
+            .collect();
+        out.push(missing(
+            statement,
+            &format!(
+                "{} of this grid {} fewer than two flyable cases",
+                lacking.join(" and "),
+                if lacking.len() == 1 { "has" } else { "have" }
+            ),
+        ));
         return;
     };
     let w = |r: (f64, f64, usize)| r.1 - r.0;
@@ -449,12 +637,13 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
             .filter(|c| (c.key().0 - u).abs() < 1e-9 && c.cot().is_none())
             .count()
     };
+    let parts = [-pct(w(r2), w(r8)), -pct(w(r5), w(r8))];
     out.push(Finding {
         statement: statement.into(),
-        reproduced: Some(w(r8) < w(r2) && w(r8) < w(r5)),
+        verdict: Some(grade_trend(&parts)),
         evidence: format!(
-            "COT ranges of the flyable cases: 2 m/s {:.3}–{:.3} (width {:.3}); 5 m/s {:.3}–{:.3} ({:.3}); 8 m/s {:.3}–{:.3} ({:.3})",
-            r2.0, r2.1, w(r2), r5.0, r5.1, w(r5), r8.0, r8.1, w(r8)
+            "COT ranges of the flyable cases: 2 m/s {:.3}–{:.3} (width {:.3}); 5 m/s {:.3}–{:.3} ({:.3}); 8 m/s {:.3}–{:.3} ({:.3}): the 8 m/s width is {:.0} % and {:.0} % narrower",
+            r2.0, r2.1, w(r2), r5.0, r5.1, w(r5), r8.0, r8.1, w(r8), parts[0], parts[1]
         ),
         why: format!(
             "relative to each speed's best COT the range is {:.0} % at 2 m/s, {:.0} % at 5 m/s and {:.0} % at 8 m/s; the top of the 8 m/s range is {}; {}; flyable cases counted: {} at 2 m/s, {} at 5 m/s, {} at 8 m/s ({}, {} and {} without a flyable orbit left out)",
@@ -470,12 +659,166 @@ fn cot_range_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
     });
 }
 
+/// The headline: twist (ξ 1 → 3 at Σ = 0) lowers COT at slow flight and raises it at fast
+/// flight; graded at the lowest and the highest speed of the grid where both are flyable.
+fn twist_by_speed_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
+    let statement = "Headline: twist (ξ 1 → 3, Σ = 0°) is much more effective at slow flight and costly at fast flight";
+    let pairs: Vec<(f64, f64)> = study
+        .speeds()
+        .into_iter()
+        .filter_map(
+            |u| match (study.flyable(u, 1.0, 0.0), study.flyable(u, 3.0, 0.0)) {
+                (Some(a), Some(b)) => Some((u, pct(a.cot, b.cot))),
+                _ => None,
+            },
+        )
+        .collect();
+    let (Some(&(slow, ds)), Some(&(fast, df))) = (pairs.first(), pairs.last()) else {
+        out.push(missing(
+            statement,
+            "no speed of this grid has both ξ = 1 and ξ = 3 at Σ = 0° flyable",
+        ));
+        return;
+    };
+    if pairs.len() < 2 {
+        out.push(missing(
+            statement,
+            &format!("only {slow} m/s has both ξ = 1 and ξ = 3 at Σ = 0° flyable; the claim needs a slow and a fast speed"),
+        ));
+        return;
+    }
+    let ev: Vec<String> = pairs
+        .iter()
+        .map(|(u, d)| format!("{u} m/s {d:+.0} %"))
+        .collect();
+    out.push(Finding {
+        statement: statement.into(),
+        verdict: Some(grade_trend(&[-ds, df])),
+        evidence: format!("COT change from ξ = 1 to ξ = 3 at Σ = 0°: {}", ev.join(", ")),
+        why: format!(
+            "graded at the slowest ({slow} m/s, the claimed way is down) and the fastest ({fast} m/s, the claimed way is up) speed with both cases flyable"
+        ),
+    });
+}
+
+/// Synergy: fold and twist together beat either alone at low speed (the lowest speed).
+fn synergy_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
+    let statement = "Synergy: fold and twist together do better than either alone at low speed";
+    let Some(&u) = study.speeds().first() else {
+        out.push(missing(statement, "this grid has no speed"));
+        return;
+    };
+    let at_u = study.flyable_at(u);
+    let best_of = |keep: &dyn Fn(f64, f64) -> bool| {
+        at_u.iter()
+            .filter(|c| {
+                let (_, xi, s) = c.key();
+                keep(xi, s)
+            })
+            .min_by(|a, b| a.cot.total_cmp(&b.cot))
+            .copied()
+    };
+    let both = best_of(&|xi, s| xi > 1.0 && s > 0.0);
+    let twist = best_of(&|xi, s| xi > 1.0 && s == 0.0);
+    let fold = best_of(&|xi, s| xi == 1.0 && s > 0.0);
+    let (Some(b), Some(t), Some(f)) = (both, twist, fold) else {
+        out.push(missing(
+            statement,
+            &format!("at {u} m/s (the slowest speed of this grid) the grid lacks a flyable case with twist only, fold only or both"),
+        ));
+        return;
+    };
+    let single = if t.cot <= f.cot { t } else { f };
+    let gain = -pct(single.cot, b.cot);
+    out.push(Finding {
+        statement: statement.into(),
+        verdict: Some(grade_trend(&[gain])),
+        evidence: format!(
+            "at {u} m/s (the slowest speed of this grid) the best with both is {}, the best twist only {}, the best fold only {}: both together are {gain:.1} % below the better single one",
+            b.describe(),
+            t.describe(),
+            f.describe()
+        ),
+        why: format!(
+            "P̄ {:.3} W with both against {:.3} W for the better single one; {}",
+            b.mean_power(),
+            single.mean_power(),
+            branch_sentence(&single, &b)
+        ),
+    });
+}
+
+/// Fig. 7: with Σ = 90° and ξ = 3 at 5 m/s the armwing lift peaks in the upstroke and the
+/// handwing lift in the downstroke.
+fn fig7_finding(study: &Study<'_>, out: &mut Vec<Finding>) {
+    let statement = "Fig. 7: at Σ = 90°, ξ = 3 (5 m/s) the armwing lift peaks in the upstroke and the handwing lift in the downstroke";
+    let Some(c) = study.flyable(5.0, 3.0, 90.0) else {
+        out.push(missing(statement, &absent(study, 5.0, 3.0, 90.0)));
+        return;
+    };
+    let peak_at = |g: &dyn Fn(&WingbeatSample) -> f64| {
+        c.samples
+            .iter()
+            .max_by(|a, b| g(a).total_cmp(&g(b)))
+            .map_or(f64::NAN, |s| s.t_over_period)
+    };
+    let (arm, hand) = (
+        peak_at(&|s| s.quarter.lift),
+        peak_at(&|s| s.three_quarter.lift),
+    );
+    let (arm_up, hand_down) = (arm >= 0.5, hand < 0.5);
+    let verdict = match (arm_up, hand_down) {
+        (true, true) => Verdict::Yes,
+        (false, false) => Verdict::No,
+        _ => Verdict::Partly,
+    };
+    let half = |t: f64| if t >= 0.5 { "upstroke" } else { "downstroke" };
+    out.push(Finding {
+        statement: statement.into(),
+        verdict: Some(verdict),
+        evidence: format!(
+            "lift of the 1/4-semispan (armwing) segment peaks at t/T = {arm:.2} ({}), of the 3/4-semispan (handwing) segment at t/T = {hand:.2} ({})",
+            half(arm),
+            half(hand)
+        ),
+        why: format!("the orbit flaps at f {:.2} Hz on Θp {:.0}°, which times the pitch against the stroke", c.frequency(), c.pitch_phase_deg()),
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::study::tests::study_results;
     use batwing_model::params::Params;
     use batwing_model::WingBody;
+
+    #[test]
+    fn grades_follow_the_tolerance_table() {
+        // Trends: every part by 10 % or more; some; all the claimed way but small; not.
+        assert_eq!(grade_trend(&[12.0, 30.0]), Verdict::Yes);
+        assert_eq!(grade_trend(&[12.0, 3.0]), Verdict::Partly);
+        assert_eq!(grade_trend(&[12.0, 15.0, -3.0]), Verdict::Partly);
+        assert_eq!(grade_trend(&[2.0, 3.0]), Verdict::DirectionOnly);
+        assert_eq!(grade_trend(&[12.0, -3.0]), Verdict::No);
+        assert_eq!(grade_trend(&[-12.0]), Verdict::No);
+        assert_eq!(grade_trend(&[]), Verdict::No);
+        // Magnitudes: the 1.10× peak cut against the paper's 8× is direction only; a COT
+        // of 0.72 against 1.3 is within a factor 2.
+        assert_eq!(grade_magnitude(1.10, 8.0, true), Verdict::DirectionOnly);
+        assert_eq!(grade_magnitude(0.9, 8.0, false), Verdict::No);
+        assert_eq!(grade_magnitude(0.72, 1.3, true), Verdict::Partly);
+        assert_eq!(grade_magnitude(7.0, 8.0, true), Verdict::Yes);
+        // Location: 2.8 % from the best is partly, not no.
+        assert_eq!(grade_location(true, None), Verdict::Yes);
+        assert_eq!(grade_location(false, Some(2.8)), Verdict::Partly);
+        assert_eq!(grade_location(false, Some(12.0)), Verdict::DirectionOnly);
+        assert_eq!(grade_location(false, Some(30.0)), Verdict::No);
+        assert_eq!(grade_location(false, None), Verdict::No);
+        assert_eq!(grade_flatness(8.0), Verdict::Yes);
+        assert_eq!(grade_flatness(15.0), Verdict::Partly);
+        assert_eq!(grade_flatness(35.0), Verdict::DirectionOnly);
+        assert_eq!(grade_flatness(45.0), Verdict::No);
+    }
 
     #[test]
     fn findings_rest_on_the_cases_they_name() {
@@ -491,7 +834,8 @@ mod tests {
         };
         let (c0, c45) = (results[0].cot().unwrap(), results[1].cot().unwrap());
         let fold = by("Fold at Σ = 45° lowers COT");
-        assert_eq!(fold.reproduced, Some(c45 < c0));
+        let change = 100.0 * (1.0 - c45 / c0);
+        assert_eq!(fold.verdict, Some(grade_trend(&[change])));
         assert!(
             fold.evidence
                 .contains(&format!("{c0:.3} → Σ = 45° {c45:.3}")),
@@ -503,15 +847,17 @@ mod tests {
             results[1].metrics.unwrap().peak_power,
         );
         let peak = by("Fold cuts the peak power");
-        assert_eq!(peak.reproduced, Some(p45 < p0));
+        assert_eq!(peak.verdict, Some(grade_magnitude(p0 / p45, 8.0, p0 > p45)));
         assert!(
             peak.evidence.contains(&format!("{:.2}×", p0 / p45)),
             "{peak:?}"
         );
         // No 2 or 8 m/s case, and no ξ = 3 case: no verdict.
-        assert_eq!(by("At 8 m/s").reproduced, None);
-        assert_eq!(by("With twist (ξ = 3)").reproduced, None);
-        assert_eq!(by("The range of COT").reproduced, None);
+        assert_eq!(by("At 8 m/s").verdict, None);
+        assert_eq!(by("At 8 m/s").evidence, "8 m/s is not in this grid");
+        assert_eq!(by("With twist (ξ = 3)").verdict, None);
+        assert_eq!(by("The range of COT").verdict, None);
+        assert_eq!(by("Headline").verdict, None);
         assert!(found.iter().all(|f| !f.why.is_empty()));
         // Neighbours: the only other case at 5 m/s, one fold step away.
         let n = study.neighbours(&study.cases[0]);

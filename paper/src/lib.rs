@@ -5,6 +5,7 @@ pub mod cot_map;
 pub mod error;
 pub mod figures;
 pub mod findings;
+pub mod model_vs_paper;
 pub mod plots;
 pub mod records;
 pub mod report;

@@ -10,7 +10,8 @@ use batwing_model::trim::{TrimMethod, TrimOptions};
 use batwing_model::Params;
 
 use crate::error::PaperError;
-use crate::findings::Finding;
+use crate::findings::{Finding, Verdict, TOLERANCES};
+use crate::model_vs_paper::{model_vs_paper_section, ShoulderPoint};
 use batwing_model::wingbeat::WingbeatSample;
 
 use crate::study::{max_body_pitch, orbit_warning, Study};
@@ -90,19 +91,25 @@ pub(crate) fn stem_of(name: &str) -> String {
     format!("cycle_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
 }
 
-fn verdict(r: Option<bool>) -> &'static str {
+fn verdict(r: Option<Verdict>) -> &'static str {
     match r {
-        Some(true) => "yes",
-        Some(false) => "**no**",
+        Some(Verdict::No) => "**no**",
+        Some(v) => v.label(),
         None => "n/a",
     }
 }
 
-/// The whole report.md of a study.
+/// The whole report.md of a study; `shoulder` is the shoulder probe of the
+/// model-vs-paper section.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the report's sections each need their part"
+)]
 pub(crate) fn report(
     setup: &StudySetup<'_>,
     study: &Study<'_>,
     found: &[Finding],
+    shoulder: &[ShoulderPoint],
     maps: &[(f64, String)],
     figures: &[DrawnFigure<'_>],
     best_files: &[String],
@@ -111,6 +118,7 @@ pub(crate) fn report(
     let mut md = String::new();
     setup_section(&mut md, setup, study, wall_s)?;
     findings_section(&mut md, found)?;
+    model_vs_paper_section(&mut md, study, setup.params, shoulder)?;
     failures_section(&mut md, study)?;
     figures_section(&mut md, maps, figures)?;
     best_section(&mut md, study)?;
@@ -175,8 +183,26 @@ fn setup_section(
 
 /// The table of verdicts and each finding with its numbers and why.
 fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError> {
-    writeln!(md, "## Findings of the paper\n")?;
-    writeln!(md, "| # | finding (paper) | reproduced |")?;
+    writeln!(md, "## Claims of the paper\n")?;
+    writeln!(md, "Every verdict is graded against this one table:\n")?;
+    writeln!(md, "| kind of claim | yes | partly | direction only | no |")?;
+    writeln!(md, "|---|---|---|---|---|")?;
+    for row in TOLERANCES {
+        writeln!(md, "| {} |", row.join(" | "))?;
+    }
+    writeln!(md)?;
+    let count = |v: Verdict| found.iter().filter(|f| f.verdict == Some(v)).count();
+    writeln!(
+        md,
+        "Of {} claims: {} yes, {} partly, {} direction only, {} no, {} without a verdict on this grid.\n",
+        found.len(),
+        count(Verdict::Yes),
+        count(Verdict::Partly),
+        count(Verdict::DirectionOnly),
+        count(Verdict::No),
+        found.iter().filter(|f| f.verdict.is_none()).count()
+    )?;
+    writeln!(md, "| # | claim (paper) | reproduced |")?;
     writeln!(md, "|---|---|---|")?;
     for (i, f) in found.iter().enumerate() {
         writeln!(
@@ -184,21 +210,19 @@ fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError
             "| {} | {} | {} |",
             i + 1,
             f.statement,
-            verdict(f.reproduced)
+            verdict(f.verdict)
         )?;
     }
     writeln!(md)?;
     for (i, f) in found.iter().enumerate() {
         writeln!(md, "### {}. {}\n", i + 1, f.statement)?;
-        let plain = match f.reproduced {
-            Some(true) => "yes",
-            Some(false) => "no",
-            None => "n/a (no flyable cases for it)",
-        };
+        let plain = f
+            .verdict
+            .map_or("n/a (no flyable cases for it)", |v| v.label());
         writeln!(md, "**Reproduced: {plain}.** {}.\n", f.evidence)?;
         writeln!(md, "*Why:* {}.\n", f.why)?;
     }
-    writeln!(md, "Magnitudes are not checks: with the Table I masses the power level is lower than the paper's. Where a trend is not reproduced, the numbers above say by how much.\n")?;
+    writeln!(md, "The paper's Fig. 5 eAoA claim is not graded: its wording is not in the project's summary of the paper. Magnitudes rest on the unstated set-up (next section).\n")?;
     Ok(())
 }
 

@@ -11,6 +11,7 @@ use crate::cot_map::cot_map;
 use crate::error::PaperError;
 use crate::figures::{compare_power, compare_segments, wingbeat_plots};
 use crate::findings::evaluate;
+use crate::model_vs_paper::shoulder_probe;
 use crate::records::{write_sweep_csv, write_wingbeat_csv};
 use crate::report::{figure_cases, report, stem_of, DrawnFigure, Figure, StudySetup};
 use crate::study::Study;
@@ -49,10 +50,12 @@ pub fn write_study(
     let drawn = write_figures(out, &study, &figures)?;
     let best_files = write_best(out, grid, &study)?;
     let found = evaluate(&study);
+    let shoulder = shoulder_probe(setup.params, setup.options);
     let md = report(
         setup,
         &study,
         &found,
+        &shoulder,
         &maps,
         &drawn,
         &best_files,
