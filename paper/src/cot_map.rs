@@ -1,5 +1,5 @@
-//! The COT map at one speed (the paper's Fig. 8): filled contours of COT over (ξ, Σ), PNG
-//! and SVG.
+//! The COT map at one speed (the paper's Fig. 8): filled contours of COT over (ξ, Σ) that
+//! never interpolate across a trim-branch jump, PNG and SVG.
 
 use std::path::Path;
 
@@ -23,34 +23,88 @@ const BEST_RING: RGBColor = RGBColor(200, 0, 0);
 /// What the map draws at one grid point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Cell {
-    Cot(f64),
+    /// A flyable trim: its COT and the map's branch (0 = A, 1 = B, …; [`branch_ids`]).
+    Cot { cot: f64, branch: usize },
+    /// A trim whose body pitch passes the flyable limit.
     Unflyable,
+    /// No periodic orbit (the trim did not converge).
     NotConverged,
 }
 
+/// Two trims lie on one branch when their pitch phases differ by less than this, degrees…
+const SAME_BRANCH_PHASE_DEG: f64 = 30.0;
+/// …and their frequencies by less than this fraction.
+const SAME_BRANCH_FREQUENCY: f64 = 0.15;
+
+/// Branch ids of trims given as (Θ_p degrees, f Hz): trims chained by pairs within
+/// [`SAME_BRANCH_PHASE_DEG`] and [`SAME_BRANCH_FREQUENCY`] share an id; ids count up in
+/// the order of the first member.
+fn branch_ids(trims: &[(f64, f64)]) -> Vec<usize> {
+    let same = |a: (f64, f64), b: (f64, f64)| {
+        let d = (b.0 - a.0 + 540.0).rem_euclid(360.0) - 180.0;
+        d.abs() < SAME_BRANCH_PHASE_DEG && (b.1 - a.1).abs() < SAME_BRANCH_FREQUENCY * a.1
+    };
+    let n = trims.len();
+    let mut id: Vec<Option<usize>> = vec![None; n];
+    let mut next = 0;
+    for start in 0..n {
+        if id[start].is_some() {
+            continue;
+        }
+        id[start] = Some(next);
+        let mut stack = vec![start];
+        while let Some(k) = stack.pop() {
+            for m in 0..n {
+                if id[m].is_none() && same(trims[k], trims[m]) {
+                    id[m] = Some(next);
+                    stack.push(m);
+                }
+            }
+        }
+        next += 1;
+    }
+    id.into_iter().map(|i| i.unwrap_or(0)).collect()
+}
+
+/// The letter of branch `k`: A, B, …, Z, then A1, B1, ….
+fn branch_letter(k: usize) -> String {
+    let c = char::from(b'A' + (k % 26) as u8);
+    if k < 26 {
+        c.to_string()
+    } else {
+        format!("{c}{}", k / 26)
+    }
+}
+
 /// A COT map at one speed (the paper's Fig. 8): filled contours of COT over (ξ, Σ)
-/// interpolated between the flyable grid points, the grid points marked with their
-/// values, ticks at the grid values, the colour scale set by the flyable cases,
-/// unflyable and non-converged cells hatched and named in the legend, the best case
-/// ringed. Writes `path` (PNG) and the same map as SVG beside it.
+/// interpolated between flyable grid points of one trim branch only (points alone where
+/// there are too few to contour), each grid point marked with its branch letter and
+/// value, ticks at the grid values, a linear colour scale over the flyable cases, cells
+/// rejected for body pitch and cells without an orbit hatched apart and named in the
+/// legend, the best case ringed. Writes `path` (PNG) and the same map as SVG beside it.
 pub fn cot_map(path: &Path, speed: f64, grid: &SweepGrid, study: &Study<'_>) -> Result<()> {
     let xs = grid.twists.clone();
     let ys: Vec<f64> = grid.folds.iter().map(|f| f.to_degrees()).collect();
-    let cells: Vec<Vec<Cell>> = xs
-        .iter()
-        .map(|&xi| {
-            ys.iter()
-                .map(|&s| match study.case(speed, xi, s) {
-                    Some(c) => match (c.status, c.cot()) {
-                        (CaseStatus::Flyable, Some(v)) => Cell::Cot(v),
-                        (CaseStatus::Unflyable { .. }, _) => Cell::Unflyable,
-                        _ => Cell::NotConverged,
-                    },
-                    None => Cell::NotConverged,
-                })
-                .collect()
-        })
-        .collect();
+    // The flyable trims as (i, j, COT, Θp, f), then their branches.
+    let mut flyable = Vec::new();
+    let mut cells = vec![vec![Cell::NotConverged; ys.len()]; xs.len()];
+    for (i, &xi) in xs.iter().enumerate() {
+        for (j, &s) in ys.iter().enumerate() {
+            if let Some(c) = study.case(speed, xi, s) {
+                match (c.status, c.cot()) {
+                    (CaseStatus::Flyable, Some(v)) => {
+                        flyable.push((i, j, v, c.pitch_phase_deg(), c.frequency()));
+                    }
+                    (CaseStatus::Unflyable { .. }, _) => cells[i][j] = Cell::Unflyable,
+                    _ => {}
+                }
+            }
+        }
+    }
+    let ids = branch_ids(&flyable.iter().map(|t| (t.3, t.4)).collect::<Vec<_>>());
+    for ((i, j, cot, _, _), branch) in flyable.into_iter().zip(ids) {
+        cells[i][j] = Cell::Cot { cot, branch };
+    }
     let map = MapData {
         speed,
         xs,
@@ -84,14 +138,21 @@ impl MapData {
             .iter()
             .flatten()
             .filter_map(|c| match c {
-                Cell::Cot(v) => Some(*v),
+                Cell::Cot { cot, .. } => Some(*cot),
                 _ => None,
             })
             .collect()
     }
 
+    /// True when there are enough flyable points to contour: two grid values on each
+    /// axis and four flyable points; otherwise the map shows the points alone.
+    fn contourable(&self) -> bool {
+        self.xs.len() >= 2 && self.ys.len() >= 2 && self.cots().len() >= 4
+    }
+
     /// Bilinear interpolation of COT at (x, y) between the flyable corners of its cell
-    /// (weights of the missing corners dropped and the rest renormalised).
+    /// that lie on the branch of the nearest flyable corner (weights of the other corners
+    /// dropped and the rest renormalised): never across a branch jump.
     fn value_at(&self, x: f64, y: f64) -> Option<f64> {
         let locate = |v: &[f64], p: f64| -> (usize, usize, f64) {
             if v.len() == 1 {
@@ -106,13 +167,27 @@ impl MapData {
         };
         let (i0, i1, tx) = locate(&self.xs, x);
         let (j0, j1, ty) = locate(&self.ys, y);
+        let corners = [
+            (i0, j0, (1.0 - tx) * (1.0 - ty), tx * tx + ty * ty),
+            (i1, j0, tx * (1.0 - ty), (1.0 - tx).powi(2) + ty * ty),
+            (i0, j1, (1.0 - tx) * ty, tx * tx + (1.0 - ty).powi(2)),
+            (i1, j1, tx * ty, (1.0 - tx).powi(2) + (1.0 - ty).powi(2)),
+        ];
+        // The nearest flyable corner (in cell-normalised distance) sets the branch.
+        let anchor = corners
+            .iter()
+            .filter_map(|&(i, j, _, d)| match self.cells[i][j] {
+                Cell::Cot { branch, .. } => Some((branch, d)),
+                _ => None,
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(b, _)| b)?;
         let mut sum = 0.0;
         let mut wsum = 0.0;
-        for (i, wx) in [(i0, 1.0 - tx), (i1, tx)] {
-            for (j, wy) in [(j0, 1.0 - ty), (j1, ty)] {
-                if let Cell::Cot(v) = self.cells[i][j] {
-                    let w = wx * wy;
-                    sum += w * v;
+        for (i, j, w, _) in corners {
+            if let Cell::Cot { cot, branch } = self.cells[i][j] {
+                if branch == anchor {
+                    sum += w * cot;
                     wsum += w;
                 }
             }
@@ -181,35 +256,6 @@ impl Ranged for TickedAxis {
     }
 }
 
-/// Contour levels at the quantiles k/n of `values` (strictly rising, at least two), so
-/// that every band holds about as many grid points and a few outliers cannot flatten
-/// the colour of all the others.
-fn quantile_levels(values: &[f64], n: usize) -> Vec<f64> {
-    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        return vec![0.0, 1.0];
-    }
-    let q = |p: f64| {
-        let t = p * (v.len() - 1) as f64;
-        let i = (t.floor() as usize).min(v.len() - 1);
-        let j = (i + 1).min(v.len() - 1);
-        v[i] + (v[j] - v[i]) * (t - i as f64)
-    };
-    let mut lv: Vec<f64> = Vec::new();
-    for k in 0..=n {
-        let x = q(k as f64 / n as f64);
-        if lv.last().is_none_or(|&l| x > l + 1e-9 * (1.0 + l.abs())) {
-            lv.push(x);
-        }
-    }
-    if lv.len() < 2 {
-        let x = lv[0];
-        return vec![x - 0.05, x + 0.05];
-    }
-    lv
-}
-
 /// The band (0-based) of the levels `lv` that holds `v`.
 fn band_of(lv: &[f64], v: f64) -> usize {
     let nb = lv.len() - 1;
@@ -256,7 +302,8 @@ impl Extent {
 /// The map's chart: axes ticked at the grid values.
 type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<TickedAxis, TickedAxis>>;
 
-/// The contour levels of the flyable COTs (deciles; [0, 1] without any).
+/// The contour levels of the flyable COTs: ten equal steps from the lowest to the highest
+/// (a linear colour scale; [0, 1] without any).
 fn contour_levels(cots: &[f64]) -> Vec<f64> {
     let (lo, hi) = if cots.is_empty() {
         (0.0, 1.0)
@@ -272,7 +319,7 @@ fn contour_levels(cots: &[f64]) -> Vec<f64> {
     if cots.is_empty() {
         vec![lo, hi]
     } else {
-        quantile_levels(cots, 10)
+        (0..=10).map(|k| lo + (hi - lo) * k as f64 / 10.0).collect()
     }
 }
 
@@ -292,10 +339,12 @@ where
     let (main, side) = root.split_horizontally(800);
     let (plot_area, legend_area) = main.split_vertically(640);
     let mut chart = map_chart(&plot_area, map, &ext, cots.len())?;
-    fill_contours(&mut chart, map, &ext, &lv)?;
+    if map.contourable() {
+        fill_contours(&mut chart, map, &ext, &lv)?;
+    }
     let has = hatch_cells(&mut chart, map, &ext)?;
     let best = label_points(root, &mut chart, map)?;
-    map_legend(&legend_area, best.is_some(), has)?;
+    map_legend(&legend_area, best.is_some(), has, map.contourable())?;
     if !cots.is_empty() {
         colour_bar(&side, &lv)?;
     }
@@ -459,7 +508,7 @@ where
     let mut has = (false, false);
     for (i, col) in map.cells.iter().enumerate() {
         for (j, &cell) in col.iter().enumerate() {
-            if matches!(cell, Cell::Cot(_)) {
+            if matches!(cell, Cell::Cot { .. }) {
                 continue;
             }
             let (x0, x1) = cell_span(&map.xs, i, 0.5);
@@ -490,7 +539,7 @@ fn best_cell(map: &MapData) -> Option<(usize, usize, f64)> {
         .enumerate()
         .flat_map(|(i, col)| col.iter().enumerate().map(move |(j, c)| (i, j, *c)))
         .filter_map(|(i, j, c)| match c {
-            Cell::Cot(v) => Some((i, j, v)),
+            Cell::Cot { cot, .. } => Some((i, j, cot)),
             _ => None,
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))
@@ -514,10 +563,12 @@ where
             let at = (xs[i], ys[j]);
             let is_best = best.is_some_and(|b| b.0 == i && b.1 == j);
             let text = match cell {
-                Cell::Cot(v) if is_best => format!("best {v:.3}"),
-                Cell::Cot(v) => format!("{v:.3}"),
-                Cell::Unflyable => "unflyable".into(),
-                Cell::NotConverged => "not conv.".into(),
+                Cell::Cot { cot, branch } if is_best => {
+                    format!("{} best {cot:.3}", branch_letter(branch))
+                }
+                Cell::Cot { cot, branch } => format!("{} {cot:.3}", branch_letter(branch)),
+                Cell::Unflyable => "rejected: body pitch".into(),
+                Cell::NotConverged => "no orbit".into(),
             };
             let (tw, th) = root.estimate_text_size(&text, &label_style).map_err(err)?;
             let (tw, th) = (tw as i32, th as i32);
@@ -596,6 +647,7 @@ fn map_legend<DB: DrawingBackend>(
     legend_area: &DrawingArea<DB, Shift>,
     has_best: bool,
     has: (bool, bool),
+    contoured: bool,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -608,12 +660,12 @@ where
         .map_err(err)?;
     legend_area
         .draw(&Text::new(
-            "grid point (COT)",
+            "grid point (branch letter, COT)",
             (x + 22, y),
             legend_style.clone(),
         ))
         .map_err(err)?;
-    x += 175;
+    x += 265;
     if has_best {
         legend_area
             .draw(&Circle::new(
@@ -635,18 +687,18 @@ where
         swatch(legend_area, x, y, true, NOT_CONVERGED_HATCH)?;
         legend_area
             .draw(&Text::new(
-                "trim not converged",
+                "no orbit (trim not converged)",
                 (x + 34, y),
                 legend_style.clone(),
             ))
             .map_err(err)?;
-        x += 200;
+        x += 265;
     }
     if has.1 {
         swatch(legend_area, x, y, false, UNFLYABLE_HATCH)?;
         legend_area
             .draw(&Text::new(
-                "unflyable (|θ_b| ≥ 90°)",
+                "rejected: body pitch",
                 (x + 34, y),
                 legend_style.clone(),
             ))
@@ -654,7 +706,11 @@ where
     }
     legend_area
         .draw(&Text::new(
-            "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; contours interpolated between the flyable grid points",
+            if contoured {
+                "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; filled between flyable grid points of one branch only (letters: Θp within 30°, f within 15 %)"
+            } else {
+                "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; too few flyable points to contour: points only (letters: branches)"
+            },
             (20, 80),
             (FONT, 14).into_font().color(&BLACK.mix(0.7)),
         ))
@@ -681,7 +737,7 @@ where
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc("COT (levels: deciles of the flyable cases)")
+        .y_desc("COT (linear, ten equal steps)")
         .y_label_formatter(&level_text)
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
@@ -695,4 +751,88 @@ where
         .map_err(err)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 × 3 grid whose ξ = 3 column lies on another branch (COT 2) than the rest (COT 1,
+    /// rising slightly with Σ on branch A).
+    fn jump() -> MapData {
+        let a = |cot| Cell::Cot { cot, branch: 0 };
+        let b = Cell::Cot {
+            cot: 2.0,
+            branch: 1,
+        };
+        MapData {
+            speed: 8.0,
+            xs: vec![1.0, 2.0, 3.0],
+            ys: vec![0.0, 45.0, 90.0],
+            cells: vec![
+                vec![a(1.0), a(1.1), a(1.2)],
+                vec![a(1.0), a(1.1), a(1.2)],
+                vec![b, b, b],
+            ],
+        }
+    }
+
+    #[test]
+    fn the_map_never_interpolates_across_a_branch_jump() {
+        let map = jump();
+        // Across the jump (ξ between 2 and 3) every value is one branch's own.
+        for k in 0..=40 {
+            let x = 2.0 + k as f64 / 40.0;
+            for y in [0.0, 10.0, 30.0, 45.0, 70.0, 90.0] {
+                let v = map.value_at(x, y).unwrap();
+                let on_a = (1.0 - 1e-12..=1.2 + 1e-12).contains(&v);
+                let on_b = (v - 2.0).abs() < 1e-12;
+                assert!(on_a || on_b, "({x}, {y}): {v} mixes the branches");
+                // The nearer column's branch.
+                if x < 2.45 {
+                    assert!(on_a, "({x}, {y}): {v}");
+                } else if x > 2.55 {
+                    assert!(on_b, "({x}, {y}): {v}");
+                }
+            }
+        }
+        // Within a branch it still interpolates.
+        let v = map.value_at(1.5, 22.5).unwrap();
+        assert!((v - 1.05).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn branches_chain_by_phase_and_frequency() {
+        // Θp within 30° and f within 15 %: one branch; a 90° phase jump or a 50 % f jump
+        // starts another; a chain of small steps stays on one.
+        let ids = branch_ids(&[
+            (0.0, 9.0),
+            (20.0, 9.5),
+            (110.0, 9.0),
+            (40.0, 9.8),
+            (0.0, 14.0),
+        ]);
+        assert_eq!(ids, vec![0, 0, 1, 0, 2]);
+        assert_eq!(branch_ids(&[(175.0, 9.0), (-175.0, 9.0)]), vec![0, 0]);
+        assert_eq!(branch_letter(0), "A");
+        assert_eq!(branch_letter(27), "B1");
+    }
+
+    #[test]
+    fn the_colour_scale_is_linear_and_few_points_are_not_contoured() {
+        let lv = contour_levels(&[0.774, 1.0, 1.278, 1.5]);
+        assert_eq!(lv.len(), 11);
+        let step = lv[1] - lv[0];
+        for w in lv.windows(2) {
+            assert!((w[1] - w[0] - step).abs() < 1e-12, "{lv:?}");
+        }
+        assert!((lv[0] - 0.774).abs() < 1e-12 && (lv[10] - 1.5).abs() < 1e-12);
+        assert!(jump().contourable());
+        let mut sparse = jump();
+        for col in &mut sparse.cells {
+            col[1] = Cell::Unflyable;
+            col[2] = Cell::NotConverged;
+        }
+        assert!(!sparse.contourable(), "three flyable points");
+    }
 }
