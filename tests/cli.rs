@@ -483,10 +483,21 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
             .unwrap_or_else(|| panic!("no row for {statement:?}"));
         line.rsplit('|').nth(1).unwrap().trim().to_string()
     };
-    let yes_no = |b: bool| if b { "yes" } else { "**no**" };
+    // The tolerance table of the report: a trend's part counts from 10 %; a magnitude is
+    // "yes" within ±25 % of the paper's, "partly" within a factor 2.
+    assert!(report.contains("| kind of claim | yes | partly | direction only | no |"));
+    let trend = |pct: f64| {
+        if pct >= 10.0 {
+            "yes"
+        } else if pct > 0.0 {
+            "direction only"
+        } else {
+            "**no**"
+        }
+    };
     assert_eq!(
         verdict("Fold at Σ = 45° lowers COT at every speed"),
-        yes_no(c45 < c0)
+        trend(100.0 * (1.0 - c45 / c0))
     );
     assert!(report.contains(&format!("5 m/s: Σ = 0° {c0:.3} → Σ = 45° {c45:.3}")));
     // Peak power: fold alone, with the ratio against the paper's 8×.
@@ -498,7 +509,17 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
         )),
         "{report}"
     );
-    assert_eq!(verdict("Fold cuts the peak power"), yes_no(p45 < p0));
+    let ratio = p0 / p45 / 8.0;
+    let magnitude = if (ratio - 1.0).abs() <= 0.25 {
+        "yes"
+    } else if (0.5..=2.0).contains(&ratio) {
+        "partly"
+    } else if p0 > p45 {
+        "direction only"
+    } else {
+        "**no**"
+    };
+    assert_eq!(verdict("Fold cuts the peak power"), magnitude);
     // The best case at 5 m/s is the lowest COT of the grid.
     let best = rows
         .iter()
@@ -511,16 +532,24 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
         )),
         "{report}"
     );
+    // The paper's ξ = 2 is not in this grid: "yes" only within one grid step of it.
     assert_eq!(
         verdict("At 5 m/s the best is Σ ≈ 45° with ξ ≈ 2"),
-        yes_no((bx - 2.0).abs() <= 0.5 && (bs - 45.0).abs() <= 15.0)
+        if (bx - 2.0).abs() <= 0.5 && (bs - 45.0).abs() <= 15.0 {
+            "yes"
+        } else {
+            "**no**"
+        }
     );
-    // Speeds not in the grid give no verdict.
+    // Speeds not in the grid give no verdict, and the report says the speed is missing.
     assert_eq!(verdict("At 8 m/s the best is"), "n/a");
     assert_eq!(verdict("The range of COT at 8 m/s"), "n/a");
-    // Every finding explains itself.
+    assert!(report.contains("8 m/s is not in this grid"), "{report}");
+    assert!(!report.contains("no case at 8 m/s has no flyable orbit"));
+    // Every claim explains itself; the model-vs-paper section is there.
     let details = report.matches("*Why:*").count();
-    assert_eq!(details, 11, "{report}");
+    assert_eq!(details, 14, "{report}");
+    assert!(report.contains("## Model against paper"), "{report}");
 }
 
 /// Flyability as far as sweep.csv can tell: Some(true) when converged with

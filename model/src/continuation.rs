@@ -109,7 +109,7 @@ pub(crate) enum CorrectorFailure {
 
 /// A located minimum of f on the family.
 pub(crate) struct Minimum {
-    /// The orbit at the minimum (its lower-f bracket end).
+    /// The orbit at the minimum (the bracket end with the smaller tangent f-component).
     pub(crate) orbit: Orbit,
     /// True when the bracket shrank below tolerance or f became stationary.
     pub(crate) converged: bool,
@@ -224,6 +224,7 @@ impl<'s, 'a> Continuation<'s, 'a> {
         let (mut g_lo, mut g_hi) = (tangent_f(&lo.1), tangent_f(&hi.1));
         let mut last_side = 0i8;
         let mut previous_f = f64::NAN;
+        let mut stationary_trials = 0;
         let mut converged = false;
         for _ in 0..self.max_iterations {
             let gap = arclength_distance(&lo.0, &hi.0);
@@ -250,9 +251,15 @@ impl<'s, 'a> Continuation<'s, 'a> {
             let g = tangent_f(&tr);
             let f = r.frequency();
             tracing::trace!(pitch_phase = r.pitch_phase, f, tangent_f = g, s, "locate");
-            // f is stationary at the turning point: once successive trials agree to
-            // 1e-11 relative, the minimum is found to the noise of the FD tangent.
-            let stationary = (f - previous_f).abs() <= 1e-11 * f;
+            // f is stationary at the turning point: once three successive trials agree
+            // to 1e-11 relative, the minimum is found to the noise of the FD tangent (two
+            // can agree while the tangent's f-component is still 1e-4 on either side).
+            if (f - previous_f).abs() <= 1e-11 * f {
+                stationary_trials += 1;
+            } else {
+                stationary_trials = 0;
+            }
+            let stationary = stationary_trials >= 2;
             previous_f = f;
             if g < 0.0 {
                 lo = (r, tr);
@@ -274,8 +281,10 @@ impl<'s, 'a> Continuation<'s, 'a> {
                 break;
             }
         }
-        // The lower-frequency end of the final bracket.
-        let (point, t) = if lo.0.frequency() <= hi.0.frequency() {
+        // The end of the final bracket nearer the turning point: the smaller |f-component|
+        // of the tangent (both ends lie within the stationarity tolerance of f when the
+        // locator converged; the nearer one also has the right Θ_p).
+        let (point, t) = if tangent_f(&lo.1).abs() <= tangent_f(&hi.1).abs() {
             lo
         } else {
             hi
