@@ -77,12 +77,14 @@ impl PaperArgs {
 fn logged_sweep(model: &WingBody, grid: &SweepGrid, opts: &TrimOptions) -> Result<Vec<CaseResult>> {
     // RUST_LOG may ask for more; info is the floor of these lines. Another subscriber
     // already set (a test harness) keeps its own.
+    let filter = match std::env::var("RUST_LOG") {
+        Ok(v) if !v.trim().is_empty() => tracing_subscriber::EnvFilter::new(v),
+        _ => tracing_subscriber::EnvFilter::new("info"),
+    };
     let _ = tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
-        )
+        .with_ansi(std::io::stderr().is_terminal())
+        .with_env_filter(filter)
         .try_init();
     let total = grid.len();
     let done = AtomicUsize::new(0);
