@@ -439,14 +439,14 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
         "fig5_fold.png",
         "fig6_power.png",
         "fig7_fold_twist.png",
-        "cycle_5ms_best.png",
+        "wingbeat_5ms_best.png",
     ] {
         assert_eq!(
             &std::fs::read(dir.join(png)).unwrap()[1..4],
             b"PNG",
             "{png}"
         );
-        if png != "cycle_5ms_best.png" {
+        if png != "wingbeat_5ms_best.png" {
             assert!(
                 report.contains(&format!("]({png})")),
                 "report does not embed {png}"

@@ -119,7 +119,7 @@ fn draw_branches(chart: &mut AtlasChart<'_, '_>, atlas: &Atlas) -> Result<()> {
             }
         }
         let label = format!(
-            "branch {} ({}, {} seeds)",
+            "branch {} ({}, {} starts)",
             b.id,
             if b.closed() { "closed" } else { "open" },
             b.starts

@@ -76,7 +76,7 @@ pub(crate) fn figure_cases<'s>(
 /// A figure of the report: drawn or not, and the warnings it carries.
 pub(crate) type DrawnFigure<'f> = (&'f Figure, bool, Vec<String>);
 
-/// File stem of a figure case's CSV: "flat (ξ = 1, Σ = 0°)" → "cycle_5ms_xi1_fold0".
+/// File stem of a figure case's CSV: "flat (ξ = 1, Σ = 0°)" → "wingbeat_5ms_xi1_fold0".
 pub(crate) fn stem_of(name: &str) -> String {
     let num = |key: &str| -> String {
         name.split(key)
@@ -88,7 +88,7 @@ pub(crate) fn stem_of(name: &str) -> String {
             })
             .unwrap_or_default()
     };
-    format!("cycle_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
+    format!("wingbeat_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
 }
 
 fn verdict(r: Option<Verdict>) -> &'static str {
@@ -164,7 +164,7 @@ fn setup_section(
         md,
         "- trim: {}; the branches and minima of each case are in sweep.csv (`branches`, `minima`, `runner_up_*`), and `batwing atlas` draws them;",
         match setup.options.method {
-            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from seeds over the whole Θp circle (global over the branches found)",
+            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from starts over the whole Θp circle (global over the branches found)",
             TrimMethod::Local => "the local search from six fixed starts (`--local`: a local minimum, not the global one)",
         }
     )?;
@@ -343,7 +343,7 @@ fn files_section(
             writeln!(md, "- `{}`: {} ({}).", f.file, f.title, f.paper)?;
         }
     }
-    writeln!(md, "- `cycle_5ms_xi*_fold*.csv`: the wingbeats of those figures (the columns of `batwing cycle`).")?;
+    writeln!(md, "- `wingbeat_5ms_xi*_fold*.csv`: the wingbeats of those figures (the columns of `batwing wingbeat`).")?;
     for b in best_files {
         writeln!(md, "- `{b}` and its CSV: the best case's wingbeat, six panels (segment loads, eAoA, P_tot, total forces, kinematics).")?;
     }

@@ -169,7 +169,7 @@ fn write_best(out: &Path, grid: &SweepGrid, study: &Study<'_>) -> Result<Vec<Str
     let mut best_files = Vec::new();
     for &u in &grid.speeds {
         if let Some(b) = study.best(u) {
-            let stem = format!("cycle_{u}ms_best");
+            let stem = format!("wingbeat_{u}ms_best");
             let title = format!(
                 "best at {u} m/s: {}, f = {:.3} Hz, Θp = {:.1}°, COT {:.3}",
                 b.label(),
