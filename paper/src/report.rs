@@ -120,7 +120,7 @@ pub(crate) fn report(
     findings_section(&mut md, found)?;
     model_vs_paper_section(&mut md, study, setup.params, shoulder)?;
     failures_section(&mut md, study)?;
-    figures_section(&mut md, maps, figures)?;
+    figures_section(&mut md, study, maps, figures)?;
     best_section(&mut md, study)?;
     files_section(&mut md, maps, figures, best_files)?;
     Ok(md)
@@ -255,6 +255,7 @@ fn failures_section(md: &mut String, study: &Study<'_>) -> Result<(), PaperError
 /// The COT maps and the wingbeat figures, with their warnings.
 fn figures_section(
     md: &mut String,
+    study: &Study<'_>,
     maps: &[(f64, String)],
     figures: &[DrawnFigure<'_>],
 ) -> Result<(), PaperError> {
@@ -283,6 +284,9 @@ fn figures_section(
                 f.paper, f.file
             )?;
         }
+        if *ok {
+            figure_case_lines(md, study, f)?;
+        }
         for w in warnings {
             writeln!(md, "- Warning: {w}.")?;
         }
@@ -290,6 +294,35 @@ fn figures_section(
             writeln!(md)?;
         }
     }
+    Ok(())
+}
+
+/// One line per drawn case of figure `f`: its f, Θp (the branch), body-pitch range, P̄
+/// and peak P_tot, so that curves on different branches and attitudes are told apart.
+fn figure_case_lines(md: &mut String, study: &Study<'_>, f: &Figure) -> Result<(), PaperError> {
+    for (name, xi, fold) in &f.cases {
+        let Some(c) = study.flyable(5.0, *xi, *fold) else {
+            continue;
+        };
+        let m = c.metrics;
+        let pitch = c.samples.iter().map(|s| s.state.body.pitch.to_degrees());
+        let (lo, hi) = pitch.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        writeln!(
+            md,
+            "- {}: f {:.2} Hz, Θp {:.0}°, body pitch {:.0}…{:.0}°, P̄ {:.3} W, peak P_tot {:.2} W, COT {:.3}.",
+            case_name(name, *xi, *fold),
+            c.frequency(),
+            c.pitch_phase_deg(),
+            lo,
+            hi,
+            m.mean_positive_power,
+            m.peak_power,
+            c.cot
+        )?;
+    }
+    writeln!(md)?;
     Ok(())
 }
 

@@ -101,20 +101,26 @@ fn paper_figures(study: &Study<'_>) -> Vec<Figure> {
         Figure {
             file: "fig4_twist.png",
             paper: "Fig. 4",
-            title: "Twist at 5 m/s: flat wing against ξ = 3",
-            cases: vec![("flat", 1.0, 0.0), ("twist", 3.0, 0.0)],
+            title: "Twist at 5 m/s: flat wing against ξ = 2 and 3",
+            cases: vec![("flat", 1.0, 0.0), ("", 2.0, 0.0), ("twist", 3.0, 0.0)],
         },
         Figure {
             file: "fig5_fold.png",
             paper: "Fig. 5",
-            title: "Fold at 5 m/s: flat wing against Σ = 45°",
-            cases: vec![("flat", 1.0, 0.0), ("fold", 1.0, 45.0)],
+            title: "Fold at 5 m/s: flat wing against Σ = 45° and 90°",
+            cases: vec![("flat", 1.0, 0.0), ("fold", 1.0, 45.0), ("", 1.0, 90.0)],
         },
         Figure {
             file: "fig6_power.png",
             paper: "Fig. 6",
             title: "P_tot over the wingbeat at 5 m/s",
-            cases: vec![("flat", 1.0, 0.0), ("twist", 3.0, 0.0), ("fold", 1.0, 45.0)],
+            cases: vec![
+                ("flat", 1.0, 0.0),
+                ("", 2.0, 0.0),
+                ("twist", 3.0, 0.0),
+                ("fold", 1.0, 45.0),
+                ("", 1.0, 90.0),
+            ],
         },
         Figure {
             file: "fig7_fold_twist.png",
