@@ -10,9 +10,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// Log filter when `RUST_LOG` is unset: warnings from everything, and the progress of the
-/// rig, bridge and logger programs.
-pub const DEFAULT_FILTER: &str =
-    "warn,batwing_rig_sim=info,batwing_bridge=info,batwing_log=info,batwing_local=info";
+/// rig, bridge and logger programs and of `batwing paper` (a line per case in a log).
+pub const DEFAULT_FILTER: &str = "warn,batwing_rig_sim=info,batwing_bridge=info,batwing_log=info,batwing_local=info,batwing::commands::paper=info";
 
 /// Lines the logging queue holds for a slow stderr before it drops new ones (and counts them).
 pub const LOGGING_QUEUE_LINES: usize = 16_384;

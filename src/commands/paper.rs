@@ -72,20 +72,10 @@ impl PaperArgs {
     }
 }
 
-/// The sweep of `grid` with one info line per finished case on stderr, for runs whose
-/// stdout is not a terminal (a log, CI) where a progress bar would not show.
+/// The sweep of `grid` with one info line per finished case (on stderr through the
+/// binary's logging, whose default filter lets this module's info lines through), for runs
+/// whose stdout is not a terminal (a log, CI) where a progress bar would not show.
 fn logged_sweep(model: &WingBody, grid: &SweepGrid, opts: &TrimOptions) -> Result<Vec<CaseResult>> {
-    // RUST_LOG may ask for more; info is the floor of these lines. Another subscriber
-    // already set (a test harness) keeps its own.
-    let filter = match std::env::var("RUST_LOG") {
-        Ok(v) if !v.trim().is_empty() => tracing_subscriber::EnvFilter::new(v),
-        _ => tracing_subscriber::EnvFilter::new("info"),
-    };
-    let _ = tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal())
-        .with_env_filter(filter)
-        .try_init();
     let total = grid.len();
     let done = AtomicUsize::new(0);
     let results = sweep(model, grid, opts, &|r| {
