@@ -10,19 +10,19 @@ use crate::plots::{entries_of, err, legend_strip, panel, Line, Result, FONT, PAL
 
 /// A comparison figure (the paper's Fig. 4, 5, 7): segment lift and thrust of one wing
 /// (normalised by the weight) and eAoA at 1/4 (solid) and 3/4 semispan (dashed), for
-/// each case on shared axes. `cases` = (legend name, samples); `warnings` are printed in
-/// red under the title.
+/// each case on shared axes. `cases` = (legend name, colour, samples); `warnings` are
+/// printed in red under the title.
 pub fn compare_segments(
     path: &Path,
     title: &str,
-    cases: &[(String, &[WingbeatSample])],
+    cases: &[(String, RGBColor, &[WingbeatSample])],
     warnings: &[String],
 ) -> Result<()> {
     let mut lift = Vec::new();
     let mut thrust = Vec::new();
     let mut alpha = Vec::new();
-    for (k, (name, s)) in cases.iter().enumerate() {
-        let c = PALETTE[k % PALETTE.len()];
+    for (name, c, s) in cases {
+        let c = *c;
         for (seg, dashed) in [("1/4", false), ("3/4", true)] {
             let label = format!("{name}, {seg} semispan");
             let pick = move |x: &WingbeatSample| {
@@ -86,21 +86,25 @@ pub fn compare_segments(
     Ok(())
 }
 
-/// The paper's Fig. 6: P_tot (both wings) over the wingbeat for several cases.
+/// The paper's Fig. 6: P_tot (both wings) over the wingbeat for several cases
+/// (legend name, colour, samples), each labelled with its P̄ and peak.
 pub fn compare_power(
     path: &Path,
     title: &str,
-    cases: &[(String, &[WingbeatSample])],
+    cases: &[(String, RGBColor, &[WingbeatSample])],
     warnings: &[String],
 ) -> Result<()> {
     let lines: Vec<Line> = cases
         .iter()
-        .enumerate()
-        .map(|(k, (name, s))| {
+        .map(|(name, c, s)| {
             let peak = s.iter().map(|x| x.power).fold(f64::NEG_INFINITY, f64::max);
+            // The samples are periodic (the last repeats the first): mean of max(P, 0).
+            let body = &s[..s.len().saturating_sub(1)];
+            let mean =
+                body.iter().map(|x| x.power.max(0.0)).sum::<f64>() / body.len().max(1) as f64;
             Line::of(
-                format!("{name} (peak {peak:.2} W)"),
-                PALETTE[k % PALETTE.len()],
+                format!("{name} (P̄ {mean:.2} W, peak {peak:.2} W)"),
+                *c,
                 false,
                 s,
                 |x| x.power,

@@ -27,6 +27,26 @@ pub const PALETTE: [RGBColor; 4] = [
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
 ];
+/// The colour of a case (ξ, Σ in degrees), the same in every figure: the paper's cases
+/// have their own, any other case grey.
+pub fn case_colour(twist: f64, fold_deg: f64) -> RGBColor {
+    const CASES: [((f64, f64), RGBColor); 9] = [
+        ((1.0, 0.0), RGBColor(31, 119, 180)),
+        ((2.0, 0.0), RGBColor(255, 127, 14)),
+        ((3.0, 0.0), RGBColor(44, 160, 44)),
+        ((1.0, 45.0), RGBColor(148, 103, 189)),
+        ((1.0, 90.0), RGBColor(140, 86, 75)),
+        ((2.0, 45.0), RGBColor(23, 190, 207)),
+        ((3.0, 45.0), RGBColor(214, 39, 40)),
+        ((3.0, 90.0), RGBColor(227, 119, 194)),
+        ((2.0, 90.0), RGBColor(188, 189, 34)),
+    ];
+    CASES
+        .iter()
+        .find(|((x, f), _)| (x - twist).abs() < 1e-9 && (f - fold_deg).abs() < 1e-6)
+        .map_or(RGBColor(90, 90, 90), |(_, c)| *c)
+}
+
 /// Colour of warnings.
 pub(crate) const WARN: RGBColor = RGBColor(200, 0, 0);
 

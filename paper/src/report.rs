@@ -12,7 +12,9 @@ use batwing_model::Params;
 use crate::error::PaperError;
 use crate::findings::{Finding, Verdict, TOLERANCES};
 use crate::model_vs_paper::{model_vs_paper_section, ShoulderPoint};
+use crate::plots::case_colour;
 use batwing_model::wingbeat::WingbeatSample;
+use plotters::style::RGBColor;
 
 use crate::study::{max_body_pitch, orbit_warning, Study};
 
@@ -48,11 +50,14 @@ pub(crate) fn case_name(name: &str, xi: f64, fold: f64) -> String {
     }
 }
 
+/// One curve of a comparison figure: legend name, the case's colour, its wingbeat.
+pub(crate) type Curve<'s> = (String, RGBColor, &'s [WingbeatSample]);
+
 /// The curves a figure can draw and the warnings it must carry.
 pub(crate) fn figure_cases<'s>(
     study: &'s Study<'_>,
     cases: &[(String, f64, f64)],
-) -> (Vec<(String, &'s [WingbeatSample])>, Vec<String>) {
+) -> (Vec<Curve<'s>>, Vec<String>) {
     let mut curves = Vec::new();
     let mut warnings = Vec::new();
     for (name, xi, fold) in cases {
@@ -65,7 +70,7 @@ pub(crate) fn figure_cases<'s>(
                     if let Some(w) = orbit_warning(c.result, c.status, s) {
                         warnings.push(format!("{label}: {w}"));
                     }
-                    curves.push((label, s));
+                    curves.push((label, case_colour(*xi, *fold), s));
                 }
             },
         }

@@ -160,7 +160,7 @@ fn write_figures<'f>(
         } else {
             compare_segments(&path, f.title, &curves, &warnings)?;
         }
-        for (name, samples) in &curves {
+        for (name, _, samples) in &curves {
             let stem = stem_of(name);
             write_wingbeat_csv(&out.join(format!("{stem}.csv")), samples)?;
         }
