@@ -103,7 +103,7 @@ pub fn compare_power(
             let mean =
                 body.iter().map(|x| x.power.max(0.0)).sum::<f64>() / body.len().max(1) as f64;
             Line::of(
-                format!("{name} (P̄ {mean:.2} W, peak {peak:.2} W)"),
+                format!("{name} (mean P+ {mean:.2} W, peak {peak:.2} W)"),
                 *c,
                 false,
                 s,
