@@ -23,8 +23,13 @@ const BEST_RING: RGBColor = RGBColor(200, 0, 0);
 /// What the map draws at one grid point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Cell {
-    /// A flyable trim: its COT and the map's branch (0 = A, 1 = B, …; [`branch_ids`]).
-    Cot { cot: f64, branch: usize },
+    /// A flyable trim: its COT, the map's branch (0 = A, 1 = B, …; [`branch_ids`]) and
+    /// the trim's (Θ_p degrees, f Hz).
+    Cot {
+        cot: f64,
+        branch: usize,
+        trim: (f64, f64),
+    },
     /// A trim whose body pitch passes the flyable limit.
     Unflyable,
     /// No periodic orbit (the trim did not converge).
@@ -36,13 +41,22 @@ const SAME_BRANCH_PHASE_DEG: f64 = 30.0;
 /// …and their frequencies by less than this fraction.
 const SAME_BRANCH_FREQUENCY: f64 = 0.15;
 
-/// Branch ids of trims given as (Θ_p degrees, f Hz): trims chained by pairs within
-/// [`SAME_BRANCH_PHASE_DEG`] and [`SAME_BRANCH_FREQUENCY`] share an id; ids count up in
-/// the order of the first member.
-fn branch_ids(trims: &[(f64, f64)]) -> Vec<usize> {
-    let same = |a: (f64, f64), b: (f64, f64)| {
-        let d = (b.0 - a.0 + 540.0).rem_euclid(360.0) - 180.0;
-        d.abs() < SAME_BRANCH_PHASE_DEG && (b.1 - a.1).abs() < SAME_BRANCH_FREQUENCY * a.1
+/// True when two trims (Θ_p degrees, f Hz) lie on one branch: Θ_p within
+/// [`SAME_BRANCH_PHASE_DEG`] and f within [`SAME_BRANCH_FREQUENCY`].
+fn same_branch(a: (f64, f64), b: (f64, f64)) -> bool {
+    let d = (b.0 - a.0 + 540.0).rem_euclid(360.0) - 180.0;
+    d.abs() < SAME_BRANCH_PHASE_DEG && (b.1 - a.1).abs() < SAME_BRANCH_FREQUENCY * a.1
+}
+
+/// A flyable trim of a map: its grid position (i, j) and (Θ_p degrees, f Hz).
+type GridTrim = ((usize, usize), (f64, f64));
+
+/// Branch ids of trims: grid neighbours (one step in ξ or Σ) that are [`same_branch`]
+/// share an id, and so does every chain of them; ids count up in the order of the first
+/// member.
+fn branch_ids(trims: &[GridTrim]) -> Vec<usize> {
+    let same = |a: &GridTrim, b: &GridTrim| {
+        a.0 .0.abs_diff(b.0 .0) + a.0 .1.abs_diff(b.0 .1) == 1 && same_branch(a.1, b.1)
     };
     let n = trims.len();
     let mut id: Vec<Option<usize>> = vec![None; n];
@@ -55,7 +69,7 @@ fn branch_ids(trims: &[(f64, f64)]) -> Vec<usize> {
         let mut stack = vec![start];
         while let Some(k) = stack.pop() {
             for m in 0..n {
-                if id[m].is_none() && same(trims[k], trims[m]) {
+                if id[m].is_none() && same(&trims[k], &trims[m]) {
                     id[m] = Some(next);
                     stack.push(m);
                 }
@@ -101,9 +115,18 @@ pub fn cot_map(path: &Path, speed: f64, grid: &SweepGrid, study: &Study<'_>) -> 
             }
         }
     }
-    let ids = branch_ids(&flyable.iter().map(|t| (t.3, t.4)).collect::<Vec<_>>());
-    for ((i, j, cot, _, _), branch) in flyable.into_iter().zip(ids) {
-        cells[i][j] = Cell::Cot { cot, branch };
+    let ids = branch_ids(
+        &flyable
+            .iter()
+            .map(|t| ((t.0, t.1), (t.3, t.4)))
+            .collect::<Vec<_>>(),
+    );
+    for ((i, j, cot, phase, f), branch) in flyable.into_iter().zip(ids) {
+        cells[i][j] = Cell::Cot {
+            cot,
+            branch,
+            trim: (phase, f),
+        };
     }
     let map = MapData {
         speed,
@@ -151,8 +174,9 @@ impl MapData {
     }
 
     /// Bilinear interpolation of COT at (x, y) between the flyable corners of its cell
-    /// that lie on the branch of the nearest flyable corner (weights of the other corners
-    /// dropped and the rest renormalised): never across a branch jump.
+    /// that lie on one branch with the nearest flyable corner ([`same_branch`], pairwise;
+    /// weights of the other corners dropped and the rest renormalised): never across a
+    /// branch jump.
     fn value_at(&self, x: f64, y: f64) -> Option<f64> {
         let locate = |v: &[f64], p: f64| -> (usize, usize, f64) {
             if v.len() == 1 {
@@ -177,7 +201,7 @@ impl MapData {
         let anchor = corners
             .iter()
             .filter_map(|&(i, j, _, d)| match self.cells[i][j] {
-                Cell::Cot { branch, .. } => Some((branch, d)),
+                Cell::Cot { trim, .. } => Some((trim, d)),
                 _ => None,
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -185,8 +209,8 @@ impl MapData {
         let mut sum = 0.0;
         let mut wsum = 0.0;
         for (i, j, w, _) in corners {
-            if let Cell::Cot { cot, branch } = self.cells[i][j] {
-                if branch == anchor {
+            if let Cell::Cot { cot, trim, .. } = self.cells[i][j] {
+                if same_branch(anchor, trim) {
                     sum += w * cot;
                     wsum += w;
                 }
@@ -563,10 +587,12 @@ where
             let at = (xs[i], ys[j]);
             let is_best = best.is_some_and(|b| b.0 == i && b.1 == j);
             let text = match cell {
-                Cell::Cot { cot, branch } if is_best => {
+                Cell::Cot { cot, branch, .. } if is_best => {
                     format!("{} best {cot:.3}", branch_letter(branch))
                 }
-                Cell::Cot { cot, branch } => format!("{} {cot:.3}", branch_letter(branch)),
+                Cell::Cot { cot, branch, .. } => {
+                    format!("{} {cot:.3}", branch_letter(branch))
+                }
                 Cell::Unflyable => "rejected: body pitch".into(),
                 Cell::NotConverged => "no orbit".into(),
             };
@@ -707,7 +733,7 @@ where
     legend_area
         .draw(&Text::new(
             if contoured {
-                "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; filled between flyable grid points of one branch only (letters: Θp within 30°, f within 15 %)"
+                "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; filled only between flyable grid points of one branch (Θp within 30°, f within 15 %); letters chain such neighbours"
             } else {
                 "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; too few flyable points to contour: points only (letters: branches)"
             },
@@ -760,10 +786,15 @@ mod tests {
     /// A 3 × 3 grid whose ξ = 3 column lies on another branch (COT 2) than the rest (COT 1,
     /// rising slightly with Σ on branch A).
     fn jump() -> MapData {
-        let a = |cot| Cell::Cot { cot, branch: 0 };
+        let a = |cot| Cell::Cot {
+            cot,
+            branch: 0,
+            trim: (5.0, 9.0),
+        };
         let b = Cell::Cot {
             cot: 2.0,
             branch: 1,
+            trim: (95.0, 9.0),
         };
         MapData {
             speed: 8.0,
@@ -803,17 +834,23 @@ mod tests {
 
     #[test]
     fn branches_chain_by_phase_and_frequency() {
-        // Θp within 30° and f within 15 %: one branch; a 90° phase jump or a 50 % f jump
-        // starts another; a chain of small steps stays on one.
+        // Grid neighbours with Θp within 30° and f within 15 %: one branch; a 90° phase
+        // jump or a 50 % f jump starts another; a chain of small steps stays on one; points
+        // that are not neighbours do not join.
         let ids = branch_ids(&[
-            (0.0, 9.0),
-            (20.0, 9.5),
-            (110.0, 9.0),
-            (40.0, 9.8),
-            (0.0, 14.0),
+            ((0, 0), (0.0, 9.0)),
+            ((1, 0), (20.0, 9.5)),
+            ((2, 0), (110.0, 9.0)),
+            ((1, 1), (40.0, 9.8)),
+            ((0, 1), (0.0, 14.0)),
+            ((2, 2), (40.0, 9.8)),
         ]);
-        assert_eq!(ids, vec![0, 0, 1, 0, 2]);
-        assert_eq!(branch_ids(&[(175.0, 9.0), (-175.0, 9.0)]), vec![0, 0]);
+        assert_eq!(ids, vec![0, 0, 1, 0, 2, 3]);
+        assert_eq!(
+            branch_ids(&[((0, 0), (175.0, 9.0)), ((0, 1), (-175.0, 9.0))]),
+            vec![0, 0]
+        );
+        assert!(!same_branch((6.0, 9.1), (56.0, 9.4)));
         assert_eq!(branch_letter(0), "A");
         assert_eq!(branch_letter(27), "B1");
     }
