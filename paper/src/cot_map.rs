@@ -733,7 +733,7 @@ where
     legend_area
         .draw(&Text::new(
             if contoured {
-                "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; filled only between flyable grid points of one branch (Θp within 30°, f within 15 %); letters chain such neighbours"
+                "COT = mean of max(P_tot, 0) / (m g U), both wings; filled only within one branch (letters: Θp within 30°, f within 15 %)"
             } else {
                 "COT = mean of max(P_tot, 0) / (m g U), P_tot of both wings; too few flyable points to contour: points only (letters: branches)"
             },
