@@ -1,4 +1,5 @@
-//! The atlas figure: f against Θ_p, one colour per branch.
+//! The atlas figure: f against Θ_p, one colour per branch, every minimum labelled with its
+//! f, and an inset around the chosen trim.
 
 use std::path::Path;
 
@@ -29,7 +30,9 @@ const BRANCH_COLOURS: [RGBColor; 8] = [
 ];
 
 /// f against Θ_p, one colour per branch; unflyable parts grey and dashed; minima as
-/// triangles (hollow when unflyable), the chosen trim circled.
+/// triangles (hollow when unflyable) labelled with their f, the chosen trim circled; an
+/// inset (upper left) shows Θ_p ± 45° and f from 3 % below to 12 % above the trim, where
+/// the choice between near minima is made.
 pub fn atlas_plot(path: &Path, atlas: &Atlas, trim: &TrimResult) -> Result<()> {
     let fs: Vec<f64> = atlas
         .branches
@@ -55,7 +58,7 @@ pub fn atlas_plot(path: &Path, atlas: &Atlas, trim: &TrimResult) -> Result<()> {
         .draw()
         .map_err(err)?;
     draw_branches(&mut chart, atlas)?;
-    draw_minima(&mut chart, atlas, trim)?;
+    draw_minima(&mut chart, atlas, trim, true)?;
     chart
         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
         .map_err(err)?
@@ -68,7 +71,47 @@ pub fn atlas_plot(path: &Path, atlas: &Atlas, trim: &TrimResult) -> Result<()> {
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(err)?;
+    if let Some(o) = &trim.orbit {
+        inset(
+            &root,
+            atlas,
+            trim,
+            o.command.pitch_phase.to_degrees(),
+            o.command.frequency_hz,
+        )?;
+    }
     root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The inset around the trim at (`phase` degrees, `f` Hz), in the upper left of `root`.
+fn inset(
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    atlas: &Atlas,
+    trim: &TrimResult,
+    phase: f64,
+    f: f64,
+) -> Result<()> {
+    let area = root.clone().shrink((90, 60), (360, 260));
+    area.fill(&WHITE.mix(0.95)).map_err(err)?;
+    let mut chart = ChartBuilder::on(&area)
+        .caption("around the trim", ("sans-serif", 14))
+        .margin(6)
+        .x_label_area_size(24)
+        .y_label_area_size(44)
+        .build_cartesian_2d((phase - 45.0)..(phase + 45.0), (0.97 * f)..(1.12 * f))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .label_style(("sans-serif", 11))
+        .x_labels(5)
+        .y_labels(5)
+        .draw()
+        .map_err(err)?;
+    draw_branches(&mut chart, atlas)?;
+    draw_minima(&mut chart, atlas, trim, true)?;
+    area.draw(&Rectangle::new([(0, 0), (359, 259)], BLACK.stroke_width(1)))
+        .map_err(err)?;
     Ok(())
 }
 
@@ -98,13 +141,20 @@ fn atlas_title(atlas: &Atlas, trim: &TrimResult) -> String {
 /// Each branch: flyable segments in its colour, unflyable ones grey and dashed, and its
 /// legend entry.
 fn draw_branches(chart: &mut AtlasChart<'_, '_>, atlas: &Atlas) -> Result<()> {
+    // Only segments inside the chart (the inset's range is a window of the whole).
+    let (x_range, y_range) = (chart.x_range(), chart.y_range());
+    let inside = |x: f64, f: f64| x_range.contains(&x) && y_range.contains(&f);
     for b in &atlas.branches {
         let colour = BRANCH_COLOURS[b.id % BRANCH_COLOURS.len()];
         for w in b.points.windows(2) {
             let (p, q) = (&w[0], &w[1]);
             let (x0, x1) = (p.pitch_phase.to_degrees(), q.pitch_phase.to_degrees());
             // No line across the ±180° seam or between pieces traced apart.
-            if (x1 - x0).abs() > 40.0 || (q.frequency_hz - p.frequency_hz).abs() > 3.0 {
+            if (x1 - x0).abs() > 40.0
+                || (q.frequency_hz - p.frequency_hz).abs() > 3.0
+                || !inside(x0, p.frequency_hz)
+                || !inside(x1, q.frequency_hz)
+            {
                 continue;
             }
             let seg = vec![(x0, p.frequency_hz), (x1, q.frequency_hz)];
@@ -135,14 +185,24 @@ fn draw_branches(chart: &mut AtlasChart<'_, '_>, atlas: &Atlas) -> Result<()> {
     Ok(())
 }
 
-/// The minima as triangles (hollow when unflyable) and the chosen trim circled.
-fn draw_minima(chart: &mut AtlasChart<'_, '_>, atlas: &Atlas, trim: &TrimResult) -> Result<()> {
+/// The minima as triangles (hollow when unflyable), each labelled with its f when
+/// `labels`, and the chosen trim circled.
+fn draw_minima(
+    chart: &mut AtlasChart<'_, '_>,
+    atlas: &Atlas,
+    trim: &TrimResult,
+    labels: bool,
+) -> Result<()> {
+    let (x_range, y_range) = (chart.x_range(), chart.y_range());
     for m in &atlas.minima {
         let colour = BRANCH_COLOURS[m.branch % BRANCH_COLOURS.len()];
         let at = (
             m.orbit.command.pitch_phase.to_degrees(),
             m.orbit.command.frequency_hz,
         );
+        if !(x_range.contains(&at.0) && y_range.contains(&at.1)) {
+            continue;
+        }
         let style = if m.flyable {
             colour.filled()
         } else {
@@ -151,6 +211,15 @@ fn draw_minima(chart: &mut AtlasChart<'_, '_>, atlas: &Atlas, trim: &TrimResult)
         chart
             .draw_series(std::iter::once(TriangleMarker::new(at, 8, style)))
             .map_err(err)?;
+        if labels {
+            let text = format!("{:.3} Hz", at.1);
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at(at)
+                        + Text::new(text, (8, 6), ("sans-serif", 13).into_font().color(&BLACK)),
+                ))
+                .map_err(err)?;
+        }
     }
     if let Some(o) = &trim.orbit {
         let at = (o.command.pitch_phase.to_degrees(), o.command.frequency_hz);
