@@ -10,8 +10,11 @@ use batwing_model::trim::{TrimMethod, TrimOptions};
 use batwing_model::Params;
 
 use crate::error::PaperError;
-use crate::findings::Finding;
+use crate::findings::{Finding, Verdict, TOLERANCES};
+use crate::model_vs_paper::{model_vs_paper_section, ShoulderPoint};
+use crate::plots::case_colour;
 use batwing_model::wingbeat::WingbeatSample;
+use plotters::style::RGBColor;
 
 use crate::study::{max_body_pitch, orbit_warning, Study};
 
@@ -47,11 +50,14 @@ pub(crate) fn case_name(name: &str, xi: f64, fold: f64) -> String {
     }
 }
 
+/// One curve of a comparison figure: legend name, the case's colour, its wingbeat.
+pub(crate) type Curve<'s> = (String, RGBColor, &'s [WingbeatSample]);
+
 /// The curves a figure can draw and the warnings it must carry.
 pub(crate) fn figure_cases<'s>(
     study: &'s Study<'_>,
     cases: &[(String, f64, f64)],
-) -> (Vec<(String, &'s [WingbeatSample])>, Vec<String>) {
+) -> (Vec<Curve<'s>>, Vec<String>) {
     let mut curves = Vec::new();
     let mut warnings = Vec::new();
     for (name, xi, fold) in cases {
@@ -64,7 +70,7 @@ pub(crate) fn figure_cases<'s>(
                     if let Some(w) = orbit_warning(c.result, c.status, s) {
                         warnings.push(format!("{label}: {w}"));
                     }
-                    curves.push((label, s));
+                    curves.push((label, case_colour(*xi, *fold), s));
                 }
             },
         }
@@ -75,7 +81,7 @@ pub(crate) fn figure_cases<'s>(
 /// A figure of the report: drawn or not, and the warnings it carries.
 pub(crate) type DrawnFigure<'f> = (&'f Figure, bool, Vec<String>);
 
-/// File stem of a figure case's CSV: "flat (ξ = 1, Σ = 0°)" → "cycle_5ms_xi1_fold0".
+/// File stem of a figure case's CSV: "flat (ξ = 1, Σ = 0°)" → "wingbeat_5ms_xi1_fold0".
 pub(crate) fn stem_of(name: &str) -> String {
     let num = |key: &str| -> String {
         name.split(key)
@@ -87,22 +93,28 @@ pub(crate) fn stem_of(name: &str) -> String {
             })
             .unwrap_or_default()
     };
-    format!("cycle_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
+    format!("wingbeat_5ms_xi{}_fold{}", num("ξ = "), num("Σ = "))
 }
 
-fn verdict(r: Option<bool>) -> &'static str {
+fn verdict(r: Option<Verdict>) -> &'static str {
     match r {
-        Some(true) => "yes",
-        Some(false) => "**no**",
+        Some(Verdict::No) => "**no**",
+        Some(v) => v.label(),
         None => "n/a",
     }
 }
 
-/// The whole report.md of a study.
+/// The whole report.md of a study; `shoulder` is the shoulder probe of the
+/// model-vs-paper section.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the report's sections each need their part"
+)]
 pub(crate) fn report(
     setup: &StudySetup<'_>,
     study: &Study<'_>,
     found: &[Finding],
+    shoulder: &[ShoulderPoint],
     maps: &[(f64, String)],
     figures: &[DrawnFigure<'_>],
     best_files: &[String],
@@ -111,8 +123,9 @@ pub(crate) fn report(
     let mut md = String::new();
     setup_section(&mut md, setup, study, wall_s)?;
     findings_section(&mut md, found)?;
+    model_vs_paper_section(&mut md, study, setup.params, shoulder)?;
     failures_section(&mut md, study)?;
-    figures_section(&mut md, maps, figures)?;
+    figures_section(&mut md, study, maps, figures)?;
     best_section(&mut md, study)?;
     files_section(&mut md, maps, figures, best_files)?;
     Ok(md)
@@ -156,7 +169,7 @@ fn setup_section(
         md,
         "- trim: {}; the branches and minima of each case are in sweep.csv (`branches`, `minima`, `runner_up_*`), and `batwing atlas` draws them;",
         match setup.options.method {
-            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from seeds over the whole Θp circle (global over the branches found)",
+            TrimMethod::Atlas => "the lowest flyable frequency minimum over an atlas of periodic-orbit branches traced from starts over the whole Θp circle (global over the branches found)",
             TrimMethod::Local => "the local search from six fixed starts (`--local`: a local minimum, not the global one)",
         }
     )?;
@@ -175,8 +188,26 @@ fn setup_section(
 
 /// The table of verdicts and each finding with its numbers and why.
 fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError> {
-    writeln!(md, "## Findings of the paper\n")?;
-    writeln!(md, "| # | finding (paper) | reproduced |")?;
+    writeln!(md, "## Claims of the paper\n")?;
+    writeln!(md, "Every verdict is graded against this one table:\n")?;
+    writeln!(md, "| kind of claim | yes | partly | direction only | no |")?;
+    writeln!(md, "|---|---|---|---|---|")?;
+    for row in TOLERANCES {
+        writeln!(md, "| {} |", row.join(" | "))?;
+    }
+    writeln!(md)?;
+    let count = |v: Verdict| found.iter().filter(|f| f.verdict == Some(v)).count();
+    writeln!(
+        md,
+        "Of {} claims: {} yes, {} partly, {} direction only, {} no, {} without a verdict on this grid.\n",
+        found.len(),
+        count(Verdict::Yes),
+        count(Verdict::Partly),
+        count(Verdict::DirectionOnly),
+        count(Verdict::No),
+        found.iter().filter(|f| f.verdict.is_none()).count()
+    )?;
+    writeln!(md, "| # | claim (paper) | reproduced |")?;
     writeln!(md, "|---|---|---|")?;
     for (i, f) in found.iter().enumerate() {
         writeln!(
@@ -184,21 +215,19 @@ fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError
             "| {} | {} | {} |",
             i + 1,
             f.statement,
-            verdict(f.reproduced)
+            verdict(f.verdict)
         )?;
     }
     writeln!(md)?;
     for (i, f) in found.iter().enumerate() {
         writeln!(md, "### {}. {}\n", i + 1, f.statement)?;
-        let plain = match f.reproduced {
-            Some(true) => "yes",
-            Some(false) => "no",
-            None => "n/a (no flyable cases for it)",
-        };
+        let plain = f
+            .verdict
+            .map_or("n/a (no flyable cases for it)", |v| v.label());
         writeln!(md, "**Reproduced: {plain}.** {}.\n", f.evidence)?;
         writeln!(md, "*Why:* {}.\n", f.why)?;
     }
-    writeln!(md, "Magnitudes are not checks: with the Table I masses the power level is lower than the paper's. Where a trend is not reproduced, the numbers above say by how much.\n")?;
+    writeln!(md, "The paper's Fig. 5 eAoA claim is not graded: its wording is not in the project's summary of the paper. Magnitudes rest on the unstated set-up (next section).\n")?;
     Ok(())
 }
 
@@ -231,6 +260,7 @@ fn failures_section(md: &mut String, study: &Study<'_>) -> Result<(), PaperError
 /// The COT maps and the wingbeat figures, with their warnings.
 fn figures_section(
     md: &mut String,
+    study: &Study<'_>,
     maps: &[(f64, String)],
     figures: &[DrawnFigure<'_>],
 ) -> Result<(), PaperError> {
@@ -259,6 +289,9 @@ fn figures_section(
                 f.paper, f.file
             )?;
         }
+        if *ok {
+            figure_case_lines(md, study, f)?;
+        }
         for w in warnings {
             writeln!(md, "- Warning: {w}.")?;
         }
@@ -266,6 +299,35 @@ fn figures_section(
             writeln!(md)?;
         }
     }
+    Ok(())
+}
+
+/// One line per drawn case of figure `f`: its f, Θp (the branch), body-pitch range, P̄
+/// and peak P_tot, so that curves on different branches and attitudes are told apart.
+fn figure_case_lines(md: &mut String, study: &Study<'_>, f: &Figure) -> Result<(), PaperError> {
+    for (name, xi, fold) in &f.cases {
+        let Some(c) = study.flyable(5.0, *xi, *fold) else {
+            continue;
+        };
+        let m = c.metrics;
+        let pitch = c.samples.iter().map(|s| s.state.body.pitch.to_degrees());
+        let (lo, hi) = pitch.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        writeln!(
+            md,
+            "- {}: f {:.2} Hz, Θp {:.0}°, body pitch {:.0}…{:.0}°, P̄ {:.3} W, peak P_tot {:.2} W, COT {:.3}.",
+            case_name(name, *xi, *fold),
+            c.frequency(),
+            c.pitch_phase_deg(),
+            lo,
+            hi,
+            m.mean_positive_power,
+            m.peak_power,
+            c.cot
+        )?;
+    }
+    writeln!(md)?;
     Ok(())
 }
 
@@ -319,7 +381,7 @@ fn files_section(
             writeln!(md, "- `{}`: {} ({}).", f.file, f.title, f.paper)?;
         }
     }
-    writeln!(md, "- `cycle_5ms_xi*_fold*.csv`: the wingbeats of those figures (the columns of `batwing cycle`).")?;
+    writeln!(md, "- `wingbeat_5ms_xi*_fold*.csv`: the wingbeats of those figures (the columns of `batwing wingbeat`).")?;
     for b in best_files {
         writeln!(md, "- `{b}` and its CSV: the best case's wingbeat, six panels (segment loads, eAoA, P_tot, total forces, kinematics).")?;
     }

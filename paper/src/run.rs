@@ -11,6 +11,7 @@ use crate::cot_map::cot_map;
 use crate::error::PaperError;
 use crate::figures::{compare_power, compare_segments, wingbeat_plots};
 use crate::findings::evaluate;
+use crate::model_vs_paper::shoulder_probe;
 use crate::records::{write_sweep_csv, write_wingbeat_csv};
 use crate::report::{figure_cases, report, stem_of, DrawnFigure, Figure, StudySetup};
 use crate::study::Study;
@@ -49,10 +50,12 @@ pub fn write_study(
     let drawn = write_figures(out, &study, &figures)?;
     let best_files = write_best(out, grid, &study)?;
     let found = evaluate(&study);
+    let shoulder = shoulder_probe(setup.params, setup.options);
     let md = report(
         setup,
         &study,
         &found,
+        &shoulder,
         &maps,
         &drawn,
         &best_files,
@@ -98,20 +101,26 @@ fn paper_figures(study: &Study<'_>) -> Vec<Figure> {
         Figure {
             file: "fig4_twist.png",
             paper: "Fig. 4",
-            title: "Twist at 5 m/s: flat wing against ξ = 3",
-            cases: vec![("flat", 1.0, 0.0), ("twist", 3.0, 0.0)],
+            title: "Twist at 5 m/s: flat wing against ξ = 2 and 3",
+            cases: vec![("flat", 1.0, 0.0), ("", 2.0, 0.0), ("twist", 3.0, 0.0)],
         },
         Figure {
             file: "fig5_fold.png",
             paper: "Fig. 5",
-            title: "Fold at 5 m/s: flat wing against Σ = 45°",
-            cases: vec![("flat", 1.0, 0.0), ("fold", 1.0, 45.0)],
+            title: "Fold at 5 m/s: flat wing against Σ = 45° and 90°",
+            cases: vec![("flat", 1.0, 0.0), ("fold", 1.0, 45.0), ("", 1.0, 90.0)],
         },
         Figure {
             file: "fig6_power.png",
             paper: "Fig. 6",
             title: "P_tot over the wingbeat at 5 m/s",
-            cases: vec![("flat", 1.0, 0.0), ("twist", 3.0, 0.0), ("fold", 1.0, 45.0)],
+            cases: vec![
+                ("flat", 1.0, 0.0),
+                ("", 2.0, 0.0),
+                ("twist", 3.0, 0.0),
+                ("fold", 1.0, 45.0),
+                ("", 1.0, 90.0),
+            ],
         },
         Figure {
             file: "fig7_fold_twist.png",
@@ -151,7 +160,7 @@ fn write_figures<'f>(
         } else {
             compare_segments(&path, f.title, &curves, &warnings)?;
         }
-        for (name, samples) in &curves {
+        for (name, _, samples) in &curves {
             let stem = stem_of(name);
             write_wingbeat_csv(&out.join(format!("{stem}.csv")), samples)?;
         }
@@ -166,7 +175,7 @@ fn write_best(out: &Path, grid: &SweepGrid, study: &Study<'_>) -> Result<Vec<Str
     let mut best_files = Vec::new();
     for &u in &grid.speeds {
         if let Some(b) = study.best(u) {
-            let stem = format!("cycle_{u}ms_best");
+            let stem = format!("wingbeat_{u}ms_best");
             let title = format!(
                 "best at {u} m/s: {}, f = {:.3} Hz, Θp = {:.1}°, COT {:.3}",
                 b.label(),
