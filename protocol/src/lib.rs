@@ -40,7 +40,10 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod auth;
 pub mod safety;
+
+use auth::{AuthError, Signer, Trailer, TRAILER_LEN};
 
 use serde::{Deserialize, Serialize};
 
@@ -98,7 +101,7 @@ macro_rules! wire_code {
 /// [`Message::SCHEMA`] string.
 macro_rules! schema_version {
     () => {
-        3
+        4
     };
 }
 
@@ -110,7 +113,7 @@ pub const HEADER_LEN: usize = 5;
 
 /// Upper bound on the encoded size of any message of this version, bytes (with the version
 /// byte). Buffers of this size never overflow.
-pub const MAX_MESSAGE_LEN: usize = 224;
+pub const MAX_MESSAGE_LEN: usize = 256;
 
 /// Key prefix of every rig: `batwing/rig/<id>/...`.
 pub const KEY_ROOT: &str = "batwing/rig";
@@ -151,6 +154,21 @@ macro_rules! message {
             const SCHEMA: &'static str = concat!("batwing/", $name, "/v", schema_version!());
         }
     };
+    ($t:ty, $name:literal, command) => {
+        message!($t, $name);
+        impl Command for $t {
+            fn sender(&self) -> OwnerId {
+                self.owner
+            }
+        }
+    };
+}
+
+/// A command: a message that is signed ([`encode_signed`], [`decode_command`]) and names
+/// its sender.
+pub trait Command: Message {
+    /// The key id the command claims to be signed with (its `owner` field).
+    fn sender(&self) -> OwnerId;
 }
 
 /// Who sent a command: 16 bytes that name one controller for the length of its run. The
@@ -183,7 +201,7 @@ pub struct MotorCommand {
     /// Stop: ramp to zero at `ramp_hz_per_s` (the target is then ignored).
     pub stop: bool,
 }
-message!(MotorCommand, "motor");
+message!(MotorCommand, "motor", command);
 
 /// Servo command, key `batwing/rig/<id>/cmd/servo`: the root pitch waveform relative to
 /// the crank phase ψ (ψ = 0 at the top of the stroke):
@@ -203,7 +221,7 @@ pub struct ServoCommand {
     /// Twist ratio ξ = tip/root pitch, dimensionless.
     pub twist_ratio: f32,
 }
-message!(ServoCommand, "servo");
+message!(ServoCommand, "servo", command);
 
 /// Arm or disarm, key `batwing/rig/<id>/arm`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -215,7 +233,7 @@ pub struct ArmCommand {
     /// True to arm, false to disarm (the motor ramps down, the servo centres).
     pub arm: bool,
 }
-message!(ArmCommand, "arm");
+message!(ArmCommand, "arm", command);
 
 /// What an [`EStop`] message asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -236,7 +254,7 @@ pub struct EStop {
     /// Stop or reset.
     pub action: EStopAction,
 }
-message!(EStop, "estop");
+message!(EStop, "estop", command);
 
 /// Heartbeat of the commanding side, key `batwing/rig/<id>/heartbeat`; feeds the rig's
 /// watchdog.
@@ -249,7 +267,7 @@ pub struct Heartbeat {
     /// Sender's monotonic clock, ns (for information; the rig uses its own clock).
     pub sender_time_ns: u64,
 }
-message!(Heartbeat, "heartbeat");
+message!(Heartbeat, "heartbeat", command);
 
 /// Which command a [`Rejection`] or a [`Telemetry::command_seq`] refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -362,6 +380,8 @@ impl core::fmt::Display for RejectReason {
 pub struct Rejection {
     /// Which command.
     pub kind: CommandKind,
+    /// Who sent it (the key id it was signed with).
+    pub by: OwnerId,
     /// Its sequence number.
     pub seq: u32,
     /// Why.
@@ -439,6 +459,12 @@ pub struct DropCounters {
     pub trailing: u32,
     /// Payloads whose CRC-32 did not match (corrupted, or not ours).
     pub checksum: u32,
+    /// Commands without a signature where one is needed (all but an e-stop Stop).
+    pub unsigned: u32,
+    /// Commands signed with an unknown key, or whose signature does not match (forged).
+    pub forged: u32,
+    /// Signed commands whose stamp was not new (replays).
+    pub replayed: u32,
 }
 
 impl DropCounters {
@@ -453,9 +479,25 @@ impl DropCounters {
         }
     }
 
+    /// Counts one command dropped by its signature check.
+    pub fn count_auth(&mut self, e: &AuthError) {
+        match e {
+            AuthError::Unsigned => self.unsigned += 1,
+            AuthError::UnknownKey(_) | AuthError::BadSignature => self.forged += 1,
+            AuthError::Replayed { .. } => self.replayed += 1,
+        }
+    }
+
     /// All dropped payloads.
     pub fn total(&self) -> u32 {
-        self.empty + self.wrong_version + self.malformed + self.trailing + self.checksum
+        self.empty
+            + self.wrong_version
+            + self.malformed
+            + self.trailing
+            + self.checksum
+            + self.unsigned
+            + self.forged
+            + self.replayed
     }
 }
 
@@ -607,6 +649,16 @@ pub fn encode<'b, M: Message>(msg: &M, buf: &'b mut [u8]) -> Result<&'b mut [u8]
 /// Decodes a payload: checks the version byte, decodes the message, checks the CRC-32 over
 /// the version and the message, and refuses leftovers.
 pub fn decode<M: Message>(payload: &[u8]) -> Result<M, DecodeError> {
+    let (msg, _, rest) = decode_parts::<M>(payload)?;
+    if !rest.is_empty() {
+        return Err(DecodeError::TrailingBytes(rest.len()));
+    }
+    Ok(msg)
+}
+
+/// The version check, the message, the CRC-32 over the version and everything after the
+/// header: (message, its bytes, the bytes after it).
+fn decode_parts<M: Message>(payload: &[u8]) -> Result<(M, &[u8], &[u8]), DecodeError> {
     let (&version, _) = payload.split_first().ok_or(DecodeError::Empty)?;
     if version != SCHEMA_VERSION {
         return Err(DecodeError::WrongVersion(version));
@@ -618,13 +670,79 @@ pub fn decode<M: Message>(payload: &[u8]) -> Result<M, DecodeError> {
     let (msg, rest) = postcard::take_from_bytes::<M>(body).map_err(|_| DecodeError::Malformed)?;
     let message = &body[..body.len() - rest.len()];
     let crc = u32::from_le_bytes([head[1], head[2], head[3], head[4]]);
-    if crc32(&[&[version], message]) != crc {
+    if crc32(&[&[version], body]) != crc {
         return Err(DecodeError::BadChecksum);
     }
-    if !rest.is_empty() {
-        return Err(DecodeError::TrailingBytes(rest.len()));
+    Ok((msg, message, rest))
+}
+
+/// Encodes a command signed by `signer` for key expression `key_expr` (the full
+/// `batwing/rig/<id>/<suffix>`): the frame of [`encode`] with the signature trailer
+/// ([`auth`]) after the message, all of it under the CRC-32. `now_stamp` is the wall clock
+/// as a stamp ([`auth::stamp_from_unix_ns`]). The message's `owner` should be
+/// [`Signer::id`]: the receiver looks the key up by it.
+pub fn encode_signed<'b, M: Command>(
+    msg: &M,
+    signer: &mut Signer,
+    key_expr: &str,
+    now_stamp: u64,
+    buf: &'b mut [u8],
+) -> Result<&'b mut [u8], EncodeError> {
+    let n = encode(msg, buf)?.len();
+    if buf.len() < n + TRAILER_LEN {
+        return Err(EncodeError);
     }
-    Ok(msg)
+    let trailer = signer.sign(key_expr, SCHEMA_VERSION, &buf[HEADER_LEN..n], now_stamp);
+    let mut t = [0u8; TRAILER_LEN];
+    trailer.write(&mut t);
+    buf[n..n + TRAILER_LEN].copy_from_slice(&t);
+    let crc = crc32(&[&[SCHEMA_VERSION], &buf[HEADER_LEN..n + TRAILER_LEN]]);
+    buf[1..HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+    Ok(&mut buf[..n + TRAILER_LEN])
+}
+
+/// A decoded command frame: the message, its bytes (what the signature covers) and its
+/// trailer when it was signed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame<'a, M> {
+    /// The message.
+    pub msg: M,
+    /// The postcard bytes of the message.
+    pub message: &'a [u8],
+    /// The signature trailer (None: unsigned).
+    pub trailer: Option<Trailer>,
+}
+
+impl<M: Command> Frame<'_, M> {
+    /// Checks the signature with `verifier` (the key the message names, the tag over
+    /// `key_expr`, the stamp new) and takes the stamp.
+    pub fn verify(&self, verifier: &mut auth::Verifier, key_expr: &str) -> Result<(), AuthError> {
+        verifier.accept(
+            key_expr,
+            SCHEMA_VERSION,
+            self.message,
+            self.msg.sender(),
+            self.trailer.as_ref(),
+        )
+    }
+}
+
+/// Decodes a command frame, signed or not: the checks of [`decode`], with exactly nothing
+/// or exactly one signature trailer after the message (other leftovers are
+/// [`DecodeError::TrailingBytes`]). The signature is not checked here
+/// ([`Frame::verify`]).
+pub fn decode_command<M: Command>(payload: &[u8]) -> Result<Frame<'_, M>, DecodeError> {
+    let (msg, message, rest) = decode_parts::<M>(payload)?;
+    let trailer = match rest.len() {
+        0 => None,
+        TRAILER_LEN => Trailer::read(rest),
+        n => return Err(DecodeError::TrailingBytes(n)),
+    };
+    Ok(Frame {
+        msg,
+        message,
+        trailer,
+    })
 }
 
 /// Keys of one rig: `batwing/rig/<id>/<suffix>`. The suffixes are the constants below.
@@ -686,6 +804,7 @@ mod tests {
             state: RigState::EStopped,
             last_rejection: Some(Rejection {
                 kind: CommandKind::Heartbeat,
+                by: OwnerId([0xFF; 16]),
                 seq: u32::MAX,
                 reason: RejectReason::NotOwner(OwnerId([0xFF; 16])),
                 rig_time_ns: u64::MAX,
@@ -698,6 +817,9 @@ mod tests {
                 malformed: u32::MAX,
                 trailing: u32::MAX,
                 checksum: u32::MAX,
+                unsigned: u32::MAX,
+                forged: u32::MAX,
+                replayed: u32::MAX,
             },
             sequence_gaps: u32::MAX,
             owner: Some(OwnerId([0xFF; 16])),
@@ -764,7 +886,7 @@ mod tests {
         .unwrap();
         assert_eq!(
             b,
-            &bytes(&[&[3, 0xB1, 0xE8, 0xB3, 0x76, 0xAC, 0x02], &OWNER_BYTES, &[1]])[..]
+            &bytes(&[&[4, 0x22, 0x4E, 0xF7, 0x97, 0xAC, 0x02], &OWNER_BYTES, &[1]])[..]
         );
         // EStop { seq: 0, owner, action: Reset }: version, seq 0, owner, variant index 1.
         let b = encode(
@@ -778,7 +900,7 @@ mod tests {
         .unwrap();
         assert_eq!(
             b,
-            &bytes(&[&[3, 0x90, 0xA4, 0x19, 0xF6, 0], &OWNER_BYTES, &[1]])[..]
+            &bytes(&[&[4, 0xDB, 0x2F, 0x27, 0xBC, 0], &OWNER_BYTES, &[1]])[..]
         );
         // f32 little-endian.
         let b = encode(
@@ -795,7 +917,7 @@ mod tests {
         assert_eq!(
             b,
             &bytes(&[
-                &[3, 0x86, 0xF8, 0xC9, 0x10, 1],
+                &[4, 0x00, 0xBE, 0x1C, 0xC2, 1],
                 &OWNER_BYTES,
                 &[0, 0, 0x80, 0x3F, 0, 0, 0, 0x40, 1]
             ])[..]
@@ -805,9 +927,16 @@ mod tests {
     }
 
     /// Payloads of the earlier versions are refused as `wrong_version`, their own checksum
-    /// right or not: v2 (CRC-32, no owner) and v1 (no checksum).
+    /// right or not: v3 (owner, no signature), v2 (CRC-32, no owner) and v1 (no checksum).
     #[test]
-    fn v1_and_v2_payloads_are_wrong_version() {
+    fn v1_v2_and_v3_payloads_are_wrong_version() {
+        // v3 Heartbeat { seq: 300, owner: 00 01 … 0F, sender_time_ns: 1 } as v3 wrote it.
+        let v3 = bytes(&[&[3, 0xB1, 0xE8, 0xB3, 0x76, 0xAC, 0x02], &OWNER_BYTES, &[1]]);
+        assert_eq!(decode::<Heartbeat>(&v3), Err(DecodeError::WrongVersion(3)));
+        assert_eq!(
+            decode_command::<Heartbeat>(&v3).map(|f| f.msg),
+            Err(DecodeError::WrongVersion(3))
+        );
         // v2 Heartbeat { seq: 300, sender_time_ns: 1 } as v2 wrote it.
         let v2 = [2, 0x87, 0xE1, 0x1E, 0x1E, 0xAC, 0x02, 0x01];
         assert_eq!(decode::<Heartbeat>(&v2), Err(DecodeError::WrongVersion(2)));
@@ -848,10 +977,19 @@ mod tests {
         }
         assert_eq!(
             decode::<Telemetry>(&buf[..n + 2]),
+            Err(DecodeError::BadChecksum),
+            "the CRC-32 covers everything after the header"
+        );
+        let mut long = buf;
+        long[n..n + 2].copy_from_slice(&[7, 7]);
+        let crc = crc32(&[&[SCHEMA_VERSION], &long[HEADER_LEN..n + 2]]);
+        long[1..HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+        assert_eq!(
+            decode::<Telemetry>(&long[..n + 2]),
             Err(DecodeError::TrailingBytes(2))
         );
         // A bad enum index does not decode.
-        let mut bad_enum = bytes(&[&[3, 0, 0, 0, 0, 0], &OWNER_BYTES, &[9]]);
+        let mut bad_enum = bytes(&[&[4, 0, 0, 0, 0, 0], &OWNER_BYTES, &[9]]);
         assert_eq!(decode::<EStop>(&bad_enum), Err(DecodeError::Malformed));
         bad_enum[0] = 2;
         assert_eq!(
@@ -895,6 +1033,66 @@ mod tests {
         assert_eq!(accepted, 0);
     }
 
+    /// A signed command: the v4 frame with the trailer after the message, under the CRC;
+    /// it decodes as a command, verifies once, and not as a plain message.
+    #[test]
+    fn signed_commands_carry_their_trailer_under_the_checksum() {
+        use auth::{Key, Verifier};
+        let key = Key::new([9; auth::SECRET_LEN]);
+        let mut signer = Signer::new(key.clone(), 3, 0);
+        let hb = Heartbeat {
+            seq: 300,
+            owner: signer.id(),
+            sender_time_ns: 1,
+        };
+        let expr = "batwing/rig/rig1/heartbeat";
+        let mut buf = [0u8; MAX_MESSAGE_LEN];
+        let n = encode_signed(&hb, &mut signer, expr, 0x0102_0304_0506, &mut buf)
+            .unwrap()
+            .len();
+        let plain_len = encode(&hb, &mut [0u8; 64]).unwrap().len();
+        assert_eq!(n, plain_len + TRAILER_LEN);
+        assert_eq!(buf[plain_len], 3, "link");
+        assert_eq!(&buf[plain_len + 1..plain_len + 7], &[6, 5, 4, 3, 2, 1], "stamp LE");
+        let frame = decode_command::<Heartbeat>(&buf[..n]).unwrap();
+        assert_eq!(frame.msg, hb);
+        assert_eq!(frame.trailer.unwrap().stamp, 0x0102_0304_0506);
+        let mut v = Verifier::default();
+        v.keys.add(key).unwrap();
+        assert_eq!(frame.verify(&mut v, expr), Ok(()));
+        assert_eq!(
+            frame.verify(&mut v, expr),
+            Err(AuthError::Replayed {
+                last: 0x0102_0304_0506
+            })
+        );
+        assert_eq!(
+            decode::<Heartbeat>(&buf[..n]),
+            Err(DecodeError::TrailingBytes(TRAILER_LEN))
+        );
+        let mut flipped = buf;
+        flipped[n - 1] ^= 1;
+        assert_eq!(
+            decode_command::<Heartbeat>(&flipped[..n]).map(|f| f.msg),
+            Err(DecodeError::BadChecksum)
+        );
+        assert_eq!(
+            encode_signed(&hb, &mut signer, expr, 0, &mut [0u8; 30]),
+            Err(EncodeError)
+        );
+        // Unsigned: no trailer, refused by the verifier.
+        let m = encode(&hb, &mut buf).unwrap().len();
+        let frame = decode_command::<Heartbeat>(&buf[..m]).unwrap();
+        assert_eq!(frame.trailer, None);
+        assert_eq!(frame.verify(&mut v, expr), Err(AuthError::Unsigned));
+        let mut c = DropCounters::default();
+        c.count_auth(&AuthError::Unsigned);
+        c.count_auth(&AuthError::BadSignature);
+        c.count_auth(&AuthError::UnknownKey(OWNER));
+        c.count_auth(&AuthError::Replayed { last: 0 });
+        assert_eq!((c.unsigned, c.forged, c.replayed, c.total()), (1, 2, 1, 4));
+    }
+
     #[test]
     fn crc32_is_zlibs() {
         // zlib.crc32(b"123456789") == 0xCBF43926, the check value of CRC-32/ISO-HDLC.
@@ -930,8 +1128,8 @@ mod tests {
 
     #[test]
     fn schemas_name_type_and_version() {
-        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v3");
-        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v3");
+        assert_eq!(Telemetry::SCHEMA, "batwing/telemetry/v4");
+        assert_eq!(MotorCommand::SCHEMA, "batwing/motor/v4");
         assert_eq!(RigStatus::TYPE_NAME, "status");
     }
 }

@@ -25,10 +25,13 @@
 //!   ([`Safety::last_release`]).
 //! - The owner's sequence numbers must rise on every key: a number at or below the last one
 //!   taken from the owner on that key is refused ([`RejectReason::StaleSeq`], counted in
-//!   [`Safety::stale_seq`]). The arming of the free rig by a new owner starts fresh
-//!   tracking; the last owner stays tracked after its flight, so that arming again it goes
-//!   on from its numbers. Resets from
-//!   operators and Stops are not tracked (several operators share the e-stop key).
+//!   [`Safety::stale_seq`]) as a reordering. Every arming of the free rig starts fresh
+//!   tracking (a restarted controller counts from 0 again); replays across flights and
+//!   restarts are refused before they get here, by the signature's rising stamp
+//!   ([`crate::auth`]). Resets from operators and Stops are not tracked (several operators
+//!   share the e-stop key).
+//! - Every input handed to [`Safety::handle`] has passed the signature check (an e-stop
+//!   Stop may come unsigned): the sender it names is proven.
 //!
 //! Times are in ns of the rig's monotonic clock.
 
@@ -299,6 +302,7 @@ impl Safety {
                 }
                 self.last_rejection = Some(Rejection {
                     kind,
+                    by: input.owner(),
                     seq,
                     reason,
                     rig_time_ns: now_ns,
@@ -392,13 +396,12 @@ impl Safety {
             return Ok(());
         }
         if self.owner.is_none() {
-            // A new owner's sequence numbers are tracked afresh; the last owner arming
-            // again goes on from its numbers (taken by `admit`).
-            if self.tracked != Some(a.owner) {
-                self.tracked = Some(a.owner);
-                self.trackers = [SeqTracker::default(); 5];
-                self.take_seq(CommandKind::Arm, a.seq)?;
-            }
+            // Every flight tracks its owner's sequence numbers afresh (a restarted
+            // controller starts at 0 again); replays across flights and restarts are the
+            // signature stamps' to refuse (`auth`).
+            self.tracked = Some(a.owner);
+            self.trackers = [SeqTracker::default(); 5];
+            self.take_seq(CommandKind::Arm, a.seq)?;
             self.owner = Some(a.owner);
             self.state = RigState::Armed;
             self.watchdog_tripped = false;
@@ -478,6 +481,7 @@ impl Safety {
     fn disarm(&mut self) {
         self.state = RigState::Disarmed;
         self.owner = None;
+        self.tracked = None;
         self.setpoints = Setpoints::safe(self.limits.safe_ramp_hz_per_s);
     }
 
@@ -832,18 +836,11 @@ mod tests {
         // A stale number is not taken: the next one above the last goes through.
         s.handle(3, motor(8, 6.0, 10.0)).unwrap();
         s.handle(3, arm(4, false)).unwrap();
-        // The same owner arming again goes on from its numbers ...
-        assert_eq!(
-            s.handle(4, arm(4, true)),
-            Err(RejectReason::StaleSeq { last: 4 })
-        );
-        s.handle(4, arm(5, true)).unwrap();
-        assert_eq!(
-            s.handle(4, motor(8, 6.0, 10.0)),
-            Err(RejectReason::StaleSeq { last: 8 })
-        );
-        s.handle(5, arm(6, false)).unwrap();
-        // ... a new owner starts afresh.
+        // The same owner arming again (a restarted controller) starts afresh, as does a
+        // new owner.
+        s.handle(4, arm(0, true)).unwrap();
+        s.handle(4, motor(0, 6.0, 10.0)).unwrap();
+        s.handle(5, arm(1, false)).unwrap();
         s.handle(6, from(B, arm(0, true))).unwrap();
         s.handle(6, from(B, motor(0, 6.0, 10.0))).unwrap();
         assert_eq!(s.state(), RigState::Running);
@@ -891,15 +888,10 @@ mod tests {
         s.handle(5, estop(4, EStopAction::Reset)).unwrap();
         assert_eq!(s.last_release.unwrap().by, A);
         assert!(s.last_release.unwrap().by_owner);
-        s.handle(6, arm(2, true)).unwrap();
+        // A new flight tracks afresh (replays across flights are the stamps' to refuse).
+        s.handle(6, arm(0, true)).unwrap();
         s.handle(6, estop(5, EStopAction::Stop)).unwrap();
-        assert_eq!(
-            s.handle(7, estop(4, EStopAction::Reset)),
-            Err(RejectReason::StaleSeq { last: 4 }),
-            "a replayed reset of the owner"
-        );
-        assert_eq!(s.state(), RigState::EStopped);
-        s.handle(8, estop(6, EStopAction::Reset)).unwrap();
+        s.handle(8, estop(0, EStopAction::Reset)).unwrap();
         assert_eq!(s.state(), RigState::Disarmed);
     }
 }

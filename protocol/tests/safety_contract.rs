@@ -372,7 +372,7 @@ fn reasons_read_as_documented() {
 fn decode_and_encode_errors_say_what_was_wrong() {
     for (e, says) in [
         (DecodeError::Empty, "empty"),
-        (DecodeError::WrongVersion(1), "version 1, expected 3"),
+        (DecodeError::WrongVersion(1), "version 1, expected 4"),
         (DecodeError::Malformed, "does not decode"),
         (DecodeError::TrailingBytes(3), "3 bytes left over"),
         (DecodeError::BadChecksum, "checksum"),
@@ -407,7 +407,10 @@ fn dropped_payloads_are_counted_by_reason() {
             wrong_version: 2,
             malformed: 3,
             trailing: 1,
-            checksum: 2
+            checksum: 2,
+            unsigned: 0,
+            forged: 0,
+            replayed: 0,
         }
     );
     assert_eq!(d.total(), errors.len() as u32);
