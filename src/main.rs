@@ -46,6 +46,8 @@ enum Command {
     Router(commands::router::RouterArgs),
     /// A CA and a TLS certificate and key per role (router, rig, bridge, operator, observer).
     Certs(commands::certs::CertsArgs),
+    /// The keys that sign rig commands: `keys new [--out FILE]`, `keys id [--key FILE]`.
+    Keys(commands::keys::KeysArgs),
     /// MCAP logging of the bridge's local iceoryx2 streams: `log record|info|export|plot`.
     Log(batwing_log::LogArgs),
 }
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Tail(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Router(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
         Command::Certs(a) => a.run().map(|()| ExitCode::SUCCESS),
+        Command::Keys(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Log(a) => a.run(&stop_flag()).map(|()| ExitCode::SUCCESS),
     };
     // Queued log lines first, then the error line last.

@@ -36,7 +36,8 @@ fn sizes() -> (usize, usize) {
         &mut buf,
     )
     .unwrap()
-    .len();
+    .len()
+        + batwing_protocol::auth::TRAILER_LEN;
     let t = Telemetry {
         seq: 1_000_000,
         rig_time_ns: 100_000_000_000,
@@ -53,6 +54,11 @@ fn sizes() -> (usize, usize) {
     (cmd, encode(&t, &mut buf).unwrap().len())
 }
 
+/// The key the bench's client signs with and its rig accepts.
+fn bench_key() -> batwing_protocol::auth::Key {
+    batwing_protocol::auth::Key::new([0x42; batwing_protocol::auth::SECRET_LEN])
+}
+
 /// The virtual rig `bench` at 1 kHz on `port` (this binary re-run with BATWING_RIG_PORT),
 /// until killed.
 fn rig(port: u16) {
@@ -62,6 +68,12 @@ fn rig(port: u16) {
         params: RigParams::default(),
         limits: Limits::default(),
         duration: None,
+        keys: {
+            let mut k = batwing_protocol::auth::Keyring::default();
+            k.add(bench_key()).unwrap();
+            k
+        },
+        replay_state: None,
     };
     let node = RigNode::open(&ZenohArgs::loopback(port), &cfg).unwrap();
     node.run(&AtomicBool::new(false)).unwrap();
@@ -175,7 +187,12 @@ fn main() {
         .spawn()
         .unwrap();
     let session = ZenohArgs::loopback(base + 1).open(Role::Connect).unwrap();
-    let client = Arc::new(RigClient::new(session, RigKeys::new("bench").unwrap()).unwrap());
+    let client = Arc::new(RigClient::new(
+        session,
+        RigKeys::new("bench").unwrap(),
+        batwing_protocol::auth::Signer::new(bench_key(), 0, 0),
+    )
+    .unwrap());
     client.wait_for_rig(Duration::from_secs(20)).unwrap();
     let telemetry = client.take_telemetry().unwrap();
     let stop = Arc::new(AtomicBool::new(false));

@@ -8,7 +8,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::Context;
+use batwing_protocol::auth::Signer;
 use batwing_protocol::{EStopAction, RigState};
+use batwing_session::signing::KeyArgs;
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use clap::{Args, Subcommand};
 
@@ -87,6 +89,9 @@ pub struct RunArgs {
     /// Do not republish over iceoryx2 nor take local commands.
     #[arg(long)]
     pub no_local: bool,
+    /// The key to sign the commands with.
+    #[command(flatten)]
+    pub keys: KeyArgs,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -112,8 +117,9 @@ impl RunArgs {
                 s.pitch_offset
             );
         }
+        let signer = Signer::new(self.keys.signing_key()?, LINK_RUN, 0);
         let session = self.zenoh.open(Role::Connect)?;
-        let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?)?);
+        let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?, signer)?);
         // The local side is an add-on: if iceoryx2 cannot start, the bridge flies without it.
         let local = if self.no_local {
             None
@@ -138,6 +144,20 @@ impl RunArgs {
         let summary = result?;
         Ok(batwing_process::print_summary(self.json, &summary)?)
     }
+}
+
+/// The link id of `bridge run`'s signatures.
+pub const LINK_RUN: u8 = 0;
+
+/// The link id of `bridge estop`'s signatures: its own stamp sequence, so that an e-stop
+/// sent with the key of a running bridge never collides with the bridge's stamps.
+pub const LINK_ESTOP: u8 = 1;
+
+/// A random key no rig knows (a Stop without a key of one's own).
+fn throwaway_key() -> anyhow::Result<batwing_protocol::auth::Key> {
+    let mut secret = [0u8; batwing_protocol::auth::SECRET_LEN];
+    getrandom::fill(&mut secret).map_err(|e| anyhow::anyhow!("random generator: {e}"))?;
+    Ok(batwing_protocol::auth::Key::new(secret))
 }
 
 /// How long a command waits for its Zenoh session to close before it exits anyway. A
@@ -170,9 +190,13 @@ pub struct EStopArgs {
     /// Rig id.
     #[arg(long, default_value = DEFAULT_ID)]
     pub id: String,
-    /// Release the latched e-stop instead (the rig goes to Disarmed).
+    /// Release the latched e-stop instead (the rig goes to Disarmed); needs a key the rig
+    /// accepts.
     #[arg(long)]
     pub reset: bool,
+    /// The key to sign with.
+    #[command(flatten)]
+    pub keys: KeyArgs,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -181,8 +205,19 @@ pub struct EStopArgs {
 impl EStopArgs {
     /// Sends the e-stop (or reset) and waits for the rig to confirm.
     pub fn run(self) -> anyhow::Result<()> {
+        // A Stop is taken from anyone: without a key of its own it goes out under a
+        // throwaway one. A reset must be signed by a key the rig accepts.
+        let key = match self.keys.signing_key() {
+            Ok(k) => k,
+            Err(e) if !self.reset => {
+                tracing::warn!(%e, "no key; sending the stop unsigned-equivalent");
+                throwaway_key()?
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let signer = Signer::new(key, LINK_ESTOP, 0);
         let session = self.zenoh.open(Role::Connect)?;
-        let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?)?);
+        let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?, signer)?);
         client.wait_for_rig(Duration::from_secs(5))?;
         let (action, want) = if self.reset {
             (EStopAction::Reset, RigState::Disarmed)

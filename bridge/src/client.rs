@@ -2,21 +2,23 @@
 //! subscription with drop and gap counters, and the rig's liveliness. Used by the bridge,
 //! the tests and the benchmark.
 //!
-//! Every command carries the client's owner id, its Zenoh session id
-//! ([`RigClient::owner`]): the rig belongs to the client that armed it until it is disarmed,
-//! and refuses every other client's arming, motion, heartbeats and disarm.
+//! Every command is signed with the client's key ([`batwing_protocol::auth`]) and carries
+//! the key's id as its owner ([`RigClient::owner`]): the rig belongs to the key that armed
+//! it until it is disarmed, and refuses every other key's arming, motion, heartbeats and
+//! disarm, and every frame that is unsigned, forged or replayed.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+use batwing_protocol::auth::Signer;
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
-    decode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
+    decode, keys, ArmCommand, Command, CommandKind, DropCounters, EStop, EStopAction, Heartbeat,
     MotorCommand, OwnerId, RigStatus, ServoCommand, Telemetry,
 };
-use batwing_session::{publisher, put, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
+use batwing_session::{publisher, put_signed, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
 use zenoh::pubsub::Publisher;
 use zenoh::sample::SampleKind;
 use zenoh::{Session, Wait};
@@ -105,8 +107,10 @@ pub struct RigClient {
     arm: Publisher<'static>,
     estop: Publisher<'static>,
     heartbeat: Publisher<'static>,
-    /// The id every command carries: the session's Zenoh id.
+    /// The id every command carries: the signing key's.
     owner: OwnerId,
+    /// Signs every command (one stamp sequence for all keys).
+    signer: Mutex<Signer>,
     /// True once this client has sent an arm.
     arm_sent: AtomicBool,
     /// One sequence counter per key (the rig counts gaps per key).
@@ -122,8 +126,9 @@ pub struct RigClient {
 pub const TELEMETRY_QUEUE: usize = 65_536;
 
 impl RigClient {
-    /// Declares publishers, subscribers and the bridge's liveliness token on `session`.
-    pub fn new(session: Session, keys: RigKeys) -> Result<Self, BridgeError> {
+    /// Declares publishers, subscribers and the bridge's liveliness token on `session`;
+    /// every command is signed by `signer`.
+    pub fn new(session: Session, keys: RigKeys, signer: Signer) -> Result<Self, BridgeError> {
         let shared = Arc::new(Shared::default());
         let (tx, rx) = sync_channel::<(Instant, Telemetry)>(TELEMETRY_QUEUE);
         let z = |e: zenoh::Error| SessionError::Zenoh(e.to_string());
@@ -174,7 +179,8 @@ impl RigClient {
             arm: publisher::<ArmCommand>(&session, keys.key(keys::ARM), COMMAND_QOS)?,
             estop: publisher::<EStop>(&session, keys.key(keys::ESTOP), ESTOP_QOS)?,
             heartbeat: publisher::<Heartbeat>(&session, keys.key(keys::HEARTBEAT), COMMAND_QOS)?,
-            owner: OwnerId(session.zid().to_le_bytes()),
+            owner: signer.id(),
+            signer: Mutex::new(signer),
             arm_sent: AtomicBool::new(false),
             session,
             keys,
@@ -192,8 +198,7 @@ impl RigClient {
         &self.keys
     }
 
-    /// The owner id this client's commands carry (its Zenoh id as 16 bytes; `Display`
-    /// prints it as the `<zid>` of its liveliness token).
+    /// The owner id this client's commands carry: its signing key's id.
     pub fn owner(&self) -> OwnerId {
         self.owner
     }
@@ -294,8 +299,10 @@ impl RigClient {
         self.seq[kind as usize].fetch_add(1, Ordering::Relaxed)
     }
 
-    fn send<M: Message>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
-        Ok(put(publisher, msg)?)
+    /// Signs `msg` for the publisher's key and puts it.
+    fn send<M: Command>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
+        let mut signer = self.signer.lock().unwrap_or_else(|p| p.into_inner());
+        Ok(put_signed(publisher, msg, &mut signer)?)
     }
 
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.

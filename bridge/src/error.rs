@@ -34,11 +34,11 @@ pub enum BridgeError {
     #[error("rig refused: {0}")]
     Refused(String),
     /// Another controller owns the rig: this bridge leaves it alone.
-    #[error("rig {id} is owned by {owner} (another bridge flies it; its liveliness token is batwing/rig/{id}/alive/bridge/{owner}); not touching it")]
+    #[error("rig {id} is owned by key {owner} (another controller flies it); not touching it")]
     Owned {
         /// Rig id.
         id: String,
-        /// The owner's id (its Zenoh id).
+        /// The owner's key id.
         owner: batwing_protocol::OwnerId,
     },
     /// The rig went away.

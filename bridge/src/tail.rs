@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use batwing_local::TelemetryJson;
 
 use batwing_protocol::{
-    decode, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus, ServoCommand,
+    decode, decode_command, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus, ServoCommand,
     Telemetry, KEY_ROOT,
 };
 use zenoh::Wait;
@@ -48,11 +48,12 @@ pub fn decode_by_key(key: &str, bytes: &[u8]) -> Option<Result<AnyMessage, Decod
     Some(match suffix {
         keys::TELEMETRY => decode(bytes).map(AnyMessage::Telemetry),
         keys::STATUS => decode(bytes).map(AnyMessage::Status),
-        keys::MOTOR => decode(bytes).map(AnyMessage::Motor),
-        keys::SERVO => decode(bytes).map(AnyMessage::Servo),
-        keys::ARM => decode(bytes).map(AnyMessage::Arm),
-        keys::ESTOP => decode(bytes).map(AnyMessage::Estop),
-        keys::HEARTBEAT => decode(bytes).map(AnyMessage::Heartbeat),
+        // Commands decode signed or not; the tail shows them, it does not judge signatures.
+        keys::MOTOR => decode_command(bytes).map(|f| AnyMessage::Motor(f.msg)),
+        keys::SERVO => decode_command(bytes).map(|f| AnyMessage::Servo(f.msg)),
+        keys::ARM => decode_command(bytes).map(|f| AnyMessage::Arm(f.msg)),
+        keys::ESTOP => decode_command(bytes).map(|f| AnyMessage::Estop(f.msg)),
+        keys::HEARTBEAT => decode_command(bytes).map(|f| AnyMessage::Heartbeat(f.msg)),
         _ => return None,
     })
 }

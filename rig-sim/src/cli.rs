@@ -4,9 +4,11 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use batwing_protocol::safety::Limits;
+use batwing_session::signing::KeyArgs;
 use batwing_session::ZenohArgs;
 use clap::{Args, Subcommand};
 
+use crate::error::RigError;
 use crate::node::{RigConfig, RigNode};
 use crate::physics::RigParams;
 
@@ -52,6 +54,17 @@ pub struct SimArgs {
     /// Stop after this many seconds.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// Where the last signature stamp per sender is kept, so that a restarted rig refuses
+    /// commands from before its restart. Default: `<config dir>/batwing/rig-<id>.stamps`.
+    #[arg(long, value_name = "FILE")]
+    pub replay_state: Option<std::path::PathBuf>,
+    /// The keys whose signed commands the rig accepts, one per line (`<hex secret> [name]`).
+    /// Default: the key of `--key`, or the user's default key.
+    #[arg(long, value_name = "FILE")]
+    pub authorized_keys: Option<std::path::PathBuf>,
+    /// `--key`: one more accepted key (with `--authorized-keys`), or the only one.
+    #[command(flatten)]
+    pub keys: KeyArgs,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -67,9 +80,14 @@ impl RigArgs {
 }
 
 impl SimArgs {
-    /// The run's configuration (degrees and ms from the command line, SI inside).
-    pub fn config(&self) -> RigConfig {
-        RigConfig {
+    /// The run's configuration (degrees and ms from the command line, SI inside), with the
+    /// keys read (the default key created on first use).
+    pub fn config(&self) -> Result<RigConfig, RigError> {
+        let replay_state = match &self.replay_state {
+            Some(p) => Some(p.clone()),
+            None => dirs_replay_state(&self.id)?,
+        };
+        Ok(RigConfig {
             id: self.id.clone(),
             telemetry_hz: self.rate,
             params: RigParams {
@@ -83,13 +101,21 @@ impl SimArgs {
                 ..Limits::default()
             },
             duration: self.duration.map(Duration::from_secs_f64),
-        }
+            keys: self.keys.keyring(self.authorized_keys.as_deref())?,
+            replay_state,
+        })
     }
 
     /// Runs the virtual rig until `stop` or the duration.
     pub fn run(self, stop: &AtomicBool) -> anyhow::Result<()> {
-        let summary = RigNode::open(&self.zenoh, &self.config())?.run(stop)?;
+        let summary = RigNode::open(&self.zenoh, &self.config()?)?.run(stop)?;
         eprintln!("rig stopped: {}", serde_json::to_string(&summary)?);
         Ok(())
     }
+}
+
+/// The default replay state of rig `id`: beside the default key, `rig-<id>.stamps`.
+fn dirs_replay_state(id: &str) -> Result<Option<std::path::PathBuf>, RigError> {
+    let key = batwing_session::signing::default_key_path()?;
+    Ok(key.parent().map(|d| d.join(format!("rig-{id}.stamps"))))
 }

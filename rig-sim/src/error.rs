@@ -19,6 +19,17 @@ pub enum RigError {
     /// The log's writer thread could not start.
     #[error("starting the log writer: {0}")]
     Io(#[from] std::io::Error),
+    /// The key files.
+    #[error(transparent)]
+    Key(#[from] batwing_session::signing::KeyError),
+    /// The replay state file could not be read or is not one.
+    #[error("replay state {path}: {message}")]
+    ReplayState {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// The model refused the mount.
     #[error("model: {0}")]
     Model(#[from] batwing_model::ModelError),

@@ -8,7 +8,26 @@ use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TrySendError};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use batwing_protocol::auth::AuthError;
 use batwing_protocol::{CommandKind, DecodeError, OwnerId, RejectReason};
+
+/// Why a payload was dropped before the safety contract saw it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DropReason {
+    /// It did not decode.
+    Decode(DecodeError),
+    /// Its signature was missing, wrong or a replay.
+    Auth(AuthError),
+}
+
+impl core::fmt::Display for DropReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            DropReason::Decode(e) => e.fmt(f),
+            DropReason::Auth(e) => e.fmt(f),
+        }
+    }
+}
 
 /// Lines of one kind written per second before the rest are only counted.
 pub const PER_SECOND: u32 = 5;
@@ -43,7 +62,7 @@ pub enum Event {
         /// Its length, bytes.
         len: usize,
         /// Why.
-        reason: DecodeError,
+        reason: DropReason,
         /// Payloads dropped since start.
         total: u32,
     },

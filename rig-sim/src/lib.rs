@@ -7,6 +7,8 @@
 //! - [`node`]: the rig as a Zenoh node ([`RigNode`]): commands in, the safety contract of
 //!   `batwing_protocol::safety`, physics on the rig's clock, telemetry and status out.
 //! - [`events`]: the rig's events as logging lines, rate-limited and off the control loop ([`events::RigEvents`]).
+//! - [`replay`]: the last signature stamp per sender on disk, so that a restarted rig
+//!   refuses frames from before its restart.
 //! - [`cli`]: `batwing rig sim`.
 
 pub mod cli;
@@ -14,6 +16,7 @@ pub mod error;
 pub mod events;
 pub mod node;
 pub mod physics;
+pub mod replay;
 
 pub use error::RigError;
 pub use node::{RigConfig, RigNode, RigSummary};

@@ -14,10 +14,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
+use batwing_protocol::auth::{Keyring, Verifier};
 use batwing_protocol::safety::{Input, Limits, Safety};
 use batwing_protocol::{
-    decode, flags, keys, ArmCommand, CommandKind, DecodeError, DropCounters, EStop, Heartbeat,
-    MotorCommand, RejectReason, RigInfo, RigState, RigStatus, ServoCommand, Telemetry,
+    decode_command, flags, keys, ArmCommand, Command, CommandKind, DropCounters, EStop,
+    EStopAction, Heartbeat, MotorCommand, RejectReason, RigInfo, RigState, RigStatus,
+    ServoCommand, Telemetry,
 };
 use batwing_session::{
     publisher, put, RigKeys, Role, SessionError, ZenohArgs, TELEMETRY_ECHO_QOS, TELEMETRY_QOS,
@@ -26,8 +28,9 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::{Session, Wait};
 
 use crate::error::RigError;
-use crate::events::{Event, RigEvents};
+use crate::events::{DropReason, Event, RigEvents};
 use crate::physics::{Measurements, RigParams, VirtualRig};
+use crate::replay::ReplayStore;
 
 /// Physics step of the virtual rig, s.
 pub const PHYSICS_STEP: f64 = 2.5e-4;
@@ -52,6 +55,10 @@ pub struct RigConfig {
     pub limits: Limits,
     /// Stop after this long (None: until `stop`).
     pub duration: Option<Duration>,
+    /// The keys whose signed commands the rig accepts.
+    pub keys: Keyring,
+    /// Where the last stamp per sender is kept across restarts (None: in memory only).
+    pub replay_state: Option<std::path::PathBuf>,
 }
 
 /// What a rig run did.
@@ -74,13 +81,39 @@ pub struct RigSummary {
 /// A received payload and the command key it came on.
 type Inbound = (CommandKind, Vec<u8>);
 
-fn decode_input(kind: CommandKind, bytes: &[u8]) -> Result<Input, DecodeError> {
+/// Decodes a command payload and checks its signature against `verifier` (`key_expr` is
+/// the key it came on). An e-stop Stop is taken signed or not, its signature right or not:
+/// the e-stop is everyone's.
+fn authenticate(
+    verifier: &mut Verifier,
+    key_expr: &str,
+    kind: CommandKind,
+    bytes: &[u8],
+) -> Result<Input, DropReason> {
+    fn checked<M: Command + Copy>(
+        v: &mut Verifier,
+        key_expr: &str,
+        bytes: &[u8],
+        open: impl Fn(&M) -> bool,
+    ) -> Result<M, DropReason> {
+        let frame = decode_command::<M>(bytes).map_err(DropReason::Decode)?;
+        match frame.verify(v, key_expr) {
+            Ok(()) => Ok(frame.msg),
+            Err(_) if open(&frame.msg) => Ok(frame.msg),
+            Err(e) => Err(DropReason::Auth(e)),
+        }
+    }
+    let v = verifier;
     Ok(match kind {
-        CommandKind::Motor => Input::Motor(decode::<MotorCommand>(bytes)?),
-        CommandKind::Servo => Input::Servo(decode::<ServoCommand>(bytes)?),
-        CommandKind::Arm => Input::Arm(decode::<ArmCommand>(bytes)?),
-        CommandKind::EStop => Input::EStop(decode::<EStop>(bytes)?),
-        CommandKind::Heartbeat => Input::Heartbeat(decode::<Heartbeat>(bytes)?),
+        CommandKind::Motor => Input::Motor(checked::<MotorCommand>(v, key_expr, bytes, |_| false)?),
+        CommandKind::Servo => Input::Servo(checked::<ServoCommand>(v, key_expr, bytes, |_| false)?),
+        CommandKind::Arm => Input::Arm(checked::<ArmCommand>(v, key_expr, bytes, |_| false)?),
+        CommandKind::EStop => Input::EStop(checked::<EStop>(v, key_expr, bytes, |e| {
+            e.action == EStopAction::Stop
+        })?),
+        CommandKind::Heartbeat => {
+            Input::Heartbeat(checked::<Heartbeat>(v, key_expr, bytes, |_| false)?)
+        }
     })
 }
 
@@ -195,6 +228,12 @@ pub struct RigNode {
     /// Rig time up to which the physics has run, ns.
     sim_ns: u64,
     duration: Option<Duration>,
+    /// The authorized keys and the last stamp per sender.
+    verifier: Verifier,
+    /// The replay guard on disk.
+    replay: Option<ReplayStore>,
+    /// The full key expression of each command kind (what the signatures cover).
+    command_keys: [String; 5],
 }
 
 impl RigNode {
@@ -209,6 +248,13 @@ impl RigNode {
         }
         let keys = RigKeys::new(&cfg.id)?;
         let rig = VirtualRig::new(cfg.params)?;
+        let (replay, guard) = match &cfg.replay_state {
+            Some(path) => {
+                let (store, guard) = ReplayStore::open(path)?;
+                (Some(store), guard)
+            }
+            None => (None, Default::default()),
+        };
         let links = Links::open(zenoh, &keys)?;
         let mut events = RigEvents::start()?;
         events.report(
@@ -236,6 +282,17 @@ impl RigNode {
             events,
             sim_ns: 0,
             duration: cfg.duration,
+            verifier: Verifier {
+                keys: cfg.keys.clone(),
+                guard,
+            },
+            replay,
+            command_keys: CommandKind::ALL
+                .iter()
+                .map(|&k| keys.key(command_key(k)))
+                .collect::<Vec<_>>()
+                .try_into()
+                .unwrap_or_default(),
         })
     }
 
@@ -250,6 +307,9 @@ impl RigNode {
         }
         let summary = self.summary();
         let _ = self.links.session.close().wait();
+        if let Some(store) = self.replay.take() {
+            store.close();
+        }
         self.events.close(Duration::from_millis(500));
         Ok(summary)
     }
@@ -308,8 +368,14 @@ impl RigNode {
     fn on_message(&mut self, kind: CommandKind, bytes: &[u8]) -> Result<(), RigError> {
         let now = self.clock.ns(Instant::now()).max(self.sim_ns);
         self.advance_to(now);
-        let echo = match decode_input(kind, bytes) {
-            Ok(input) => self.handle(now, input),
+        let key_expr = &self.command_keys[kind as usize];
+        let echo = match authenticate(&mut self.verifier, key_expr, kind, bytes) {
+            Ok(input) => {
+                if let Some(store) = &self.replay {
+                    store.save(&self.verifier.guard);
+                }
+                self.handle(now, input)
+            }
             Err(e) => {
                 self.drop_payload(kind, bytes.len(), &e);
                 false
@@ -359,8 +425,11 @@ impl RigNode {
         true
     }
 
-    fn drop_payload(&mut self, kind: CommandKind, len: usize, e: &DecodeError) {
-        self.dropped.count(e);
+    fn drop_payload(&mut self, kind: CommandKind, len: usize, e: &DropReason) {
+        match e {
+            DropReason::Decode(d) => self.dropped.count(d),
+            DropReason::Auth(a) => self.dropped.count_auth(a),
+        }
         self.counters.published_revision = None;
         let now = self.clock.ns(Instant::now());
         self.events.report(

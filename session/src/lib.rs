@@ -4,9 +4,12 @@
 //! command flattens in, the embedded default configuration, the key space of a rig and the
 //! QoS of each stream.
 
+pub mod signing;
+
 use std::path::PathBuf;
 
-use batwing_protocol::{encode, keys, Message, KEY_ROOT, MAX_MESSAGE_LEN};
+use batwing_protocol::auth::Signer;
+use batwing_protocol::{encode, encode_signed, keys, Command, Message, KEY_ROOT, MAX_MESSAGE_LEN};
 use clap::Args;
 use zenoh::bytes::Encoding;
 use zenoh::qos::{CongestionControl, Priority};
@@ -258,6 +261,23 @@ pub fn put<M: Message>(
 ) -> Result<(), SessionError> {
     let mut buf = [0u8; MAX_MESSAGE_LEN];
     let bytes = encode(msg, &mut buf).map_err(|e| SessionError::Zenoh(format!("encoding: {e}")))?;
+    publisher
+        .put(bytes.to_vec())
+        .wait()
+        .map_err(|e| SessionError::Zenoh(format!("publishing {}: {e}", M::TYPE_NAME)))
+}
+
+/// Encodes `msg` signed by `signer` for the publisher's key expression, stamped with the
+/// wall clock now ([`signing::stamp_now`]), and publishes it.
+pub fn put_signed<M: Command>(
+    publisher: &zenoh::pubsub::Publisher<'_>,
+    msg: &M,
+    signer: &mut Signer,
+) -> Result<(), SessionError> {
+    let mut buf = [0u8; MAX_MESSAGE_LEN];
+    let key_expr = publisher.key_expr().as_str();
+    let bytes = encode_signed(msg, signer, key_expr, signing::stamp_now(), &mut buf)
+        .map_err(|e| SessionError::Zenoh(format!("encoding: {e}")))?;
     publisher
         .put(bytes.to_vec())
         .wait()

@@ -3,6 +3,7 @@
 
 pub mod atlas;
 pub mod certs;
+pub mod keys;
 pub mod paper;
 pub mod router;
 pub mod sweep;
