@@ -5,7 +5,7 @@
 //! computed here.
 
 use std::io::Write;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::sync::mpsc::Receiver;
 use std::time::Instant;
 
@@ -17,7 +17,7 @@ use batwing_protocol::{flags, Telemetry};
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
 mod harness;
-use harness::{serial, Proc, EXE, WAIT};
+use harness::{serial, Proc, WAIT};
 
 /// The virtual rig's defaults (`rig sim --wind`, `--fold`).
 const WIND: f64 = 5.0;
@@ -32,7 +32,7 @@ fn port(test: u16) -> u16 {
 /// and the Zenoh options `zenoh`.
 fn spawn_rig(id: &str, zenoh: &[&str]) -> Proc {
     Proc(
-        Command::new(EXE)
+        harness::batwing()
             .args(["rig", "sim", "--id", id, "--watchdog-ms", "500"])
             .args(zenoh)
             .stdout(Stdio::null())
@@ -44,7 +44,7 @@ fn spawn_rig(id: &str, zenoh: &[&str]) -> Proc {
 
 /// `bridge run --id id --json --no-local` with `extra` arguments, to its end.
 fn bridge(id: &str, extra: &[&str]) -> Output {
-    Command::new(EXE)
+    harness::batwing()
         .args(["bridge", "run", "--id", id, "--json", "--no-local"])
         .args(["--rig-timeout", "20"])
         .args(extra)
@@ -66,6 +66,7 @@ fn observer(zenoh: &ZenohArgs, id: &str) -> (RigClient, Receiver<(Instant, Telem
     let c = RigClient::new(
         zenoh.open(Role::Connect).unwrap(),
         RigKeys::new(id).unwrap(),
+        harness::signer(harness::own_key()),
     )
     .unwrap();
     c.wait_for_rig(WAIT).unwrap();

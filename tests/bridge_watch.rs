@@ -5,7 +5,7 @@
 //! figure is printed once the rig has stopped running.
 
 use std::io::{BufRead, BufReader};
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::{ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver};
 use std::sync::Arc;
@@ -13,13 +13,15 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
-    encode, keys, ArmCommand, EStop, EStopAction, Message, MotorCommand, OwnerId, MAX_MESSAGE_LEN,
+    encode_signed, keys, ArmCommand, Command as Signed, EStop, EStopAction, MotorCommand, OwnerId,
+    MAX_MESSAGE_LEN,
 };
+use batwing_session::signing::stamp_now;
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::{Session, Wait};
 
 mod harness;
-use harness::{serial, signal, Proc, EXE, RELAXED_WATCHDOG, WAIT};
+use harness::{serial, signal, Proc, RELAXED_WATCHDOG, WAIT};
 
 /// `bridge run`'s exit code for a rig event (src/common.rs, docs/cli.md).
 const EXIT_RIG_EVENT: i32 = 4;
@@ -52,7 +54,7 @@ struct Bridge {
 
 impl Bridge {
     fn spawn(port: u16, id: &str) -> Self {
-        let mut child = Command::new(EXE)
+        let mut child = harness::batwing()
             .args(["bridge", "run", "--id", id, "--port", &port.to_string()])
             .args(["--duration", "60", "--no-local", "--rig-timeout", "20"])
             .stdout(Stdio::null())
@@ -141,18 +143,22 @@ fn outside(port: u16) -> Session {
     ZenohArgs::loopback(port).open(Role::Connect).unwrap()
 }
 
-/// Publishes `msg` on rig `id`'s `suffix` key from `session`, as any other client could.
-fn outside_put<M: Message>(session: &Session, id: &str, suffix: &str, msg: &M) {
+/// Publishes `msg` on rig `id`'s `suffix` key from `session`, signed with the owner's key
+/// on a link of its own: another process of whoever holds the bridge's key (outsiders
+/// without the key are refused by the rig, `tests/rig_signatures.rs`), whose commands the
+/// rig takes as the owner's.
+fn outside_put<M: Signed>(session: &Session, id: &str, suffix: &str, msg: &M) {
     let mut buf = [0u8; MAX_MESSAGE_LEN];
-    let bytes = encode(msg, &mut buf).unwrap().to_vec();
     let key = RigKeys::new(id).unwrap().key(suffix);
+    let mut signer = harness::signer(harness::own_key());
+    let bytes = encode_signed(msg, &mut signer, &key, stamp_now(), &mut buf)
+        .unwrap()
+        .to_vec();
     session.put(key, bytes).wait().unwrap();
 }
 
-/// The owner the rig reports (the flying bridge's id), as anyone who reads its status sees
-/// it. The id is not a secret: an impostor that copies it gets its commands past the rig's
-/// owner check (keeping strangers off the command keys is the access control's job), and
-/// these tests show the bridge still notices what it did not command.
+/// The owner the rig reports (the flying bridge's key id), as anyone who reads its status
+/// sees it.
 fn rig_owner(obs: &RigClient) -> OwnerId {
     let deadline = Instant::now() + WAIT;
     while Instant::now() < deadline {
@@ -198,13 +204,18 @@ fn assert_rig_event(b: &Bridge, status: ExitStatus, what: &str) {
 
 /// The observer a test uses to wait for the rig.
 fn observer(port: u16, id: &str) -> RigClient {
-    let c = RigClient::new(outside(port), RigKeys::new(id).unwrap()).unwrap();
+    let c = RigClient::new(
+        outside(port),
+        RigKeys::new(id).unwrap(),
+        harness::signer(harness::own_key()),
+    )
+    .unwrap();
     c.wait_for_rig(WAIT).unwrap();
     c
 }
 
-/// An outside disarm (from an impostor with the owner's id, since the rig refuses anyone
-/// else's) ends the run at once (code 4, saying so), and no lift or power figure is printed
+/// An outside disarm (from another process with the owner's key, since the rig refuses
+/// anyone else's) ends the run at once (code 4, saying so), and no lift or power figure is printed
 /// once the rig has stopped running.
 #[test]
 fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
@@ -272,7 +283,7 @@ fn an_outside_estop_ends_the_run_at_once() {
     );
 }
 
-/// An outside client sending motor commands at 15 Hz under the owner's id: the rig's echo of
+/// An outside client sending motor commands at 15 Hz with the owner's key: the rig's echo of
 /// a command the bridge did not send ends the run.
 #[test]
 fn an_outside_15_hz_motor_command_is_seen_in_the_echo() {
@@ -372,7 +383,7 @@ fn a_killed_rig_ends_the_run_within_2_s() {
 /// `batwing --help` states the rig-event exit code that these tests see.
 #[test]
 fn help_states_the_rig_event_exit_code() {
-    let o = Command::new(EXE).arg("--help").output().unwrap();
+    let o = harness::batwing().arg("--help").output().unwrap();
     let help = String::from_utf8_lossy(&o.stdout);
     assert!(
         help.contains(&format!(

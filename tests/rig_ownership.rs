@@ -18,16 +18,17 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
-    encode, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState, RigStatus,
+    encode_signed, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState, RigStatus,
     MAX_MESSAGE_LEN,
 };
+use batwing_session::signing::stamp_now;
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
 
 mod harness;
 use harness::{
-    arm_and_run, rig_command, sample_where, serial, state_is, Heartbeats, Proc, EXE,
-    RELAXED_WATCHDOG, WAIT,
+    arm_and_run, authorized_both, rig_command, sample_where, second_key, serial, state_is,
+    Heartbeats, Proc, RELAXED_WATCHDOG, WAIT,
 };
 
 /// This file's loopback ports.
@@ -38,12 +39,21 @@ fn port(test: u16) -> u16 {
 /// A virtual rig with the relaxed watchdog (these tests are about ownership, not the
 /// watchdog's timing; the flood test uses the default 100 ms).
 fn spawn_rig(port: u16, id: &str) -> Proc {
-    harness::spawn_rig(port, id, &RELAXED_WATCHDOG)
+    let keys = authorized_both();
+    let mut args = RELAXED_WATCHDOG.to_vec();
+    args.extend(["--authorized-keys", keys.to_str().unwrap()]);
+    harness::spawn_rig(port, id, &args)
 }
 
-/// A client to share with a heartbeat thread.
+/// A client of the default key (the owner in these tests), to share with a heartbeat
+/// thread.
 fn client(port: u16, id: &str) -> Arc<RigClient> {
     Arc::new(harness::client(port, id))
+}
+
+/// A client of the second controller's key: authorized by the rig, not the owner.
+fn other_client(port: u16, id: &str) -> Arc<RigClient> {
+    Arc::new(harness::client_with(port, id, second_key().0))
 }
 
 fn rejected(c: &RigClient, kind: CommandKind, seq: u32) -> RigStatus {
@@ -64,7 +74,7 @@ fn another_controllers_commands_are_refused_naming_the_owner() {
     let p = port(1);
     let _rig = spawn_rig(p, "owned");
     let owner = client(p, "owned");
-    let other = client(p, "owned");
+    let other = other_client(p, "owned");
     assert_ne!(owner.owner(), other.owner());
     let _hb = arm_and_run(&owner, 6.0);
     let s = owner.status().unwrap();
@@ -83,11 +93,12 @@ fn another_controllers_commands_are_refused_naming_the_owner() {
     let seq = other.arm(false).unwrap();
     let s = rejected(&other, CommandKind::Arm, seq);
     assert_eq!(reason(&s), expected);
-    // The reason names the owner as Zenoh names the owner's session.
+    // The reason names the owner's key id, and the refusal names its sender.
     assert_eq!(
         reason(&s).to_string(),
-        format!("rig is owned by {}", owner.session().zid())
+        format!("rig is owned by {}", owner.owner())
     );
+    assert_eq!(s.last_rejection.unwrap().by, other.owner());
     assert_eq!(s.foreign, 4, "{s:?}");
     assert_eq!(s.rejected, before + 4);
     assert_eq!(s.state, RigState::Running, "the flight went on");
@@ -109,7 +120,7 @@ fn another_controllers_heartbeats_do_not_keep_the_flight_alive() {
     let p = port(2);
     let _rig = spawn_rig(p, "silent");
     let owner = client(p, "silent");
-    let other = client(p, "silent");
+    let other = other_client(p, "silent");
     let hb = arm_and_run(&owner, 6.0);
     let _other_hb = Heartbeats::start(other.clone());
     std::thread::sleep(Duration::from_millis(300));
@@ -130,7 +141,7 @@ fn another_controllers_heartbeats_do_not_keep_the_flight_alive() {
 }
 
 fn bridge_run(p: u16, id: &str, duration: &str) -> Command {
-    let mut c = Command::new(EXE);
+    let mut c = harness::batwing();
     c.args(["bridge", "run", "--id", id, "--port", &p.to_string()])
         .args(["--duration", duration, "--rig-timeout", "20", "--no-local"]);
     c
@@ -159,6 +170,8 @@ fn a_second_bridge_is_refused_and_the_first_flight_goes_on() {
     let flying = observer.status().unwrap();
     let owner = flying.owner.expect("the first bridge owns the rig");
     let second = bridge_run(p, "shared", "3")
+        .arg("--key")
+        .arg(second_key().1)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .output()
@@ -198,7 +211,8 @@ fn a_second_bridge_is_refused_and_the_first_flight_goes_on() {
     assert_eq!(v["rig_rejected"], 0, "{v}");
 }
 
-/// A motor command of the owner sent again, and an older one, are refused as stale and
+/// A motor command of the owner with its sequence number sent again, and an older one
+/// (signed anew: a reordering, not a byte-for-byte replay), are refused as stale and
 /// counted; neither changes the set point.
 #[test]
 fn replayed_sequence_numbers_are_refused() {
@@ -209,11 +223,14 @@ fn replayed_sequence_numbers_are_refused() {
     let _hb = arm_and_run(&c, 6.0);
     let seq = c.motor(7.0, 40.0, false).unwrap();
     state_is(&c, RigState::Running);
+    // Frames signed with the owner's key on a link of their own, with fresh stamps and
+    // old sequence numbers: the signature passes, the sequence check refuses them.
     let raw = ZenohArgs::loopback(p).open(Role::Connect).unwrap();
     let key = RigKeys::new("replay").unwrap().key(keys::MOTOR);
+    let signer = std::sync::Mutex::new(harness::signer(harness::own_key()));
     let put = |seq: u32, hz: f32| {
         let mut buf = [0u8; MAX_MESSAGE_LEN];
-        let payload = encode(
+        let payload = encode_signed(
             &MotorCommand {
                 seq,
                 owner: c.owner(),
@@ -221,6 +238,9 @@ fn replayed_sequence_numbers_are_refused() {
                 ramp_hz_per_s: 40.0,
                 stop: false,
             },
+            &mut signer.lock().unwrap(),
+            &key,
+            stamp_now(),
             &mut buf,
         )
         .unwrap()
@@ -249,8 +269,11 @@ fn replayed_sequence_numbers_are_refused() {
 }
 
 fn estop_cli(p: u16, id: &str, extra: &[&str]) -> String {
-    let out = Command::new(EXE)
+    // The operator is the second controller (its own key, authorized by the rig).
+    let out = harness::batwing()
         .args(["bridge", "estop", "--id", id, "--port", &p.to_string()])
+        .arg("--key")
+        .arg(second_key().1)
         .args(extra)
         .output()
         .unwrap();
@@ -268,6 +291,8 @@ fn estop_latches_and_its_release_is_recorded_with_who_released_it() {
     let p = port(5);
     let mut rig = Proc(
         rig_command(p, "latch", &RELAXED_WATCHDOG)
+            .arg("--authorized-keys")
+            .arg(authorized_both())
             .stderr(Stdio::piped())
             .spawn()
             .unwrap(),
@@ -351,12 +376,14 @@ fn a_flood_of_refused_commands_on_a_full_stderr_blocks_neither_telemetry_nor_the
     let mut filler = writer.try_clone().unwrap();
     let _rig = Proc(
         rig_command(p, "flooded", &[])
+            .arg("--authorized-keys")
+            .arg(authorized_both())
             .stderr(writer)
             .spawn()
             .expect("spawn rig"),
     );
     let owner = client(p, "flooded");
-    let flooder = client(p, "flooded");
+    let flooder = other_client(p, "flooded");
     let telemetry = owner.take_telemetry().unwrap();
     let hb = arm_and_run(&owner, 6.0);
     // Fill the pipe: the filler blocks once it is full (64 KiB) and stays blocked.

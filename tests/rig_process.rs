@@ -2,7 +2,7 @@
 //! test: gap-free telemetry, the watchdog after a killed bridge, the e-stop latch, bad
 //! payloads and out-of-range commands.
 
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Stdio};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -10,14 +10,14 @@ use batwing_bridge::client::RigClient;
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
     encode, flags, keys, CommandKind, EStopAction, Field, MotorCommand, RejectReason, RigState,
-    MAX_MESSAGE_LEN, SCHEMA_VERSION,
+    HEADER_LEN, MAX_MESSAGE_LEN, SCHEMA_VERSION,
 };
 use batwing_session::{RigKeys, Role, ZenohArgs};
 use zenoh::Wait;
 
 mod harness;
 use harness::{
-    arm_and_run, client, sample_where, serial, signal, spawn_rig, state_is, Heartbeats, Proc, EXE,
+    arm_and_run, client, sample_where, serial, signal, spawn_rig, state_is, Heartbeats, Proc,
     RELAXED_WATCHDOG, WAIT,
 };
 
@@ -42,7 +42,7 @@ fn ten_seconds_at_1khz_without_a_gap() {
     let _serial = serial();
     let p = port(1);
     let _rig = spawn_rig(p, "gapless", &RELAXED_WATCHDOG);
-    let out = Command::new(EXE)
+    let out = harness::batwing()
         .args([
             "bridge",
             "run",
@@ -122,7 +122,7 @@ fn bridge_flying(
     telemetry: &std::sync::mpsc::Receiver<(Instant, batwing_protocol::Telemetry)>,
 ) -> Proc {
     let bridge = Proc(
-        Command::new(EXE)
+        harness::batwing()
             .args(["bridge", "run", "--id", id, "--port", &p.to_string()])
             .args(["--duration", "120"])
             .stdout(Stdio::null())
@@ -254,8 +254,11 @@ fn bad_payloads_are_counted_and_dropped_while_the_rig_runs() {
     .to_vec();
     let mut wrong_version = good.clone();
     wrong_version[0] = 1;
+    // Two bytes after the message, under a right CRC-32 (neither nothing nor a signature).
     let mut trailing = good.clone();
     trailing.extend_from_slice(&[0, 0]);
+    let crc = batwing_protocol::crc32(&[&trailing[..1], &trailing[HEADER_LEN..]]);
+    trailing[1..HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
     let truncated = good[..good.len() - 1].to_vec();
     let garbage = vec![SCHEMA_VERSION, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff];
     // The version and the command, their checksum one bit off.
@@ -385,7 +388,7 @@ fn tail_json_prints_objects_and_exits_on_a_closed_pipe() {
     let _rig = spawn_rig(p, "tailed", &RELAXED_WATCHDOG);
     let _c = client(p, "tailed");
     let mut tail = Proc(
-        Command::new(EXE)
+        harness::batwing()
             .args(["tail", "--json", "--id", "tailed", "--port", &p.to_string()])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
@@ -422,7 +425,7 @@ fn bridge_estop_command_latches_and_resets() {
     let _rig = spawn_rig(p, "pressed", &RELAXED_WATCHDOG);
     let c = client(p, "pressed");
     let estop = |extra: &[&str]| {
-        let out = Command::new(EXE)
+        let out = harness::batwing()
             .args([
                 "bridge",
                 "estop",

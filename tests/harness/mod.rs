@@ -5,14 +5,18 @@
 //! Each test binary compiles its own copy and uses its own part of it.
 #![allow(dead_code)]
 
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::OnceLock;
 use std::sync::mpsc::Receiver;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
+use batwing_protocol::auth::{Key, Signer};
 use batwing_protocol::safety::ServoWave;
+use batwing_session::signing::{hex, read_one, write_new};
 use batwing_protocol::{RigState, RigStatus, Telemetry};
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
@@ -58,9 +62,71 @@ pub fn signal(pid: u32, sig: &str) {
     assert!(ok, "kill {sig} {pid}");
 }
 
+/// This test process's configuration directory (`XDG_CONFIG_HOME` of every `batwing` it
+/// starts): its default key, `batwing/key`, is created here once, so that the rig and the
+/// bridge processes find the same key without flags, as on a lab machine.
+pub fn config_home() -> &'static Path {
+    static HOME: OnceLock<PathBuf> = OnceLock::new();
+    HOME.get_or_init(|| {
+        let d = std::env::temp_dir().join(format!("batwing-test-home-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        write_new(&d.join("batwing").join("key"), "tests").unwrap();
+        d
+    })
+}
+
+/// The default key of [`config_home`]: the key the spawned rigs accept and the spawned
+/// bridges sign with.
+pub fn own_key() -> Key {
+    read_one(&config_home().join("batwing").join("key")).unwrap()
+}
+
+/// A second controller's key (another lab member's), in its own file; the rig accepts it
+/// only when started with [`authorized_both`].
+pub fn second_key() -> (Key, PathBuf) {
+    let path = config_home().join("second.key");
+    if !path.exists() {
+        let _ = write_new(&path, "second");
+    }
+    (read_one(&path).unwrap(), path)
+}
+
+/// An authorized-keys file with [`own_key`] and [`second_key`].
+pub fn authorized_both() -> PathBuf {
+    let path = config_home().join("authorized_keys");
+    if !path.exists() {
+        let text = format!(
+            "# both controllers\n{} own\n{} second\n",
+            hex(own_key().secret()),
+            hex(second_key().0.secret())
+        );
+        let tmp = path.with_extension("tmp");
+        std::fs::write(&tmp, text).unwrap();
+        #[cfg(unix)]
+        std::fs::set_permissions(&tmp, std::os::unix::fs::PermissionsExt::from_mode(0o600))
+            .unwrap();
+        std::fs::rename(&tmp, &path).unwrap();
+    }
+    path
+}
+
+/// `batwing` with [`config_home`] as its configuration directory.
+pub fn batwing() -> Command {
+    let mut c = Command::new(EXE);
+    c.env("XDG_CONFIG_HOME", config_home());
+    c
+}
+
+/// A signer of `key` on a link of its own (every client of a test process gets the next
+/// link, so that two clients with one key never share a stamp sequence).
+pub fn signer(key: Key) -> Signer {
+    static LINK: AtomicU8 = AtomicU8::new(10);
+    Signer::new(key, LINK.fetch_add(1, Ordering::Relaxed), 0)
+}
+
 /// `batwing rig sim --id id --port port` with `args` added, stdout discarded.
 pub fn rig_command(port: u16, id: &str, args: &[&str]) -> Command {
-    let mut c = Command::new(EXE);
+    let mut c = batwing();
     c.args(["rig", "sim", "--id", id, "--port", &port.to_string()])
         .args(args)
         .stdout(Stdio::null());
@@ -86,8 +152,14 @@ pub const RELAXED_WATCHDOG: [&str; 2] = ["--watchdog-ms", "500"];
 /// A commanding client of rig `id` on the loopback `port`, once the rig is alive and has
 /// published a status.
 pub fn client(port: u16, id: &str) -> RigClient {
+    client_with(port, id, own_key())
+}
+
+/// A commanding client of rig `id` signing with `key`, once the rig is alive and has
+/// published a status.
+pub fn client_with(port: u16, id: &str, key: Key) -> RigClient {
     let session = ZenohArgs::loopback(port).open(Role::Connect).unwrap();
-    let c = RigClient::new(session, RigKeys::new(id).unwrap()).unwrap();
+    let c = RigClient::new(session, RigKeys::new(id).unwrap(), signer(key)).unwrap();
     c.wait_for_rig(WAIT).unwrap();
     c.wait_status(WAIT, |_| true).expect("a status");
     c
