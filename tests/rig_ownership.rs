@@ -180,7 +180,7 @@ fn a_second_bridge_is_refused_and_the_first_flight_goes_on() {
     let stderr = String::from_utf8_lossy(&second.stderr);
     assert!(!second.status.success(), "{second:?}");
     assert!(
-        stderr.contains(&format!("is owned by {owner}")),
+        stderr.contains(&format!("is owned by key {owner}")),
         "names the owner: {stderr}"
     );
     // Every sample while the second bridge tried, and a second after, shows the flight.

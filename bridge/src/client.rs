@@ -117,10 +117,16 @@ pub struct RigClient {
     seq: [AtomicU32; 5],
     shared: Arc<Shared>,
     telemetry: Mutex<Option<Receiver<(Instant, Telemetry)>>>,
-    _subs: Vec<zenoh::pubsub::Subscriber<()>>,
+    /// The telemetry, status and liveliness subscribers, undeclared before the close.
+    subs: Mutex<Vec<zenoh::pubsub::Subscriber<()>>>,
     _token: zenoh::liveliness::LivelinessToken,
     closed: AtomicBool,
 }
+
+/// How long [`RigClient::close`] waits between undeclaring its subscribers and closing the
+/// session: the undeclarations reach the rig, and samples already under way arrive while
+/// their key expressions are still known.
+pub const UNDECLARE_SETTLE: Duration = Duration::from_millis(50);
 
 /// Capacity of the local telemetry queue, samples (about a minute at 1 kHz).
 pub const TELEMETRY_QUEUE: usize = 65_536;
@@ -187,7 +193,7 @@ impl RigClient {
             seq: Default::default(),
             shared,
             telemetry: Mutex::new(Some(rx)),
-            _subs: vec![tsub, ssub, lsub],
+            subs: Mutex::new(vec![tsub, ssub, lsub]),
             _token: token,
             closed: AtomicBool::new(false),
         })
@@ -388,9 +394,17 @@ impl RigClient {
         Ok(seq)
     }
 
-    /// Closes the session.
+    /// Closes the session: the subscribers are undeclared first and the rig is given
+    /// [`UNDECLARE_SETTLE`] to stop sending, so that no sample arrives for a key expression
+    /// the closing session has already forgotten (Zenoh's `Received Data for unknown
+    /// expr_id` errors at exit).
     pub fn close(&self) {
         if !self.closed.swap(true, Ordering::Relaxed) {
+            let subs = std::mem::take(&mut *self.subs.lock().unwrap_or_else(|p| p.into_inner()));
+            for sub in subs {
+                let _ = sub.undeclare().wait();
+            }
+            std::thread::sleep(UNDECLARE_SETTLE);
             let _ = self.session.close().wait();
         }
     }

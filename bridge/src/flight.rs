@@ -346,10 +346,13 @@ impl<'a> Flight<'a> {
 
     /// One pass of the loop; false when the telemetry queue has closed.
     fn tick(&mut self, watch: &mut RigWatch) -> Result<bool, BridgeError> {
-        watch.contact(self.client.rig_alive())?;
+        let explain = |w: &RigWatch, e: RigEvent| BridgeError::Rig(w.explain(e));
+        watch
+            .contact(self.client.rig_alive())
+            .map_err(|e| explain(watch, e))?;
         self.command_due_steps()?;
-        let open = self.receive(watch)?;
-        self.watch_status(watch)?;
+        let open = self.receive(watch).map_err(|e| explain(watch, e))?;
+        self.watch_status(watch).map_err(|e| explain(watch, e))?;
         if let Some(l) = self.local() {
             // Local requests only while the bridge flies the rig (armed), through the
             // same validation the rig applies.
@@ -452,8 +455,15 @@ impl<'a> Flight<'a> {
             l.status(&s);
         }
         if s.last_rejection != self.last_rejection {
-            if let Some(r) = s.last_rejection {
-                eprintln!("rig refused {:?} #{}: {}", r.kind, r.seq, r.reason);
+            match s.last_rejection {
+                Some(r) if r.by == self.client.owner() => {
+                    eprintln!("rig refused {:?} #{}: {}", r.kind, r.seq, r.reason);
+                }
+                Some(r) => eprintln!(
+                    "rig refused another controller's {:?} #{} (key {}): {}",
+                    r.kind, r.seq, r.by, r.reason
+                ),
+                None => {}
             }
             self.last_rejection = s.last_rejection;
         }

@@ -62,6 +62,15 @@ pub enum RigEvent {
     /// The rig's liveliness token is gone.
     #[error("rig {0} lost: its liveliness token is gone")]
     TokenGone(String),
+    /// This bridge itself was not running (frozen, stopped, starved) and found `found`
+    /// when it ran again.
+    #[error("this bridge was frozen for {frozen_ms} ms (its process did not run); on waking it found: {found}")]
+    WhileFrozen {
+        /// How long the bridge's loop did not run, ms.
+        frozen_ms: u64,
+        /// What it found.
+        found: Box<RigEvent>,
+    },
     /// Neither telemetry nor status for too long.
     #[error("rig {id} lost: no telemetry and no status for {silent_ms} ms")]
     Silent {
@@ -90,7 +99,12 @@ pub struct RigWatch {
     running: bool,
     /// Whether a token-gone report has come while the rig was heard (its warning is logged once).
     token_doubted: bool,
+    /// The last stall of the bridge's own loop: when it ended and how long it was.
+    frozen: Option<(Instant, Duration)>,
 }
+
+/// How long after a stall of its own loop the bridge names the stall with what it finds.
+pub const FROZEN_WINDOW: Duration = Duration::from_secs(2);
 
 impl RigWatch {
     /// A watch of rig `id` armed with `armed` as its status, counting echoes from the start
@@ -109,6 +123,19 @@ impl RigWatch {
             last_pass: now,
             running: false,
             token_doubted: false,
+            frozen: None,
+        }
+    }
+
+    /// `e`, said to have been found after this bridge's own stall when one ended within
+    /// [`FROZEN_WINDOW`] ([`RigEvent::WhileFrozen`]).
+    pub fn explain(&self, e: RigEvent) -> RigEvent {
+        match self.frozen {
+            Some((at, len)) if at.elapsed() < FROZEN_WINDOW => RigEvent::WhileFrozen {
+                frozen_ms: len.as_millis() as u64,
+                found: Box::new(e),
+            },
+            _ => e,
         }
     }
 
@@ -184,8 +211,10 @@ impl RigWatch {
     /// bridge's own loop is excused.
     pub fn contact(&mut self, alive: bool) -> Result<(), RigEvent> {
         let now = Instant::now();
-        if now.duration_since(self.last_pass) > OWN_STALL {
+        let gap = now.duration_since(self.last_pass);
+        if gap > OWN_STALL {
             self.last_heard = self.last_heard.max(now);
+            self.frozen = Some((now, gap));
         }
         self.last_pass = now;
         let silent = now.saturating_duration_since(self.last_heard);
@@ -347,5 +376,12 @@ mod tests {
         w.last_heard -= RIG_SILENCE * 2;
         w.last_pass -= OWN_STALL * 2;
         assert_eq!(w.contact(true), Ok(()));
+        // ... and named with what the bridge finds after it.
+        let e = w.explain(RigEvent::WatchdogTripped { watchdog_ms: 100 });
+        assert!(matches!(e, RigEvent::WhileFrozen { frozen_ms, .. } if frozen_ms >= 200), "{e:?}");
+        let text = e.to_string();
+        assert!(text.contains("frozen for") && text.contains("watchdog tripped"), "{text}");
+        let fresh = RigWatch::new("r", &status(RigState::Armed, 0));
+        assert_eq!(fresh.explain(RigEvent::Disarmed), RigEvent::Disarmed);
     }
 }
