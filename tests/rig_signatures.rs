@@ -57,7 +57,7 @@ fn outsider(port: u16) -> Session {
 
 /// The outsider's capture of every command frame put on a rig's keys: (key, payload).
 struct Capture {
-    session: Session,
+    _session: Session,
     frames: Arc<Mutex<Vec<(String, Vec<u8>)>>>,
     _sub: zenoh::pubsub::Subscriber<()>,
 }
@@ -79,7 +79,7 @@ impl Capture {
             .wait()
             .unwrap();
         Self {
-            session,
+            _session: session,
             frames,
             _sub: sub,
         }
@@ -258,9 +258,20 @@ fn an_outsider_copying_replaying_or_forging_is_refused_and_the_flight_goes_on() 
     let mut bridge = Bridge::spawn(p, "guarded", "7");
     let before = flying(&obs, &telemetry);
     let owner = before.owner.unwrap();
-    let commanded = hz(&telemetry.recv_timeout(WAIT).unwrap().1);
+    // The bridge prints its plan: `… → f 9.090 Hz …`.
+    let text = bridge.text();
+    let commanded: f32 = text
+        .split("→ f ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|f| f.parse().ok())
+        .unwrap_or_else(|| panic!("no commanded frequency in:\n{text}"));
     assert!((commanded - 14.35).abs() > 2.0, "{commanded}");
+    harness::sample_where(&telemetry, WAIT, |t| (hz(t) - commanded).abs() < 0.2);
     while telemetry.try_recv().is_ok() {}
+    // What the outsider captured of the bridge so far (its own puts come back to its
+    // subscriber too, and are not replayed).
+    let captured = capture.frames();
     let z = outsider(p);
     let mut forger = outsiders_key();
     let (mut impersonated, mut replayed) = (0u32, 0u32);
@@ -270,12 +281,13 @@ fn an_outsider_copying_replaying_or_forging_is_refused_and_the_flight_goes_on() 
         impersonate(&z, "guarded", owner, &mut forger, seq);
         impersonated += 1;
         seq += 1;
-        replayed += replay(&z, &capture.frames());
+        replayed += replay(&z, &captured);
         std::thread::sleep(Duration::from_millis(50));
     }
+    let on = |suffix| captured.iter().filter(|(k, _)| k.ends_with(suffix)).count();
     assert!(
-        !capture.on(keys::ARM).is_empty() && !capture.on(keys::MOTOR).is_empty(),
-        "the outsider saw the bridge's arm and motor commands"
+        on(keys::ARM) > 0 && on(keys::MOTOR) > 0 && on(keys::HEARTBEAT) > 0,
+        "the outsider saw the bridge's arm, motor commands and heartbeats"
     );
     let s = obs
         .wait_status(WAIT, |s| {
@@ -390,22 +402,21 @@ fn a_restarted_rig_refuses_replays_from_before_its_restart() {
     let _serial = serial();
     let p = port(3);
     let mut rig = harness::spawn_rig(p, "restarted", &RELAXED_WATCHDOG);
-    let capture = Capture::start(p, "restarted");
-    {
+    let frames = {
         let c = Arc::new(harness::client(p, "restarted"));
+        let capture = Capture::start(p, "restarted");
         let hb = harness::arm_and_run(&c, 8.0);
         std::thread::sleep(Duration::from_millis(300));
         drop(hb);
         c.arm(false).unwrap();
         harness::state_is(&c, RigState::Disarmed);
         c.close();
-    }
-    let frames = capture.frames();
+        capture.frames()
+    };
     assert!(frames.len() > 10, "{} frames", frames.len());
     std::thread::sleep(Duration::from_millis(200));
     rig.0.kill().unwrap();
     let _ = rig.0.wait();
-    drop(capture);
     let _rig = harness::spawn_rig(p, "restarted", &RELAXED_WATCHDOG);
     let (obs, _t) = observer(p, "restarted");
     let z = outsider(p);
