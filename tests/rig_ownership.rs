@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::{
-    encode_signed, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState, RigStatus,
-    MAX_MESSAGE_LEN,
+    encode_signed, flags, keys, CommandKind, EStopAction, MotorCommand, RejectReason, RigState,
+    RigStatus, MAX_MESSAGE_LEN,
 };
 use batwing_session::signing::stamp_now;
 use batwing_session::{RigKeys, Role, ZenohArgs};

@@ -55,10 +55,13 @@ fn outsider(port: u16) -> Session {
     zenoh::open(config).wait().unwrap()
 }
 
+/// A captured frame: its key and its payload.
+type Frame = (String, Vec<u8>);
+
 /// The outsider's capture of every command frame put on a rig's keys: (key, payload).
 struct Capture {
     _session: Session,
-    frames: Arc<Mutex<Vec<(String, Vec<u8>)>>>,
+    frames: Arc<Mutex<Vec<Frame>>>,
     _sub: zenoh::pubsub::Subscriber<()>,
 }
 
@@ -85,12 +88,12 @@ impl Capture {
         }
     }
 
-    fn frames(&self) -> Vec<(String, Vec<u8>)> {
+    fn frames(&self) -> Vec<Frame> {
         self.frames.lock().unwrap().clone()
     }
 
     /// The captured frames on keys ending with `suffix`.
-    fn on(&self, suffix: &str) -> Vec<(String, Vec<u8>)> {
+    fn on(&self, suffix: &str) -> Vec<Frame> {
         self.frames()
             .into_iter()
             .filter(|(k, _)| k.ends_with(suffix))
@@ -99,7 +102,7 @@ impl Capture {
 }
 
 /// Puts each frame again, byte for byte, from `session`; returns how many.
-fn replay(session: &Session, frames: &[(String, Vec<u8>)]) -> u32 {
+fn replay(session: &Session, frames: &[Frame]) -> u32 {
     for (key, bytes) in frames {
         session.put(key.clone(), bytes.clone()).wait().unwrap();
     }
@@ -173,7 +176,14 @@ impl Bridge {
     fn spawn(port: u16, id: &str, duration: &str) -> Self {
         let mut child = harness::batwing()
             .args(["bridge", "run", "--id", id, "--port", &port.to_string()])
-            .args(["--duration", duration, "--no-local", "--rig-timeout", "20", "--json"])
+            .args([
+                "--duration",
+                duration,
+                "--no-local",
+                "--rig-timeout",
+                "20",
+                "--json",
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -200,7 +210,11 @@ impl Bridge {
             if let Some(s) = self.proc.0.try_wait().unwrap() {
                 break s;
             }
-            assert!(t0.elapsed() < limit, "bridge still running:\n{}", self.text());
+            assert!(
+                t0.elapsed() < limit,
+                "bridge still running:\n{}",
+                self.text()
+            );
             std::thread::sleep(Duration::from_millis(20));
         };
         let mut out = String::new();
@@ -308,12 +322,19 @@ fn an_outsider_copying_replaying_or_forging_is_refused_and_the_flight_goes_on() 
     );
     assert_eq!(s.state, RigState::Running);
     assert_eq!(s.owner, Some(owner));
-    assert_eq!(s.rejected, before.rejected, "nothing of it reached the state machine");
+    assert_eq!(
+        s.rejected, before.rejected,
+        "nothing of it reached the state machine"
+    );
     let mut samples = 0;
     while let Ok((at, t)) = telemetry.try_recv() {
         if at > t0 + Duration::from_millis(300) {
             assert_ne!(t.flags & flags::RUNNING, 0, "the flight was touched: {t:?}");
-            assert!((hz(&t) - commanded).abs() < 1.0, "{} Hz, not {commanded}", hz(&t));
+            assert!(
+                (hz(&t) - commanded).abs() < 1.0,
+                "{} Hz, not {commanded}",
+                hz(&t)
+            );
             samples += 1;
         }
     }
@@ -384,8 +405,16 @@ fn a_frozen_bridge_disarms_the_rig_within_200_ms_whatever_the_outsider_sends() {
         (disarmed.1.rig_time_ns - s.last_contact_ns) as f64 / 1e6,
         s.dropped
     );
-    assert_ne!(disarmed.1.flags & flags::WATCHDOG_TRIPPED, 0, "{:?}", disarmed.1);
-    assert!(took <= Duration::from_millis(200), "disarmed {took:?} after the freeze");
+    assert_ne!(
+        disarmed.1.flags & flags::WATCHDOG_TRIPPED,
+        0,
+        "{:?}",
+        disarmed.1
+    );
+    assert!(
+        took <= Duration::from_millis(200),
+        "disarmed {took:?} after the freeze"
+    );
     assert!(s.dropped.unsigned > 0 && s.dropped.forged > 0 && s.dropped.replayed > 0);
     signal(bridge.proc.0.id(), "-CONT");
     let (status, _) = bridge.finish(Duration::from_secs(20));

@@ -187,12 +187,14 @@ fn main() {
         .spawn()
         .unwrap();
     let session = ZenohArgs::loopback(base + 1).open(Role::Connect).unwrap();
-    let client = Arc::new(RigClient::new(
-        session,
-        RigKeys::new("bench").unwrap(),
-        batwing_protocol::auth::Signer::new(bench_key(), 0, 0),
-    )
-    .unwrap());
+    let client = Arc::new(
+        RigClient::new(
+            session,
+            RigKeys::new("bench").unwrap(),
+            batwing_protocol::auth::Signer::new(bench_key(), 0, 0),
+        )
+        .unwrap(),
+    );
     client.wait_for_rig(Duration::from_secs(20)).unwrap();
     let telemetry = client.take_telemetry().unwrap();
     let stop = Arc::new(AtomicBool::new(false));

@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use batwing_local::TelemetryJson;
 
 use batwing_protocol::{
-    decode, decode_command, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand, RigStatus, ServoCommand,
-    Telemetry, KEY_ROOT,
+    decode, decode_command, keys, ArmCommand, DecodeError, EStop, Heartbeat, MotorCommand,
+    RigStatus, ServoCommand, Telemetry, KEY_ROOT,
 };
 use zenoh::Wait;
 

@@ -378,9 +378,15 @@ mod tests {
         assert_eq!(w.contact(true), Ok(()));
         // ... and named with what the bridge finds after it.
         let e = w.explain(RigEvent::WatchdogTripped { watchdog_ms: 100 });
-        assert!(matches!(e, RigEvent::WhileFrozen { frozen_ms, .. } if frozen_ms >= 200), "{e:?}");
+        assert!(
+            matches!(e, RigEvent::WhileFrozen { frozen_ms, .. } if frozen_ms >= 200),
+            "{e:?}"
+        );
         let text = e.to_string();
-        assert!(text.contains("frozen for") && text.contains("watchdog tripped"), "{text}");
+        assert!(
+            text.contains("frozen for") && text.contains("watchdog tripped"),
+            "{text}"
+        );
         let fresh = RigWatch::new("r", &status(RigState::Armed, 0));
         assert_eq!(fresh.explain(RigEvent::Disarmed), RigEvent::Disarmed);
     }

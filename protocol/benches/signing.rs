@@ -3,7 +3,9 @@
 //! `Frame::verify`, against plain `encode`/`decode` of the same message.
 
 use batwing_protocol::auth::{Key, Signer, Verifier, SECRET_LEN};
-use batwing_protocol::{decode, decode_command, encode, encode_signed, MotorCommand, MAX_MESSAGE_LEN};
+use batwing_protocol::{
+    decode, decode_command, encode, encode_signed, MotorCommand, MAX_MESSAGE_LEN,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 

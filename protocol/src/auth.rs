@@ -135,13 +135,7 @@ impl Key {
     }
 
     /// True when `tag` is this key's tag of the frame (compared in constant time).
-    pub fn verify(
-        &self,
-        key_expr: &str,
-        version: u8,
-        message: &[u8],
-        trailer: &Trailer,
-    ) -> bool {
+    pub fn verify(&self, key_expr: &str, version: u8, message: &[u8], trailer: &Trailer) -> bool {
         self.mac(key_expr, version, message, trailer.link, trailer.stamp)
             .verify_truncated_left(&trailer.tag)
             .is_ok()
@@ -465,7 +459,10 @@ mod tests {
         // The clock standing still still gives a rising stamp.
         let t2 = signer.sign(EXPR, 4, b"message", 1000);
         assert_eq!(t2.stamp, 1001);
-        assert_eq!(v.accept(EXPR, 4, b"message", signer.id(), Some(&t2)), Ok(()));
+        assert_eq!(
+            v.accept(EXPR, 4, b"message", signer.id(), Some(&t2)),
+            Ok(())
+        );
     }
 
     #[test]
@@ -475,7 +472,10 @@ mod tests {
         let mut signer = Signer::new(key(1), 0, 0);
         let t = signer.sign(EXPR, 4, b"message", 5);
         let id = signer.id();
-        assert_eq!(v.accept(EXPR, 4, b"massage", id, Some(&t)), Err(AuthError::BadSignature));
+        assert_eq!(
+            v.accept(EXPR, 4, b"massage", id, Some(&t)),
+            Err(AuthError::BadSignature)
+        );
         assert_eq!(
             v.accept("batwing/rig/rig2/heartbeat", 4, b"message", id, Some(&t)),
             Err(AuthError::BadSignature),
@@ -483,19 +483,31 @@ mod tests {
         );
         let mut later = t;
         later.stamp += 1;
-        assert_eq!(v.accept(EXPR, 4, b"message", id, Some(&later)), Err(AuthError::BadSignature));
+        assert_eq!(
+            v.accept(EXPR, 4, b"message", id, Some(&later)),
+            Err(AuthError::BadSignature)
+        );
         let mut other_link = t;
         other_link.link = 1;
-        assert_eq!(v.accept(EXPR, 4, b"message", id, Some(&other_link)), Err(AuthError::BadSignature));
+        assert_eq!(
+            v.accept(EXPR, 4, b"message", id, Some(&other_link)),
+            Err(AuthError::BadSignature)
+        );
         // Another key's valid signature, claiming the authorized key's id.
         let forged = Signer::new(key(2), 0, 0).sign(EXPR, 4, b"message", 9);
-        assert_eq!(v.accept(EXPR, 4, b"message", id, Some(&forged)), Err(AuthError::BadSignature));
+        assert_eq!(
+            v.accept(EXPR, 4, b"message", id, Some(&forged)),
+            Err(AuthError::BadSignature)
+        );
         let stranger = key(2).id();
         assert_eq!(
             v.accept(EXPR, 4, b"message", stranger, Some(&forged)),
             Err(AuthError::UnknownKey(stranger))
         );
-        assert_eq!(v.accept(EXPR, 4, b"message", id, None), Err(AuthError::Unsigned));
+        assert_eq!(
+            v.accept(EXPR, 4, b"message", id, None),
+            Err(AuthError::Unsigned)
+        );
         // Nothing refused was taken: the genuine frame still goes in.
         assert_eq!(v.accept(EXPR, 4, b"message", id, Some(&t)), Ok(()));
     }
@@ -515,7 +527,11 @@ mod tests {
         assert_eq!(Trailer::read(&out[1..]), None);
         assert_eq!(key(1).id(), key(1).id());
         assert_ne!(key(1).id(), key(2).id());
-        assert_ne!(&key(1).id().0[..], &[1u8; 16][..], "the id is not the secret");
+        assert_ne!(
+            &key(1).id().0[..],
+            &[1u8; 16][..],
+            "the id is not the secret"
+        );
     }
 
     #[test]
@@ -536,7 +552,10 @@ mod tests {
         g.take(key(2).id(), 0, 500);
         assert_eq!(g.floor(), 100);
         // Link 0 of key 1 was forgotten: its old stamps are still refused by the floor.
-        assert_eq!(g.check(key(1).id(), 0, 100), Err(AuthError::Replayed { last: 100 }));
+        assert_eq!(
+            g.check(key(1).id(), 0, 100),
+            Err(AuthError::Replayed { last: 100 })
+        );
         assert_eq!(g.check(key(1).id(), 0, 101), Ok(()));
         assert_eq!(g.last(key(2).id(), 0), 500);
     }

@@ -1053,7 +1053,11 @@ mod tests {
         let plain_len = encode(&hb, &mut [0u8; 64]).unwrap().len();
         assert_eq!(n, plain_len + TRAILER_LEN);
         assert_eq!(buf[plain_len], 3, "link");
-        assert_eq!(&buf[plain_len + 1..plain_len + 7], &[6, 5, 4, 3, 2, 1], "stamp LE");
+        assert_eq!(
+            &buf[plain_len + 1..plain_len + 7],
+            &[6, 5, 4, 3, 2, 1],
+            "stamp LE"
+        );
         let frame = decode_command::<Heartbeat>(&buf[..n]).unwrap();
         assert_eq!(frame.msg, hb);
         assert_eq!(frame.trailer.unwrap().stamp, 0x0102_0304_0506);

@@ -18,8 +18,8 @@ use batwing_protocol::auth::{Keyring, Verifier};
 use batwing_protocol::safety::{Input, Limits, Safety};
 use batwing_protocol::{
     decode_command, flags, keys, ArmCommand, Command, CommandKind, DropCounters, EStop,
-    EStopAction, Heartbeat, MotorCommand, RejectReason, RigInfo, RigState, RigStatus,
-    ServoCommand, Telemetry,
+    EStopAction, Heartbeat, MotorCommand, RejectReason, RigInfo, RigState, RigStatus, ServoCommand,
+    Telemetry,
 };
 use batwing_session::{
     publisher, put, RigKeys, Role, SessionError, ZenohArgs, TELEMETRY_ECHO_QOS, TELEMETRY_QOS,

@@ -8,7 +8,7 @@
 //! half of one). A crash loses at most the stamps taken since the last write, which is at
 //! most a few ms behind.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -109,7 +109,7 @@ impl Drop for ReplayStore {
     }
 }
 
-fn write_loop(path: &PathBuf, shared: &(Mutex<Pending>, Condvar)) {
+fn write_loop(path: &Path, shared: &(Mutex<Pending>, Condvar)) {
     let (m, cv) = shared;
     loop {
         let (next, closed) = {

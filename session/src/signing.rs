@@ -89,7 +89,11 @@ impl KeyArgs {
         let mut ring = Keyring::default();
         let mut keys = Vec::new();
         if let Some(path) = authorized {
-            keys.extend(read_keys(path)?.into_iter().map(|(k, _)| (path.to_path_buf(), k)));
+            keys.extend(
+                read_keys(path)?
+                    .into_iter()
+                    .map(|(k, _)| (path.to_path_buf(), k)),
+            );
         }
         if self.key.is_some() || authorized.is_none() {
             let path = self.key.clone().map_or_else(default_key_path, Ok)?;
@@ -199,7 +203,10 @@ pub fn parse_keys(text: &str) -> Result<Vec<(Key, String)>, (usize, String)> {
         let bytes = unhex(secret).ok_or_else(|| {
             (
                 i + 1,
-                format!("expected {} hex digits, then an optional name", 2 * SECRET_LEN),
+                format!(
+                    "expected {} hex digits, then an optional name",
+                    2 * SECRET_LEN
+                ),
             )
         })?;
         keys.push((Key::new(bytes), name.trim().to_string()));
@@ -262,10 +269,10 @@ mod tests {
                 Err(KeyError::Permissions { mode: 0o644, .. })
             ));
         }
-        assert!(matches!(
-            write_new(&path, ""),
-            Err(KeyError::Io { .. })
-        ), "an existing key is never overwritten");
+        assert!(
+            matches!(write_new(&path, ""), Err(KeyError::Io { .. })),
+            "an existing key is never overwritten"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -287,7 +294,7 @@ mod tests {
     fn stamps_come_from_the_wall_clock() {
         let a = stamp_now();
         // 2025-01-01 is 10 years after the epoch: 3.156e13 units of 10 µs.
-        assert!(a > 315_000_000_000_00, "{a}");
+        assert!(a > 31_500_000_000_000, "{a}");
         assert!(stamp_now() >= a);
     }
 }

@@ -8,16 +8,16 @@
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
-use std::sync::OnceLock;
 use std::sync::mpsc::Receiver;
+use std::sync::OnceLock;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use batwing_bridge::client::RigClient;
 use batwing_protocol::auth::{Key, Signer};
 use batwing_protocol::safety::ServoWave;
-use batwing_session::signing::{hex, read_one, write_new};
 use batwing_protocol::{RigState, RigStatus, Telemetry};
+use batwing_session::signing::{hex, read_one, write_new};
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
 /// The `batwing` binary under test.
