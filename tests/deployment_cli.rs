@@ -292,3 +292,122 @@ fn loopback_router_shows_observers_the_bridges_commands() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// What a certificate of `batwing certs` must say, parsed with x509-parser: `Err` names the
+/// first thing that is wrong. `sans` are the router's expected names (empty for the
+/// others), `ca` the CA certificate it must be issued by.
+fn check_cert(
+    pem: &str,
+    role: &str,
+    sans: &[&str],
+    ca: &x509_parser::certificate::X509Certificate<'_>,
+) -> Result<(), String> {
+    use x509_parser::extensions::GeneralName;
+    let (_, pem) = x509_parser::pem::parse_x509_pem(pem.as_bytes()).map_err(|e| e.to_string())?;
+    let cert = pem.parse_x509().map_err(|e| e.to_string())?;
+    let cn: Vec<_> = cert.subject().iter_common_name().map(|c| c.as_str().unwrap_or("")).collect();
+    if cn != [role] {
+        return Err(format!("common name {cn:?}, not {role}"));
+    }
+    if cert.issuer() != ca.subject() {
+        return Err(format!("issuer {}, not the CA {}", cert.issuer(), ca.subject()));
+    }
+    let ca_ski = ca
+        .subject_key_identifier()
+        .map(|e| e.value.0.to_vec())
+        .unwrap_or_default();
+    let aki = cert
+        .authority_key_identifier()
+        .map_err(|e| e.to_string())?
+        .and_then(|e| e.value.key_identifier.as_ref().map(|k| k.0.to_vec()));
+    if aki != Some(ca_ski) {
+        return Err("authority key identifier is not the CA's key".into());
+    }
+    let now = x509_parser::time::ASN1Time::now();
+    if !(cert.validity().not_before <= now && now < cert.validity().not_after) {
+        return Err(format!("not valid now: {:?}", cert.validity()));
+    }
+    let ku = cert
+        .key_usage()
+        .map_err(|e| e.to_string())?
+        .ok_or("no key usage")?;
+    if !ku.value.digital_signature() || ku.value.key_cert_sign() {
+        return Err(format!("key usage {}", ku.value));
+    }
+    let eku = cert
+        .extended_key_usage()
+        .map_err(|e| e.to_string())?
+        .ok_or("no extended key usage")?;
+    let router = role == "router";
+    if !eku.value.client_auth || eku.value.server_auth != router {
+        return Err(format!("extended key usage {:?}", eku.value));
+    }
+    let names: Vec<String> = cert
+        .subject_alternative_name()
+        .map_err(|e| e.to_string())?
+        .map(|s| {
+            s.value
+                .general_names
+                .iter()
+                .map(|n| match n {
+                    GeneralName::DNSName(d) => d.to_string(),
+                    GeneralName::IPAddress(ip) if ip.len() == 4 => {
+                        format!("{}.{}.{}.{}", ip[0], ip[1], ip[2], ip[3])
+                    }
+                    other => format!("{other:?}"),
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    if names != sans {
+        return Err(format!("subject alternative names {names:?}, not {sans:?}"));
+    }
+    Ok(())
+}
+
+/// The certificates `batwing certs` writes, parsed: the CA is a CA for signing
+/// certificates and issued by itself; each role's certificate names its role, is issued by
+/// that CA (issuer and authority key identifier), is valid now, may sign but not issue,
+/// is a TLS client (the router also a server), and only the router's names hosts: exactly
+/// the `--router-san` given. A router certificate without those names fails the check.
+#[test]
+fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
+    let d = tempdir("certs-parsed");
+    let args = ["certs", "--out", "out", "--days", "30"];
+    let o = run(&d, &[&args[..], &["--router-san", "batwing-router", "--router-san", "10.1.2.3"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read = |f: &str| std::fs::read_to_string(d.join("out").join(f)).unwrap();
+    let ca_pem = read("ca-cert.pem");
+    let (_, ca_pem) = x509_parser::pem::parse_x509_pem(ca_pem.as_bytes()).unwrap();
+    let ca = ca_pem.parse_x509().unwrap();
+    assert!(ca.is_ca(), "the CA is a CA");
+    assert_eq!(ca.issuer(), ca.subject(), "the CA is self-issued");
+    let ku = ca.key_usage().unwrap().unwrap().value;
+    assert!(ku.key_cert_sign() && ku.crl_sign(), "{ku}");
+    let days = (ca.validity().not_after.timestamp() - x509_parser::time::ASN1Time::now().timestamp()) / 86_400;
+    assert!((29..=30).contains(&days), "valid {days} more days");
+    for role in ROLES {
+        let sans: &[&str] = if role == "router" { &["batwing-router", "10.1.2.3"] } else { &[] };
+        check_cert(&read(&format!("{role}-cert.pem")), role, sans, &ca)
+            .unwrap_or_else(|e| panic!("{role}: {e}"));
+    }
+    // A router certificate with no SAN (here: the rig's) does not pass as the router's.
+    let wrong = check_cert(&read("rig-cert.pem"), "router", &["batwing-router", "10.1.2.3"], &ca);
+    assert!(wrong.is_err(), "a router certificate without names must fail");
+    let no_san = run(&d, &["certs", "--out", "nosan", "--router-san", ""]);
+    if no_san.status.success() {
+        let text = std::fs::read_to_string(d.join("nosan").join("router-cert.pem")).unwrap();
+        let ca2 = std::fs::read_to_string(d.join("nosan").join("ca-cert.pem")).unwrap();
+        let (_, ca2) = x509_parser::pem::parse_x509_pem(ca2.as_bytes()).unwrap();
+        let ca2 = ca2.parse_x509().unwrap();
+        assert!(
+            check_cert(&text, "router", &["batwing-router"], &ca2).is_err(),
+            "a router certificate without the names clients connect to must fail"
+        );
+    }
+    // Another CA's certificate is not issued by this one.
+    let o = run(&d, &["certs", "--out", "other"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let foreign = std::fs::read_to_string(d.join("other").join("bridge-cert.pem")).unwrap();
+    assert!(check_cert(&foreign, "bridge", &[], &ca).is_err());
+}
