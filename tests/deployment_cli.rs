@@ -305,22 +305,39 @@ fn check_cert(
     use x509_parser::extensions::GeneralName;
     let (_, pem) = x509_parser::pem::parse_x509_pem(pem.as_bytes()).map_err(|e| e.to_string())?;
     let cert = pem.parse_x509().map_err(|e| e.to_string())?;
-    let cn: Vec<_> = cert.subject().iter_common_name().map(|c| c.as_str().unwrap_or("")).collect();
+    let cn: Vec<_> = cert
+        .subject()
+        .iter_common_name()
+        .map(|c| c.as_str().unwrap_or(""))
+        .collect();
     if cn != [role] {
         return Err(format!("common name {cn:?}, not {role}"));
     }
     if cert.issuer() != ca.subject() {
-        return Err(format!("issuer {}, not the CA {}", cert.issuer(), ca.subject()));
+        return Err(format!(
+            "issuer {}, not the CA {}",
+            cert.issuer(),
+            ca.subject()
+        ));
     }
+    use x509_parser::extensions::ParsedExtension;
     let ca_ski = ca
-        .subject_key_identifier()
-        .map(|e| e.value.0.to_vec())
-        .unwrap_or_default();
+        .extensions()
+        .iter()
+        .find_map(|e| match e.parsed_extension() {
+            ParsedExtension::SubjectKeyIdentifier(k) => Some(k.0.to_vec()),
+            _ => None,
+        });
     let aki = cert
-        .authority_key_identifier()
-        .map_err(|e| e.to_string())?
-        .and_then(|e| e.value.key_identifier.as_ref().map(|k| k.0.to_vec()));
-    if aki != Some(ca_ski) {
+        .extensions()
+        .iter()
+        .find_map(|e| match e.parsed_extension() {
+            ParsedExtension::AuthorityKeyIdentifier(a) => {
+                a.key_identifier.as_ref().map(|k| k.0.to_vec())
+            }
+            _ => None,
+        });
+    if ca_ski.is_none() || aki != ca_ski {
         return Err("authority key identifier is not the CA's key".into());
     }
     let now = x509_parser::time::ASN1Time::now();
@@ -374,7 +391,14 @@ fn check_cert(
 fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
     let d = tempdir("certs-parsed");
     let args = ["certs", "--out", "out", "--days", "30"];
-    let o = run(&d, &[&args[..], &["--router-san", "batwing-router", "--router-san", "10.1.2.3"]].concat());
+    let o = run(
+        &d,
+        &[
+            &args[..],
+            &["--router-san", "batwing-router", "--router-san", "10.1.2.3"],
+        ]
+        .concat(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let read = |f: &str| std::fs::read_to_string(d.join("out").join(f)).unwrap();
     let ca_pem = read("ca-cert.pem");
@@ -384,16 +408,30 @@ fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
     assert_eq!(ca.issuer(), ca.subject(), "the CA is self-issued");
     let ku = ca.key_usage().unwrap().unwrap().value;
     assert!(ku.key_cert_sign() && ku.crl_sign(), "{ku}");
-    let days = (ca.validity().not_after.timestamp() - x509_parser::time::ASN1Time::now().timestamp()) / 86_400;
+    let days = (ca.validity().not_after.timestamp()
+        - x509_parser::time::ASN1Time::now().timestamp())
+        / 86_400;
     assert!((29..=30).contains(&days), "valid {days} more days");
     for role in ROLES {
-        let sans: &[&str] = if role == "router" { &["batwing-router", "10.1.2.3"] } else { &[] };
+        let sans: &[&str] = if role == "router" {
+            &["batwing-router", "10.1.2.3"]
+        } else {
+            &[]
+        };
         check_cert(&read(&format!("{role}-cert.pem")), role, sans, &ca)
             .unwrap_or_else(|e| panic!("{role}: {e}"));
     }
     // A router certificate with no SAN (here: the rig's) does not pass as the router's.
-    let wrong = check_cert(&read("rig-cert.pem"), "router", &["batwing-router", "10.1.2.3"], &ca);
-    assert!(wrong.is_err(), "a router certificate without names must fail");
+    let wrong = check_cert(
+        &read("rig-cert.pem"),
+        "router",
+        &["batwing-router", "10.1.2.3"],
+        &ca,
+    );
+    assert!(
+        wrong.is_err(),
+        "a router certificate without names must fail"
+    );
     let no_san = run(&d, &["certs", "--out", "nosan", "--router-san", ""]);
     if no_san.status.success() {
         let text = std::fs::read_to_string(d.join("nosan").join("router-cert.pem")).unwrap();
