@@ -2,21 +2,23 @@
 //! subscription with drop and gap counters, and the rig's liveliness. Used by the bridge,
 //! the tests and the benchmark.
 //!
-//! Every command carries the client's owner id, its Zenoh session id
-//! ([`RigClient::owner`]): the rig belongs to the client that armed it until it is disarmed,
-//! and refuses every other client's arming, motion, heartbeats and disarm.
+//! Every command is signed with the client's key ([`batwing_protocol::auth`]) and carries
+//! the key's id as its owner ([`RigClient::owner`]): the rig belongs to the key that armed
+//! it until it is disarmed, and refuses every other key's arming, motion, heartbeats and
+//! disarm, and every frame that is unsigned, forged or replayed.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+use batwing_protocol::auth::Signer;
 use batwing_protocol::safety::ServoWave;
 use batwing_protocol::{
-    decode, keys, ArmCommand, CommandKind, DropCounters, EStop, EStopAction, Heartbeat, Message,
+    decode, keys, ArmCommand, Command, CommandKind, DropCounters, EStop, EStopAction, Heartbeat,
     MotorCommand, OwnerId, RigStatus, ServoCommand, Telemetry,
 };
-use batwing_session::{publisher, put, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
+use batwing_session::{publisher, put_signed, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
 use zenoh::pubsub::Publisher;
 use zenoh::sample::SampleKind;
 use zenoh::{Session, Wait};
@@ -105,25 +107,34 @@ pub struct RigClient {
     arm: Publisher<'static>,
     estop: Publisher<'static>,
     heartbeat: Publisher<'static>,
-    /// The id every command carries: the session's Zenoh id.
+    /// The id every command carries: the signing key's.
     owner: OwnerId,
+    /// Signs every command (one stamp sequence for all keys).
+    signer: Mutex<Signer>,
     /// True once this client has sent an arm.
     arm_sent: AtomicBool,
     /// One sequence counter per key (the rig counts gaps per key).
     seq: [AtomicU32; 5],
     shared: Arc<Shared>,
     telemetry: Mutex<Option<Receiver<(Instant, Telemetry)>>>,
-    _subs: Vec<zenoh::pubsub::Subscriber<()>>,
+    /// The telemetry, status and liveliness subscribers, undeclared before the close.
+    subs: Mutex<Vec<zenoh::pubsub::Subscriber<()>>>,
     _token: zenoh::liveliness::LivelinessToken,
     closed: AtomicBool,
 }
+
+/// How long [`RigClient::close`] waits between undeclaring its subscribers and closing the
+/// session: the undeclarations reach the rig, and samples already under way arrive while
+/// their key expressions are still known.
+pub const UNDECLARE_SETTLE: Duration = Duration::from_millis(50);
 
 /// Capacity of the local telemetry queue, samples (about a minute at 1 kHz).
 pub const TELEMETRY_QUEUE: usize = 65_536;
 
 impl RigClient {
-    /// Declares publishers, subscribers and the bridge's liveliness token on `session`.
-    pub fn new(session: Session, keys: RigKeys) -> Result<Self, BridgeError> {
+    /// Declares publishers, subscribers and the bridge's liveliness token on `session`;
+    /// every command is signed by `signer`.
+    pub fn new(session: Session, keys: RigKeys, signer: Signer) -> Result<Self, BridgeError> {
         let shared = Arc::new(Shared::default());
         let (tx, rx) = sync_channel::<(Instant, Telemetry)>(TELEMETRY_QUEUE);
         let z = |e: zenoh::Error| SessionError::Zenoh(e.to_string());
@@ -174,14 +185,15 @@ impl RigClient {
             arm: publisher::<ArmCommand>(&session, keys.key(keys::ARM), COMMAND_QOS)?,
             estop: publisher::<EStop>(&session, keys.key(keys::ESTOP), ESTOP_QOS)?,
             heartbeat: publisher::<Heartbeat>(&session, keys.key(keys::HEARTBEAT), COMMAND_QOS)?,
-            owner: OwnerId(session.zid().to_le_bytes()),
+            owner: signer.id(),
+            signer: Mutex::new(signer),
             arm_sent: AtomicBool::new(false),
             session,
             keys,
             seq: Default::default(),
             shared,
             telemetry: Mutex::new(Some(rx)),
-            _subs: vec![tsub, ssub, lsub],
+            subs: Mutex::new(vec![tsub, ssub, lsub]),
             _token: token,
             closed: AtomicBool::new(false),
         })
@@ -192,8 +204,7 @@ impl RigClient {
         &self.keys
     }
 
-    /// The owner id this client's commands carry (its Zenoh id as 16 bytes; `Display`
-    /// prints it as the `<zid>` of its liveliness token).
+    /// The owner id this client's commands carry: its signing key's id.
     pub fn owner(&self) -> OwnerId {
         self.owner
     }
@@ -294,8 +305,10 @@ impl RigClient {
         self.seq[kind as usize].fetch_add(1, Ordering::Relaxed)
     }
 
-    fn send<M: Message>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
-        Ok(put(publisher, msg)?)
+    /// Signs `msg` for the publisher's key and puts it.
+    fn send<M: Command>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
+        let mut signer = self.signer.lock().unwrap_or_else(|p| p.into_inner());
+        Ok(put_signed(publisher, msg, &mut signer)?)
     }
 
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.
@@ -381,9 +394,17 @@ impl RigClient {
         Ok(seq)
     }
 
-    /// Closes the session.
+    /// Closes the session: the subscribers are undeclared first and the rig is given
+    /// [`UNDECLARE_SETTLE`] to stop sending, so that no sample arrives for a key expression
+    /// the closing session has already forgotten (Zenoh's `Received Data for unknown
+    /// expr_id` errors at exit).
     pub fn close(&self) {
         if !self.closed.swap(true, Ordering::Relaxed) {
+            let subs = std::mem::take(&mut *self.subs.lock().unwrap_or_else(|p| p.into_inner()));
+            for sub in subs {
+                let _ = sub.undeclare().wait();
+            }
+            std::thread::sleep(UNDECLARE_SETTLE);
             let _ = self.session.close().wait();
         }
     }

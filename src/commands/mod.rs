@@ -4,6 +4,7 @@
 pub mod atlas;
 pub mod autopilot;
 pub mod certs;
+pub mod keys;
 pub mod paper;
 pub mod router;
 pub mod ssp;
