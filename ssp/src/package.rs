@@ -43,7 +43,10 @@ pub fn write_ssp(
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
     }
-    let tmp = out.with_extension(format!("ssp.tmp{}", std::process::id()));
+    // Unique per call, so that two threads writing the same package do not share one.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = out.with_extension(format!("ssp.tmp{}-{call}", std::process::id()));
     {
         let file = File::create(&tmp).map_err(io(&tmp))?;
         let mut zip = zip::ZipWriter::new(file);
