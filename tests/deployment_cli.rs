@@ -449,3 +449,112 @@ fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
     let foreign = std::fs::read_to_string(d.join("other").join("bridge-cert.pem")).unwrap();
     assert!(check_cert(&foreign, "bridge", &[], &ca).is_err());
 }
+
+/// A client's Zenoh configuration: the shipped operator's, dialling `tls/{host}:{port}`, with
+/// the CA of `ca_dir` and, when given, the operator certificate of `cert_dir`.
+fn operator_config(ca_dir: &Path, cert_dir: Option<&Path>, host: &str, port: u16) -> zenoh::Config {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/operator.json5");
+    let mut c = zenoh::Config::from_file(shipped).unwrap();
+    let json = |p: &Path| serde_json::to_string(&p.display().to_string()).unwrap();
+    let set = |c: &mut zenoh::Config, key: &str, value: &str| {
+        c.insert_json5(key, value)
+            .unwrap_or_else(|e| panic!("{key} = {value}: {e}"));
+    };
+    set(
+        &mut c,
+        "connect/endpoints",
+        &format!("[\"tls/{host}:{port}\"]"),
+    );
+    set(&mut c, "connect/timeout_ms", "3000");
+    set(
+        &mut c,
+        "transport/link/tls/root_ca_certificate",
+        &json(&ca_dir.join("ca-cert.pem")),
+    );
+    match cert_dir {
+        Some(d) => {
+            set(
+                &mut c,
+                "transport/link/tls/connect_certificate",
+                &json(&d.join("operator-cert.pem")),
+            );
+            set(
+                &mut c,
+                "transport/link/tls/connect_private_key",
+                &json(&d.join("operator-key.pem")),
+            );
+        }
+        None => {
+            set(&mut c, "transport/link/tls/connect_certificate", "null");
+            set(&mut c, "transport/link/tls/connect_private_key", "null");
+            set(&mut c, "transport/link/tls/enable_mtls", "false");
+        }
+    }
+    c
+}
+
+/// `batwing router` with the shipped router configuration on `tls/127.0.0.1:port`, its
+/// certificates from `dir/certs`.
+fn tls_router(dir: &Path, port: u16) -> Proc {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/router.json5");
+    let text = std::fs::read_to_string(shipped).unwrap();
+    assert!(text.contains("tls/0.0.0.0:7447"));
+    let text = text.replace("tls/0.0.0.0:7447", &format!("tls/127.0.0.1:{port}"));
+    std::fs::write(dir.join("router.json5"), text).unwrap();
+    spawn_until(
+        dir,
+        &["router", "--zenoh-config", "router.json5"],
+        "listening on",
+    )
+}
+
+/// Opens a client session: Ok when the router took it, with the number of routers it sees.
+fn connect(config: zenoh::Config) -> Result<usize, String> {
+    use zenoh::Wait as _;
+    let s = zenoh::open(config).wait().map_err(|e| e.to_string())?;
+    let routers = s.info().routers_zid().wait().count();
+    let _ = s.close().wait();
+    Ok(routers)
+}
+
+#[test]
+fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
+    let d = tempdir("mtls-loopback");
+    let port = 25_000 + (std::process::id() % 2000) as u16 * 2;
+    assert!(run(&d, &["certs", "--out", "certs"]).status.success());
+    assert!(run(&d, &["certs", "--out", "other"]).status.success());
+    let (ca, other) = (d.join("certs"), d.join("other"));
+    let _router = tls_router(&d, port);
+
+    // The CA's operator, by the router's DNS name and by its IP address (both SANs).
+    for host in ["localhost", "127.0.0.1"] {
+        let seen = connect(operator_config(&ca, Some(&ca), host, port));
+        assert_eq!(seen, Ok(1), "a client of the router's CA, dialling {host}");
+    }
+    // No client certificate, or one of another CA: the handshake fails, no session.
+    assert!(
+        connect(operator_config(&ca, None, "localhost", port)).is_err(),
+        "a client without a certificate was admitted"
+    );
+    assert!(
+        connect(operator_config(&ca, Some(&other), "localhost", port)).is_err(),
+        "a client certificate of another CA was admitted"
+    );
+
+    // A router whose certificate does not name the host the client dials is refused by the
+    // client (verify_name_on_connect), though its CA is the client's.
+    let named = d.join("named");
+    std::fs::create_dir_all(&named).unwrap();
+    let made = run(
+        &named,
+        &["certs", "--out", "certs", "--router-san", "batwing-router"],
+    );
+    assert!(made.status.success(), "{}", stderr(&made));
+    let _named_router = tls_router(&named, port + 1);
+    let certs = named.join("certs");
+    assert!(
+        connect(operator_config(&certs, Some(&certs), "localhost", port + 1)).is_err(),
+        "the client accepted a router certificate that does not name localhost"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
