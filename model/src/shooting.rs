@@ -11,9 +11,10 @@
 //! Jacobians are kept: their product is the monodromy of the wingbeat map ([`crate::floquet`]).
 
 use std::f64::consts::{PI, TAU};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use nalgebra::{DMatrix, DVector, Matrix4};
+use nalgebra::{Const, DMatrix, DVector, Matrix4, U1};
+use num_dual::{Derivative, DualSVec64};
 use rayon::prelude::*;
 
 use crate::dynamics::{BodyState, WingBody};
@@ -21,11 +22,69 @@ use crate::floquet::multipliers;
 use crate::integrate::{FlightState, PoseTrack};
 use crate::kinematics::WingCommand;
 use crate::orbit::{wrap_phase, FlightCase, Orbit, SolverTolerances, StartGuess};
+use crate::tangent::{evaluate, Knowns, Real};
 
 /// Lowest and highest flapping frequencies the solver may visit, Hz (the physical box in f).
 pub const FREQUENCY_RANGE: (f64, f64) = (0.3, 60.0);
 /// Largest |Θ_o| the solver may visit, rad (80°).
 pub const MAX_PITCH_OFFSET: f64 = 80.0 * PI / 180.0;
+
+/// When set, [`Shooting::linearise`] takes the interval Jacobians from forward-mode
+/// automatic differentiation instead of forward differences (the benchmark's switch).
+static EXACT_INTERVALS: AtomicBool = AtomicBool::new(false);
+
+/// Not API: makes the trim's interval Jacobians exact (`true`, forward-mode AD through
+/// [`crate::tangent::evaluate`]) or forward differences (`false`, the default), for every
+/// thread of the process. Exists for model/benches/trim_jacobian.rs.
+#[doc(hidden)]
+pub fn set_exact_interval_jacobians(exact: bool) {
+    EXACT_INTERVALS.store(exact, Ordering::Relaxed);
+}
+
+/// Not API: the map of shooting interval `j` (of `intervals`, `steps` RK4 steps each) of
+/// `model` from node state `node` under `cmd`, and its derivatives with respect to the node
+/// state (4 columns), Θ_o, f and Θ_p, by forward differences (`exact` false) or by
+/// forward-mode AD (`exact` true). Columns as in [`Shooting::linearise`]; for the bench and
+/// the agreement test.
+#[doc(hidden)]
+pub fn interval_jacobian(
+    model: &WingBody,
+    case: FlightCase,
+    (j, node): (usize, [f64; 4]),
+    cmd: &WingCommand,
+    exact: bool,
+) -> ([f64; 6], [[f64; 6]; 7]) {
+    let s = Shooting::new(model, case);
+    let m = s.intervals;
+    let mut y = DVector::zeros(4 * m + 2);
+    for k in 0..4 {
+        y[4 * j + k] = node[k];
+    }
+    y[4 * m] = cmd.pitch_offset;
+    y[4 * m + 1] = cmd.frequency_hz;
+    if exact {
+        s.interval_derivatives_exact::<7>(j, &y, cmd.pitch_phase)
+    } else {
+        s.interval_derivatives(j, &y, cmd.pitch_phase, true)
+    }
+}
+
+/// One classical RK4 step of the generic right-hand side over scalars `D`, the command and
+/// disturbance of `k` held and its state replaced by `state`; `h` in s.
+fn rk4_generic<D: Real>(model: &WingBody, k: &Knowns<D>, state: [D; 8], h: D) -> [D; 8] {
+    let rhs = |x: [D; 8]| {
+        let at = Knowns { state: x, ..*k };
+        evaluate(model, None, &at).derivative
+    };
+    let along =
+        |x: [D; 8], d: &[D; 8], t: D| -> [D; 8] { std::array::from_fn(|i| x[i] + d[i] * t) };
+    let half = h * 0.5;
+    let k1 = rhs(state);
+    let k2 = rhs(along(state, &k1, half));
+    let k3 = rhs(along(state, &k2, half));
+    let k4 = rhs(along(state, &k3, h));
+    std::array::from_fn(|i| state[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0))
+}
 
 /// LU factors of a dense matrix.
 pub(crate) type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
@@ -266,6 +325,65 @@ impl<'a> Shooting<'a> {
         (base, columns)
     }
 
+    /// [`Shooting::interval_derivatives`] by forward-mode AD: one RK4 integration of the
+    /// generic right-hand side in `N`-direction dual numbers seeded with the node state,
+    /// Θ_o, f and (when `N` is 7) Θ_p. The step h = 1/(f·steps) and with it the phase ψ at
+    /// every stage carry their dependence on f.
+    fn interval_derivatives_exact<const N: usize>(
+        &self,
+        j: usize,
+        y: &DVector<f64>,
+        pitch_phase: f64,
+    ) -> ([f64; 6], [[f64; 6]; 7]) {
+        type Dn<const N: usize> = DualSVec64<N>;
+        self.integrated.fetch_add(1, Ordering::Relaxed);
+        let m = self.intervals;
+        let r = Self::node(y, j);
+        let seed = |v: f64, i: usize| -> Dn<N> {
+            if i < N {
+                Dn::new(v, Derivative::derivative_generic(Const::<N>, U1, i))
+            } else {
+                Dn::from(v)
+            }
+        };
+        let f = seed(y[4 * m + 1], 5);
+        let c = Dn::<N>::from;
+        let k = Knowns {
+            command: [
+                f,
+                seed(pitch_phase, 6),
+                seed(y[4 * m], 4),
+                c(self.case.twist_ratio),
+                c(self.case.fold_amplitude),
+            ],
+            disturbance: [c(0.0); 5],
+            state: [
+                c(0.0),
+                c(0.0),
+                seed(r[0], 0),
+                seed(r[1], 1),
+                seed(r[2], 2),
+                seed(r[3], 3),
+                c(self.node_phase(j)),
+                c(0.0),
+            ],
+        };
+        let h = Dn::<N>::from(1.0) / (f * (self.steps_per_interval * m) as f64);
+        let mut x = k.state;
+        for _ in 0..self.steps_per_interval {
+            x = rk4_generic(self.model, &k, x, h);
+        }
+        let out = [x[2], x[3], x[4], x[5], x[0], x[1]];
+        let mut columns = [[0.0; 6]; 7];
+        for (i, o) in out.iter().enumerate() {
+            let d = o.eps.clone().unwrap_generic(Const::<N>, U1);
+            for (col, column) in columns.iter_mut().enumerate().take(N) {
+                column[i] = d[col];
+            }
+        }
+        (out.map(|o| o.re), columns)
+    }
+
     /// Residual and its Jacobian with respect to y (square), to Θ_p (one column, zero
     /// without `with_phase`) and the intervals' state blocks; the intervals are
     /// differentiated in parallel.
@@ -280,7 +398,13 @@ impl<'a> Shooting<'a> {
         let f = y[4 * m + 1];
         let blocks: Vec<([f64; 6], [[f64; 6]; 7])> = (0..m)
             .into_par_iter()
-            .map(|j| self.interval_derivatives(j, y, pitch_phase, with_phase))
+            .map(
+                |j| match (EXACT_INTERVALS.load(Ordering::Relaxed), with_phase) {
+                    (false, _) => self.interval_derivatives(j, y, pitch_phase, with_phase),
+                    (true, true) => self.interval_derivatives_exact::<7>(j, y, pitch_phase),
+                    (true, false) => self.interval_derivatives_exact::<6>(j, y, pitch_phase),
+                },
+            )
             .collect();
         let mut res = DVector::zeros(n);
         let mut jac = DMatrix::zeros(n, n);
@@ -491,4 +615,47 @@ pub(crate) fn solve_guesses(
         guesses.iter().map(solve).collect()
     };
     points.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    /// The AD interval Jacobian equals the forward-difference one to the differences'
+    /// own error, column by column.
+    #[test]
+    fn exact_interval_columns_agree_with_forward_differences() {
+        let model = WingBody::new(Params::default());
+        let case = FlightCase::level(5.0, 1.0, 45f64.to_radians());
+        let cmd = WingCommand {
+            frequency_hz: 9.0,
+            pitch_phase: 0.5,
+            pitch_offset: 0.2,
+            twist_ratio: case.twist_ratio,
+            fold_amplitude: case.fold_amplitude,
+        };
+        let node = (1, [0.1, 5.0, 0.1, 0.2]);
+        let (base_fd, fd) = interval_jacobian(&model, case, node, &cmd, false);
+        let (base_ad, ad) = interval_jacobian(&model, case, node, &cmd, true);
+        for i in 0..6 {
+            assert!(
+                (base_fd[i] - base_ad[i]).abs() <= 1e-10 * (1.0 + base_fd[i].abs()),
+                "value {i}: {} vs {}",
+                base_fd[i],
+                base_ad[i]
+            );
+        }
+        for (k, (a, b)) in ad.iter().zip(&fd).enumerate() {
+            let scale = b.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+            for i in 0..6 {
+                assert!(
+                    (a[i] - b[i]).abs() <= 1e-6 * scale,
+                    "column {k} row {i}: AD {} vs FD {}",
+                    a[i],
+                    b[i]
+                );
+            }
+        }
+    }
 }
