@@ -43,31 +43,56 @@ fn interval(c: &mut Criterion) {
     });
 }
 
+/// The trims to run: every case both ways, or the one case (index into [`CASES`]) and
+/// way named by `TRIM_JACOBIAN_CASE` and `TRIM_JACOBIAN_EXACT` (0 or 1), for a run under
+/// callgrind (`TRIM_JACOBIAN_REPEATS` sets the runs per trim, 3 by default).
+fn selection() -> Vec<(usize, bool)> {
+    let pick = |name: &str| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.parse::<usize>().ok())
+    };
+    match (pick("TRIM_JACOBIAN_CASE"), pick("TRIM_JACOBIAN_EXACT")) {
+        (Some(c), Some(e)) => vec![(c, e == 1)],
+        _ => (0..CASES.len())
+            .flat_map(|c| [(c, false), (c, true)])
+            .collect(),
+    }
+}
+
 fn trims() {
     let model = WingBody::new(Params::default());
-    println!("| case | Jacobians | CPU s | f Hz | wingbeats |");
-    println!("|---|---|---|---|---|");
-    for (u, xi, fold) in CASES {
+    let repeats = std::env::var("TRIM_JACOBIAN_REPEATS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .unwrap_or(3);
+    println!("| case | Jacobians | CPU s (each of {repeats} runs) | f Hz | Θ_p rad | residual |");
+    println!("|---|---|---|---|---|---|");
+    for (c, exact) in selection() {
+        let (u, xi, fold) = CASES[c];
         let case = FlightCase::level(u, xi, fold.to_radians());
-        for exact in [false, true] {
-            set_exact_interval_jacobians(exact);
+        set_exact_interval_jacobians(exact);
+        let mut cpu = Vec::new();
+        let mut last = None;
+        for _ in 0..repeats {
             let t0 = cpu_seconds();
             let r = trim_with(&model, &case, &TrimOptions::default(), &[]).expect("trim");
-            let cpu = cpu_seconds() - t0;
-            let f = r
-                .orbit
-                .as_ref()
-                .map_or(f64::NAN, |o| o.command.frequency_hz);
-            println!(
-                "| {u} m/s ξ {xi} Σ {fold}° | {} | {cpu:.2} | {f:.6} | {:.0} |",
-                if exact {
-                    "exact AD"
-                } else {
-                    "forward differences"
-                },
-                r.wingbeats.total()
-            );
+            cpu.push(format!("{:.2}", cpu_seconds() - t0));
+            last = r.orbit;
         }
+        let o = last.expect("the trim converges");
+        println!(
+            "| {u} m/s ξ {xi} Σ {fold}° | {} | {} | {:.9} | {:.9} | {:.1e} |",
+            if exact {
+                "exact AD"
+            } else {
+                "forward differences"
+            },
+            cpu.join(", "),
+            o.command.frequency_hz,
+            o.command.pitch_phase,
+            o.residual
+        );
     }
     set_exact_interval_jacobians(false);
 }
