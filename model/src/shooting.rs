@@ -7,7 +7,9 @@
 //! Φ_j(r_j) = r_{j+1} (with r_M = r_0, which is periodicity) and the mean velocities
 //! ΣΔX_j f = U_x, ΣΔZ_j f = U_z: 4M + 2 equations in 4M + 2 unknowns at fixed Θ_p. The
 //! Jacobian is assembled from forward differences of each interval map; the unstable body
-//! pitch mode only grows over T/M, not over T. The 4×4 state blocks of the interval
+//! pitch mode only grows over T/M, not over T. Exact interval Jacobians by forward-mode AD
+//! exist behind a hidden switch for the benchmark only: they cost about five times the
+//! trim's CPU time (docs/benchmarks.md). The 4×4 state blocks of the interval
 //! Jacobians are kept: their product is the monodromy of the wingbeat map ([`crate::floquet`]).
 
 use std::f64::consts::{PI, TAU};
@@ -376,7 +378,7 @@ impl<'a> Shooting<'a> {
         let out = [x[2], x[3], x[4], x[5], x[0], x[1]];
         let mut columns = [[0.0; 6]; 7];
         for (i, o) in out.iter().enumerate() {
-            let d = o.eps.clone().unwrap_generic(Const::<N>, U1);
+            let d = o.eps.unwrap_generic(Const::<N>, U1);
             for (col, column) in columns.iter_mut().enumerate().take(N) {
                 column[i] = d[col];
             }
