@@ -43,11 +43,11 @@ pub fn set_exact_interval_jacobians(exact: bool) {
     EXACT_INTERVALS.store(exact, Ordering::Relaxed);
 }
 
-/// Not API: the map of shooting interval `j` (of `intervals`, `steps` RK4 steps each) of
-/// `model` from node state `node` under `cmd`, and its derivatives with respect to the node
-/// state (4 columns), Θ_o, f and Θ_p, by forward differences (`exact` false) or by
-/// forward-mode AD (`exact` true). Columns as in [`Shooting::linearise`]; for the bench and
-/// the agreement test.
+/// Not API: the map of shooting interval `j` of `model`'s wingbeat for `case`, from node
+/// state `node` under `cmd`, and its derivatives with respect to the node state (4 columns),
+/// Θ_o, f and Θ_p, in that order, by forward differences (`exact` false) or by forward-mode
+/// AD (`exact` true). Each column has 6 rows: θ_b, Ẋ, Ż, θ̇_b, ΔX, ΔZ at the interval's
+/// end (rad, m/s, m/s, rad/s, m, m). For the bench and the agreement test.
 #[doc(hidden)]
 pub fn interval_jacobian(
     model: &WingBody,
