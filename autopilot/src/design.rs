@@ -79,7 +79,7 @@ pub struct Design {
     pub case: FlightCase,
     /// The model parameters of the trim (the plant's in the system).
     pub params: Params,
-    /// The weights the LQR was solved with.
+    /// The LQR's weights.
     pub weights: Weights,
     /// The law the autopilot runs (gain, trim, authority).
     pub law: Law,

@@ -28,7 +28,7 @@ pub enum DesignError {
         /// Its value.
         value: f64,
     },
-    /// The wingbeat map left the finite numbers while it was being differentiated.
+    /// A value of the wingbeat map or of its central differences is not finite.
     #[error("the wingbeat map is not finite near the trim (a perturbed wingbeat diverged)")]
     NonFiniteMap,
     /// The Riccati iteration did not converge: the map is not stabilisable with these inputs.

@@ -37,7 +37,7 @@ impl Saved {
         }
     }
 
-    /// The autopilot it was saved from, with the settings `config`.
+    /// The autopilot this state describes, with the settings `config`.
     pub fn restore(&self, config: &Config) -> Sim {
         let mut sim = Sim::new(config, self.plant, self.time);
         sim.last_successful_time = self.last_successful_time;
