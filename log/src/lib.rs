@@ -10,7 +10,9 @@
 //!   channel encodings; [`cdr`]: the binary one (ROS 2 CDR with its message definition).
 
 pub mod cdr;
+mod chunks;
 pub mod export;
+mod framing;
 pub mod plot;
 pub mod read;
 pub mod record;
@@ -129,10 +131,6 @@ pub struct RecordArgs {
     /// sized from --rate.
     #[arg(long)]
     pub queue: Option<usize>,
-    /// zstd worker threads: 0 compresses on the writer thread, n hands compression to n
-    /// threads of zstd's own (for a machine with a core to spare).
-    #[arg(long, default_value_t = 0)]
-    pub compression_threads: u32,
     /// For tests only: the writer sleeps this many µs after every telemetry sample, to make
     /// a logger that cannot keep up (it then records gaps; the bridge is not slowed).
     #[arg(long, hide = true)]
@@ -156,7 +154,6 @@ impl RecordArgs {
         };
         opts.buffer = self.buffer;
         opts.encoding = self.encoding;
-        opts.compression_threads = self.compression_threads;
         opts.queue = self
             .queue
             .unwrap_or_else(|| record::queue_for_rate(self.rate))

@@ -24,8 +24,6 @@
 //! clean stop; `batwing log info` reads a file without one.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, SyncSender, TrySendError};
@@ -39,9 +37,10 @@ use iceoryx2::node::Node;
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::ZeroCopySend;
-use mcap::records::{MessageHeader, Metadata};
-use mcap::{Compression, WriteOptions, Writer};
+use mcap::Compression;
 use serde::Serialize;
+
+use crate::chunks::{Chunks, FileWriter};
 
 pub use crate::schema::Encoding;
 use crate::schema::{
@@ -86,9 +85,6 @@ pub struct RecordOptions {
     pub compression: Option<Compression>,
     /// Message encoding of the telemetry, command and status channels.
     pub encoding: Encoding,
-    /// zstd worker threads (0: the writer thread compresses; n: zstd compresses on n threads
-    /// of its own while the writer goes on).
-    pub compression_threads: u32,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
     pub buffer: usize,
     /// Samples the receiving thread can hand to the writer thread before it waits for it
@@ -111,7 +107,6 @@ impl RecordOptions {
             chunk_size: 256 * 1024,
             compression: Some(Compression::Zstd),
             encoding: Encoding::default(),
-            compression_threads: 0,
             buffer: TELEMETRY_BUFFER,
             queue: queue_for_rate(RATE),
             sample_delay: None,
@@ -239,7 +234,7 @@ struct Channels {
 }
 
 struct Out {
-    writer: Writer<BufWriter<File>>,
+    chunks: Chunks,
     ch: Channels,
     encoding: Encoding,
     buf: Vec<u8>,
@@ -332,16 +327,8 @@ impl Out {
         v: &T,
     ) -> Result<(), LogError> {
         encoding.encode(v, &mut self.buf)?;
-        self.writer.write_to_known_channel(
-            &MessageHeader {
-                channel_id: channel,
-                sequence: seq as u32,
-                log_time,
-                publish_time,
-            },
-            &self.buf,
-        )?;
-        Ok(())
+        self.chunks
+            .message(channel, seq as u32, log_time, publish_time, &self.buf)
     }
 
     fn gap(
@@ -367,7 +354,7 @@ impl Out {
 /// Adds a channel on `topic` in `encoding`, its schema derived from its JSON form (the
 /// JSON Schema `schema`, or the message definition of `sample`'s type).
 fn add<T: Serialize>(
-    w: &mut Writer<BufWriter<File>>,
+    w: &mut FileWriter,
     topic: &str,
     encoding: Encoding,
     schema: (&'static str, serde_json::Value),
@@ -375,13 +362,13 @@ fn add<T: Serialize>(
     names: &Names,
 ) -> Result<u16, LogError> {
     let (name, data) = encoding.schema(schema, sample)?;
-    let sid = w.add_schema(&name, encoding.schema_encoding(), &data)?;
+    let sid = w.schema(&name, encoding.schema_encoding(), &data)?;
     let mut meta = BTreeMap::new();
     meta.insert(
         "iceoryx2_service".to_string(),
         names.name(topic.trim_start_matches('/')),
     );
-    Ok(w.add_channel(sid, topic, encoding.message_encoding(), &meta)?)
+    w.channel(sid, topic, encoding.message_encoding(), meta)
 }
 
 fn percentile(sorted: &[u64], p: f64) -> u64 {
@@ -405,18 +392,8 @@ struct Written {
 /// Opens the file and writes the header, schemas, channels and start metadata, flushed, so
 /// that they are on disk before the first sample.
 fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, LogError> {
-    let file =
-        File::create(&opts.out).map_err(|e| LogError::Io(opts.out.display().to_string(), e))?;
-    let mut writer = WriteOptions::new()
-        .compression(opts.compression)
-        .compression_level(1)
-        // By default compress on the writer thread itself: zstd's own worker pool (one per
-        // core by default) would only add threads that compete with the receiving one.
-        .compression_threads(opts.compression_threads)
-        .chunk_size(Some(opts.chunk_size))
-        .profile("")
-        .library(concat!("batwing-log ", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::with_capacity(1 << 20, file))?;
+    let library = concat!("batwing-log ", env!("CARGO_PKG_VERSION"));
+    let mut writer = FileWriter::create(&opts.out, opts.compression, library)?;
     let e = opts.encoding;
     let telemetry = TelemetryJson::from(&LocalTelemetry::default());
     let command = CommandJson::from(&LocalCommand::default());
@@ -443,13 +420,9 @@ fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, Log
         batwing_local::type_names().join(","),
     );
     meta.insert("telemetry_buffer".to_string(), buffer.to_string());
-    writer.write_metadata(&Metadata {
-        name: "batwing".into(),
-        metadata: meta,
-    })?;
-    writer.flush()?;
+    writer.metadata("batwing", &meta)?;
     Ok(Out {
-        writer,
+        chunks: Chunks::start(writer, opts.chunk_size)?,
         ch,
         encoding: opts.encoding,
         buf: Vec::with_capacity(1024),
@@ -516,10 +489,7 @@ impl WriterState {
     }
 
     /// Writes the summary metadata and the summary section.
-    fn finish(
-        mut self,
-        path: &str,
-    ) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
+    fn finish(mut self) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
         let latencies = &mut self.latencies;
         latencies.sort_unstable();
         let latency = Latency {
@@ -547,14 +517,9 @@ impl WriterState {
         meta.insert("stopped_ns".to_string(), now_ns().to_string());
         meta.insert("latency_p50_ns".to_string(), latency.p50_ns.to_string());
         meta.insert("latency_p99_ns".to_string(), latency.p99_ns.to_string());
-        let w = &mut self.out.writer;
-        w.write_metadata(&Metadata {
-            name: "batwing.summary".into(),
-            metadata: meta,
-        })?;
-        w.finish()?;
-        std::io::Write::flush(&mut self.out.writer.into_inner())
-            .map_err(|e| LogError::Io(path.to_string(), e))?;
+        let mut chunks = self.out.chunks;
+        chunks.metadata("batwing.summary", meta)?;
+        chunks.finish()?;
         Ok((ts, cs, ss, latency))
     }
 }
@@ -571,7 +536,6 @@ fn write_all(
     spare: Sender<Batch>,
     flush_every: Duration,
     sample_delay: Option<Duration>,
-    path: String,
 ) -> Result<Written, LogError> {
     let mut w = WriterState {
         out,
@@ -583,10 +547,9 @@ fn write_all(
     };
     let (mut timed_flushes, mut max_write_us) = (0u64, 0u64);
     let mut timed = |t: Instant| max_write_us = max_write_us.max(t.elapsed().as_micros() as u64);
-    // When the open chunk got its first message (None: no open chunk, nothing to flush).
-    let mut chunk_since: Option<Instant> = None;
     loop {
-        let next = match chunk_since {
+        // The open chunk closes `flush_every` after its first message (None: it is empty).
+        let next = match w.out.chunks.since() {
             None => queue.recv().map_err(|_| RecvTimeoutError::Disconnected),
             Some(t) => {
                 queue.recv_timeout((t + flush_every).saturating_duration_since(Instant::now()))
@@ -599,22 +562,20 @@ fn write_all(
                     w.take(r)?;
                 }
                 timed(t);
-                chunk_since.get_or_insert(t);
                 // The receiving side may have stopped; then the batch is simply dropped.
                 let _ = spare.send(batch);
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
         }
-        if chunk_since.is_some_and(|t| t.elapsed() >= flush_every) {
+        if w.out.chunks.since().is_some_and(|t| t.elapsed() >= flush_every) {
             let t = Instant::now();
-            w.out.writer.flush()?;
+            w.out.chunks.close()?;
             timed(t);
             timed_flushes += 1;
-            chunk_since = None;
         }
     }
-    let (telemetry, commands, status, latency) = w.finish(&path)?;
+    let (telemetry, commands, status, latency) = w.finish()?;
     Ok(Written {
         telemetry,
         commands,
@@ -791,10 +752,9 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
     let (tx, rx) = mpsc::sync_channel::<Batch>(opts.queue.div_ceil(BATCH).max(1));
     let (spare_tx, spare_rx) = mpsc::channel::<Batch>();
     let (flush_every, sample_delay) = (opts.flush_every, opts.sample_delay);
-    let path = opts.out.display().to_string();
     let writer = std::thread::Builder::new()
         .name("batwing-log-writer".into())
-        .spawn(move || write_all(out, rx, spare_tx, flush_every, sample_delay, path))
+        .spawn(move || write_all(out, rx, spare_tx, flush_every, sample_delay))
         .map_err(|e| LogError::Io("starting the writer thread".into(), e))?;
     let mut handoff = Handoff::new(tx, spare_rx);
 
@@ -861,9 +821,8 @@ mod tests {
         // when the writer falls behind.
         let (tx, rx) = mpsc::sync_channel(1);
         let (spare, _returned) = mpsc::channel();
-        let path = file.display().to_string();
         let ms100 = Duration::from_millis(100);
-        let writer = std::thread::spawn(move || write_all(out, rx, spare, ms100, None, path));
+        let writer = std::thread::spawn(move || write_all(out, rx, spare, ms100, None));
         tx.send([0, 1, 2, 5].map(|seq| telemetry(7, seq)).to_vec())
             .unwrap();
         tx.send(vec![telemetry(7, 4), telemetry(7, 6)]).unwrap();
