@@ -412,3 +412,99 @@ impl FileWriter {
             .map_err(|e| LogError::Io(self.path.clone(), e))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Writes `n` messages on two channels in chunks of about 4 KiB, with a metadata record
+    /// between them, in `compression`; returns the file's bytes.
+    fn write(compression: Option<Compression>, n: u64) -> Vec<u8> {
+        let dir = std::env::temp_dir().join(format!("batwing-chunks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let name = compression.map_or("none".into(), |c| format!("{c:?}"));
+        let path = dir.join(format!("{name}.mcap"));
+        let mut f = FileWriter::create(&path, compression, "test").unwrap();
+        let s = f.schema("S", "jsonschema", b"{}").unwrap();
+        let a = f.channel(s, "/a", "json", BTreeMap::new()).unwrap();
+        let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
+        let b = f.channel(s, "/b", "json", meta.clone()).unwrap();
+        f.metadata("start", &meta).unwrap();
+        let mut c = Chunks::start(f, 4096).unwrap();
+        for i in 0..n {
+            let data = format!("{{\"i\":{i}}}");
+            let ch = if i % 3 == 0 { b } else { a };
+            c.message(ch, i as u32, 1_000 + i, 500 + i, data.as_bytes())
+                .unwrap();
+            if i == n / 2 {
+                c.metadata("middle", meta.clone()).unwrap();
+            }
+        }
+        c.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        bytes
+    }
+
+    /// Every reading path of the `mcap` crate agrees with what was written: the linear
+    /// stream (which checks every chunk's CRC), the summary (its CRC, the statistics, the
+    /// chunk and metadata indexes), each chunk's message indexes, and a seek to every
+    /// message through them.
+    #[test]
+    fn the_file_reads_back_through_the_mcap_crate_linear_summary_and_indexes() {
+        let n = 2_000;
+        for compression in [Some(Compression::Zstd), Some(Compression::Lz4), None] {
+            let bytes = write(compression, n);
+            let messages: Vec<_> = mcap::MessageStream::new(&bytes)
+                .unwrap()
+                .map(Result::unwrap)
+                .collect();
+            assert_eq!(messages.len() as u64, n);
+            for (i, m) in messages.iter().enumerate() {
+                let i = i as u64;
+                assert_eq!(m.data.as_ref(), format!("{{\"i\":{i}}}").as_bytes());
+                assert_eq!((m.log_time, m.publish_time), (1_000 + i, 500 + i));
+                assert_eq!(m.sequence, i as u32);
+                let topic = if i % 3 == 0 { "/b" } else { "/a" };
+                assert_eq!(m.channel.topic, topic);
+            }
+            assert_eq!(messages[0].channel.metadata.get("k"), Some(&"v".into()));
+
+            let footer = mcap::read::footer(&bytes).unwrap();
+            assert_ne!(footer.summary_crc, 0);
+            let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+            let stats = summary.stats.as_ref().unwrap();
+            assert_eq!(stats.message_count, n);
+            assert_eq!((stats.message_start_time, stats.message_end_time), (1_000, 1_000 + n - 1));
+            assert_eq!(stats.channel_message_counts[&2], n.div_ceil(3));
+            assert_eq!((stats.schema_count, stats.channel_count), (1, 2));
+            assert_eq!(stats.metadata_count, 2);
+            assert!(stats.chunk_count > 10, "{stats:?}");
+            assert_eq!(summary.chunk_indexes.len() as u32, stats.chunk_count);
+            let names: Vec<_> = summary.metadata_indexes.iter().map(|m| &m.name[..]).collect();
+            assert_eq!(names, ["start", "middle"]);
+            let middle = mcap::read::metadata(&bytes, &summary.metadata_indexes[1]).unwrap();
+            assert_eq!(middle.metadata, BTreeMap::from([("k".into(), "v".into())]));
+
+            let mut seen = 0;
+            for ci in &summary.chunk_indexes {
+                let by_channel = summary.read_message_indexes(&bytes, ci).unwrap();
+                let in_chunk: Vec<_> = summary.stream_chunk(&bytes, ci).unwrap().collect();
+                assert_eq!(
+                    by_channel.values().map(Vec::len).sum::<usize>(),
+                    in_chunk.len()
+                );
+                for (channel, entries) in &by_channel {
+                    for e in entries {
+                        let m = summary.seek_message(&bytes, ci, e).unwrap();
+                        assert_eq!((m.log_time, &m.channel.topic), (e.log_time, &channel.topic));
+                        assert!(ci.message_start_time <= e.log_time);
+                        assert!(e.log_time <= ci.message_end_time);
+                        seen += 1;
+                    }
+                }
+            }
+            assert_eq!(seen, n, "{compression:?}");
+        }
+    }
+}
