@@ -58,12 +58,15 @@ pub type Ipc = ipc_threadsafe::Service;
 /// Default service prefix: `batwing/<id>/...`.
 pub const DEFAULT_PREFIX: &str = "batwing";
 
-/// Subscriber buffer of the telemetry service, samples (16 s at 1 kHz, 160 ms at 100 kHz).
-pub const TELEMETRY_BUFFER: usize = 16384;
+/// Subscriber buffer of the telemetry service, samples (65 ms at 1 M samples/s, 65 s at
+/// 1 kHz): how long a subscriber may stall (a logger descheduled while its other threads and
+/// the publisher share the cores) before it loses samples.
+pub const TELEMETRY_BUFFER: usize = 65536;
 /// Subscriber buffer of the command, status and ingress services, samples.
 pub const EVENT_BUFFER: usize = 1024;
 /// Most subscribers per service (a logger, a controller, two more). The shared memory a
-/// publisher needs grows with subscribers × buffer (≈ 6.5 MB for telemetry).
+/// publisher needs grows with subscribers × buffer (≈ 25 MB for telemetry: 4 × 65 538 samples of
+/// 96 B).
 pub const MAX_SUBSCRIBERS: usize = 4;
 /// Most publishers per service.
 pub const MAX_PUBLISHERS: usize = 4;

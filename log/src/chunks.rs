@@ -52,7 +52,14 @@ impl OpenChunk {
         self.indexes[c].push((log_time, self.records.len() as u64));
         self.start = self.start.min(log_time);
         self.end = self.end.max(log_time);
-        framing::message(&mut self.records, channel, seq, log_time, publish_time, data);
+        framing::message(
+            &mut self.records,
+            channel,
+            seq,
+            log_time,
+            publish_time,
+            data,
+        );
     }
 
     fn clear(&mut self) {
@@ -77,6 +84,7 @@ pub struct Chunks {
     jobs: Option<SyncSender<Job>>,
     spare: Receiver<OpenChunk>,
     thread: Option<JoinHandle<Result<(), LogError>>>,
+    closed: u64,
 }
 
 impl Chunks {
@@ -99,6 +107,7 @@ impl Chunks {
             jobs: Some(jobs),
             spare,
             thread: Some(thread),
+            closed: 0,
         })
     }
 
@@ -119,6 +128,11 @@ impl Chunks {
         Ok(())
     }
 
+    /// Chunks handed to the file thread so far.
+    pub fn closed(&self) -> u64 {
+        self.closed
+    }
+
     /// When the open chunk got its first message (None: it is empty).
     pub fn since(&self) -> Option<Instant> {
         self.open.since
@@ -134,6 +148,7 @@ impl Chunks {
             ..OpenChunk::default()
         });
         let full = std::mem::replace(&mut self.open, next);
+        self.closed += 1;
         self.send(Job::Chunk(full))
     }
 
@@ -201,9 +216,9 @@ impl FileWriter {
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| LogError::Io(name.clone(), e))?;
         let zstd = match compression {
-            Some(Compression::Zstd) => Some(
-                zstd::bulk::Compressor::new(1).map_err(|e| LogError::Io("zstd".into(), e))?,
-            ),
+            Some(Compression::Zstd) => {
+                Some(zstd::bulk::Compressor::new(1).map_err(|e| LogError::Io("zstd".into(), e))?)
+            }
             _ => None,
         };
         let mut w = Self {
@@ -311,7 +326,8 @@ impl FileWriter {
                 self.compressed.clear();
                 self.compressed
                     .reserve(zstd::zstd_safe::compress_bound(raw.len()));
-                z.compress_to_buffer(raw, &mut self.compressed).map_err(io)?;
+                z.compress_to_buffer(raw, &mut self.compressed)
+                    .map_err(io)?;
                 ("zstd", &self.compressed)
             }
             Some(Compression::Lz4) => {
@@ -385,8 +401,12 @@ impl FileWriter {
             }
         };
         group(&mut s, op::SCHEMA, &|s| s.extend_from_slice(&self.schemas));
-        group(&mut s, op::CHANNEL, &|s| s.extend_from_slice(&self.channels));
-        group(&mut s, op::STATISTICS, &|s| framing::statistics(s, &self.stats));
+        group(&mut s, op::CHANNEL, &|s| {
+            s.extend_from_slice(&self.channels)
+        });
+        group(&mut s, op::STATISTICS, &|s| {
+            framing::statistics(s, &self.stats)
+        });
         group(&mut s, op::CHUNK_INDEX, &|s| {
             self.chunk_indexes
                 .iter()
@@ -475,13 +495,20 @@ mod tests {
             let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
             let stats = summary.stats.as_ref().unwrap();
             assert_eq!(stats.message_count, n);
-            assert_eq!((stats.message_start_time, stats.message_end_time), (1_000, 1_000 + n - 1));
+            assert_eq!(
+                (stats.message_start_time, stats.message_end_time),
+                (1_000, 1_000 + n - 1)
+            );
             assert_eq!(stats.channel_message_counts[&2], n.div_ceil(3));
             assert_eq!((stats.schema_count, stats.channel_count), (1, 2));
             assert_eq!(stats.metadata_count, 2);
             assert!(stats.chunk_count > 10, "{stats:?}");
             assert_eq!(summary.chunk_indexes.len() as u32, stats.chunk_count);
-            let names: Vec<_> = summary.metadata_indexes.iter().map(|m| &m.name[..]).collect();
+            let names: Vec<_> = summary
+                .metadata_indexes
+                .iter()
+                .map(|m| &m.name[..])
+                .collect();
             assert_eq!(names, ["start", "middle"]);
             let middle = mcap::read::metadata(&bytes, &summary.metadata_indexes[1]).unwrap();
             assert_eq!(middle.metadata, BTreeMap::from([("k".into(), "v".into())]));

@@ -119,7 +119,7 @@ pub struct RecordArgs {
     /// (read by every tool here) or cdr (ROS 2 CDR: far cheaper to write, for high rates).
     #[arg(long, value_enum, default_value = "json")]
     pub encoding: schema::Encoding,
-    /// Telemetry subscriber buffer, samples (at most 16384).
+    /// Telemetry subscriber buffer, samples (at most 65536, batwing_local::TELEMETRY_BUFFER).
     #[arg(long, default_value_t = batwing_local::TELEMETRY_BUFFER)]
     pub buffer: usize,
     /// Telemetry rate the writer's queue is sized for, samples/s (the queue holds 0.25 s of

@@ -488,8 +488,19 @@ impl WriterState {
         Ok(())
     }
 
+    /// Says (at debug level) that the writer has handed the file thread a chunk holding
+    /// every telemetry sample it accepted so far: what a crash can no longer lose once
+    /// that chunk is written (tests/local_logging.rs checks it at 1 M/s).
+    fn closed(&self) {
+        if let Some(seq) = self.telemetry.last_seq {
+            tracing::debug!("chunk closed: telemetry up to seq {seq} at {} ns", now_ns());
+        }
+    }
+
     /// Writes the summary metadata and the summary section.
-    fn finish(mut self) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
+    fn finish(
+        mut self,
+    ) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
         let latencies = &mut self.latencies;
         latencies.sort_unstable();
         let latency = Latency {
@@ -559,7 +570,11 @@ fn write_all(
             Ok(mut batch) => {
                 let t = Instant::now();
                 for r in batch.drain(..) {
+                    let closed = w.out.chunks.closed();
                     w.take(r)?;
+                    if w.out.chunks.closed() != closed {
+                        w.closed();
+                    }
                 }
                 timed(t);
                 // The receiving side may have stopped; then the batch is simply dropped.
@@ -568,9 +583,14 @@ fn write_all(
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
         }
-        if w.out.chunks.since().is_some_and(|t| t.elapsed() >= flush_every) {
+        if w.out
+            .chunks
+            .since()
+            .is_some_and(|t| t.elapsed() >= flush_every)
+        {
             let t = Instant::now();
             w.out.chunks.close()?;
+            w.closed();
             timed(t);
             timed_flushes += 1;
         }
