@@ -453,7 +453,7 @@ mod tests {
         let mut c = Chunks::start(f, 4096).unwrap();
         for i in 0..n {
             let data = format!("{{\"i\":{i}}}");
-            let ch = if i % 3 == 0 { b } else { a };
+            let ch = if i.is_multiple_of(3) { b } else { a };
             c.message(ch, i as u32, 1_000 + i, 500 + i, data.as_bytes())
                 .unwrap();
             if i == n / 2 {
@@ -485,7 +485,7 @@ mod tests {
                 assert_eq!(m.data.as_ref(), format!("{{\"i\":{i}}}").as_bytes());
                 assert_eq!((m.log_time, m.publish_time), (1_000 + i, 500 + i));
                 assert_eq!(m.sequence, i as u32);
-                let topic = if i % 3 == 0 { "/b" } else { "/a" };
+                let topic = if i.is_multiple_of(3) { "/b" } else { "/a" };
                 assert_eq!(m.channel.topic, topic);
             }
             assert_eq!(messages[0].channel.metadata.get("k"), Some(&"v".into()));
