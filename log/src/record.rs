@@ -4,24 +4,27 @@
 //! receipt) and publish time (the bridge's), chunked and compressed, with every lost sample
 //! recorded on `/gaps`.
 //!
-//! Two threads. The receiving thread (the caller's) sleeps on the bridge's wake event,
+//! Three threads. The receiving thread (the caller's) sleeps on the bridge's wake event,
 //! takes each sample out of shared memory, stamps it with the wall clock at receipt and
 //! copies it (a fixed-size value) into a batch; a batch goes to a bounded queue when it is
 //! full ([`BATCH`] samples) or when the subscribers are empty, so a busy stream costs one
 //! hand-off per [`BATCH`] samples and a quiet one is handed over at once. Emptied batches
 //! come back for reuse, so nothing allocates once the pool is warm. The writer thread
-//! does everything else: sequence checks and `/gaps`, encoding, MCAP framing, compression
-//! and file I/O. The receiving path therefore never waits for the encoder, the compressor or
-//! the disk — only, when the writer has fallen a whole queue behind, for room in the queue
-//! (counted in [`RecordSummary::queue_full`]); the samples that arrive meanwhile wait in
-//! the iceoryx2 buffer, and what that overflows is counted and written as `/gaps`.
+//! checks sequence numbers (and writes `/gaps`), encodes each sample and appends its record
+//! to the open MCAP chunk in memory; the file thread (`chunks.rs`) compresses and
+//! writes each closed chunk. The receiving path therefore never waits for the encoder, the
+//! compressor or the disk — only, when the writer has fallen a whole queue behind, for room
+//! in the queue (counted in [`RecordSummary::queue_full`]); the samples that arrive
+//! meanwhile wait in the iceoryx2 buffer, and what that overflows is counted and written as
+//! `/gaps`.
 //!
 //! Crash safety: the writer closes a chunk at most `flush_every` (default 100 ms) after it
-//! put the first message in it, and whenever it reaches `chunk_size`, and flushes
-//! everything to the file at least every `flush_every`; a killed logger loses at most the
-//! messages it wrote in the last `flush_every` and what was still queued for the writer
-//! (a batch or two, while the writer keeps up). The summary section is written only on a
-//! clean stop; `batwing log info` reads a file without one.
+//! put the first message in it, and whenever it reaches `chunk_size`; the file thread writes
+//! a closed chunk as soon as it has compressed it. A killed logger loses at most the
+//! messages the writer accepted in the last `flush_every` (and the chunk being compressed)
+//! and what was still queued for the writer (a batch or two, while the writer keeps up).
+//! The summary section is written only on a clean stop; `batwing log info` reads a file
+//! without one.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -198,11 +201,11 @@ pub struct RecordSummary {
     pub duration_s: f64,
     /// Messages written per second of recording (all channels).
     pub rate_per_s: f64,
-    /// Chunks flushed by time (the rest closed by size).
+    /// Chunks closed by time (the rest closed by size).
     pub timed_flushes: u64,
-    /// Longest single step of the writer thread, µs: one batch (with the chunks it closes
-    /// when full: compression and I/O) or one timed flush. The receiving thread goes on
-    /// meanwhile.
+    /// Longest single step of the writer thread, µs: one batch (with the hand-off of the
+    /// chunks it fills; the file thread compresses and writes them) or one timed close. The
+    /// receiving thread goes on meanwhile.
     pub max_write_us: u64,
     /// Times the receiving thread found the writer's queue full and waited for room (0 while
     /// the writer keeps up).
