@@ -467,9 +467,9 @@ mod tests {
     }
 
     /// Every reading path of the `mcap` crate agrees with what was written: the linear
-    /// stream (which checks every chunk's CRC), the summary (its CRC, the statistics, the
-    /// chunk and metadata indexes), each chunk's message indexes, and a seek to every
-    /// message through them.
+    /// stream (which checks every chunk's CRC), the summary (the statistics, the chunk and
+    /// metadata indexes), each chunk's message indexes, and a seek to every message through
+    /// them; the summary's and the data section's CRCs are those of their bytes.
     #[test]
     fn the_file_reads_back_through_the_mcap_crate_linear_summary_and_indexes() {
         let n = 2_000;
@@ -490,8 +490,16 @@ mod tests {
             }
             assert_eq!(messages[0].channel.metadata.get("k"), Some(&"v".into()));
 
+            // The summary CRC covers the summary up to the footer's CRC field; the data end
+            // record (13 bytes before the summary) the data section before it.
             let footer = mcap::read::footer(&bytes).unwrap();
-            assert_ne!(footer.summary_crc, 0);
+            let start = footer.summary_start as usize;
+            let summary_bytes = &bytes[start..bytes.len() - 12];
+            assert_eq!(crc32fast::hash(summary_bytes), footer.summary_crc);
+            let data_end = &bytes[start - 13..start];
+            assert_eq!(data_end[0], op::DATA_END);
+            let data_crc = u32::from_le_bytes(data_end[9..13].try_into().unwrap());
+            assert_eq!(crc32fast::hash(&bytes[..start - 13]), data_crc);
             let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
             let stats = summary.stats.as_ref().unwrap();
             assert_eq!(stats.message_count, n);
