@@ -4,15 +4,15 @@
 
 use std::path::Path;
 
-use batwing_model::floquet::FloquetMultiplier;
+use batwing_model::floquet::{self, FloquetMultiplier};
 use batwing_model::trim::trim;
 use batwing_model::{FlightCase, Params, WingBody};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::error::DesignError;
-use crate::law::Law;
-use crate::lqr::lqr;
+use crate::law::{Law, MAX_INTERVALS};
+use crate::periodic::periodic_design;
 use crate::map::{Held, Reduced, WingbeatMap, INPUT_LEN, STATE_LEN};
 
 /// Relative step of the central differences of the wingbeat map.
@@ -28,15 +28,27 @@ pub struct Weights {
     pub input: [f64; INPUT_LEN],
     /// The autopilot's authority: largest |u − u*| of (f Hz, Θ_o rad, Θ_p rad).
     pub authority: [f64; INPUT_LEN],
+    /// M, the phase intervals per wingbeat at whose starts the law acts.
+    pub intervals: usize,
+    /// The host's communication step the design expects, s (the delay it models is 1.5
+    /// of them: [`crate::periodic::host_delay`]).
+    pub host_step: f64,
 }
+
+/// The default M: see docs/closed_loop.md for the measurements behind it.
+pub const DEFAULT_INTERVALS: usize = MAX_INTERVALS;
+/// The default host step, s: BatWing.fmu's default experiment step.
+pub const DEFAULT_HOST_STEP: f64 = 1e-3;
 
 impl Default for Weights {
     fn default() -> Self {
         let deg = 1f64.to_radians();
         Self {
             state: [0.5 * deg, 0.02, 0.02, 10.0 * deg, 0.002],
-            input: [0.5, 2.0 * deg, 5.0 * deg],
+            input: [0.05, 0.2 * deg, 0.5 * deg],
             authority: [3.0, 15.0 * deg, 45.0 * deg],
+            intervals: DEFAULT_INTERVALS,
+            host_step: DEFAULT_HOST_STEP,
         }
     }
 }
@@ -65,6 +77,12 @@ impl Weights {
                 return Err(DesignError::Weight { name, value });
             }
         }
+        if !(self.host_step.is_finite() && self.host_step >= 0.0) {
+            return Err(DesignError::Weight {
+                name: "host_step",
+                value: self.host_step,
+            });
+        }
         Ok(())
     }
 }
@@ -91,26 +109,14 @@ pub struct Design {
     pub orbit_multipliers: Vec<FloquetMultiplier>,
     /// Multipliers of A (the orbit's and Z's 1), by falling modulus.
     pub open_loop: Vec<FloquetMultiplier>,
-    /// Multipliers of A − BK, by falling modulus; every |μ| < 1.
+    /// The closed loop's multipliers over one wingbeat (the state s and the command in
+    /// force, 5 + 3), by falling modulus; every |μ| < 1.
     pub closed_loop: Vec<FloquetMultiplier>,
 }
 
-/// Eigenvalues of `m` by falling modulus.
+/// Eigenvalues of `m` by falling modulus (ties: rising argument).
 pub fn multipliers(m: &SMatrix<f64, STATE_LEN, STATE_LEN>) -> Vec<FloquetMultiplier> {
-    let mut mu: Vec<FloquetMultiplier> = m
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| FloquetMultiplier {
-            modulus: c.norm(),
-            argument: c.arg(),
-        })
-        .collect();
-    mu.sort_by(|a, b| {
-        b.modulus
-            .total_cmp(&a.modulus)
-            .then(a.argument.total_cmp(&b.argument))
-    });
-    mu
+    floquet::sorted(m.complex_eigenvalues().iter())
 }
 
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Rows<R, C> {
@@ -156,19 +162,7 @@ pub fn design(
     let (a, b) = map
         .linearise(&s, &u, DIFFERENCE_STEP)
         .ok_or(DesignError::NonFiniteMap)?;
-    let q = SVector::<f64, STATE_LEN>::from_iterator(weights.state.iter().map(|m| 1.0 / (m * m)));
-    let rw = SVector::<f64, INPUT_LEN>::from_iterator(weights.input.iter().map(|m| 1.0 / (m * m)));
-    let (_, k) = lqr(&a, &b, &q, &rw)?;
-    let closed_loop = multipliers(&(a - b * k));
-    refuse_unstable(&closed_loop)?;
-    let d = model.derivative(&c, &orbit.initial_state());
-    let law = Law {
-        gain: rows(&k),
-        trim_state: rows(&s.transpose())[0],
-        trim_rate: [d[2], d[3], d[4], d[5], d[1]],
-        trim_input: rows(&u.transpose())[0],
-        authority: weights.authority,
-    };
+    let (law, closed_loop) = periodic_design(&model, &orbit, weights)?;
     Ok(Design {
         case: *case,
         params: params.clone(),
@@ -224,14 +218,13 @@ mod tests {
         let case = FlightCase::level(5.0, 1.0, 45f64.to_radians());
         let d = design(&Params::default(), &case, &Weights::default()).unwrap();
         let a = SMatrix::<f64, STATE_LEN, STATE_LEN>::from_fn(|i, j| d.state_matrix[i][j]);
-        let b = SMatrix::<f64, STATE_LEN, INPUT_LEN>::from_fn(|i, j| d.input_matrix[i][j]);
-        let k = SMatrix::<f64, INPUT_LEN, STATE_LEN>::from_fn(|i, j| d.law.gain[i][j]);
         let open = refuse_unstable(&multipliers(&a));
         assert!(
             matches!(open, Err(DesignError::Unstable { max_modulus }) if max_modulus > 1.2),
             "{open:?}"
         );
-        refuse_unstable(&multipliers(&(a - b * k))).unwrap();
+        refuse_unstable(&d.closed_loop).unwrap();
+        assert_eq!(d.closed_loop.len(), 8, "the state and the command in force");
         assert!(
             (d.open_loop[0].modulus - d.orbit_multipliers[0].modulus).abs() < 1e-4,
             "A's own multiplier is the orbit's: {:?} / {:?}",
@@ -245,7 +238,7 @@ mod tests {
         // serde_json's parser may differ from the written number in the last bit.
         let back = Design::read(&path).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs()).max(1.0);
-        let (g, h) = (back.law.gain.concat(), d.law.gain.concat());
+        let (g, h) = (back.law.gain.concat().concat(), d.law.gain.concat().concat());
         assert!(
             g.iter().zip(&h).all(|(a, b)| close(*a, *b)),
             "{g:?} / {h:?}"

@@ -28,7 +28,7 @@ pub enum DesignError {
         /// Its value.
         value: f64,
     },
-    /// A value of the wingbeat map or of its central differences is not finite.
+    /// The wingbeat map left the finite numbers while it was being differentiated.
     #[error("the wingbeat map is not finite near the trim (a perturbed wingbeat diverged)")]
     NonFiniteMap,
     /// The Riccati iteration did not converge: the map is not stabilisable with these inputs.
@@ -44,5 +44,16 @@ pub enum DesignError {
     Unstable {
         /// The largest closed-loop |μ|.
         max_modulus: f64,
+    },
+    /// The phase intervals per wingbeat are out of range, or the host's delay is not
+    /// shorter than half an interval.
+    #[error("{intervals} phase intervals per wingbeat with a host delay of {delay} s: M must be within 1..=12 and the delay shorter than half an interval ({interval} s)")]
+    Intervals {
+        /// M asked for.
+        intervals: usize,
+        /// The delay the design assumes, s.
+        delay: f64,
+        /// One interval at the trim's frequency, s.
+        interval: f64,
     },
 }

@@ -6,6 +6,7 @@ pub mod fmu;
 pub mod law;
 pub mod lqr;
 pub mod map;
+pub mod periodic;
 
 pub use design::{design, Design, Weights};
 pub use error::DesignError;

@@ -3,7 +3,7 @@
 //! and the gain K = (R + BᵀPB)⁻¹ BᵀPA of the law u = −K s, which minimises
 //! Σ sₖᵀQsₖ + uₖᵀRuₖ over the wingbeats k.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 use crate::error::DesignError;
 use crate::map::{InputMatrix, StateMatrix, INPUT_LEN, STATE_LEN};
@@ -46,6 +46,54 @@ pub fn lqr(
                 change,
             })?;
             return Ok((p, k));
+        }
+    }
+    Err(DesignError::RiccatiDiverged {
+        iterations: MAX_ITERATIONS,
+        change,
+    })
+}
+
+/// The periodic LQR of the M interval maps z_{k+1} = `a`[k] z_k + `b`[k] u_k (k = 0..M,
+/// the last back to k = 0) with state weights `q` (≥ 0) and input weights `r` (> 0), the
+/// diagonals of Q and R: the M-step backward Riccati recursion
+/// P_k = Q + A_kᵀP_{k+1}(A_k − B_kK_k), K_k = (R + B_kᵀP_{k+1}B_k)⁻¹B_kᵀP_{k+1}A_k with
+/// P_M = P_0, iterated from P_0 = Q until P_0 converges. Returns the gains K_k of the law
+/// u_k = −K_k z_k.
+pub fn periodic_lqr(
+    a: &[DMatrix<f64>],
+    b: &[DMatrix<f64>],
+    q: &DVector<f64>,
+    r: &DVector<f64>,
+) -> Result<Vec<DMatrix<f64>>, DesignError> {
+    let m = a.len().min(b.len());
+    let qq = DMatrix::from_diagonal(q);
+    let rr = DMatrix::from_diagonal(r);
+    let mut p0 = qq.clone();
+    let mut k = vec![DMatrix::zeros(r.len(), q.len()); m];
+    let mut change = f64::INFINITY;
+    for iteration in 0..MAX_ITERATIONS {
+        let mut next = p0.clone();
+        for j in (0..m).rev() {
+            let bt = b[j].transpose();
+            let s = &rr + &bt * &next * &b[j];
+            k[j] = s
+                .cholesky()
+                .map(|c| c.solve(&(&bt * &next * &a[j])))
+                .ok_or(DesignError::RiccatiDiverged {
+                    iterations: iteration,
+                    change,
+                })?;
+            let pj = &qq + a[j].transpose() * &next * (&a[j] - &b[j] * &k[j]);
+            next = (&pj + pj.transpose()) * 0.5;
+        }
+        change = (&next - &p0).amax() / next.amax().max(f64::MIN_POSITIVE);
+        if !change.is_finite() {
+            break;
+        }
+        p0 = next;
+        if change < TOLERANCE {
+            return Ok(k);
         }
     }
     Err(DesignError::RiccatiDiverged {

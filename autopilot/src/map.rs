@@ -5,6 +5,8 @@
 //! orbit is by central differences of whole-wingbeat RK4 integrations.
 
 use batwing_model::{BodyState, FlightState, WingBody, WingCommand};
+use std::f64::consts::TAU;
+
 use nalgebra::{SMatrix, SVector};
 
 /// Length of the reduced state s = (θ_b, Ẋ, Ż, θ̇_b, Z).
@@ -58,18 +60,59 @@ impl WingbeatMap {
     /// The state at the next ψ = 0 from `s` at ψ = 0 under `u`: one wingbeat of
     /// steps_per_wingbeat equal RK4 steps (the trim's integration).
     pub fn next(&self, s: &Reduced, u: &Held) -> Reduced {
-        let steps = self.model.params().steps_per_wingbeat;
+        let steps = self.steps_per_wingbeat();
         let h = 1.0 / (u[0] * steps as f64);
+        self.run(s, 0.0, u, h, steps).0
+    }
+
+    /// The steps of one wingbeat (the trim's).
+    pub fn steps_per_wingbeat(&self) -> usize {
+        self.model.params().steps_per_wingbeat
+    }
+
+    /// The reduced state and the phase (rad) after `steps` RK4 steps of `h` s from `s` at
+    /// phase `phase` (rad) under `u`.
+    pub fn run(&self, s: &Reduced, phase: f64, u: &Held, h: f64, steps: usize) -> (Reduced, f64) {
         let start = FlightState {
             body: BodyState::from_reduced(&[s[0], s[1], s[2], s[3]], 0.0, s[4]),
-            wingbeat_phase: 0.0,
+            wingbeat_phase: phase,
             positive_work: 0.0,
         };
-        let b = self
+        let end = self
             .model
-            .integrate_steps(&self.command(u), &start, h, steps)
-            .body;
-        Reduced::new(b.pitch, b.vx, b.vz, b.pitch_rate, b.z)
+            .integrate_steps(&self.command(u), &start, h, steps);
+        let b = end.body;
+        (
+            Reduced::new(b.pitch, b.vx, b.vz, b.pitch_rate, b.z),
+            end.wingbeat_phase,
+        )
+    }
+
+    /// The part-wingbeat map with a late command: from `s` at phase `from` (rad), `delay` s
+    /// under the previous inputs `before`, then under `u` until the phase reaches `to`
+    /// (rad). Each part takes RK4 steps no longer than the trim's 1/(f · steps_per_wingbeat);
+    /// `None` when the delay reaches past `to`.
+    pub fn interval(
+        &self,
+        s: &Reduced,
+        (from, to): (f64, f64),
+        before: &Held,
+        u: &Held,
+        delay: f64,
+    ) -> Option<Reduced> {
+        let per = self.steps_per_wingbeat() as f64;
+        let (mut s, mut phase) = (*s, from);
+        if delay > 0.0 {
+            let n = (delay * before[0] * per).ceil().max(1.0);
+            (s, phase) = self.run(&s, phase, before, delay / n, n as usize);
+        }
+        let left = to - phase;
+        if !(left > 0.0) {
+            return None;
+        }
+        let n = (left / TAU * per).ceil().max(1.0);
+        let h = left / (TAU * u[0] * n);
+        Some(self.run(&s, phase, u, h, n as usize).0)
     }
 
     /// A = ∂s⁺/∂s and B = ∂s⁺/∂u at (`s`, `u`) by central differences with relative step

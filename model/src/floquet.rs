@@ -26,9 +26,16 @@ pub fn multipliers(monodromy: &Matrix4<f64>) -> Vec<FloquetMultiplier> {
     if !monodromy.iter().all(|v| v.is_finite()) {
         return Vec::new();
     }
-    let mut mu: Vec<FloquetMultiplier> = monodromy
-        .complex_eigenvalues()
-        .iter()
+    sorted(monodromy.complex_eigenvalues().iter())
+}
+
+/// Complex eigenvalues as multipliers, by falling modulus (ties: rising argument): the
+/// order of [`multipliers`], for a matrix of any size.
+pub fn sorted<'a>(
+    eigenvalues: impl IntoIterator<Item = &'a nalgebra::Complex<f64>>,
+) -> Vec<FloquetMultiplier> {
+    let mut mu: Vec<FloquetMultiplier> = eigenvalues
+        .into_iter()
         .map(|c| FloquetMultiplier {
             modulus: c.norm(),
             argument: c.arg(),

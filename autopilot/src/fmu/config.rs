@@ -2,7 +2,7 @@
 //! and fold the autopilot passes on ([`Config`]), with the checks one row of the variable
 //! table cannot make.
 
-use crate::law::Law;
+use crate::law::{Law, MAX_INTERVALS};
 use serde::{Deserialize, Serialize};
 
 /// The autopilot's parameters, SI units.
@@ -22,9 +22,11 @@ impl Default for Config {
     fn default() -> Self {
         Self {
             law: Law {
-                gain: [[0.0; 5]; 3],
-                trim_state: [0.0; 5],
-                trim_rate: [0.0; 5],
+                intervals: 1,
+                gain: [[[0.0; 5]; 3]; MAX_INTERVALS],
+                held_gain: [[[0.0; 3]; 3]; MAX_INTERVALS],
+                trim_state: [[0.0; 5]; MAX_INTERVALS],
+                trim_rate: [[0.0; 5]; MAX_INTERVALS],
                 trim_input: [8.0, 0.1, 0.0],
                 authority: [3.0, 0.25, 0.75],
             },

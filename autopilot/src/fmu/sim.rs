@@ -1,7 +1,8 @@
 //! The running autopilot, free of FMI types: it samples the plant's state at its
 //! communication points (Co-Simulation) or completed integrator steps (Model Exchange),
-//! and when the wingbeat phase has wrapped past 0 since the last sample it sets the
-//! inputs of the next wingbeat from the law and holds them.
+//! and when the wingbeat phase has crossed an interval start ψ_k = 2πk/M since the last
+//! sample (with M = 1: wrapped past 0) it sets the inputs of that interval from the law and
+//! holds them.
 
 use std::f64::consts::TAU;
 
@@ -53,7 +54,7 @@ pub struct Sim {
     pub command: [f64; 3],
     /// The wrapped phase at the last sample, rad (none before the first).
     pub last_phase: Option<f64>,
-    /// Wingbeat starts the autopilot has acted on.
+    /// Wingbeat starts (ψ wrapping past 0) the autopilot has acted on.
     pub updates: u64,
 }
 
@@ -73,16 +74,23 @@ impl Sim {
         }
     }
 
-    /// Samples the inputs in use: when the phase wrapped past 0 since the last sample,
-    /// the state at the crossing (estimated from this sample) sets the command of the
-    /// wingbeat that started.
+    /// Samples the inputs in use: when the phase crossed an interval start ψ_k since the
+    /// last sample (it wrapped, or it is in another interval), the state at the crossing
+    /// (estimated from this sample) sets the command of interval k.
     pub fn sample(&mut self) {
         let phase = self.plant.wingbeat_phase.rem_euclid(TAU);
-        if self.last_phase.is_some_and(|last| phase < last) {
-            let since = phase / (TAU * self.command[0].max(f64::MIN_POSITIVE));
-            let s = self.law.at_crossing(&self.plant.reduced(), since);
-            self.command = self.law.command(&s);
-            self.updates += 1;
+        let k = self.law.interval_of(phase);
+        if let Some(last) = self.last_phase {
+            let wrapped = phase < last;
+            if wrapped || k != self.law.interval_of(last) {
+                let f = self.command[0].max(f64::MIN_POSITIVE);
+                let since = (phase - self.law.interval_start(k)) / (TAU * f);
+                let s = self.law.at_crossing(k, &self.plant.reduced(), since);
+                self.command = self.law.command(k, &s, &self.command);
+                if wrapped {
+                    self.updates += 1;
+                }
+            }
         }
         self.last_phase = Some(phase);
     }

@@ -5,6 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::LazyLock;
 
+use crate::law::MAX_INTERVALS;
 use crate::map::{INPUT_NAMES, STATE_NAMES};
 use batwing_fmi::variable::{table, Row};
 
@@ -35,23 +36,29 @@ fn output(name: &'static str, d: &'static str, f: fn(&mut Sim) -> f64) -> R {
     R::output(name, d, f).depends(NO_FEEDTHROUGH)
 }
 
-fn gain_get<const J: usize, const I: usize>(c: &Config) -> f64 {
-    c.law.gain[J][I]
+fn gain_get<const K: usize, const J: usize, const I: usize>(c: &Config) -> f64 {
+    c.law.gain[K][J][I]
 }
-fn gain_set<const J: usize, const I: usize>(c: &mut Config, v: f64) {
-    c.law.gain[J][I] = v;
+fn gain_set<const K: usize, const J: usize, const I: usize>(c: &mut Config, v: f64) {
+    c.law.gain[K][J][I] = v;
 }
-fn state_get<const I: usize>(c: &Config) -> f64 {
-    c.law.trim_state[I]
+fn held_get<const K: usize, const J: usize, const I: usize>(c: &Config) -> f64 {
+    c.law.held_gain[K][J][I]
 }
-fn state_set<const I: usize>(c: &mut Config, v: f64) {
-    c.law.trim_state[I] = v;
+fn held_set<const K: usize, const J: usize, const I: usize>(c: &mut Config, v: f64) {
+    c.law.held_gain[K][J][I] = v;
 }
-fn rate_get<const I: usize>(c: &Config) -> f64 {
-    c.law.trim_rate[I]
+fn state_get<const K: usize, const I: usize>(c: &Config) -> f64 {
+    c.law.trim_state[K][I]
 }
-fn rate_set<const I: usize>(c: &mut Config, v: f64) {
-    c.law.trim_rate[I] = v;
+fn state_set<const K: usize, const I: usize>(c: &mut Config, v: f64) {
+    c.law.trim_state[K][I] = v;
+}
+fn rate_get<const K: usize, const I: usize>(c: &Config) -> f64 {
+    c.law.trim_rate[K][I]
+}
+fn rate_set<const K: usize, const I: usize>(c: &mut Config, v: f64) {
+    c.law.trim_rate[K][I] = v;
 }
 fn input_get<const J: usize>(c: &Config) -> f64 {
     c.law.trim_input[J]
@@ -69,40 +76,94 @@ fn command<const J: usize>(s: &mut Sim) -> f64 {
     s.command[J]
 }
 
-/// The gain from state component `I` to input `J`: `gain_<input>_<state>`.
-fn gain<const J: usize, const I: usize>() -> R {
-    let name: &'static str = format!("gain_{}_{}", INPUT_NAMES[J], STATE_NAMES[I]).leak();
+/// The suffix of interval `k`'s names: none for k = 0 (the once-per-wingbeat law's
+/// names), else k.
+fn suffix(k: usize) -> String {
+    if k == 0 {
+        String::new()
+    } else {
+        k.to_string()
+    }
+}
+
+/// The gain of interval `K` from state component `I` to input `J`:
+/// `gain<k>_<input>_<state>` (no k for K = 0).
+fn gain<const K: usize, const J: usize, const I: usize>() -> R {
+    let name: &'static str =
+        format!("gain{}_{}_{}", suffix(K), INPUT_NAMES[J], STATE_NAMES[I]).leak();
     let d: &'static str = format!(
-        "Gain K from the wingbeat-start {} to {} (u = u* − K (s − s*)), {} per {}",
+        "Gain K_{K} from {} at ψ_{K} = 2π·{K}/M to {} (u = u* − K_k (s − s*_k)), {} per {}",
         STATE_NAMES[I], INPUT_NAMES[J], INPUT_UNITS[J], STATE_UNITS[I]
     )
     .leak();
-    R::param(name, d, gain_get::<J, I>, gain_set::<J, I>)
+    R::param(name, d, gain_get::<K, J, I>, gain_set::<K, J, I>)
 }
 
-/// The gains of input `J`, one per state component.
-fn gains<const J: usize>() -> [R; 5] {
+/// The gains of interval `K` and input `J`, one per state component.
+fn gains<const K: usize, const J: usize>() -> [R; 5] {
     [
-        gain::<J, 0>(),
-        gain::<J, 1>(),
-        gain::<J, 2>(),
-        gain::<J, 3>(),
-        gain::<J, 4>(),
+        gain::<K, J, 0>(),
+        gain::<K, J, 1>(),
+        gain::<K, J, 2>(),
+        gain::<K, J, 3>(),
+        gain::<K, J, 4>(),
     ]
 }
 
-/// The trim's state component `I` at ψ = 0 and its rate there.
-fn trim_state<const I: usize>() -> [R; 2] {
+/// The gain of interval `K` from the previous command's input `I` to input `J`:
+/// `held_gain<k>_<input>_<input>` (no k for K = 0).
+fn held_gain<const K: usize, const J: usize, const I: usize>() -> R {
+    let name: &'static str =
+        format!("held_gain{}_{}_{}", suffix(K), INPUT_NAMES[J], INPUT_NAMES[I]).leak();
+    let d: &'static str = format!(
+        "Gain H_{K} from the command still in force at ψ_{K} ({}) to {} (u = u* − K_k (s − s*_k) − H_k (u_prev − u*)), {} per {}",
+        INPUT_NAMES[I], INPUT_NAMES[J], INPUT_UNITS[J], INPUT_UNITS[I]
+    )
+    .leak();
+    R::param(name, d, held_get::<K, J, I>, held_set::<K, J, I>)
+}
+
+/// The held gains of interval `K` and input `J`, one per input.
+fn held_gains<const K: usize, const J: usize>() -> [R; 3] {
+    [
+        held_gain::<K, J, 0>(),
+        held_gain::<K, J, 1>(),
+        held_gain::<K, J, 2>(),
+    ]
+}
+
+/// The orbit's state component `I` at ψ_K and its rate there: `trim<k>_<state>`,
+/// `trim_rate<k>_<state>`.
+fn trim_state<const K: usize, const I: usize>() -> [R; 2] {
     let n = STATE_NAMES[I];
-    let name: &'static str = format!("trim_{n}").leak();
-    let rate: &'static str = format!("trim_rate_{n}").leak();
-    let d: &'static str = format!("Trim: {n} at the wingbeat start ψ = 0 (s*)").leak();
+    let k = suffix(K);
+    let name: &'static str = format!("trim{k}_{n}").leak();
+    let rate: &'static str = format!("trim_rate{k}_{n}").leak();
+    let d: &'static str = format!("Trim: {n} at ψ_{K} = 2π·{K}/M (s*_{K})").leak();
     let dr: &'static str =
-        format!("Trim: d{n}/dt at ψ = 0 (takes a late sample back to the crossing)").leak();
+        format!("Trim: d{n}/dt at ψ_{K} (takes a late sample back to the crossing)").leak();
     [
-        R::param(name, d, state_get::<I>, state_set::<I>).unit(STATE_UNITS[I]),
-        R::param(rate, dr, rate_get::<I>, rate_set::<I>).unit(RATE_UNITS[I]),
+        R::param(name, d, state_get::<K, I>, state_set::<K, I>).unit(STATE_UNITS[I]),
+        R::param(rate, dr, rate_get::<K, I>, rate_set::<K, I>).unit(RATE_UNITS[I]),
     ]
+}
+
+/// Every parameter of interval `K`: its 15 state gains, 9 held gains, its orbit state
+/// and rates.
+fn interval<const K: usize>() -> Vec<R> {
+    let mut rows = Vec::new();
+    rows.extend(gains::<K, 0>());
+    rows.extend(gains::<K, 1>());
+    rows.extend(gains::<K, 2>());
+    rows.extend(held_gains::<K, 0>());
+    rows.extend(held_gains::<K, 1>());
+    rows.extend(held_gains::<K, 2>());
+    rows.extend(trim_state::<K, 0>());
+    rows.extend(trim_state::<K, 1>());
+    rows.extend(trim_state::<K, 2>());
+    rows.extend(trim_state::<K, 3>());
+    rows.extend(trim_state::<K, 4>());
+    rows
 }
 
 /// The trim's input `J` and the autopilot's authority over it.
@@ -191,14 +252,17 @@ fn build() -> Vec<Variable> {
             |s| s.updates as f64,
         ),
     ];
-    rows.extend(gains::<0>());
-    rows.extend(gains::<1>());
-    rows.extend(gains::<2>());
-    rows.extend(trim_state::<0>());
-    rows.extend(trim_state::<1>());
-    rows.extend(trim_state::<2>());
-    rows.extend(trim_state::<3>());
-    rows.extend(trim_state::<4>());
+    rows.push(
+        R::param(
+            "intervals",
+            "M: phase intervals per wingbeat, the law updating at each ψ_k = 2πk/M (an integer, 1 = once per wingbeat)",
+            |c| c.law.intervals as f64,
+            |c, v| c.law.intervals = if v.fract() == 0.0 && v >= 1.0 { v as usize } else { 0 },
+        )
+        .min(1.0)
+        .max(MAX_INTERVALS as f64),
+    );
+    rows.extend(interval::<0>());
     rows.extend(trim_input::<0>(f64::MIN_POSITIVE, 100.0));
     rows.extend(trim_input::<1>(-FRAC_PI_2, FRAC_PI_2));
     rows.extend(trim_input::<2>(-TAU, TAU));
@@ -212,6 +276,17 @@ fn build() -> Vec<Variable> {
         .min(0.0)
         .max(10.0),
     );
+    rows.extend(interval::<1>());
+    rows.extend(interval::<2>());
+    rows.extend(interval::<3>());
+    rows.extend(interval::<4>());
+    rows.extend(interval::<5>());
+    rows.extend(interval::<6>());
+    rows.extend(interval::<7>());
+    rows.extend(interval::<8>());
+    rows.extend(interval::<9>());
+    rows.extend(interval::<10>());
+    rows.extend(interval::<11>());
     rows.push(
         R::param(
             "trim_fold_amplitude",

@@ -1,0 +1,179 @@
+//! The periodic design with the host's delay in it: the wingbeat split into M equal phase
+//! intervals ψ_k = 2πk/M; over interval k the previous command u_{k−1} stays in force for
+//! the delay δ (a host samples the crossing up to one communication step late and its
+//! plant sees the new command one step later still: δ = 1.5 steps on average), then u_k
+//! holds until ψ_{k+1}. Each interval's map is linearised about the trimmed orbit in the
+//! state z_k = (s_k, u_{k−1}) (5 + 3), the periodic LQR runs on these maps, and the
+//! closed loop's multipliers over one wingbeat are the eigenvalues of Π_k (F_k − G_kK_k).
+
+use std::f64::consts::TAU;
+
+use batwing_model::floquet::{self, FloquetMultiplier};
+use batwing_model::{BodyState, FlightState, Orbit, WingBody};
+use nalgebra::{DMatrix, DVector};
+
+use crate::design::{refuse_unstable, Weights, DIFFERENCE_STEP};
+use crate::error::DesignError;
+use crate::law::{Law, MAX_INTERVALS};
+use crate::lqr::periodic_lqr;
+use crate::map::{Held, Reduced, WingbeatMap, INPUT_LEN, STATE_LEN};
+
+/// Length of the design's state z = (s, u_{k−1}).
+const AUGMENTED_LEN: usize = STATE_LEN + INPUT_LEN;
+
+/// The delay the design assumes for host communication steps of `host_step` s: the
+/// crossing is sampled on average half a step late, and the command reaches the plant one
+/// step after the sample, 1.5 steps in all.
+pub fn host_delay(host_step: f64) -> f64 {
+    1.5 * host_step
+}
+
+/// One interval's linearisation: ∂s_{k+1}/∂s_k, ∂s_{k+1}/∂u_{k−1}, ∂s_{k+1}/∂u_k.
+struct Linear {
+    a: DMatrix<f64>,
+    e: DMatrix<f64>,
+    b: DMatrix<f64>,
+}
+
+/// Central differences of `f` at `x` with relative step `eps`, one column per component
+/// of `x`; `None` when a value is not finite.
+fn jacobian<const N: usize>(
+    x: &nalgebra::SVector<f64, N>,
+    eps: f64,
+    f: impl Fn(&nalgebra::SVector<f64, N>) -> Option<Reduced>,
+) -> Option<DMatrix<f64>> {
+    let mut j = DMatrix::zeros(STATE_LEN, N);
+    for k in 0..N {
+        let d = eps * (1.0 + x[k].abs());
+        let (mut plus, mut minus) = (*x, *x);
+        plus[k] += d;
+        minus[k] -= d;
+        let col = (f(&plus)? - f(&minus)?) / (2.0 * d);
+        j.set_column(k, &col);
+    }
+    j.iter().all(|v| v.is_finite()).then_some(j)
+}
+
+/// The linearisation of interval `ends` = (ψ_k, ψ_{k+1}) at the orbit's state `s` with
+/// the trim's inputs `u` on both sides of the delay `delay` s.
+fn linearise(
+    map: &WingbeatMap,
+    s: &Reduced,
+    ends: (f64, f64),
+    u: &Held,
+    delay: f64,
+) -> Option<Linear> {
+    let eps = DIFFERENCE_STEP;
+    Some(Linear {
+        a: jacobian(s, eps, |x| map.interval(x, ends, u, u, delay))?,
+        e: jacobian(u, eps, |x| map.interval(s, ends, x, u, delay))?,
+        b: jacobian(u, eps, |x| map.interval(s, ends, u, x, delay))?,
+    })
+}
+
+/// F_k = [[A, E], [0, 0]] and G_k = [[B], [I]]: z_{k+1} = F_k z_k + G_k u_k.
+fn augmented(l: &Linear) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut f = DMatrix::zeros(AUGMENTED_LEN, AUGMENTED_LEN);
+    f.view_mut((0, 0), (STATE_LEN, STATE_LEN)).copy_from(&l.a);
+    f.view_mut((0, STATE_LEN), (STATE_LEN, INPUT_LEN))
+        .copy_from(&l.e);
+    let mut g = DMatrix::zeros(AUGMENTED_LEN, INPUT_LEN);
+    g.view_mut((0, 0), (STATE_LEN, INPUT_LEN)).copy_from(&l.b);
+    g.view_mut((STATE_LEN, 0), (INPUT_LEN, INPUT_LEN))
+        .fill_with_identity();
+    (f, g)
+}
+
+/// Eigenvalues of a square `m` by falling modulus.
+pub fn multipliers_of(m: &DMatrix<f64>) -> Vec<FloquetMultiplier> {
+    floquet::sorted(m.complex_eigenvalues().iter())
+}
+
+/// The orbit's reduced state at each ψ_k (Z = 0 at ψ_0) under the trim's inputs, stepped
+/// as the design's interval maps step it.
+fn orbit_states(
+    map: &WingbeatMap,
+    start: Reduced,
+    u: &Held,
+    m: usize,
+    delay: f64,
+) -> Result<Vec<Reduced>, DesignError> {
+    let mut states = vec![start];
+    for k in 0..m - 1 {
+        let ends = (TAU * k as f64 / m as f64, TAU * (k + 1) as f64 / m as f64);
+        let next = map
+            .interval(&states[k], ends, u, u, delay)
+            .ok_or(DesignError::NonFiniteMap)?;
+        states.push(next);
+    }
+    Ok(states)
+}
+
+/// Designs the periodic law about `orbit` of `model` with `weights` (its intervals M and
+/// host step); returns the law and the closed loop's multipliers over one wingbeat (8, by
+/// falling modulus). Refuses an M outside 1 ..= [`MAX_INTERVALS`], a delay that is not
+/// shorter than an interval, and a closed loop with |μ| ≥ 1.
+pub fn periodic_design(
+    model: &WingBody,
+    orbit: &Orbit,
+    weights: &Weights,
+) -> Result<(Law, Vec<FloquetMultiplier>), DesignError> {
+    let c = orbit.command;
+    let m = weights.intervals;
+    let delay = host_delay(weights.host_step);
+    if !(1..=MAX_INTERVALS).contains(&m) || delay * c.frequency_hz * m as f64 >= 0.5 {
+        return Err(DesignError::Intervals {
+            intervals: m,
+            delay,
+            interval: 1.0 / (c.frequency_hz * m as f64),
+        });
+    }
+    let map = WingbeatMap::new(model.clone(), c.twist_ratio, c.fold_amplitude);
+    let u = Held::new(c.frequency_hz, c.pitch_offset, c.pitch_phase);
+    let r = orbit.initial_reduced();
+    let states = orbit_states(&map, Reduced::new(r[0], r[1], r[2], r[3], 0.0), &u, m, delay)?;
+    let (mut f, mut g) = (Vec::new(), Vec::new());
+    for (k, s) in states.iter().enumerate() {
+        let ends = (TAU * k as f64 / m as f64, TAU * (k + 1) as f64 / m as f64);
+        let l = linearise(&map, s, ends, &u, delay).ok_or(DesignError::NonFiniteMap)?;
+        let (fk, gk) = augmented(&l);
+        f.push(fk);
+        g.push(gk);
+    }
+    let q = DVector::from_iterator(
+        AUGMENTED_LEN,
+        weights
+            .state
+            .iter()
+            .map(|m| 1.0 / (m * m))
+            .chain([0.0; INPUT_LEN]),
+    );
+    let rw = DVector::from_iterator(INPUT_LEN, weights.input.iter().map(|m| 1.0 / (m * m)));
+    let gains = periodic_lqr(&f, &g, &q, &rw)?;
+    let product = (1..m).fold(&f[0] - &g[0] * &gains[0], |p, k| (&f[k] - &g[k] * &gains[k]) * p);
+    let closed_loop = multipliers_of(&product);
+    refuse_unstable(&closed_loop)?;
+    let mut law = Law {
+        intervals: m,
+        gain: [[[0.0; STATE_LEN]; INPUT_LEN]; MAX_INTERVALS],
+        held_gain: [[[0.0; INPUT_LEN]; INPUT_LEN]; MAX_INTERVALS],
+        trim_state: [[0.0; STATE_LEN]; MAX_INTERVALS],
+        trim_rate: [[0.0; STATE_LEN]; MAX_INTERVALS],
+        trim_input: u.into(),
+        authority: weights.authority,
+    };
+    for (k, s) in states.iter().enumerate() {
+        let kk = &gains[k];
+        law.gain[k] = std::array::from_fn(|j| std::array::from_fn(|i| kk[(j, i)]));
+        law.held_gain[k] = std::array::from_fn(|j| std::array::from_fn(|i| kk[(j, STATE_LEN + i)]));
+        law.trim_state[k] = (*s).into();
+        let at = FlightState {
+            body: BodyState::from_reduced(&[s[0], s[1], s[2], s[3]], 0.0, s[4]),
+            wingbeat_phase: TAU * k as f64 / m as f64,
+            positive_work: 0.0,
+        };
+        let d = model.derivative(&c, &at);
+        law.trim_rate[k] = [d[2], d[3], d[4], d[5], d[1]];
+    }
+    Ok((law, closed_loop))
+}
