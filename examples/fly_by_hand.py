@@ -36,18 +36,25 @@ def open_fmu(path, name):
 
 
 def law_parameters(design):
-    """The autopilot's parameters from the design's law (names as in its variable table)."""
+    """The autopilot's parameters from the design's law (names as in its variable table):
+    M, and for each phase interval k its state gains, held-command gains, orbit state and
+    rates (no suffix for k = 0)."""
     law = design["law"]
     inputs = ["frequency", "pitch_offset", "pitch_phase"]
-    p = {}
-    for j, u in enumerate(inputs):
+    p = {"intervals": float(law["intervals"])}
+    for k in range(len(law["gain"])):
+        n = str(k) if k else ""
+        for j, u in enumerate(inputs):
+            for i, s in enumerate(STATE):
+                p[f"gain{n}_{u}_{s}"] = law["gain"][k][j][i]
+            for i, v in enumerate(inputs):
+                p[f"held_gain{n}_{u}_{v}"] = law["held_gain"][k][j][i]
         for i, s in enumerate(STATE):
-            p[f"gain_{u}_{s}"] = law["gain"][j][i]
+            p[f"trim{n}_{s}"] = law["trim_state"][k][i]
+            p[f"trim_rate{n}_{s}"] = law["trim_rate"][k][i]
+    for j, u in enumerate(inputs):
         p[f"trim_{u}"] = law["trim_input"][j]
         p[f"authority_{u}"] = law["authority"][j]
-    for i, s in enumerate(STATE):
-        p[f"trim_{s}"] = law["trim_state"][i]
-        p[f"trim_rate_{s}"] = law["trim_rate"][i]
     p["trim_twist_ratio"] = design["case"]["twist_ratio"]
     p["trim_fold_amplitude"] = design["case"]["fold_amplitude"]
     return p

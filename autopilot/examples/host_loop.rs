@@ -69,6 +69,9 @@ fn fly(
             disturbance: &d,
         };
         let next = model.integrate_disturbed(&cmd, around, &state, h, 1, &mut cache);
+        if std::env::var("TRACE").is_ok() && sim.is_some() && seconds < 5.0 && k % 5 == 0 {
+            eprintln!("{t:.3} θ {:.2}° θ̇ {:.1} vx {:.3} vz {:.3} z {:.4} ψ {:.2} u {:.3} {:.2}° {:.2}° finite {}", state.body.pitch.to_degrees(), state.body.pitch_rate, state.body.vx, state.body.vz, state.body.z, state.wrapped_phase(), held[0], held[1].to_degrees(), held[2].to_degrees(), next.is_finite());
+        }
         if !next.is_finite() || next.body.pitch.abs() > 3.0 {
             starts.push((t, f64::NAN, f64::NAN, f64::NAN));
             return starts;
@@ -154,7 +157,12 @@ fn main() {
                 ..Weights::default()
             };
             w.input.iter_mut().for_each(|a| *a *= env("RW", 1.0));
+            w.input_step.iter_mut().for_each(|a| *a *= env("SW", 1.0));
             w.state.iter_mut().for_each(|a| *a *= env("QW", 1.0));
+            w.authority.iter_mut().for_each(|a| *a *= env("AUTH", 1.0));
+            w.input[0] *= env("RWF", 1.0);
+            w.input[1] *= env("RWO", 1.0);
+            w.input[2] *= env("RWP", 1.0);
             let (law, mu) = match periodic_design(&model, &orbit, &w) {
                 Ok(l) => l,
                 Err(e) => {

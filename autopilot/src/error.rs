@@ -47,7 +47,7 @@ pub enum DesignError {
     },
     /// The phase intervals per wingbeat are out of range, or the host's delay is not
     /// shorter than half an interval.
-    #[error("{intervals} phase intervals per wingbeat with a host delay of {delay} s: M must be within 1..=12 and the delay shorter than half an interval ({interval} s)")]
+    #[error("{intervals} phase intervals per wingbeat with a host delay of {delay} s: M must be within 1..=6 and the delay shorter than half an interval ({interval} s)")]
     Intervals {
         /// M asked for.
         intervals: usize,

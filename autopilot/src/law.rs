@@ -23,7 +23,7 @@ pub const INPUT_RANGE: [(f64, f64); INPUT_LEN] = [
 ];
 
 /// Most phase intervals per wingbeat the law (and BatWingAutopilot.fmu) holds.
-pub const MAX_INTERVALS: usize = 12;
+pub const MAX_INTERVALS: usize = 6;
 
 /// A gain on the reduced state (inputs × states).
 pub type StateGain = [[f64; STATE_LEN]; INPUT_LEN];
@@ -161,6 +161,17 @@ mod tests {
     }
 
     #[test]
+    fn the_command_in_force_moves_the_new_one_by_the_held_gain() {
+        let mut l = law();
+        l.held_gain[0][1][0] = 0.02;
+        let mut before = l.trim_input;
+        before[0] += 1.0;
+        let u = l.command(0, &l.trim_state[0], &before);
+        assert!((u[1] - (0.1 - 0.02)).abs() < 1e-15, "{u:?}");
+        assert_eq!((u[0], u[2]), (10.0, 0.2));
+    }
+
+    #[test]
     fn a_late_sample_is_taken_back_along_the_orbit() {
         let l = law();
         let s = l.at_crossing(0, &[0.31, 5.0, 0.0, 0.0, 0.005], 0.01);
@@ -171,11 +182,11 @@ mod tests {
     fn the_phase_names_its_interval() {
         let mut l = law();
         assert_eq!(l.interval_of(6.0), 0);
-        l.intervals = 8;
+        l.intervals = 4;
         assert_eq!(l.interval_of(0.0), 0);
-        assert_eq!(l.interval_of(TAU / 8.0 + 1e-9), 1);
-        assert_eq!(l.interval_of(TAU - 1e-9), 7);
-        assert!((l.interval_start(2) - TAU / 4.0).abs() < 1e-15);
+        assert_eq!(l.interval_of(TAU / 4.0 + 1e-9), 1);
+        assert_eq!(l.interval_of(TAU - 1e-9), 3);
+        assert!((l.interval_start(2) - TAU / 2.0).abs() < 1e-15);
         l.intervals = MAX_INTERVALS + 1;
         assert!(!l.is_valid(), "M above MAX_INTERVALS");
     }

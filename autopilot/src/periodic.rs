@@ -71,12 +71,15 @@ fn linearise(
     })
 }
 
-/// F_k = [[A, E], [0, 0]] and G_k = [[B], [I]]: z_{k+1} = F_k z_k + G_k u_k.
+/// F_k = [[A, E + B], [0, I]] and G_k = [[B], [I]]: z_{k+1} = F_k z_k + G_k v_k with the
+/// step v_k = u_k − u_{k−1} as the design's input.
 fn augmented(l: &Linear) -> (DMatrix<f64>, DMatrix<f64>) {
     let mut f = DMatrix::zeros(AUGMENTED_LEN, AUGMENTED_LEN);
     f.view_mut((0, 0), (STATE_LEN, STATE_LEN)).copy_from(&l.a);
     f.view_mut((0, STATE_LEN), (STATE_LEN, INPUT_LEN))
-        .copy_from(&l.e);
+        .copy_from(&(&l.e + &l.b));
+    f.view_mut((STATE_LEN, STATE_LEN), (INPUT_LEN, INPUT_LEN))
+        .fill_with_identity();
     let mut g = DMatrix::zeros(AUGMENTED_LEN, INPUT_LEN);
     g.view_mut((0, 0), (STATE_LEN, INPUT_LEN)).copy_from(&l.b);
     g.view_mut((STATE_LEN, 0), (INPUT_LEN, INPUT_LEN))
@@ -145,10 +148,13 @@ pub fn periodic_design(
         weights
             .state
             .iter()
-            .map(|m| 1.0 / (m * m))
-            .chain([0.0; INPUT_LEN]),
+            .chain(&weights.input)
+            .map(|m| 1.0 / (m * m)),
     );
-    let rw = DVector::from_iterator(INPUT_LEN, weights.input.iter().map(|m| 1.0 / (m * m)));
+    let rw = DVector::from_iterator(
+        INPUT_LEN,
+        weights.input_step.iter().map(|m| 1.0 / (m * m)),
+    );
     let gains = periodic_lqr(&f, &g, &q, &rw)?;
     let product = (1..m).fold(&f[0] - &g[0] * &gains[0], |p, k| (&f[k] - &g[k] * &gains[k]) * p);
     let closed_loop = multipliers_of(&product);
@@ -165,7 +171,10 @@ pub fn periodic_design(
     for (k, s) in states.iter().enumerate() {
         let kk = &gains[k];
         law.gain[k] = std::array::from_fn(|j| std::array::from_fn(|i| kk[(j, i)]));
-        law.held_gain[k] = std::array::from_fn(|j| std::array::from_fn(|i| kk[(j, STATE_LEN + i)]));
+        // v = −K z, u_k = u_{k−1} + v: the gain on u_{k−1} − u* is K_u − I.
+        law.held_gain[k] = std::array::from_fn(|j| {
+            std::array::from_fn(|i| kk[(j, STATE_LEN + i)] - if i == j { 1.0 } else { 0.0 })
+        });
         law.trim_state[k] = (*s).into();
         let at = FlightState {
             body: BodyState::from_reduced(&[s[0], s[1], s[2], s[3]], 0.0, s[4]),
@@ -176,4 +185,64 @@ pub fn periodic_design(
         law.trim_rate[k] = [d[2], d[3], d[4], d[5], d[1]];
     }
     Ok((law, closed_loop))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use batwing_model::trim::trim;
+    use batwing_model::{FlightCase, Params};
+
+    fn orbit(speed: f64, twist: f64) -> (WingBody, Orbit) {
+        let params = Params::default();
+        let case = FlightCase::level(speed, twist, 45f64.to_radians());
+        let orbit = trim(&params, &case).unwrap().orbit.unwrap();
+        (WingBody::new(params), orbit)
+    }
+
+    /// On the orbit with the trim's command in force the law commands the trim, at every
+    /// interval; the loop has the 8 multipliers of (s, u_prev), all inside the unit circle.
+    #[test]
+    fn the_periodic_law_holds_the_orbit_and_is_stable() {
+        let (model, orbit) = orbit(8.0, 2.0);
+        let (law, mu) = periodic_design(&model, &orbit, &Weights::default()).unwrap();
+        assert_eq!(law.intervals, MAX_INTERVALS);
+        assert_eq!(mu.len(), AUGMENTED_LEN);
+        assert!(mu[0].modulus < 1.0, "{mu:?}");
+        for k in 0..law.intervals {
+            let u = law.command(k, &law.trim_state[k], &law.trim_input);
+            assert_eq!(u, law.trim_input, "interval {k}");
+        }
+        // The orbit's states step on to the next interval's and back to the start (to the
+        // RK4 difference between the interval steps and the trim's 120 a wingbeat).
+        let c = orbit.command;
+        let map = WingbeatMap::new(model, c.twist_ratio, c.fold_amplitude);
+        let u = Held::from(law.trim_input);
+        let m = law.intervals;
+        let last = Reduced::from(law.trim_state[m - 1]);
+        let ends = (TAU * (m - 1) as f64 / m as f64, TAU);
+        let back = map.interval(&last, ends, &u, &u, host_delay(1e-3)).unwrap();
+        let start = Reduced::from(law.trim_state[0]);
+        assert!((back - start).amax() < 1e-4, "{back} / {start}");
+    }
+
+    /// A delay of half an interval or more, or an M beyond the FMU's, is refused.
+    #[test]
+    fn a_delay_past_half_an_interval_or_too_many_intervals_is_refused() {
+        let (model, orbit) = orbit(5.0, 1.0);
+        let slow = Weights {
+            host_step: 0.02,
+            ..Weights::default()
+        };
+        let many = Weights {
+            intervals: MAX_INTERVALS + 1,
+            ..Weights::default()
+        };
+        for w in [slow, many] {
+            assert!(matches!(
+                periodic_design(&model, &orbit, &w),
+                Err(DesignError::Intervals { .. })
+            ));
+        }
+    }
 }

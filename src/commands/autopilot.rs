@@ -69,7 +69,24 @@ fn polar(mu: &[FloquetMultiplier]) -> String {
         .join("  ")
 }
 
-/// Prints the trim, the gains (SI) and the multipliers.
+/// Prints one gain block: a row per input, a column per name in `columns`.
+fn print_gain<const C: usize>(title: &str, columns: &[&str; C], gain: &[[f64; C]; 3]) {
+    println!("{title}");
+    print!("  {:<14}", "");
+    for n in columns {
+        print!("{n:>13}");
+    }
+    println!();
+    for (j, row) in gain.iter().enumerate() {
+        print!("  {:<14}", INPUT_NAMES[j]);
+        for k in row {
+            print!("{k:>13.5}");
+        }
+        println!();
+    }
+}
+
+/// Prints the trim, the gains of the first interval (SI) and the multipliers.
 fn print_design(d: &Design) {
     let l = &d.law;
     println!(
@@ -82,30 +99,34 @@ fn print_design(d: &Design) {
         l.trim_input[2].to_degrees()
     );
     println!(
-        "wingbeat-start state s* = (θb {:.4}°, Ẋ {:.4} m/s, Ż {:.4} m/s, θ̇b {:.3}°/s, Z 0 m)",
-        l.trim_state[0].to_degrees(),
-        l.trim_state[1],
-        l.trim_state[2],
-        l.trim_state[3].to_degrees()
+        "M = {} phase intervals per wingbeat; host step {} ms (the design's delay: 1.5 of them)",
+        l.intervals,
+        d.weights.host_step * 1e3
     );
-    println!("gains K (u = u* − K (s − s*), SI units: Hz or rad per rad, m/s, m/s, rad/s, m):");
-    print!("  {:<14}", "");
-    for n in STATE_NAMES {
-        print!("{n:>13}");
-    }
-    println!();
-    for (j, row) in l.gain.iter().enumerate() {
-        print!("  {:<14}", INPUT_NAMES[j]);
-        for k in row {
-            print!("{k:>13.5}");
-        }
-        println!();
-    }
+    let s = &l.trim_state[0];
+    println!(
+        "wingbeat-start state s*_0 = (θb {:.4}°, Ẋ {:.4} m/s, Ż {:.4} m/s, θ̇b {:.3}°/s, Z 0 m)",
+        s[0].to_degrees(),
+        s[1],
+        s[2],
+        s[3].to_degrees()
+    );
+    print_gain(
+        "gains K_0 at ψ = 0 (u = u* − K_k (s − s*_k) − H_k (u_prev − u*), SI units: Hz or rad per rad, m/s, m/s, rad/s, m):",
+        &STATE_NAMES,
+        &l.gain[0],
+    );
+    print_gain(
+        "gains H_0 on the command in force (per Hz, rad, rad):",
+        &INPUT_NAMES,
+        &l.held_gain[0],
+    );
+    println!("(every interval's K_k and H_k is in the file)");
     println!(
         "orbit multipliers (θb, Ẋ, Ż, θ̇b): {}",
         polar(&d.orbit_multipliers)
     );
     println!("open loop  (with Z):             {}", polar(&d.open_loop));
-    println!("closed loop:                     {}", polar(&d.closed_loop));
+    println!("closed loop (s and u_prev):      {}", polar(&d.closed_loop));
     println!("largest closed-loop |μ| = {:.4} < 1", d.max_closed_loop());
 }

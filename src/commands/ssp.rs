@@ -46,7 +46,7 @@ impl PlotArgs {
     fn run(self) -> Result<()> {
         use batwing_ssp::flight::{Bands, Flight};
         let d = Design::read(&self.design).map_err(|e| anyhow!(e))?;
-        let bands = Bands::of_trim(d.law.trim_state[0], d.case.speed);
+        let bands = Bands::of_trim(d.law.trim_state[0][0], d.case.speed);
         let title = format!(
             "BatWing at {} m/s, ξ {}, Σ {:.0}°: open loop against BatWingAutopilot.fmu",
             d.case.speed,

@@ -116,7 +116,7 @@ impl Case {
     }
 
     fn bands(&self) -> Bands {
-        Bands::of_trim(self.design.law.trim_state[0], self.design.case.speed)
+        Bands::of_trim(self.design.law.trim_state[0][0], self.design.case.speed)
     }
 
     /// Flies by hand for `stop` s with the extra arguments `extra`; returns the flight.

@@ -26,7 +26,7 @@ const TIME_RESOLUTION: f64 = 1e-9;
 const INFO: ModelInfo = ModelInfo {
     identifier: MODEL_IDENTIFIER,
     name: "BatWingAutopilot",
-    description: "Wingbeat-synchronous LQR autopilot of BatWing: at each wingbeat start (the plant's phase wrapping past 0) it sets f, Θo, Θp = u* − K (s − s*) from the body state s = (θb, Ẋ, Ż, θ̇b, Z) and holds them over the wingbeat",
+    description: "Wingbeat-synchronous periodic LQR autopilot of BatWing: at each of M phase-interval starts ψk = 2πk/M of the plant's wingbeat it sets f, Θo, Θp = u* − Kk (s − s*k) − Hk (u_prev − u*) from the body state s = (θb, Ẋ, Ż, θ̇b, Z) and the command in force, and holds them until the next",
     author: "BatWing",
     version: env!("CARGO_PKG_VERSION"),
     generation_tool: concat!(env!("CARGO_PKG_NAME"), " ", env!("CARGO_PKG_VERSION")),

@@ -219,19 +219,19 @@ fn build() -> Vec<Variable> {
         // Outputs: the plant's inputs, held over each wingbeat.
         output(
             "frequency",
-            "Flapping frequency f for the plant, held over the wingbeat",
+            "Flapping frequency f for the plant, held from one interval start to the next",
             command::<0>,
         )
         .unit("Hz"),
         output(
             "pitch_offset",
-            "Pitch offset Θo for the plant, held over the wingbeat",
+            "Pitch offset Θo for the plant, held from one interval start to the next",
             command::<1>,
         )
         .unit("rad"),
         output(
             "pitch_phase",
-            "Pitch phase Θp for the plant, held over the wingbeat",
+            "Pitch phase Θp for the plant, held from one interval start to the next",
             command::<2>,
         )
         .unit("rad"),
@@ -262,7 +262,6 @@ fn build() -> Vec<Variable> {
         .min(1.0)
         .max(MAX_INTERVALS as f64),
     );
-    rows.extend(interval::<0>());
     rows.extend(trim_input::<0>(f64::MIN_POSITIVE, 100.0));
     rows.extend(trim_input::<1>(-FRAC_PI_2, FRAC_PI_2));
     rows.extend(trim_input::<2>(-TAU, TAU));
@@ -276,17 +275,6 @@ fn build() -> Vec<Variable> {
         .min(0.0)
         .max(10.0),
     );
-    rows.extend(interval::<1>());
-    rows.extend(interval::<2>());
-    rows.extend(interval::<3>());
-    rows.extend(interval::<4>());
-    rows.extend(interval::<5>());
-    rows.extend(interval::<6>());
-    rows.extend(interval::<7>());
-    rows.extend(interval::<8>());
-    rows.extend(interval::<9>());
-    rows.extend(interval::<10>());
-    rows.extend(interval::<11>());
     rows.push(
         R::param(
             "trim_fold_amplitude",
@@ -298,6 +286,13 @@ fn build() -> Vec<Variable> {
         .min(0.0)
         .max(PI),
     );
+    // One block per interval k < MAX_INTERVALS (the test below checks the count).
+    rows.extend(interval::<0>());
+    rows.extend(interval::<1>());
+    rows.extend(interval::<2>());
+    rows.extend(interval::<3>());
+    rows.extend(interval::<4>());
+    rows.extend(interval::<5>());
     table(rows)
 }
 
@@ -346,5 +341,10 @@ mod tests {
         assert_eq!(s.outputs.len(), 6);
         assert!(s.outputs.iter().all(|u| u.dependencies == Some(Vec::new())));
         assert!(s.derivatives.is_empty());
+        let last = MAX_INTERVALS - 1;
+        assert!(by_name(&format!("gain{last}_frequency_pitch")).is_some());
+        assert!(by_name(&format!("held_gain{last}_pitch_phase_frequency")).is_some());
+        assert!(by_name(&format!("trim_rate{last}_z")).is_some());
+        assert!(by_name(&format!("gain{MAX_INTERVALS}_frequency_pitch")).is_none());
     }
 }
