@@ -82,6 +82,15 @@ impl Bands {
                 .is_none_or(|u| (u / self.speed - 1.0).abs() <= self.speed_fraction)
     }
 
+    /// The largest deviation over `starts` as a fraction of its band: the largest of
+    /// |Δθ| / pitch band, |Z| / height band and |Ū/U − 1| / speed band (1 at a band's edge).
+    pub fn excursion(&self, starts: &[WingbeatStart]) -> f64 {
+        let (p, z, u) = self.worst(starts);
+        (p / self.pitch)
+            .max(z / self.height)
+            .max(u / self.speed_fraction)
+    }
+
     /// The largest deviations over `starts`: (|Δθ| rad, |Z| m, |Ū/U − 1|).
     pub fn worst(&self, starts: &[WingbeatStart]) -> (f64, f64, f64) {
         starts.iter().fold((0.0, 0.0, 0.0), |(p, z, u), w| {

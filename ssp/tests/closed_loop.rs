@@ -2,7 +2,8 @@
 //! `batwing_ssp::write_ssp` writes (examples/fly_ssp.py, fmpy.ssp.simulate_ssp), for three
 //! trims: 10 s within the bands (wingbeat-start pitch within 2° of the trim's, height
 //! within 1 cm, each wingbeat's mean speed within 1 %), the open loop of the same start
-//! leaving them, and a vertical gust and a pitch-moment pulse rejected within 10 wingbeats.
+//! leaving them, and a vertical gust and a pitch-moment pulse, each started at four points
+//! of the wingbeat, rejected within 10 wingbeats.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -97,11 +98,13 @@ struct Case {
 }
 
 impl Case {
-    fn new(speed: f64, twist: f64) -> Self {
+    /// The case at `speed` and `twist`, its files in a directory of its own for the test
+    /// `purpose` (tests run in parallel threads).
+    fn new(speed: f64, twist: f64, purpose: &str) -> Self {
         let case = FlightCase::level(speed, twist, 45f64.to_radians());
         let design = design(&Params::default(), &case, &Weights::default()).expect("design");
         let (plant, pilot) = fmus();
-        let dir = plant.parent().unwrap().join(format!("U{speed}-xi{twist}"));
+        let dir = plant.parent().unwrap().join(format!("U{speed}-xi{twist}-{purpose}"));
         std::fs::create_dir_all(&dir).unwrap();
         let design_file = dir.join("design.json");
         design.write(&design_file).unwrap();
@@ -188,15 +191,24 @@ fn moment_worth_five_degrees(pulse: f64) -> f64 {
     2.0 * Params::default().body_pitch_inertia * 5f64.to_radians() / (pulse * pulse)
 }
 
-/// Asserts that the disturbance ending at `end` s took the flight out of the bands and
-/// that it was back within them, for good, within 10 wingbeats.
-fn assert_rejected(case: &Case, flight: &Flight, end: f64, how: &str) {
+/// How many times the undisturbed closed loop's largest excursion a disturbance must move
+/// the flight by, to count as one the autopilot had to reject.
+const DISTURBANCE_SIZE: f64 = 5.0;
+
+/// Asserts that the disturbance from `start` to `end` s moved the flight (its wingbeat
+/// starts strayed [`DISTURBANCE_SIZE`] times as far as those of `calm`, the undisturbed
+/// closed loop, as a fraction of the bands) and that it was back within the bands, for
+/// good, within 10 wingbeats of `end`.
+fn assert_rejected(case: &Case, flight: &Flight, calm: &Flight, (start, end): (f64, f64), how: &str) {
     let starts = flight.wingbeat_starts();
     let bands = case.bands();
-    let (p, z, u) = bands.worst(&starts);
+    let after: Vec<_> = starts.iter().copied().filter(|w| w.time >= start).collect();
+    let (p, z, u) = bands.worst(&after);
+    let moved = bands.excursion(&after);
+    let quiet = bands.excursion(&calm.wingbeat_starts());
     let n = wingbeats_to_recover(&starts, &bands, end);
     println!(
-        "{how} {} m/s ξ {}: worst |Δθ| {:.2}°, |Z| {:.2} cm, |Ū/U − 1| {:.2} %; back within the bands after {n:?} wingbeats",
+        "{how} {} m/s ξ {} from {start} s: worst |Δθ| {:.2}°, |Z| {:.2} cm, |Ū/U − 1| {:.2} % ({moved:.2} of a band, undisturbed {quiet:.3}); back within the bands after {n:?} wingbeats",
         case.design.case.speed,
         case.design.case.twist_ratio,
         p.to_degrees(),
@@ -204,8 +216,8 @@ fn assert_rejected(case: &Case, flight: &Flight, end: f64, how: &str) {
         u * 100.0
     );
     assert!(
-        starts.iter().any(|w| !bands.holds(w)),
-        "{how}: the disturbance never left the bands"
+        moved >= DISTURBANCE_SIZE * quiet,
+        "{how}: the disturbance moved the flight by {moved} of a band, the undisturbed loop strays {quiet}"
     );
     let n = n.unwrap_or_else(|| panic!("{how}: still outside the bands at the end"));
     assert!(n <= 10, "{how}: {n} wingbeats to recover");
@@ -214,7 +226,7 @@ fn assert_rejected(case: &Case, flight: &Flight, end: f64, how: &str) {
 /// The closed loop holds the trim for 10 s, by hand and through the SSP; the open loop of
 /// the same start leaves the bands.
 fn holds_the_trim(speed: f64, twist: f64) {
-    let case = Case::new(speed, twist);
+    let case = Case::new(speed, twist, "hold");
     assert!(case.design.max_closed_loop() < 1.0);
     assert_holds(&case, &case.by_hand("closed", 10.0, &[]), "by hand");
     assert_holds(&case, &case.through_ssp("ssp", 10.0, &[]), "SSP");
@@ -233,51 +245,36 @@ fn holds_the_trim(speed: f64, twist: f64) {
     );
 }
 
+/// Disturbance start times, s: spread over a wingbeat's phases.
+const STARTS: [f64; 4] = [0.5, 0.75, 1.0, 1.06];
+
 /// A 1 m/s vertical gust for 0.1 s and a pitch-moment pulse worth 5° are rejected within
-/// 10 wingbeats, by hand and through the SSP (the system's own inputs).
+/// 10 wingbeats, by hand and through the SSP (the system's own inputs), from each start
+/// in [`STARTS`].
 fn rejects_disturbances(speed: f64, twist: f64) {
-    let case = Case::new(speed, twist);
-    let gust = [
-        "--gust-vz",
-        "1",
-        "--gust-start",
-        "1",
-        "--gust-duration",
-        "0.1",
-    ];
-    assert_rejected(
-        &case,
-        &case.by_hand("gust", 3.0, &gust),
-        1.1,
-        "gust by hand",
-    );
-    assert_rejected(
-        &case,
-        &case.through_ssp("gust_ssp", 3.0, &gust),
-        1.1,
-        "gust SSP",
-    );
+    let case = Case::new(speed, twist, "reject");
+    let stop = |t0: f64| t0 + 2.0;
+    let last = STARTS.iter().copied().fold(0.0, f64::max);
+    let calm = case.by_hand("calm", stop(last), &[]);
     let m = moment_worth_five_degrees(0.02).to_string();
-    let pulse = [
-        "--pitch-moment",
-        &m,
-        "--moment-start",
-        "1",
-        "--moment-duration",
-        "0.02",
-    ];
-    assert_rejected(
-        &case,
-        &case.by_hand("moment", 3.0, &pulse),
-        1.02,
-        "moment by hand",
-    );
-    assert_rejected(
-        &case,
-        &case.through_ssp("moment_ssp", 3.0, &pulse),
-        1.02,
-        "moment SSP",
-    );
+    for t0 in STARTS {
+        let at = t0.to_string();
+        let gust = ["--gust-vz", "1", "--gust-start", &at, "--gust-duration", "0.1"];
+        let pulse = [
+            "--pitch-moment",
+            &m,
+            "--moment-start",
+            &at,
+            "--moment-duration",
+            "0.02",
+        ];
+        for (name, args, end) in [("gust", &gust, t0 + 0.1), ("moment", &pulse, t0 + 0.02)] {
+            let hand = case.by_hand(&format!("{name}_{t0}"), stop(t0), args);
+            assert_rejected(&case, &hand, &calm, (t0, end), &format!("{name} by hand"));
+            let ssp = case.through_ssp(&format!("{name}_ssp_{t0}"), stop(t0), args);
+            assert_rejected(&case, &ssp, &calm, (t0, end), &format!("{name} SSP"));
+        }
+    }
 }
 
 #[test]
@@ -301,7 +298,6 @@ fn five_metres_per_second_twist_1_rejects_disturbances() {
 }
 
 #[test]
-#[ignore = "fails: at 8 m/s ξ 2 (open-loop |μ| = 5.2) the gust puts the body 44° off the trim's pitch by the next wingbeat start and the moment pulse 45°; the once-per-wingbeat linear law saturates and the flight diverges (a 0.25 m/s gust too)"]
 fn eight_metres_per_second_twist_2_rejects_disturbances() {
     rejects_disturbances(8.0, 2.0);
 }

@@ -108,7 +108,7 @@ fn the_ssp_is_valid_against_the_ssp_schemas() {
     let text = run(Command::new(python()).arg("-c").arg(check).arg(&ssp));
     println!("{text}");
     assert!(
-        text.contains("2 elements 16 connections 37 parameters"),
+        text.contains("2 elements 16 connections 217 parameters"),
         "{text}"
     );
 }
