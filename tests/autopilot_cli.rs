@@ -46,14 +46,16 @@ fn design_prints_gains_and_multipliers_and_writes_the_file() {
         "gains K",
         "orbit multipliers",
         "open loop",
-        "closed loop:",
-        "largest closed-loop |μ| = 0.2704 < 1",
+        "closed loop (s and u_prev):",
+        "M = 6 phase intervals per wingbeat",
+        "gains H_0",
+        "largest closed-loop |μ| = 0.4719 < 1",
     ] {
         assert!(text.contains(line), "no {line:?} in:\n{text}");
     }
     let d = batwing_autopilot::Design::read(&out).unwrap();
     assert!(
-        d.orbit_multipliers[0].modulus > 1.2 && d.max_closed_loop() < 0.3,
+        d.orbit_multipliers[0].modulus > 1.2 && d.max_closed_loop() < 0.5,
         "{d:?}"
     );
 

@@ -1,5 +1,6 @@
 //! The autopilot's design about one trimmed orbit: trim the case, linearise the wingbeat
-//! map there, solve the LQR, check the closed loop, and keep it all as a [`Design`] (the
+//! map there (the open loop), design the periodic law ([`crate::periodic`]), check the
+//! closed loop, and keep it all as a [`Design`] (the
 //! JSON file `batwing autopilot design` writes and the FMU's parameters come from).
 
 use std::path::Path;

@@ -2,7 +2,9 @@
 //! to s at the next ψ = 0, with the inputs u = (f, Θ_o, Θ_p) held over the wingbeat (twist
 //! and fold fixed at the trim's). X is cyclic and left out; Z is cyclic too, so its row
 //! integrates Ż and its column is the identity alone. Its linearisation about a trimmed
-//! orbit is by central differences of whole-wingbeat RK4 integrations.
+//! orbit is by central differences of whole-wingbeat RK4 integrations. The interval map
+//! (`WingbeatMap::interval`) is the part of a wingbeat between two phases with a command that
+//! arrives late, what the periodic design linearises.
 
 use batwing_model::{BodyState, FlightState, WingBody, WingCommand};
 use std::f64::consts::TAU;

@@ -76,8 +76,8 @@ fn command<const J: usize>(s: &mut Sim) -> f64 {
     s.command[J]
 }
 
-/// The suffix of interval `k`'s names: none for k = 0 (the once-per-wingbeat law's
-/// names), else k.
+/// The suffix of interval `k`'s names: none for k = 0 (the names a law with one interval
+/// has), else k.
 fn suffix(k: usize) -> String {
     if k == 0 {
         String::new()
