@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::DesignError;
 use crate::law::{Law, MAX_INTERVALS};
-use crate::periodic::periodic_design;
 use crate::map::{Held, Reduced, WingbeatMap, INPUT_LEN, STATE_LEN};
+use crate::periodic::periodic_design;
 
 /// Relative step of the central differences of the wingbeat map.
 pub const DIFFERENCE_STEP: f64 = 1e-6;
@@ -249,7 +249,10 @@ mod tests {
         // serde_json's parser may differ from the written number in the last bit.
         let back = Design::read(&path).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs()).max(1.0);
-        let (g, h) = (back.law.gain.concat().concat(), d.law.gain.concat().concat());
+        let (g, h) = (
+            back.law.gain.concat().concat(),
+            d.law.gain.concat().concat(),
+        );
         assert!(
             g.iter().zip(&h).all(|(a, b)| close(*a, *b)),
             "{g:?} / {h:?}"

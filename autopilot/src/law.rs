@@ -104,7 +104,12 @@ impl Law {
     pub fn is_valid(&self) -> bool {
         (1..=MAX_INTERVALS).contains(&self.intervals)
             && self.gain.iter().flatten().flatten().all(|v| v.is_finite())
-            && self.held_gain.iter().flatten().flatten().all(|v| v.is_finite())
+            && self
+                .held_gain
+                .iter()
+                .flatten()
+                .flatten()
+                .all(|v| v.is_finite())
             && self
                 .trim_state
                 .iter()
@@ -157,7 +162,11 @@ mod tests {
         let u = l.command(0, &s, &l.trim_input);
         assert!((u[0] - (10.0 - 0.3)).abs() < 1e-12, "{u:?}");
         s[3] = 1.0;
-        assert_eq!(l.command(0, &s, &l.trim_input)[2], 0.2 - 0.05, "clamped at the authority");
+        assert_eq!(
+            l.command(0, &s, &l.trim_input)[2],
+            0.2 - 0.05,
+            "clamped at the authority"
+        );
     }
 
     #[test]

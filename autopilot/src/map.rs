@@ -109,7 +109,7 @@ impl WingbeatMap {
             (s, phase) = self.run(&s, phase, before, delay / n, n as usize);
         }
         let left = to - phase;
-        if !(left > 0.0) {
+        if left.is_nan() || left <= 0.0 {
             return None;
         }
         let n = (left / TAU * per).ceil().max(1.0);

@@ -134,7 +134,13 @@ pub fn periodic_design(
     let map = WingbeatMap::new(model.clone(), c.twist_ratio, c.fold_amplitude);
     let u = Held::new(c.frequency_hz, c.pitch_offset, c.pitch_phase);
     let r = orbit.initial_reduced();
-    let states = orbit_states(&map, Reduced::new(r[0], r[1], r[2], r[3], 0.0), &u, m, delay)?;
+    let states = orbit_states(
+        &map,
+        Reduced::new(r[0], r[1], r[2], r[3], 0.0),
+        &u,
+        m,
+        delay,
+    )?;
     let (mut f, mut g) = (Vec::new(), Vec::new());
     for (k, s) in states.iter().enumerate() {
         let ends = (TAU * k as f64 / m as f64, TAU * (k + 1) as f64 / m as f64);
@@ -151,12 +157,11 @@ pub fn periodic_design(
             .chain(&weights.input)
             .map(|m| 1.0 / (m * m)),
     );
-    let rw = DVector::from_iterator(
-        INPUT_LEN,
-        weights.input_step.iter().map(|m| 1.0 / (m * m)),
-    );
+    let rw = DVector::from_iterator(INPUT_LEN, weights.input_step.iter().map(|m| 1.0 / (m * m)));
     let gains = periodic_lqr(&f, &g, &q, &rw)?;
-    let product = (1..m).fold(&f[0] - &g[0] * &gains[0], |p, k| (&f[k] - &g[k] * &gains[k]) * p);
+    let product = (1..m).fold(&f[0] - &g[0] * &gains[0], |p, k| {
+        (&f[k] - &g[k] * &gains[k]) * p
+    });
     let closed_loop = multipliers_of(&product);
     refuse_unstable(&closed_loop)?;
     let mut law = Law {

@@ -104,7 +104,10 @@ impl Case {
         let case = FlightCase::level(speed, twist, 45f64.to_radians());
         let design = design(&Params::default(), &case, &Weights::default()).expect("design");
         let (plant, pilot) = fmus();
-        let dir = plant.parent().unwrap().join(format!("U{speed}-xi{twist}-{purpose}"));
+        let dir = plant
+            .parent()
+            .unwrap()
+            .join(format!("U{speed}-xi{twist}-{purpose}"));
         std::fs::create_dir_all(&dir).unwrap();
         let design_file = dir.join("design.json");
         design.write(&design_file).unwrap();
@@ -199,7 +202,13 @@ const DISTURBANCE_SIZE: f64 = 5.0;
 /// starts strayed [`DISTURBANCE_SIZE`] times as far as those of `calm`, the undisturbed
 /// closed loop, as a fraction of the bands) and that it was back within the bands, for
 /// good, within 10 wingbeats of `end`.
-fn assert_rejected(case: &Case, flight: &Flight, calm: &Flight, (start, end): (f64, f64), how: &str) {
+fn assert_rejected(
+    case: &Case,
+    flight: &Flight,
+    calm: &Flight,
+    (start, end): (f64, f64),
+    how: &str,
+) {
     let starts = flight.wingbeat_starts();
     let bands = case.bands();
     let after: Vec<_> = starts.iter().copied().filter(|w| w.time >= start).collect();
@@ -259,7 +268,14 @@ fn rejects_disturbances(speed: f64, twist: f64) {
     let m = moment_worth_five_degrees(0.02).to_string();
     for t0 in STARTS {
         let at = t0.to_string();
-        let gust = ["--gust-vz", "1", "--gust-start", &at, "--gust-duration", "0.1"];
+        let gust = [
+            "--gust-vz",
+            "1",
+            "--gust-start",
+            &at,
+            "--gust-duration",
+            "0.1",
+        ];
         let pulse = [
             "--pitch-moment",
             &m,

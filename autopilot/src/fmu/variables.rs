@@ -113,8 +113,13 @@ fn gains<const K: usize, const J: usize>() -> [R; 5] {
 /// The gain of interval `K` from the previous command's input `I` to input `J`:
 /// `held_gain<k>_<input>_<input>` (no k for K = 0).
 fn held_gain<const K: usize, const J: usize, const I: usize>() -> R {
-    let name: &'static str =
-        format!("held_gain{}_{}_{}", suffix(K), INPUT_NAMES[J], INPUT_NAMES[I]).leak();
+    let name: &'static str = format!(
+        "held_gain{}_{}_{}",
+        suffix(K),
+        INPUT_NAMES[J],
+        INPUT_NAMES[I]
+    )
+    .leak();
     let d: &'static str = format!(
         "Gain H_{K} from the command still in force at ψ_{K} ({}) to {} (u = u* − K_k (s − s*_k) − H_k (u_prev − u*)), {} per {}",
         INPUT_NAMES[I], INPUT_NAMES[J], INPUT_UNITS[J], INPUT_UNITS[I]
