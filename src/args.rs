@@ -190,7 +190,7 @@ impl GridArgs {
 }
 
 /// Parses and checks the grid given in degrees at the command line.
-fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
+pub fn grid(speeds: &str, twist: &str, fold: &str) -> Result<SweepGrid> {
     let speeds = parse_range(speeds).context("--speeds")?;
     let twists = parse_range(twist).context("--twist")?;
     let folds_deg = parse_range(fold).context("--fold")?;

@@ -34,6 +34,8 @@ enum Command {
     Wingbeat(commands::wingbeat::WingbeatArgs),
     /// The paper's study: maps, time-series plots and a findings report.
     Paper(commands::paper::PaperArgs),
+    /// The paper's unstated set-up: `study shoulder` (shoulder position × armwing mass).
+    Study(commands::study::StudyArgs),
     /// The FMU: `fmu build [--out PATH]` packs BatWing.fmu, `fmu describe` writes its XML.
     Fmu(batwing_fmu_pack::cli::FmuArgs),
     /// The autopilot: `autopilot design` (an LQR on the once-per-wingbeat map about a trim).
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Atlas(a) => a.run(),
         Command::Wingbeat(a) => a.run(),
         Command::Paper(a) => a.run(),
+        Command::Study(a) => a.run(),
         Command::Fmu(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Autopilot(a) => a.run().map(|()| ExitCode::SUCCESS),
         Command::Ssp(a) => a.run().map(|()| ExitCode::SUCCESS),

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::continuation::{
-    arclength_distance, phase_tangent, tangent_f, Continuation, CorrectorFailure, Minimum,
+    phase_tangent, tangent_f, Continuation, CorrectorFailure, Minimum,
     FREQUENCY_WEIGHT,
 };
 use crate::dynamics::{BodyState, WingBody};
@@ -319,37 +319,9 @@ fn near_path(s: &Point, path: &[Point]) -> bool {
 }
 
 /// The longest predictor step, as a fraction of [`AtlasOptions::max_step`]: with
-/// [`LANDING_FACTOR`] it keeps every accepted point within `max_step` of the last.
+/// the continuation's landing check ([`Continuation::landed_step`]) it keeps every accepted
+/// point within `max_step` of the last.
 const PREDICTOR_FRACTION: f64 = 0.8;
-
-/// How far the corrector may land from the point it stepped from, in units of the
-/// predictor step: 1.25 lets it move up to 0.75 of the step across the tangent.
-const LANDING_FACTOR: f64 = 1.25;
-
-/// One continuation step of predictor length `ds` from `p`, refused
-/// ([`CorrectorFailure::TooFar`]) when the corrector lands farther than
-/// [`LANDING_FACTOR`] × `ds` from `p` in the weighted metric. The corrector moves on the
-/// hyperplane across the tangent; a long slide along it is how a step leaves its family
-/// for a neighbouring one, skipping whatever lay between, so the walk shortens the step
-/// instead of taking it.
-fn landed_step(
-    cont: &Continuation<'_, '_>,
-    p: &Point,
-    t: &DVector<f64>,
-    ds: f64,
-) -> Result<(Point, DVector<f64>), CorrectorFailure> {
-    let (q, tq) = cont.step(p, t, ds)?;
-    let landed = arclength_distance(p, &q);
-    if landed > LANDING_FACTOR * ds {
-        tracing::trace!(
-            landed,
-            ds,
-            "continuation step refused: the corrector landed too far"
-        );
-        return Err(CorrectorFailure::TooFar);
-    }
-    Ok((q, tq))
-}
 
 struct Walk {
     points: Vec<Point>,
@@ -380,7 +352,7 @@ fn walk(
         if steps >= opts.max_steps {
             break WalkEnd::Branch(BranchEnd::StepLimit);
         }
-        match landed_step(cont, &p, &t, ds) {
+        match cont.landed_step(&p, &t, ds) {
             Ok((q, tq)) => {
                 steps += 1;
                 if tangent_f(&t) < 0.0 && tangent_f(&tq) >= 0.0 {

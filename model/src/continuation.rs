@@ -103,7 +103,7 @@ pub(crate) enum CorrectorFailure {
     /// Newton stopped contracting or the bordered matrix was singular.
     NoConvergence,
     /// The corrector converged, but farther from the step's start than the step allows
-    /// (the atlas refuses such a step: it may have jumped onto another family).
+    /// (the walks refuse such a step: it may have jumped onto another family).
     TooFar,
 }
 
@@ -137,6 +137,10 @@ pub(crate) struct Continuation<'s, 'a> {
     /// The locator stops when its bracket is shorter than this in the weighted plane.
     pub(crate) bracket_tolerance: f64,
 }
+
+/// How far the corrector may land from the point it stepped from, in units of the
+/// predictor step: 1.25 lets it move up to 0.75 of the step across the tangent.
+const LANDING_FACTOR: f64 = 1.25;
 
 impl<'s, 'a> Continuation<'s, 'a> {
     /// Continuation on `shooting` with the tolerances and iteration limits of `tolerances`.
@@ -196,6 +200,31 @@ impl<'s, 'a> Continuation<'s, 'a> {
             z += dz;
         }
         Err(CorrectorFailure::NoConvergence)
+    }
+
+    /// One continuation step of predictor length `ds` from `p`, refused
+    /// ([`CorrectorFailure::TooFar`]) when the corrector lands farther than
+    /// [`LANDING_FACTOR`] × `ds` from `p` in the weighted metric. The corrector moves on the
+    /// hyperplane across the tangent; a long slide along it is how a step leaves its family
+    /// for a neighbouring one, skipping whatever lay between, so the atlas's walk and the
+    /// local descent shorten the step instead of taking it.
+    pub(crate) fn landed_step(
+        &self,
+        p: &Point,
+        t: &DVector<f64>,
+        ds: f64,
+    ) -> Result<(Point, DVector<f64>), CorrectorFailure> {
+        let (q, tq) = self.step(p, t, ds)?;
+        let landed = arclength_distance(p, &q);
+        if landed > LANDING_FACTOR * ds {
+            tracing::trace!(
+                landed,
+                ds,
+                "continuation step refused: the corrector landed too far"
+            );
+            return Err(CorrectorFailure::TooFar);
+        }
+        Ok((q, tq))
     }
 
     /// One predictor–corrector step of length `ds` from `p` along its tangent `t`: the new
@@ -296,7 +325,8 @@ impl<'s, 'a> Continuation<'s, 'a> {
     }
 
     /// The local trim's walk: from `start`, continuation in the direction of falling f
-    /// (steps 0.1 growing to 0.6) until f turns, then [`Continuation::locate`]. Stops early
+    /// (steps 0.1 growing to 0.6, each refused and shortened when its corrector lands too
+    /// far, [`Continuation::landed_step`]) until f turns, then [`Continuation::locate`]. Stops early
     /// when it runs onto one of the `seen` paths.
     pub(crate) fn descend(&self, start: Point, seen: &[Vec<(f64, DVector<f64>)>]) -> Descent {
         let sh = self.shooting;
@@ -319,7 +349,7 @@ impl<'s, 'a> Continuation<'s, 'a> {
             if tangent_f(&t).abs() < 1e-12 {
                 return end(sh.orbit(&p, tangent_f(&t)), true, false, path);
             }
-            match self.step(&p, &t, ds) {
+            match self.landed_step(&p, &t, ds) {
                 Ok((q, tq)) => {
                     if tangent_f(&tq) >= 0.0 {
                         let m = self.locate(p, t, q, tq);

@@ -43,7 +43,7 @@ const SAME_BRANCH_FREQUENCY: f64 = 0.15;
 
 /// True when two trims (Θ_p degrees, f Hz) lie on one branch: Θ_p within
 /// [`SAME_BRANCH_PHASE_DEG`] and f within [`SAME_BRANCH_FREQUENCY`].
-fn same_branch(a: (f64, f64), b: (f64, f64)) -> bool {
+pub(crate) fn same_branch(a: (f64, f64), b: (f64, f64)) -> bool {
     let d = (b.0 - a.0 + 540.0).rem_euclid(360.0) - 180.0;
     d.abs() < SAME_BRANCH_PHASE_DEG && (b.1 - a.1).abs() < SAME_BRANCH_FREQUENCY * a.1
 }
@@ -58,7 +58,12 @@ fn branch_ids(trims: &[GridTrim]) -> Vec<usize> {
     let same = |a: &GridTrim, b: &GridTrim| {
         a.0 .0.abs_diff(b.0 .0) + a.0 .1.abs_diff(b.0 .1) == 1 && same_branch(a.1, b.1)
     };
-    let n = trims.len();
+    chained_ids(trims.len(), |k, m| same(&trims[k], &trims[m]))
+}
+
+/// Ids of `n` items where `linked(k, m)` items share an id, and so does every chain of
+/// them; ids count up in the order of the first member.
+pub(crate) fn chained_ids(n: usize, linked: impl Fn(usize, usize) -> bool) -> Vec<usize> {
     let mut id: Vec<Option<usize>> = vec![None; n];
     let mut next = 0;
     for start in 0..n {
@@ -69,7 +74,7 @@ fn branch_ids(trims: &[GridTrim]) -> Vec<usize> {
         let mut stack = vec![start];
         while let Some(k) = stack.pop() {
             for m in 0..n {
-                if id[m].is_none() && same(&trims[k], &trims[m]) {
+                if id[m].is_none() && linked(k, m) {
                     id[m] = Some(next);
                     stack.push(m);
                 }
@@ -81,7 +86,7 @@ fn branch_ids(trims: &[GridTrim]) -> Vec<usize> {
 }
 
 /// The letter of branch `k`: A, B, …, Z, then A1, B1, ….
-fn branch_letter(k: usize) -> String {
+pub(crate) fn branch_letter(k: usize) -> String {
     let c = char::from(b'A' + (k % 26) as u8);
     if k < 26 {
         c.to_string()

@@ -40,6 +40,9 @@ pub enum PaperError {
     /// A record could not be serialised as JSON.
     #[error(transparent)]
     Json(#[from] serde_json::Error),
+    /// The model refused a set-up or a case.
+    #[error(transparent)]
+    Model(#[from] batwing_model::ModelError),
     /// The report text could not be formatted.
     #[error(transparent)]
     Format(#[from] std::fmt::Error),

@@ -10,6 +10,9 @@ pub mod plots;
 pub mod records;
 pub mod report;
 pub mod run;
+pub mod setup_map;
+pub mod setup_report;
+pub mod setups;
 pub mod study;
 
 pub use error::PaperError;

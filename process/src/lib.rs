@@ -6,12 +6,13 @@
 //! - [`stop_flag`]: the process's one stop flag, set by Ctrl-C (SIGINT).
 //! - [`print_summary`]: a run's summary at the end, as JSON.
 
+use std::io::IsTerminal as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// Log filter when `RUST_LOG` is unset: warnings from everything, and the progress of the
 /// rig, bridge and logger programs and of `batwing paper` (a line per case in a log).
-pub const DEFAULT_FILTER: &str = "warn,batwing_rig_sim=info,batwing_bridge=info,batwing_log=info,batwing_local=info,batwing::commands::paper=info";
+pub const DEFAULT_FILTER: &str = "warn,batwing_rig_sim=info,batwing_bridge=info,batwing_log=info,batwing_local=info,batwing::commands::paper=info,batwing::commands::study=info";
 
 /// Lines the logging queue holds for a slow stderr before it drops new ones (and counts them).
 pub const LOGGING_QUEUE_LINES: usize = 16_384;
@@ -24,7 +25,8 @@ pub struct LoggingGuard {
 }
 
 /// Initialises tracing to stderr with `RUST_LOG` or [`DEFAULT_FILTER`]. The binary calls it
-/// once at the start of `main`; a second call changes nothing.
+/// once at the start of `main`; a second call changes nothing. Lines carry ANSI colour codes
+/// only when stderr is a terminal, so a log file or pipe gets plain text.
 ///
 /// Lines go through a queue of [`LOGGING_QUEUE_LINES`] to a writer thread (tracing-appender,
 /// lossy): a full or stalled stderr pipe loses logging lines instead of stopping the thread
@@ -40,6 +42,7 @@ pub fn init_logging() -> LoggingGuard {
     let installed = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(writer)
+        .with_ansi(std::io::stderr().is_terminal())
         .try_init()
         .is_ok();
     LoggingGuard {

@@ -8,6 +8,7 @@ pub mod keys;
 pub mod paper;
 pub mod router;
 pub mod ssp;
+pub mod study;
 pub mod sweep;
 pub mod trim;
 pub mod wingbeat;
