@@ -6,7 +6,9 @@ use std::path::Path;
 use batwing_model::wingbeat::WingbeatSample;
 use plotters::prelude::*;
 
-use crate::plots::{entries_of, err, legend_strip, panel, Line, Result, FONT, PALETTE, WARN};
+use crate::plots::{
+    entries_of, err, legend_rows, legend_strip, panel, Line, Result, FONT, PALETTE, WARN,
+};
 
 /// A comparison figure (the paper's Fig. 4, 5, 7): segment lift and thrust of one wing
 /// (normalised by the weight) and eAoA at 1/4 (solid) and 3/4 semispan (dashed), for
@@ -39,9 +41,11 @@ pub fn compare_segments(
             }));
         }
     }
-    let root = BitMapBackend::new(path, (1200, 1350)).into_drawing_area();
+    let entries = entries_of(&lift);
+    let rows = legend_rows(entries.iter().map(|e| e.0.as_str()), 16, 1200) as u32;
+    let root = BitMapBackend::new(path, (1200, 1300 + 24 * rows)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (head, body) = root.split_vertically(70 + 28 * warnings.len() as u32 + 60);
+    let (head, body) = root.split_vertically(70 + 28 * warnings.len() as u32 + 24 * rows + 12);
     let (titles, legend) = head.split_vertically(70 + 28 * warnings.len() as u32);
     titles
         .draw(&Text::new(title.to_string(), (20, 12), (FONT, 26)))
@@ -62,7 +66,7 @@ pub fn compare_segments(
             ))
             .map_err(err)?;
     }
-    legend_strip(&legend, &entries_of(&lift), 16)?;
+    legend_strip(&legend, &entries, 16)?;
     let panels = body.split_evenly((3, 1));
     panel(
         &panels[0],
@@ -111,10 +115,12 @@ pub fn compare_power(
             )
         })
         .collect();
-    let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
+    let entries = entries_of(&lines);
+    let rows = legend_rows(entries.iter().map(|e| e.0.as_str()), 16, 1200) as u32;
+    let root = BitMapBackend::new(path, (1200, 640 + 24 * rows)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let warn_h = 28 * warnings.len() as u32;
-    let (head, body) = root.split_vertically(50 + warn_h + 70);
+    let (head, body) = root.split_vertically(50 + warn_h + 24 * rows + 12);
     let (titles, legend) = head.split_vertically(50 + warn_h);
     titles
         .draw(&Text::new(title.to_string(), (20, 12), (FONT, 26)))
@@ -128,7 +134,7 @@ pub fn compare_power(
             ))
             .map_err(err)?;
     }
-    legend_strip(&legend, &entries_of(&lines), 16)?;
+    legend_strip(&legend, &entries, 16)?;
     panel(&body, "P_tot of both wings", "P_tot (W)", &lines)?;
     root.present().map_err(err)?;
     Ok(())
@@ -243,4 +249,131 @@ fn wingbeat_panels(samples: &[WingbeatSample]) -> Vec<(&'static str, &'static st
             ],
         ),
     ]
+}
+
+/// The range of `g` over every curve's samples, widened by 6 % (and to ±1 when flat).
+fn span_of(curves: &[(String, RGBColor, &[WingbeatSample])], g: impl Fn(&WingbeatSample) -> f64) -> std::ops::Range<f64> {
+    let (lo, hi) = curves
+        .iter()
+        .flat_map(|(_, _, s)| s.iter().map(&g))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !(hi > lo) {
+        return (lo - 1.0)..(hi + 1.0);
+    }
+    let pad = 0.06 * (hi - lo);
+    (lo - pad)..(hi + pad)
+}
+
+/// The paper's Fig. 3, the body's limit cycle: for each case (legend name, colour,
+/// samples of one periodic wingbeat) the closed curve of body pitch θ_b against its rate
+/// θ̇_b (degrees, degrees/s) and of the body's vertical against forward velocity (m/s),
+/// the top of the stroke (t = 0) marked with a dot and mid-stroke (t = T/2) with a
+/// square. `warnings` are printed in red under the title. Writes `path` (PNG).
+pub fn limit_cycle(
+    path: &Path,
+    title: &str,
+    cases: &[(String, RGBColor, &[WingbeatSample])],
+    warnings: &[String],
+) -> Result<()> {
+    let root = BitMapBackend::new(path, (1400, 780)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let rows = legend_rows(cases.iter().map(|c| c.0.as_str()), 16, 1400);
+    let warn_h = 28 * warnings.len() as u32;
+    let (head, body) = root.split_vertically(80 + warn_h + 26 * rows as u32 + 10);
+    let (titles, legend) = head.split_vertically(80 + warn_h);
+    titles
+        .draw(&Text::new(title.to_string(), (20, 12), (FONT, 26)))
+        .map_err(err)?;
+    titles
+        .draw(&Text::new(
+            "one periodic wingbeat per case; dot: top of the stroke (t = 0), square: mid-stroke (t = T/2)",
+            (20, 46),
+            (FONT, 17).into_font().color(&BLACK.mix(0.75)),
+        ))
+        .map_err(err)?;
+    for (i, w) in warnings.iter().enumerate() {
+        titles
+            .draw(&Text::new(
+                format!("WARNING: {w}"),
+                (20, 76 + 28 * i as i32),
+                (FONT, 19).into_font().color(&WARN),
+            ))
+            .map_err(err)?;
+    }
+    let entries: Vec<(String, RGBColor, bool)> =
+        cases.iter().map(|(n, c, _)| (n.clone(), *c, false)).collect();
+    legend_strip(&legend, &entries, 16)?;
+    let halves = body.split_evenly((1, 2));
+    let pitch = |s: &WingbeatSample| s.state.body.pitch.to_degrees();
+    let rate = |s: &WingbeatSample| s.state.body.pitch_rate.to_degrees();
+    let vx = |s: &WingbeatSample| s.state.body.vx;
+    let vz = |s: &WingbeatSample| s.state.body.vz;
+    phase_panel(
+        &halves[0],
+        cases,
+        ("body pitch θb (deg)", "pitch rate dθb/dt (deg/s)"),
+        (&pitch, &rate),
+    )?;
+    phase_panel(
+        &halves[1],
+        cases,
+        ("forward velocity dXb/dt (m/s)", "vertical velocity dZb/dt (m/s)"),
+        (&vx, &vz),
+    )?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// A phase-plane panel of [`limit_cycle`]: `axes` = (x, y) descriptions, `of` = (x, y)
+/// of a sample.
+type Of<'g> = &'g dyn Fn(&WingbeatSample) -> f64;
+fn phase_panel<DB: DrawingBackend>(
+    area: &plotters::drawing::DrawingArea<DB, plotters::coord::Shift>,
+    cases: &[(String, RGBColor, &[WingbeatSample])],
+    axes: (&str, &str),
+    of: (Of<'_>, Of<'_>),
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (fx, fy) = of;
+    let mut chart = ChartBuilder::on(area)
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(span_of(cases, fx), span_of(cases, fy))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.0)
+        .y_desc(axes.1)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .light_line_style(BLACK.mix(0.06))
+        .draw()
+        .map_err(err)?;
+    for (_, c, s) in cases {
+        let pts: Vec<(f64, f64)> = s.iter().map(|x| (fx(x), fy(x))).collect();
+        chart
+            .draw_series(LineSeries::new(pts, ShapeStyle::from(c).stroke_width(2)))
+            .map_err(err)?;
+        if let Some(first) = s.first() {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    (fx(first), fy(first)),
+                    6,
+                    c.filled(),
+                )))
+                .map_err(err)?;
+        }
+        if let Some(mid) = s.iter().find(|x| x.t_over_period >= 0.5) {
+            let (x, y) = (fx(mid), fy(mid));
+            chart
+                .draw_series(std::iter::once(EmptyElement::at((x, y)) + Rectangle::new([(-5, -5), (5, 5)], c.filled())))
+                .map_err(err)?;
+        }
+    }
+    Ok(())
 }

@@ -93,7 +93,7 @@ pub(crate) fn model_vs_paper_section(
     shoulder_part(md, params, shoulder)?;
     writeln!(
         md,
-        "**Mass layout.** The paper gives the total mass ({} kg) and the wing mass ({} kg) but not how the wing mass is spread or where the body's centre of mass sits against the shoulder; this model puts the wing mass in point masses along the armwing and none on the handwing. The armwing/body split is not varied in this run.\n",
+        "**Mass layout.** The paper gives the total mass ({} kg) and the wing mass ({} kg) but not how the wing mass is spread or where the body's centre of mass sits against the shoulder; this model puts the wing mass in point masses along the armwing and none on the handwing. This run does not vary the split; `batwing study shoulder` trims a grid of set-ups (shoulder ±2 cm in x and z, armwing 3, 6 and 12 g) and grades every claim on each, with its own report.\n",
         params.total_mass, params.wing_mass
     )?;
     pitch_part(md, study)?;

@@ -93,7 +93,7 @@ pub(crate) fn legend_strip<DB: DrawingBackend>(
     let mut x = 10i32;
     let mut y = (h as i32) / 2 - (font_size as i32) / 2;
     let row_h = font_size as i32 + 8;
-    if entries.len() > 3 {
+    if entries.len() > 3 || h as i32 > 2 * row_h {
         y = 4;
     }
     for (label, colour, dashed) in entries {
@@ -122,6 +122,22 @@ pub(crate) fn legend_strip<DB: DrawingBackend>(
         x += need;
     }
     Ok(())
+}
+
+/// Rows [`legend_strip`] needs for `labels` at `font_size` in an area `width` pixels wide
+/// (text width estimated at 0.56 × the font size per character).
+pub(crate) fn legend_rows<'l>(labels: impl Iterator<Item = &'l str>, font_size: u32, width: u32) -> usize {
+    let mut rows = 1;
+    let mut x = 10.0;
+    for l in labels {
+        let need = 64.0 + 0.56 * font_size as f64 * l.chars().count() as f64;
+        if x + need > width as f64 && x > 10.0 {
+            rows += 1;
+            x = 10.0;
+        }
+        x += need;
+    }
+    rows
 }
 
 /// Legend entries of `lines`, one per distinct label.

@@ -10,7 +10,7 @@ use batwing_model::trim::{TrimMethod, TrimOptions};
 use batwing_model::Params;
 
 use crate::error::PaperError;
-use crate::findings::{Finding, Verdict, TOLERANCES};
+use crate::findings::{in_upstroke, Finding, Verdict, TOLERANCES};
 use crate::model_vs_paper::{model_vs_paper_section, ShoulderPoint};
 use crate::plots::case_colour;
 use batwing_model::wingbeat::WingbeatSample;
@@ -53,6 +53,19 @@ pub(crate) fn case_name(name: &str, xi: f64, fold: f64) -> String {
 /// One curve of a comparison figure: legend name, the case's colour, its wingbeat.
 pub(crate) type Curve<'s> = (String, RGBColor, &'s [WingbeatSample]);
 
+/// What a figure's legend says of a case's trim: "f 9.12 Hz, Θp 13°, θb −1…11°" (the
+/// frequency, the pitch phase that names its branch and the body-pitch range over the
+/// wingbeat `samples`).
+pub(crate) fn trim_legend(frequency_hz: f64, pitch_phase_deg: f64, samples: &[WingbeatSample]) -> String {
+    let (lo, hi) = samples
+        .iter()
+        .map(|s| s.state.body.pitch.to_degrees())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    format!("f {frequency_hz:.2} Hz, Θp {pitch_phase_deg:.0}°, θb {lo:.0}…{hi:.0}°")
+}
+
 /// The curves a figure can draw and the warnings it must carry.
 pub(crate) fn figure_cases<'s>(
     study: &'s Study<'_>,
@@ -70,6 +83,7 @@ pub(crate) fn figure_cases<'s>(
                     if let Some(w) = orbit_warning(c.result, c.status, s) {
                         warnings.push(format!("{label}: {w}"));
                     }
+                    let label = format!("{label} · {}", trim_legend(c.frequency(), c.pitch_phase_deg(), s));
                     curves.push((label, case_colour(*xi, *fold), s));
                 }
             },
@@ -123,6 +137,7 @@ pub(crate) fn report(
     let mut md = String::new();
     setup_section(&mut md, setup, study, wall_s)?;
     findings_section(&mut md, found)?;
+    fig5_eaoa_note(&mut md, study)?;
     model_vs_paper_section(&mut md, study, setup.params, shoulder)?;
     failures_section(&mut md, study)?;
     figures_section(&mut md, study, maps, figures)?;
@@ -227,7 +242,41 @@ fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError
         writeln!(md, "**Reproduced: {plain}.** {}.\n", f.evidence)?;
         writeln!(md, "*Why:* {}.\n", f.why)?;
     }
-    writeln!(md, "The paper's Fig. 5 eAoA claim is not graded: its wording is not in the project's summary of the paper. Magnitudes rest on the unstated set-up (next section).\n")?;
+    Ok(())
+}
+
+/// Fig. 5's eAoA claim, measured but not graded: the eAoA range of each Fig. 5 case at
+/// 1/4 and 3/4 semispan over the down- and upstroke, and why there is no verdict.
+fn fig5_eaoa_note(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> {
+    writeln!(md, "### Fig. 5's eAoA claim (not graded)\n")?;
+    writeln!(md, "The project's summary of the paper names what Fig. 5 plots (segment lift, thrust and eAoA at 1/4 and 3/4 semispan for the flat wing and the folded ones) but not what the paper says of the eAoA, and the paper's text is not part of this build; a verdict would grade a sentence nobody here can quote. The measured eAoA, for a reader who has the paper at hand (degrees, min…max):\n")?;
+    writeln!(md, "| case | 1/4 downstroke | 1/4 upstroke | 3/4 downstroke | 3/4 upstroke |")?;
+    writeln!(md, "|---|---|---|---|---|")?;
+    for (name, xi, fold) in [("flat", 1.0, 0.0), ("fold", 1.0, 45.0), ("", 1.0, 90.0)] {
+        let label = case_name(name, xi, fold);
+        let Some(c) = study.flyable(5.0, xi, fold) else {
+            writeln!(md, "| {label} | no flyable orbit here | | | |")?;
+            continue;
+        };
+        let range = |up: bool, outer: bool| {
+            let (lo, hi) = c
+                .samples
+                .iter()
+                .filter(|s| in_upstroke(s) == up)
+                .map(|s| if outer { s.three_quarter.alpha } else { s.quarter.alpha }.to_degrees())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            format!("{lo:.0}…{hi:.0}")
+        };
+        writeln!(
+            md,
+            "| {label} | {} | {} | {} | {} |",
+            range(false, false),
+            range(true, false),
+            range(false, true),
+            range(true, true)
+        )?;
+    }
+    writeln!(md, "\nMagnitudes rest on the unstated set-up (next section).\n")?;
     Ok(())
 }
 
@@ -273,8 +322,8 @@ fn figures_section(
             svg.display()
         )?;
     }
-    writeln!(md, "## Wingbeats at 5 m/s (the paper's Fig. 4–7)\n")?;
-    writeln!(md, "Segment loads are one wing's (the elements at 1/4 and 3/4 semispan, normalised by the weight m g); P_tot is both wings'. The upstroke (ψ from π to 2π, t/T from 0.5 to 1) is shaded.\n")?;
+    writeln!(md, "## Wingbeats at 5 m/s (the paper's Fig. 3–7)\n")?;
+    writeln!(md, "Fig. 3 is the body's limit cycle: each case's periodic wingbeat as body pitch against pitch rate and as vertical against forward velocity. Segment loads are one wing's (the elements at 1/4 and 3/4 semispan, normalised by the weight m g); P_tot is both wings'. Each legend gives the case's f, Θp (its branch) and body-pitch range. The upstroke (ψ from π to 2π, t/T from 0.5 to 1) is shaded.\n")?;
     for (f, ok, warnings) in figures {
         if *ok {
             writeln!(

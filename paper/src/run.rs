@@ -9,7 +9,7 @@ use batwing_model::WingBody;
 
 use crate::cot_map::cot_map;
 use crate::error::PaperError;
-use crate::figures::{compare_power, compare_segments, wingbeat_plots};
+use crate::figures::{compare_power, compare_segments, limit_cycle, wingbeat_plots};
 use crate::findings::evaluate;
 use crate::model_vs_paper::shoulder_probe;
 use crate::records::{write_sweep_csv, write_wingbeat_csv};
@@ -94,10 +94,21 @@ fn write_maps(
     Ok(maps)
 }
 
-/// The paper's Fig. 4–7 at 5 m/s; Fig. 6 also draws the best case at 5 m/s.
+/// The paper's Fig. 3–7 at 5 m/s; Fig. 6 also draws the best case at 5 m/s.
 fn paper_figures(study: &Study<'_>) -> Vec<Figure> {
     let best5 = study.best(5.0).map(|b| (b.key().1, b.key().2));
     let mut figures = vec![
+        Figure {
+            file: "fig3_limit_cycle.png",
+            paper: "Fig. 3",
+            title: "The body's limit cycle at 5 m/s: pitch against pitch rate, vertical against forward velocity",
+            cases: vec![
+                ("flat", 1.0, 0.0),
+                ("twist", 3.0, 0.0),
+                ("fold", 1.0, 45.0),
+                ("", 3.0, 90.0),
+            ],
+        },
         Figure {
             file: "fig4_twist.png",
             paper: "Fig. 4",
@@ -130,7 +141,7 @@ fn paper_figures(study: &Study<'_>) -> Vec<Figure> {
         },
     ];
     if let Some((xi, s)) = best5 {
-        figures[2].cases.push(("best", xi, s));
+        figures[3].cases.push(("best", xi, s));
     }
     figures
 }
@@ -157,6 +168,8 @@ fn write_figures<'f>(
         let path = out.join(f.file);
         if f.file == "fig6_power.png" {
             compare_power(&path, f.title, &curves, &warnings)?;
+        } else if f.file == "fig3_limit_cycle.png" {
+            limit_cycle(&path, f.title, &curves, &warnings)?;
         } else {
             compare_segments(&path, f.title, &curves, &warnings)?;
         }

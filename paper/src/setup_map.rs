@@ -70,7 +70,8 @@ pub fn setup_map(
     best: Option<&SetupResult>,
 ) -> Result<()> {
     let panels = grid.wing_mass.len().max(1);
-    let root = BitMapBackend::new(path, (420 * panels as u32 + 40, 560)).into_drawing_area();
+    let width = (420 * panels as u32 + 40).max(1000);
+    let root = BitMapBackend::new(path, (width, 580)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (title, body) = root.split_vertically(50);
     title
@@ -102,15 +103,17 @@ pub fn setup_map(
             .collect();
         panel(area, grid, m, &cells, &colour, best)?;
     }
-    footer
-        .draw(&Text::new(
-            format!(
-                "cell: branch letter and COT; max |θb|; yes = findings graded yes. Colour: COT, linear from {lo:.3} to {hi:.3}. Grey: no flyable flat wing. Ring: most findings."
-            ),
-            (20, 20),
-            (FONT, 15),
-        ))
-        .map_err(err)?;
+    for (n, line) in [
+        "Each cell one set-up (nothing interpolated): the flat wing's branch letter and COT, its largest |θb|, and how many findings are graded yes.".to_string(),
+        format!("Colour: the flat wing's COT at 5 m/s, linear from {lo:.3} to {hi:.3}. Grey: no flyable flat wing. Red ring: the set-up that reproduces the most findings."),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        footer
+            .draw(&Text::new(line, (20, 12 + 24 * n as i32), (FONT, 15)))
+            .map_err(err)?;
+    }
     root.present().map_err(err)?;
     Ok(())
 }
