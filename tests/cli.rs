@@ -435,6 +435,7 @@ fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     for png in [
         "cot_map_5ms.png",
+        "fig3_limit_cycle.png",
         "fig4_twist.png",
         "fig5_fold.png",
         "fig6_power.png",

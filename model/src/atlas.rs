@@ -27,8 +27,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::continuation::{
-    phase_tangent, tangent_f, Continuation, CorrectorFailure, Minimum,
-    FREQUENCY_WEIGHT,
+    phase_tangent, tangent_f, Continuation, CorrectorFailure, Minimum, FREQUENCY_WEIGHT,
 };
 use crate::dynamics::{BodyState, WingBody};
 use crate::integrate::FlightState;

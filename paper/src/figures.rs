@@ -252,7 +252,10 @@ fn wingbeat_panels(samples: &[WingbeatSample]) -> Vec<(&'static str, &'static st
 }
 
 /// The range of `g` over every curve's samples, widened by 6 % (and to ±1 when flat).
-fn span_of(curves: &[(String, RGBColor, &[WingbeatSample])], g: impl Fn(&WingbeatSample) -> f64) -> std::ops::Range<f64> {
+fn span_of(
+    curves: &[(String, RGBColor, &[WingbeatSample])],
+    g: impl Fn(&WingbeatSample) -> f64,
+) -> std::ops::Range<f64> {
     let (lo, hi) = curves
         .iter()
         .flat_map(|(_, _, s)| s.iter().map(&g))
@@ -302,8 +305,10 @@ pub fn limit_cycle(
             ))
             .map_err(err)?;
     }
-    let entries: Vec<(String, RGBColor, bool)> =
-        cases.iter().map(|(n, c, _)| (n.clone(), *c, false)).collect();
+    let entries: Vec<(String, RGBColor, bool)> = cases
+        .iter()
+        .map(|(n, c, _)| (n.clone(), *c, false))
+        .collect();
     legend_strip(&legend, &entries, 16)?;
     let halves = body.split_evenly((1, 2));
     let pitch = |s: &WingbeatSample| s.state.body.pitch.to_degrees();
@@ -319,7 +324,10 @@ pub fn limit_cycle(
     phase_panel(
         &halves[1],
         cases,
-        ("forward velocity dXb/dt (m/s)", "vertical velocity dZb/dt (m/s)"),
+        (
+            "forward velocity dXb/dt (m/s)",
+            "vertical velocity dZb/dt (m/s)",
+        ),
         (&vx, &vz),
     )?;
     root.present().map_err(err)?;
@@ -371,7 +379,9 @@ where
         if let Some(mid) = s.iter().find(|x| x.t_over_period >= 0.5) {
             let (x, y) = (fx(mid), fy(mid));
             chart
-                .draw_series(std::iter::once(EmptyElement::at((x, y)) + Rectangle::new([(-5, -5), (5, 5)], c.filled())))
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x, y)) + Rectangle::new([(-5, -5), (5, 5)], c.filled()),
+                ))
                 .map_err(err)?;
         }
     }

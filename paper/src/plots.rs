@@ -126,7 +126,11 @@ pub(crate) fn legend_strip<DB: DrawingBackend>(
 
 /// Rows [`legend_strip`] needs for `labels` at `font_size` in an area `width` pixels wide
 /// (text width estimated at 0.56 × the font size per character).
-pub(crate) fn legend_rows<'l>(labels: impl Iterator<Item = &'l str>, font_size: u32, width: u32) -> usize {
+pub(crate) fn legend_rows<'l>(
+    labels: impl Iterator<Item = &'l str>,
+    font_size: u32,
+    width: u32,
+) -> usize {
     let mut rows = 1;
     let mut x = 10.0;
     for l in labels {

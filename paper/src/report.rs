@@ -56,7 +56,11 @@ pub(crate) type Curve<'s> = (String, RGBColor, &'s [WingbeatSample]);
 /// What a figure's legend says of a case's trim: "f 9.12 Hz, Θp 13°, θb −1…11°" (the
 /// frequency, the pitch phase that names its branch and the body-pitch range over the
 /// wingbeat `samples`).
-pub(crate) fn trim_legend(frequency_hz: f64, pitch_phase_deg: f64, samples: &[WingbeatSample]) -> String {
+pub(crate) fn trim_legend(
+    frequency_hz: f64,
+    pitch_phase_deg: f64,
+    samples: &[WingbeatSample],
+) -> String {
     let (lo, hi) = samples
         .iter()
         .map(|s| s.state.body.pitch.to_degrees())
@@ -83,7 +87,10 @@ pub(crate) fn figure_cases<'s>(
                     if let Some(w) = orbit_warning(c.result, c.status, s) {
                         warnings.push(format!("{label}: {w}"));
                     }
-                    let label = format!("{label} · {}", trim_legend(c.frequency(), c.pitch_phase_deg(), s));
+                    let label = format!(
+                        "{label} · {}",
+                        trim_legend(c.frequency(), c.pitch_phase_deg(), s)
+                    );
                     curves.push((label, case_colour(*xi, *fold), s));
                 }
             },
@@ -250,7 +257,10 @@ fn findings_section(md: &mut String, found: &[Finding]) -> Result<(), PaperError
 fn fig5_eaoa_note(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> {
     writeln!(md, "### Fig. 5's eAoA claim (not graded)\n")?;
     writeln!(md, "The project's summary of the paper names what Fig. 5 plots (segment lift, thrust and eAoA at 1/4 and 3/4 semispan for the flat wing and the folded ones) but not what the paper says of the eAoA, and the paper's text is not part of this build; a verdict would grade a sentence nobody here can quote. The measured eAoA, for a reader who has the paper at hand (degrees, min…max):\n")?;
-    writeln!(md, "| case | 1/4 downstroke | 1/4 upstroke | 3/4 downstroke | 3/4 upstroke |")?;
+    writeln!(
+        md,
+        "| case | 1/4 downstroke | 1/4 upstroke | 3/4 downstroke | 3/4 upstroke |"
+    )?;
     writeln!(md, "|---|---|---|---|---|")?;
     for (name, xi, fold) in [("flat", 1.0, 0.0), ("fold", 1.0, 45.0), ("", 1.0, 90.0)] {
         let label = case_name(name, xi, fold);
@@ -263,8 +273,17 @@ fn fig5_eaoa_note(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> 
                 .samples
                 .iter()
                 .filter(|s| in_upstroke(s) == up)
-                .map(|s| if outer { s.three_quarter.alpha } else { s.quarter.alpha }.to_degrees())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+                .map(|s| {
+                    if outer {
+                        s.three_quarter.alpha
+                    } else {
+                        s.quarter.alpha
+                    }
+                    .to_degrees()
+                })
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
             format!("{lo:.0}…{hi:.0}")
         };
         writeln!(
@@ -276,7 +295,10 @@ fn fig5_eaoa_note(md: &mut String, study: &Study<'_>) -> Result<(), PaperError> 
             range(true, true)
         )?;
     }
-    writeln!(md, "\nMagnitudes rest on the unstated set-up (next section).\n")?;
+    writeln!(
+        md,
+        "\nMagnitudes rest on the unstated set-up (next section).\n"
+    )?;
     Ok(())
 }
 

@@ -182,7 +182,10 @@ where
         if is_best {
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(x - 0.92 * hx, z - 0.92 * hz), (x + 0.92 * hx, z + 0.92 * hz)],
+                    [
+                        (x - 0.92 * hx, z - 0.92 * hz),
+                        (x + 0.92 * hx, z + 0.92 * hz),
+                    ],
                     ShapeStyle::from(&BEST_RING).stroke_width(4),
                 )))
                 .map_err(err)?;
@@ -199,7 +202,11 @@ where
             _ => vec!["no flyable".into(), "flat wing".into()],
         };
         let mut lines = lines;
-        lines.push(format!("yes {}/{}", r.count(Verdict::Yes), r.findings.len()));
+        lines.push(format!(
+            "yes {}/{}",
+            r.count(Verdict::Yes),
+            r.findings.len()
+        ));
         for (n, line) in lines.iter().enumerate() {
             let y = z + hz * (0.45 - 0.4 * n as f64);
             chart
@@ -239,7 +246,11 @@ pub fn verdict_letter(v: Option<Verdict>) -> &'static str {
 /// The verdict matrix: a row per set-up (Δx, Δz in cm, m_w in g), a column per finding
 /// (F1…, numbered as in the report), each cell coloured and lettered by its verdict.
 /// Writes `path` (PNG).
-pub fn verdict_matrix(path: &Path, results: &[SetupResult], best: Option<&SetupResult>) -> Result<()> {
+pub fn verdict_matrix(
+    path: &Path,
+    results: &[SetupResult],
+    best: Option<&SetupResult>,
+) -> Result<()> {
     let cols = results.first().map_or(0, |r| r.findings.len());
     let rows = results.len();
     let (cell_w, cell_h, left, top) = (46i32, 22i32, 190i32, 70i32);
@@ -259,12 +270,21 @@ pub fn verdict_matrix(path: &Path, results: &[SetupResult], best: Option<&SetupR
     root.draw(&text("Δx cm, Δz cm, armwing g".into(), 10, top - 24, 14))
         .map_err(err)?;
     for c in 0..cols {
-        root.draw(&text(format!("F{}", c + 1), left + cell_w * c as i32 + 10, top - 24, 14))
-            .map_err(err)?;
+        root.draw(&text(
+            format!("F{}", c + 1),
+            left + cell_w * c as i32 + 10,
+            top - 24,
+            14,
+        ))
+        .map_err(err)?;
     }
     for (k, r) in results.iter().enumerate() {
         let y = top + cell_h * k as i32;
-        let mark = if best.is_some_and(|b| std::ptr::eq(b, r)) { "▶ " } else { "" };
+        let mark = if best.is_some_and(|b| std::ptr::eq(b, r)) {
+            "▶ "
+        } else {
+            ""
+        };
         root.draw(&text(
             format!(
                 "{mark}{:+.1}, {:+.1}, {:.1}  (yes {})",

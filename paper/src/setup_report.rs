@@ -124,9 +124,9 @@ fn setup_markdown(
     setups_table(&mut md, run.setups, results)?;
     writeln!(md, "![set-up map](setup_map.png)\n")?;
     writeln!(md, "![verdicts](verdicts.png)\n")?;
-    let base = results.iter().find(|r| {
-        r.dx == 0.0 && r.dz == 0.0 && (r.wing_mass - run.params.wing_mass).abs() < 1e-12
-    });
+    let base = results
+        .iter()
+        .find(|r| r.dx == 0.0 && r.dz == 0.0 && (r.wing_mass - run.params.wing_mass).abs() < 1e-12);
     if let Some(b) = best {
         best_part(&mut md, b, base)?;
     }
@@ -134,7 +134,11 @@ fn setup_markdown(
     Ok(md)
 }
 
-fn intro(md: &mut String, run: &SetupStudyRun<'_>, results: &[SetupResult]) -> Result<(), PaperError> {
+fn intro(
+    md: &mut String,
+    run: &SetupStudyRun<'_>,
+    results: &[SetupResult],
+) -> Result<(), PaperError> {
     let p = run.params;
     let g = run.cases;
     let list = |v: &[f64], s: f64| {
@@ -172,7 +176,11 @@ fn intro(md: &mut String, run: &SetupStudyRun<'_>, results: &[SetupResult]) -> R
     Ok(())
 }
 
-fn setups_table(md: &mut String, grid: &SetupGrid, results: &[SetupResult]) -> Result<(), PaperError> {
+fn setups_table(
+    md: &mut String,
+    grid: &SetupGrid,
+    results: &[SetupResult],
+) -> Result<(), PaperError> {
     let letters = flat5_branches(grid, results);
     writeln!(md, "## Every set-up\n")?;
     writeln!(md, "The flat wing at 5 m/s (ξ 1, Σ 0°): its branch letter (neighbouring set-ups on one branch share one: Θp within 30°, f within 15 %), f, Θp, COT and largest body pitch; the best case at 5 m/s; and the verdict counts.\n")?;
@@ -209,7 +217,11 @@ fn setups_table(md: &mut String, grid: &SetupGrid, results: &[SetupResult]) -> R
     Ok(())
 }
 
-fn best_part(md: &mut String, b: &SetupResult, base: Option<&SetupResult>) -> Result<(), PaperError> {
+fn best_part(
+    md: &mut String,
+    b: &SetupResult,
+    base: Option<&SetupResult>,
+) -> Result<(), PaperError> {
     writeln!(md, "## The set-up that reproduces the most findings\n")?;
     writeln!(
         md,
@@ -227,7 +239,10 @@ fn best_part(md: &mut String, b: &SetupResult, base: Option<&SetupResult>) -> Re
             s.count(Verdict::No)
         ))
     )?;
-    writeln!(md, "| # | the paper | base set-up | this set-up | the model's numbers here |")?;
+    writeln!(
+        md,
+        "| # | the paper | base set-up | this set-up | the model's numbers here |"
+    )?;
     writeln!(md, "|---|---|---|---|---|")?;
     for (k, f) in b.findings.iter().enumerate() {
         let at_base = base.and_then(|s| s.findings.get(k)).and_then(|f| f.verdict);
@@ -257,7 +272,12 @@ fn per_finding(md: &mut String, results: &[SetupResult]) -> Result<(), PaperErro
             .filter(|r| r.findings.get(k).and_then(|f| f.verdict) == Some(Verdict::Yes))
             .count();
         match best_for_finding(results, k) {
-            None => writeln!(md, "- **F{}** ({}): no set-up gives it a verdict.", k + 1, f.statement)?,
+            None => writeln!(
+                md,
+                "- **F{}** ({}): no set-up gives it a verdict.",
+                k + 1,
+                f.statement
+            )?,
             Some((Verdict::Yes, r)) => writeln!(
                 md,
                 "- **F{}** ({}): yes in {yes} of {} set-ups, first at {}.",

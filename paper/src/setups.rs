@@ -179,9 +179,8 @@ pub fn run_setups(
 pub fn best_setup<'r>(results: &'r [SetupResult], base_wing_mass: f64) -> Option<&'r SetupResult> {
     results.iter().max_by(|a, b| {
         a.score().cmp(&b.score()).then_with(|| {
-            let d = |r: &SetupResult| {
-                r.dx.abs() + r.dz.abs() + (r.wing_mass - base_wing_mass).abs()
-            };
+            let d =
+                |r: &SetupResult| r.dx.abs() + r.dz.abs() + (r.wing_mass - base_wing_mass).abs();
             d(b).total_cmp(&d(a))
         })
     })
