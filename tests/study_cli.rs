@@ -58,6 +58,10 @@ fn trim_cot(extra: &[&str]) -> f64 {
 }
 
 #[test]
+#[allow(
+    clippy::too_many_lines,
+    reason = "the test reads as one scenario from start to end"
+)]
 fn study_shoulder_trims_grades_and_reports_every_setup() {
     let dir = scratch("study");
     let o = run(&[

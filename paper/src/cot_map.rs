@@ -73,9 +73,9 @@ pub(crate) fn chained_ids(n: usize, linked: impl Fn(usize, usize) -> bool) -> Ve
         id[start] = Some(next);
         let mut stack = vec![start];
         while let Some(k) = stack.pop() {
-            for m in 0..n {
-                if id[m].is_none() && linked(k, m) {
-                    id[m] = Some(next);
+            for (m, slot) in id.iter_mut().enumerate() {
+                if slot.is_none() && linked(k, m) {
+                    *slot = Some(next);
                     stack.push(m);
                 }
             }

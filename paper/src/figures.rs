@@ -262,7 +262,7 @@ fn span_of(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-    if !(hi > lo) {
+    if lo.is_nan() || hi.is_nan() || hi <= lo {
         return (lo - 1.0)..(hi + 1.0);
     }
     let pad = 0.06 * (hi - lo);

@@ -312,3 +312,84 @@ pub fn verdict_matrix(
     root.present().map_err(err)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::findings::Finding;
+    use crate::setups::{best_setup, SetupTrim};
+
+    fn result(dx: f64, trim: Option<(f64, f64)>, verdicts: &[Option<Verdict>]) -> SetupResult {
+        SetupResult {
+            dx,
+            dz: 0.0,
+            wing_mass: 0.006,
+            findings: verdicts
+                .iter()
+                .map(|v| Finding {
+                    statement: String::new(),
+                    verdict: *v,
+                    evidence: String::new(),
+                    why: String::new(),
+                })
+                .collect(),
+            flat5: trim.map(|(phase, f)| SetupTrim {
+                frequency_hz: f,
+                pitch_phase_deg: phase,
+                cot: 1.0,
+                max_body_pitch_deg: 10.0,
+            }),
+            flat5_failure: String::new(),
+            best5: None,
+            flyable: 1,
+            cases: 1,
+            wall_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn branch_letters_chain_neighbours_on_one_branch_only() {
+        let grid = SetupGrid {
+            dx: vec![-0.02, -0.01, 0.0, 0.01, 0.02],
+            dz: vec![0.0],
+            wing_mass: vec![0.006],
+        };
+        // Two on one branch, a jump in Θp, a gap without a trim, then the first branch again.
+        let rs = vec![
+            result(-0.02, Some((10.0, 9.0)), &[]),
+            result(-0.01, Some((25.0, 9.8)), &[]),
+            result(0.0, Some((80.0, 9.0)), &[]),
+            result(0.01, None, &[]),
+            result(0.02, Some((12.0, 9.1)), &[]),
+        ];
+        let l = flat5_branches(&grid, &rs);
+        assert_eq!(
+            l,
+            vec![
+                Some("A".into()),
+                Some("A".into()),
+                Some("B".into()),
+                None,
+                Some("C".into())
+            ]
+        );
+    }
+
+    #[test]
+    fn the_chosen_setup_has_most_yes_then_partly_then_lies_nearest_the_base() {
+        let (y, p, n) = (Some(Verdict::Yes), Some(Verdict::Partly), Some(Verdict::No));
+        let rs = vec![
+            result(-0.02, None, &[y, p, n]),
+            result(-0.01, None, &[y, n, n]),
+            result(0.01, None, &[y, p, n]),
+            result(0.02, None, &[n, p, p]),
+        ];
+        let best = best_setup(&rs, 0.006).unwrap();
+        assert_eq!(best.dx, 0.01, "ties go to the set-up nearest the base");
+        let rs = vec![
+            result(0.02, None, &[y, y, n]),
+            result(0.0, None, &[y, p, p]),
+        ];
+        assert_eq!(best_setup(&rs, 0.006).unwrap().dx, 0.02, "yes counts first");
+    }
+}

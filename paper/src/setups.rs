@@ -176,7 +176,7 @@ pub fn run_setups(
 
 /// The set-up that reproduces the most findings ([`SetupResult::score`]); on a tie the
 /// one nearest the base set-up (smallest |Δx| + |Δz|, then the first).
-pub fn best_setup<'r>(results: &'r [SetupResult], base_wing_mass: f64) -> Option<&'r SetupResult> {
+pub fn best_setup(results: &[SetupResult], base_wing_mass: f64) -> Option<&SetupResult> {
     results.iter().max_by(|a, b| {
         a.score().cmp(&b.score()).then_with(|| {
             let d =
