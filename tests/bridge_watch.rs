@@ -54,9 +54,14 @@ struct Bridge {
 
 impl Bridge {
     fn spawn(port: u16, id: &str) -> Self {
+        Self::spawn_for(port, id, "60")
+    }
+
+    /// A `bridge run` of `duration` seconds.
+    fn spawn_for(port: u16, id: &str, duration: &str) -> Self {
         let mut child = harness::batwing()
             .args(["bridge", "run", "--id", id, "--port", &port.to_string()])
-            .args(["--duration", "60", "--no-local", "--rig-timeout", "20"])
+            .args(["--duration", duration, "--no-local", "--rig-timeout", "20"])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
@@ -116,6 +121,26 @@ impl Bridge {
             }
             std::thread::sleep(Duration::from_millis(5));
         }
+    }
+
+    /// Waits up to `limit` for a line that passes `pred`; fails the test if none comes or
+    /// the bridge exits first.
+    fn wait_line(&mut self, limit: Duration, what: &str, pred: impl Fn(&str) -> bool) {
+        let deadline = Instant::now() + limit;
+        while Instant::now() < deadline {
+            if let Ok(l) = self.lines.recv_timeout(Duration::from_millis(50)) {
+                let hit = pred(&l.1);
+                self.seen.push(l);
+                if hit {
+                    return;
+                }
+            }
+            if let Some(s) = self.proc.0.try_wait().unwrap() {
+                self.drain();
+                panic!("bridge exited ({s:?}) before {what}:\n{}", self.text());
+            }
+        }
+        panic!("bridge: no {what} within {limit:?}:\n{}", self.text());
     }
 
     fn drain(&mut self) {
@@ -252,6 +277,62 @@ fn an_outside_disarm_ends_the_run_at_once_without_stale_figures() {
         .map(|(_, l)| l.as_str())
         .collect();
     assert!(stale.is_empty(), "figures after the disarm: {stale:?}");
+}
+
+/// Another controller, with its own key that the rig also accepts, sends its own motor
+/// command and heartbeat during the flight. The rig refuses both, naming the owner; the
+/// bridge prints each as another controller's refusal with that controller's key id and
+/// never as a refusal of its own commands, and its flight goes on to a normal end.
+#[test]
+fn another_controllers_refusals_are_printed_as_theirs_and_the_flight_goes_on() {
+    let _serial = serial();
+    let p = port(7);
+    let keys = harness::authorized_both();
+    let _rig = spawn_rig(
+        p,
+        "theirs",
+        &[
+            RELAXED_WATCHDOG[0],
+            RELAXED_WATCHDOG[1],
+            "--authorized-keys",
+            keys.to_str().unwrap(),
+        ],
+    );
+    let obs = observer(p, "theirs");
+    let mut b = Bridge::spawn_for(p, "theirs", "8");
+    b.wait_flying();
+    let owner = rig_owner(&obs);
+    let other = harness::client_with(p, "theirs", harness::second_key().0);
+    let them = other.owner();
+    assert_ne!(them, owner);
+    let motor = other.motor(6.0, 10.0, false).unwrap();
+    let theirs = |kind: &'static str, seq: u32| {
+        move |l: &str| {
+            l.contains(&format!(
+                "rig refused another controller's {kind} #{seq} (key {them}): "
+            )) && l.contains(&format!("owned by {owner}"))
+        }
+    };
+    b.wait_line(WAIT, "the motor refusal as theirs", theirs("Motor", motor));
+    let heartbeat = other.heartbeat(0).unwrap();
+    b.wait_line(
+        WAIT,
+        "the heartbeat refusal as theirs",
+        theirs("Heartbeat", heartbeat),
+    );
+    let s = obs.status().unwrap();
+    assert_eq!(s.owner, Some(owner));
+    assert!(s.foreign >= 2, "{s:?}");
+    let (status, _) = b.exit_within(Duration::from_secs(30));
+    assert!(status.success(), "{status:?}\n{}", b.text());
+    let own: Vec<&str> = b
+        .seen
+        .iter()
+        .map(|(_, l)| l.as_str())
+        .filter(|l| l.contains("rig refused ") && !l.contains("another controller's"))
+        .collect();
+    assert!(own.is_empty(), "printed as the bridge's own: {own:?}");
+    other.close();
 }
 
 /// An outside e-stop ends the run at once, saying so.

@@ -6,10 +6,15 @@
 //! (`/etc/netns/<ns>/hosts`, which `ip netns exec` mounts over /etc/hosts).
 //!
 //! Checked: the bridge flies; the observer sees telemetry, status and the bridge's commands
-//! through the router; a client without a certificate, with a certificate from another CA,
-//! or over plain TCP cannot connect (so cannot publish); an observer's and an operator's puts
-//! on the command keys are refused by the router while the bridge role's identical puts
-//! reach the rig; the operator's e-stop and its release work.
+//! through the router; a second holder of a bridge certificate from the same CA, with a
+//! signing key of its own that the rig accepts, cannot fly the rig while the first bridge's
+//! key owns it: `bridge run` with its key refuses to start, its own signed commands are
+//! refused naming the owner (and name it as the sender), and its frames that copy the
+//! owner's id are dropped as forged, while the first flight goes on to a normal end; a
+//! client without a certificate, with a certificate from another CA, or over plain TCP
+//! cannot connect (so cannot publish); an observer's and an operator's puts on the command
+//! keys are refused by the router while the bridge role's identical puts reach the rig;
+//! the operator's e-stop and its release work.
 //!
 //! Needs root (`ip netns`). Not root: the test fails, unless BATWING_SKIP_NETNS=1.
 
@@ -33,13 +38,20 @@ const PREFIX: &str = "bwt";
 /// The router's address on the test network; clients get .2, .3, ...
 const ROUTER_IP: &str = "10.77.0.1";
 /// The client namespaces.
-const CLIENTS: [&str; 5] = ["rig", "bridge", "observer", "operator", "outsider"];
+const CLIENTS: [&str; 6] = [
+    "rig", "bridge", "observer", "operator", "outsider", "second",
+];
 /// The log filter of every process: the programs' default, and Zenoh's link closures.
 const LOG_FILTER: &str = "warn,batwing_rig_sim=info,batwing_bridge=info,\
                           zenoh_transport::unicast::universal::link=debug";
 /// Garbage puts per command key from the bridge role (passed) and from the others (refused).
 const CONTROL_PUTS: u32 = 3;
 const REFUSED_PUTS: u32 = 5;
+/// Rounds of the second bridge holder's signed frames (arm, motor, heartbeat, disarm each),
+/// once under its own id and once under the owner's.
+const SECOND_ROUNDS: u32 = 5;
+/// The second holder's frequency, Hz: the flight must never show it.
+const SECOND_HZ: f64 = 14.35;
 
 fn is_root() -> bool {
     std::fs::read_to_string("/proc/self/status")
@@ -171,6 +183,8 @@ impl Net {
             .args(args)
             .current_dir(cwd)
             .env("RUST_LOG", LOG_FILTER)
+            // The default signing key of every program: `<cwd>/home/batwing/key`.
+            .env("XDG_CONFIG_HOME", cwd.join("home"))
             .stdin(Stdio::null());
         c
     }
@@ -263,6 +277,25 @@ impl Proc {
         );
     }
 
+    /// Waits for the exit (at most [`WAIT`] after the program's own end).
+    fn wait_exit(&mut self) -> ExitStatus {
+        let start = Instant::now();
+        loop {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                // Let the readers take the last lines.
+                std::thread::sleep(Duration::from_millis(200));
+                return s;
+            }
+            assert!(
+                start.elapsed() < 2 * WAIT,
+                "the {} did not exit:\n{}",
+                self.name,
+                self.tail()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
     /// SIGINT (the programs' Ctrl-C), then waits for the exit.
     fn interrupt(&mut self) -> ExitStatus {
         // SAFETY: kill(2) on our own child's pid; it has not been waited for, so the pid
@@ -304,8 +337,77 @@ fn text(out: &Output) -> String {
     )
 }
 
-/// The deployment folder: certs/ (ours), rogue/ (another CA's), configs/ (the shipped files)
-/// and the outsiders' configurations.
+/// A second bridge certificate (common name `bridge`) from the deployment's own CA, as a
+/// lab gives a second operator: `second/bridge-cert.pem` and `second/bridge-key.pem`.
+fn second_bridge_certificate(dir: &Path) {
+    use rcgen::{
+        CertificateParams, DnType, ExtendedKeyUsagePurpose, Issuer, KeyPair, KeyUsagePurpose,
+    };
+    let read = |f: &str| std::fs::read_to_string(dir.join("certs").join(f)).unwrap();
+    let ca_key = KeyPair::from_pem(&read("ca-key.pem")).unwrap();
+    let issuer = Issuer::from_ca_cert_pem(&read("ca-cert.pem"), ca_key).unwrap();
+    let mut p = CertificateParams::new(Vec::<String>::new()).unwrap();
+    p.distinguished_name.push(DnType::CommonName, "bridge");
+    p.distinguished_name.push(DnType::OrganizationName, "BatWing");
+    p.use_authority_key_identifier_extension = true;
+    p.key_usages = vec![KeyUsagePurpose::DigitalSignature];
+    p.extended_key_usages = vec![ExtendedKeyUsagePurpose::ClientAuth];
+    let key = KeyPair::generate().unwrap();
+    let cert = p.signed_by(&key, &issuer).unwrap();
+    let out = dir.join("second");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("bridge-cert.pem"), cert.pem()).unwrap();
+    std::fs::write(out.join("bridge-key.pem"), key.serialize_pem()).unwrap();
+    // The shipped bridge configuration with the second holder's certificate.
+    let shipped = std::fs::read_to_string(dir.join("configs/bridge.json5")).unwrap();
+    assert!(shipped.contains("\"certs/bridge-cert.pem\""), "{shipped}");
+    std::fs::write(
+        dir.join("second-bridge.json5"),
+        shipped.replace("\"certs/bridge-", "\"second/bridge-"),
+    )
+    .unwrap();
+}
+
+/// `batwing keys new` for the owner (the default key under `home/`) and the second holder
+/// (`second/operator.key`), and the rig's `authorized_keys` holding both; the owner's and
+/// the second holder's key ids.
+fn signing_keys(dir: &Path) -> (String, String) {
+    let new_key = |args: &[&str]| {
+        let o = Command::new(EXE)
+            .args(["keys", "new"])
+            .args(args)
+            .env("XDG_CONFIG_HOME", dir.join("home"))
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "batwing keys new: {}", text(&o));
+        // `<key id> <path>`
+        String::from_utf8_lossy(&o.stdout)
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let owner = new_key(&["--name", "owner"]);
+    let second = new_key(&["--out", "second/operator.key", "--name", "second"]);
+    let mut authorized = std::fs::read_to_string(dir.join("home/batwing/key")).unwrap();
+    authorized.push_str(&std::fs::read_to_string(dir.join("second/operator.key")).unwrap());
+    let path = dir.join("authorized_keys");
+    std::fs::write(&path, authorized).unwrap();
+    std::fs::set_permissions(&path, std::os::unix::fs::PermissionsExt::from_mode(0o600))
+        .unwrap();
+    (owner, second)
+}
+
+/// The bytes of a key id as the programs print it (a little-endian `u128` in hex), as the
+/// observer's JSON shows an `OwnerId`.
+fn id_json(id: &str) -> serde_json::Value {
+    let n = u128::from_str_radix(id, 16).unwrap_or_else(|e| panic!("key id {id}: {e}"));
+    serde_json::json!(n.to_le_bytes())
+}
+
+/// The deployment folder: certs/ (ours), rogue/ (another CA's), second/ (a second bridge
+/// holder's), configs/ (the shipped files) and the outsiders' configurations.
 fn deployment(dir: &Path) {
     std::fs::create_dir_all(dir.join("configs")).unwrap();
     for (out, extra) in [
@@ -358,6 +460,7 @@ fn deployment(dir: &Path) {
         client("tcp/batwing-router:7447", ""),
     )
     .unwrap();
+    second_bridge_certificate(dir);
 }
 
 fn json_lines(lines: &[String]) -> Vec<serde_json::Value> {
@@ -398,12 +501,15 @@ fn rig_router_bridge_observer_across_namespaces() {
     let exe = Path::new(EXE);
     let py = common::python();
     let put_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/zenoh_put.py");
+    let signed_script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/signed_put.py");
 
     let net = Net::new();
     let dir = TempDir(std::env::temp_dir().join(format!("batwing-netns-{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&dir.0);
     deployment(&dir.0);
     let d = dir.0.as_path();
+    let (owner_id, second_id) = signing_keys(d);
     let example = common::write_doc_example(d);
 
     let mut router = Proc::spawn(
@@ -427,6 +533,8 @@ fn rig_router_bridge_observer_across_namespaces() {
                 "sim",
                 "--zenoh-config",
                 "configs/rig.json5",
+                "--authorized-keys",
+                "authorized_keys",
                 // The test is about access, not the watchdog: a loaded 2-core machine may
                 // hold a 25 ms heartbeat past the default 100 ms.
                 "--watchdog-ms",
@@ -466,9 +574,10 @@ fn rig_router_bridge_observer_across_namespaces() {
         .spawn()
         .unwrap();
 
-    // The bridge flies.
-    let flight = net
-        .command(
+    // The bridge flies, with the owner's key (the default key).
+    let mut bridge = Proc::spawn(
+        "bridge",
+        net.command(
             "bridge",
             exe,
             &[
@@ -477,8 +586,39 @@ fn rig_router_bridge_observer_across_namespaces() {
                 "--zenoh-config",
                 "configs/bridge.json5",
                 "--duration",
-                "3",
+                "10",
                 "--json",
+                "--no-local",
+                "--rig-timeout",
+                "15",
+            ],
+            d,
+        ),
+    );
+    let flying = |l: &str| {
+        serde_json::from_str::<serde_json::Value>(l).is_ok_and(|m| {
+            m["type"] == "telemetry" && m["running"] == true && m["crank_hz"].as_f64() > Some(4.0)
+        })
+    };
+    observer.wait_line(true, "the flight through the router", flying);
+    let flight_seen_from = observer.out.lock().unwrap().len();
+
+    // The second bridge holder, through the router: `bridge run` with its own key refuses
+    // to touch the owned rig; its own signed frames are refused by the rig naming the
+    // owner; its frames that copy the owner's id are dropped as forged.
+    let second_run = net
+        .command(
+            "second",
+            exe,
+            &[
+                "bridge",
+                "run",
+                "--zenoh-config",
+                "second-bridge.json5",
+                "--key",
+                "second/operator.key",
+                "--duration",
+                "3",
                 "--no-local",
                 "--rig-timeout",
                 "15",
@@ -488,23 +628,102 @@ fn rig_router_bridge_observer_across_namespaces() {
         .output()
         .unwrap();
     assert!(
-        flight.status.success(),
-        "bridge run: {}\nrig:\n{}\nrouter:\n{}",
-        text(&flight),
+        !second_run.status.success()
+            && String::from_utf8_lossy(&second_run.stderr)
+                .contains(&format!("is owned by key {owner_id}")),
+        "a second bridge run names the owner and leaves: {}",
+        text(&second_run)
+    );
+    let rounds = SECOND_ROUNDS.to_string();
+    for claimed in ["self", owner_id.as_str()] {
+        let o = net
+            .command(
+                "second",
+                &py,
+                &[
+                    signed_script.to_str().unwrap(),
+                    "second-bridge.json5",
+                    "second/operator.key",
+                    "rig1",
+                    claimed,
+                    &rounds,
+                ],
+                d,
+            )
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "the second holder's frames ({claimed}): {}", text(&o));
+        let v = common::example_summary(&o.stdout);
+        assert_eq!(v["key_id"].as_str(), Some(second_id.as_str()), "{v}");
+        assert_eq!(v["sent"], 4 * SECOND_ROUNDS, "{v}");
+    }
+    let second_sent = 4 * SECOND_ROUNDS;
+
+    let flight = bridge.wait_exit();
+    let stdout = bridge.out.lock().unwrap().clone();
+    let stderr = bridge.err.lock().unwrap().join("\n");
+    assert!(
+        flight.success(),
+        "bridge run: {flight}\n{stderr}\nrig:\n{}\nrouter:\n{}",
         rig.tail(),
         router.tail()
     );
-    let summary: serde_json::Value = String::from_utf8_lossy(&flight.stdout)
-        .lines()
+    let summary: serde_json::Value = stdout
         .last()
         .and_then(|l| serde_json::from_str(l).ok())
-        .unwrap_or_else(|| panic!("no JSON summary: {}", text(&flight)));
+        .unwrap_or_else(|| panic!("no JSON summary: {stdout:?}\n{stderr}"));
     assert_eq!(summary["final_state"], "Disarmed", "{summary}");
     assert_eq!(summary["watchdog_trips"], 0, "{summary}");
-    assert_eq!(summary["rig_rejected"], 0, "{summary}");
+    // Every refusal the rig made was of the second holder's own frames.
+    assert_eq!(summary["rig_rejected"], second_sent, "{summary}");
     assert!(
         summary["link"]["received"].as_u64().unwrap_or(0) > 0,
         "{summary}"
+    );
+    assert!(
+        stderr.contains("rig refused another controller's Motor #")
+            && stderr.contains(&format!("(key {second_id})")),
+        "the owner's bridge names the second holder's refusals as theirs:\n{stderr}"
+    );
+    // The flight as the observer saw it from the first running sample to the first sample
+    // after the bridge's planned stop: always running, never at the second holder's
+    // frequency.
+    let seen = observer.out.lock().unwrap()[flight_seen_from..].to_vec();
+    let during = json_lines(&seen);
+    let telemetry: Vec<_> = during
+        .iter()
+        .filter(|m| m["type"] == "telemetry")
+        .take_while(|m| m["running"] == true)
+        .collect();
+    assert!(telemetry.len() > 3000, "{} running samples", telemetry.len());
+    for m in &telemetry {
+        let hz = m["crank_hz"].as_f64().unwrap_or(f64::NAN);
+        assert!((hz - SECOND_HZ).abs() > 1.0, "the second holder's frequency: {m}");
+    }
+    // The rig's own account, as every listener sees it: the second holder's refusals name
+    // it as the sender and the owner as the reason; its frames under the owner's id are
+    // forged.
+    let statuses: Vec<_> = during.iter().filter(|m| m["type"] == "status").collect();
+    let by_second = id_json(&second_id);
+    assert!(
+        statuses.iter().any(|m| m["last_rejection"]["by"] == by_second
+            && m["last_rejection"]["reason"]["NotOwner"] == id_json(&owner_id)),
+        "no refusal by {second_id} naming {owner_id}: {:?}",
+        statuses.last()
+    );
+    assert!(
+        statuses.iter().all(|m| m["last_rejection"].is_null()
+            || m["last_rejection"]["by"] == by_second),
+        "a refusal of someone else's frames: {statuses:?}"
+    );
+    let last = statuses.last().expect("statuses during the flight");
+    assert!(
+        last["dropped"]["forged"].as_u64() >= Some(second_sent.into()),
+        "the frames under the owner's id: {last}"
+    );
+    assert!(
+        last["foreign"].as_u64() >= Some(second_sent.into()),
+        "the frames under its own id: {last}"
     );
 
     let o = py_client.wait_with_output().unwrap();
@@ -638,12 +857,17 @@ fn rig_router_bridge_observer_across_namespaces() {
         .and_then(|s| serde_json::from_str(s).ok())
         .unwrap_or_else(|| panic!("no rig summary:\n{}", rig.tail()));
     // Only the bridge role's puts arrived: the observer's and the operator's
-    // 2 × 4 × REFUSED_PUTS were stopped at the router.
+    // 2 × 4 × REFUSED_PUTS were stopped at the router. Besides those, the rig dropped the
+    // second holder's forged frames and refused its own.
     assert_eq!(
-        rig_summary["dropped"], CONTROL_PUTS,
+        rig_summary["dropped"],
+        CONTROL_PUTS + second_sent,
         "rig summary {rig_summary}"
     );
-    assert_eq!(rig_summary["rejected"], 0, "rig summary {rig_summary}");
+    assert_eq!(
+        rig_summary["rejected"], second_sent,
+        "rig summary {rig_summary}"
+    );
     assert!(router.interrupt().success(), "{}", router.tail());
 
     let statuses = count_type(&msgs, "status");

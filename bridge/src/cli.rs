@@ -18,6 +18,7 @@ use crate::client::RigClient;
 use crate::flight::{run_bridge, RunOptions};
 use crate::local_link::LocalLink;
 use crate::plan::{trim_plan, Plan};
+use crate::stamps::StampReserve;
 use crate::tail::{run_tail, TailOptions};
 
 /// Default rig id.
@@ -92,6 +93,11 @@ pub struct RunArgs {
     /// The key to sign the commands with.
     #[command(flatten)]
     pub keys: KeyArgs,
+    /// File of this key's reserved signature stamps on this link, so that a later run signs
+    /// above them whatever the wall clock did. Default:
+    /// `<config dir>/batwing/stamps/<key id>.0`.
+    #[arg(long, value_name = "FILE")]
+    pub stamp_state: Option<PathBuf>,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -117,9 +123,12 @@ impl RunArgs {
                 s.pitch_offset
             );
         }
-        let signer = Signer::new(self.keys.signing_key()?, LINK_RUN, 0);
+        let key = self.keys.signing_key()?;
+        let stamps = StampReserve::for_key(self.stamp_state.as_deref(), key.id(), LINK_RUN)?;
+        let signer = Signer::new(key, LINK_RUN, stamps.floor());
         let session = self.zenoh.open(Role::Connect)?;
         let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?, signer)?);
+        client.keep_stamps(stamps);
         // The local side is an add-on: if iceoryx2 cannot start, the bridge flies without it.
         let local = if self.no_local {
             None
@@ -197,6 +206,10 @@ pub struct EStopArgs {
     /// The key to sign with.
     #[command(flatten)]
     pub keys: KeyArgs,
+    /// File of this key's reserved signature stamps on the e-stop's link. Default:
+    /// `<config dir>/batwing/stamps/<key id>.1`.
+    #[arg(long, value_name = "FILE")]
+    pub stamp_state: Option<PathBuf>,
     /// Zenoh options.
     #[command(flatten)]
     pub zenoh: ZenohArgs,
@@ -207,17 +220,25 @@ impl EStopArgs {
     pub fn run(self) -> anyhow::Result<()> {
         // A Stop is taken from anyone: without a key of its own it goes out under a
         // throwaway one. A reset must be signed by a key the rig accepts.
-        let key = match self.keys.signing_key() {
-            Ok(k) => k,
+        let (key, stamps) = match self.keys.signing_key() {
+            Ok(k) => {
+                let id = k.id();
+                let stamps = StampReserve::for_key(self.stamp_state.as_deref(), id, LINK_ESTOP)?;
+                (k, Some(stamps))
+            }
             Err(e) if !self.reset => {
                 tracing::warn!(%e, "no key; sending the stop unsigned-equivalent");
-                throwaway_key()?
+                (throwaway_key()?, None)
             }
             Err(e) => return Err(e.into()),
         };
-        let signer = Signer::new(key, LINK_ESTOP, 0);
+        let floor = stamps.as_ref().map_or(0, StampReserve::floor);
+        let signer = Signer::new(key, LINK_ESTOP, floor);
         let session = self.zenoh.open(Role::Connect)?;
         let client = Arc::new(RigClient::new(session, RigKeys::new(&self.id)?, signer)?);
+        if let Some(stamps) = stamps {
+            client.keep_stamps(stamps);
+        }
         client.wait_for_rig(Duration::from_secs(5))?;
         let (action, want) = if self.reset {
             (EStopAction::Reset, RigState::Disarmed)

@@ -18,12 +18,14 @@ use batwing_protocol::{
     decode, keys, ArmCommand, Command, CommandKind, DropCounters, EStop, EStopAction, Heartbeat,
     MotorCommand, OwnerId, RigStatus, ServoCommand, Telemetry,
 };
+use batwing_session::signing::stamp_now;
 use batwing_session::{publisher, put_signed, RigKeys, SessionError, COMMAND_QOS, ESTOP_QOS};
 use zenoh::pubsub::Publisher;
 use zenoh::sample::SampleKind;
 use zenoh::{Session, Wait};
 
 use crate::error::BridgeError;
+use crate::stamps::StampReserve;
 
 /// Counters of the telemetry link as the client sees it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -109,8 +111,9 @@ pub struct RigClient {
     heartbeat: Publisher<'static>,
     /// The id every command carries: the signing key's.
     owner: OwnerId,
-    /// Signs every command (one stamp sequence for all keys).
-    signer: Mutex<Signer>,
+    /// Signs every command (one stamp sequence for all keys), and keeps the stamps
+    /// reserved on disk when [`RigClient::keep_stamps`] gave it a file.
+    signer: Mutex<(Signer, Option<StampReserve>)>,
     /// True once this client has sent an arm.
     arm_sent: AtomicBool,
     /// One sequence counter per key (the rig counts gaps per key).
@@ -186,7 +189,7 @@ impl RigClient {
             estop: publisher::<EStop>(&session, keys.key(keys::ESTOP), ESTOP_QOS)?,
             heartbeat: publisher::<Heartbeat>(&session, keys.key(keys::HEARTBEAT), COMMAND_QOS)?,
             owner: signer.id(),
-            signer: Mutex::new(signer),
+            signer: Mutex::new((signer, None)),
             arm_sent: AtomicBool::new(false),
             session,
             keys,
@@ -307,8 +310,25 @@ impl RigClient {
 
     /// Signs `msg` for the publisher's key and puts it.
     fn send<M: Command>(&self, publisher: &Publisher<'_>, msg: &M) -> Result<(), BridgeError> {
-        let mut signer = self.signer.lock().unwrap_or_else(|p| p.into_inner());
-        Ok(put_signed(publisher, msg, &mut signer)?)
+        let mut guard = self.signer.lock().unwrap_or_else(|p| p.into_inner());
+        let (signer, stamps) = &mut *guard;
+        if let Some(r) = stamps {
+            let next = stamp_now().max(signer.last_stamp() + 1);
+            if let Err(e) = r.cover(next) {
+                // The flight goes on: a later run may then sign below this one's stamps
+                // (and be refused as replays until the clock passes them), never the
+                // reverse.
+                tracing::warn!(error = %e, "the signature stamps were not saved");
+            }
+        }
+        Ok(put_signed(publisher, msg, signer)?)
+    }
+
+    /// Keeps this client's signature stamps reserved in `stamps` (opened by the caller;
+    /// the signer was made with `stamps.floor()` as its floor).
+    pub fn keep_stamps(&self, stamps: StampReserve) {
+        let mut guard = self.signer.lock().unwrap_or_else(|p| p.into_inner());
+        guard.1 = Some(stamps);
     }
 
     /// Sends a motor command; returns its sequence number. Frequencies in Hz, ramp in Hz/s.

@@ -47,6 +47,14 @@ pub enum BridgeError {
     /// The rig did something the bridge did not command, or was lost during the flight.
     #[error(transparent)]
     Rig(#[from] crate::watch::RigEvent),
+    /// The file of the controller's signature stamps could not be read or made.
+    #[error("stamp file {path}: {message}")]
+    Stamps {
+        /// File path.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// I/O.
     #[error(transparent)]
     Io(#[from] std::io::Error),

@@ -8,6 +8,8 @@
 //! - [`flight`]: the flight loop ([`flight::run_bridge`], [`flight::Flight`]).
 //! - [`local_link`]: the bridge's iceoryx2 side (republisher and local command ingress,
 //!   payloads from `batwing-local`).
+//! - [`stamps`]: the controller's own signature stamps on disk, so that a restart signs
+//!   above every earlier stamp whatever the wall clock did.
 //! - [`watch`]: what the rig does that the bridge did not command, and a lost rig.
 //! - [`tail`]: decode and print everything under a rig's keys.
 //! - [`cli`]: `batwing bridge run|estop` and `batwing tail`.
@@ -21,6 +23,7 @@ pub mod error;
 pub mod flight;
 pub mod local_link;
 pub mod plan;
+pub mod stamps;
 pub mod tail;
 pub mod watch;
 pub mod wingbeat;

@@ -44,8 +44,8 @@ pub use ingress::{Controller, Ingress, Request, WAKE_TIMEOUT};
 pub use json::{Balance, TelemetryJson};
 pub use payload::type_names;
 pub use payload::{
-    Header, LocalCommand, LocalStatus, LocalTelemetry, MotorRequest, Outcome, Reason, ReasonCode,
-    ServoRequest, Source, NO_FIELD,
+    Header, LocalCommand, LocalRigInfo, LocalStatus, LocalTelemetry, MotorRequest, Outcome,
+    Reason, ReasonCode, ServoRequest, Source, NO_FIELD,
 };
 pub use republisher::{RepublishCounters, Republisher};
 pub use service::{leaf, node, open_stream, open_wake, publisher, subscriber, Names};
@@ -130,7 +130,8 @@ mod tests {
         assert_eq!(std::mem::size_of::<Header>(), 24);
         assert_eq!(std::mem::size_of::<LocalTelemetry>(), 96);
         assert_eq!(std::mem::size_of::<Reason>(), 36);
-        assert_eq!(std::mem::size_of::<LocalStatus>(), 168);
+        assert_eq!(std::mem::size_of::<LocalStatus>(), 232);
+        assert_eq!(std::mem::size_of::<LocalRigInfo>(), 32);
         assert_eq!(std::mem::size_of::<MotorRequest>(), 24);
         assert_eq!(std::mem::size_of::<ServoRequest>(), 24);
     }

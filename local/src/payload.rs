@@ -2,8 +2,8 @@
 //! they carry as enums with conversions.
 
 use batwing_protocol::{
-    wire_code, Field, MotorCommand, OwnerId, RejectReason, RigStatus, ServoCommand, Telemetry,
-    UnknownCode,
+    wire_code, Field, MotorCommand, OwnerId, RejectReason, RigInfo, RigStatus, ServoCommand,
+    Telemetry, UnknownCode,
 };
 use iceoryx2::prelude::*;
 
@@ -331,7 +331,7 @@ pub struct LocalCommand {
 /// A rig status change as the bridge saw it (see `batwing_protocol::RigStatus`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("batwing::local::Status::v3")]
+#[type_name("batwing::local::Status::v4")]
 pub struct LocalStatus {
     /// Stream header.
     pub header: Header,
@@ -347,8 +347,14 @@ pub struct LocalStatus {
     pub accepted: u32,
     /// Commands refused since rig start.
     pub rejected: u32,
-    /// Payloads dropped by the rig since start (all reasons).
+    /// Payloads dropped by the rig since start (all reasons, the three below included).
     pub dropped: u32,
+    /// Of those, commands without a signature where one is needed.
+    pub dropped_unsigned: u32,
+    /// Of those, commands signed with an unknown key or a tag that does not match.
+    pub dropped_forged: u32,
+    /// Of those, signed commands whose stamp was not new (replays).
+    pub dropped_replayed: u32,
     /// Sequence gaps on the rig's command keys.
     pub sequence_gaps: u32,
     /// Watchdog trips since rig start.
@@ -363,10 +369,13 @@ pub struct LocalStatus {
     pub has_rejection: u8,
     /// Kind code of the refused command.
     pub rejection_kind: u8,
+    /// Who sent the last refused command (the key id it was signed with, `OwnerId` bytes),
+    /// zeros when none.
+    pub rejection_by: [u8; 16],
     /// 1 when the rig has an owner ([`LocalStatus::owner`]).
     pub has_owner: u8,
     /// The controller that armed the rig and owns the flight (`batwing_protocol::OwnerId`:
-    /// the bridge's Zenoh id, little-endian), zeros when none.
+    /// the id of the key it signs with), zeros when none.
     pub owner: [u8; 16],
     /// Another controller's commands and heartbeats refused since rig start.
     pub foreign: u32,
@@ -377,14 +386,65 @@ pub struct LocalStatus {
     /// 1 when an e-stop release is reported, 2 when it was the owner's own.
     pub release: u8,
     /// Zero.
-    pub reserved: [u8; 7],
+    pub reserved: [u8; 11],
+    /// The rig's fixed configuration (`batwing_protocol::RigInfo`).
+    pub info: LocalRigInfo,
+}
+
+/// The rig's fixed configuration as it reports it in every status (see
+/// `batwing_protocol::RigInfo`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[type_name("batwing::local::RigInfo::v1")]
+pub struct LocalRigInfo {
+    /// Telemetry rate, Hz.
+    pub telemetry_hz: f32,
+    /// Tunnel wind speed, m/s.
+    pub wind_speed: f32,
+    /// Flap amplitude of the linkage, rad.
+    pub flap_amplitude: f32,
+    /// Amplitude Σ of the passive fold, rad.
+    pub fold_amplitude: f32,
+    /// Crank torque per motor amp, N m/A.
+    pub crank_torque_per_amp: f32,
+    /// Largest accepted frequency, Hz.
+    pub max_frequency_hz: f32,
+    /// Largest accepted ramp, Hz/s.
+    pub max_ramp_hz_per_s: f32,
+    /// Servo travel, ± rad.
+    pub servo_travel: f32,
+}
+
+impl From<&RigInfo> for LocalRigInfo {
+    fn from(i: &RigInfo) -> Self {
+        // Field by field, so that a field added to `RigInfo` fails to compile here.
+        let RigInfo {
+            telemetry_hz,
+            wind_speed,
+            flap_amplitude,
+            fold_amplitude,
+            crank_torque_per_amp,
+            max_frequency_hz,
+            max_ramp_hz_per_s,
+            servo_travel,
+        } = *i;
+        Self {
+            telemetry_hz,
+            wind_speed,
+            flap_amplitude,
+            fold_amplitude,
+            crank_torque_per_amp,
+            max_frequency_hz,
+            max_ramp_hz_per_s,
+            servo_travel,
+        }
+    }
 }
 
 impl LocalStatus {
     /// From a protocol status, with `header`. The status is taken apart field by field, so
     /// a field added to `RigStatus` fails to compile here until it is carried or named as
-    /// left out: the rig's fixed configuration, `info` and `watchdog_ns`, is (it does not
-    /// change while the rig runs).
+    /// left out: the watchdog period `watchdog_ns` is.
     pub fn from_protocol(header: Header, s: &RigStatus) -> Self {
         let RigStatus {
             seq,
@@ -402,7 +462,7 @@ impl LocalStatus {
             watchdog_trips,
             last_contact_ns,
             watchdog_ns: _,
-            info: _,
+            info,
         } = *s;
         let r = last_rejection;
         Self {
@@ -414,6 +474,9 @@ impl LocalStatus {
             accepted,
             rejected,
             dropped: dropped.total(),
+            dropped_unsigned: dropped.unsigned,
+            dropped_forged: dropped.forged,
+            dropped_replayed: dropped.replayed,
             sequence_gaps,
             watchdog_trips,
             rejection_seq: r.map_or(0, |r| r.seq),
@@ -421,13 +484,15 @@ impl LocalStatus {
             state: state.code(),
             has_rejection: r.is_some() as u8,
             rejection_kind: r.map_or(0, |r| r.kind.code()),
+            rejection_by: r.map_or([0; 16], |r| r.by.0),
             has_owner: owner.is_some() as u8,
             owner: owner.map_or([0; 16], |o| o.0),
             foreign,
             stale_seq,
             released_by: last_release.map_or([0; 16], |r| r.by.0),
             release: last_release.map_or(0, |r| 1 + r.by_owner as u8),
-            reserved: [0; 7],
+            reserved: [0; 11],
+            info: LocalRigInfo::from(&info),
         }
     }
 }
@@ -496,7 +561,7 @@ impl ServoRequest {
 /// The iceoryx2 type names of every payload, each with its own layout version
 /// (`batwing::local::<Type>::v<N>`, declared once in the payload's `type_name` attribute).
 /// A reader of a log compares these to know which layouts wrote it.
-pub fn type_names() -> [&'static str; 7] {
+pub fn type_names() -> [&'static str; 8] {
     // SAFETY: `type_name` only returns the derive's string literal; the safety contract of
     // `ZeroCopySend` concerns implementing the trait, not calling it.
     unsafe {
@@ -506,6 +571,7 @@ pub fn type_names() -> [&'static str; 7] {
             Reason::type_name(),
             LocalCommand::type_name(),
             LocalStatus::type_name(),
+            LocalRigInfo::type_name(),
             MotorRequest::type_name(),
             ServoRequest::type_name(),
         ]

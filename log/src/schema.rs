@@ -3,7 +3,7 @@
 //! show every field without a plugin. Units are in each field's description.
 
 pub use batwing_local::{Balance, TelemetryJson};
-use batwing_local::{LocalCommand, LocalStatus, Outcome, Source};
+use batwing_local::{LocalCommand, LocalRigInfo, LocalStatus, Outcome, Source};
 use batwing_protocol::{CommandKind, RigState};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -113,8 +113,14 @@ pub struct StatusJson {
     pub accepted: u32,
     /// Commands refused by the rig.
     pub rejected: u32,
-    /// Payloads the rig dropped.
+    /// Payloads the rig dropped (all reasons, the three below included).
     pub dropped: u32,
+    /// Of those, commands without a signature where one is needed.
+    pub dropped_unsigned: u32,
+    /// Of those, commands signed with an unknown key or a tag that does not match.
+    pub dropped_forged: u32,
+    /// Of those, signed commands whose stamp was not new (replays).
+    pub dropped_replayed: u32,
     /// Sequence gaps on the rig's command keys.
     pub sequence_gaps: u32,
     /// Watchdog trips.
@@ -127,7 +133,9 @@ pub struct StatusJson {
     pub rejection_seq: u32,
     /// Why it was refused.
     pub rejection_reason: String,
-    /// The controller that owns the flight (its id in hex, the bridge's Zenoh id), empty
+    /// Who sent it: the key id it was signed with, in hex (empty if none).
+    pub rejection_by: String,
+    /// The controller that owns the flight (the id of the key it signs with, in hex), empty
     /// when the rig is free.
     pub owner: String,
     /// Another controller's commands and heartbeats the rig refused.
@@ -138,6 +146,56 @@ pub struct StatusJson {
     pub released_by: String,
     /// True when the last e-stop release was the owner's, false for an operator's.
     pub released_by_owner: bool,
+    /// The rig's fixed configuration.
+    pub info: RigInfoJson,
+}
+
+/// The rig's fixed configuration in a `/status` message (`batwing_protocol::RigInfo`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, JsonSchema)]
+#[schemars(inline)]
+pub struct RigInfoJson {
+    /// Telemetry rate, Hz.
+    pub telemetry_hz: f32,
+    /// Tunnel wind speed, m/s.
+    pub wind_speed: f32,
+    /// Flap amplitude of the linkage, rad.
+    pub flap_amplitude: f32,
+    /// Amplitude of the passive handwing fold, rad (BatWing.fmu's `fold_amplitude`).
+    pub fold_amplitude: f32,
+    /// Crank torque per motor amp, N m/A.
+    pub crank_torque_per_amp: f32,
+    /// Largest accepted frequency, Hz.
+    pub max_frequency_hz: f32,
+    /// Largest accepted ramp, Hz/s.
+    pub max_ramp_hz_per_s: f32,
+    /// Servo travel, ± rad.
+    pub servo_travel: f32,
+}
+
+impl From<&LocalRigInfo> for RigInfoJson {
+    fn from(i: &LocalRigInfo) -> Self {
+        // Field by field, so that a field added to `LocalRigInfo` fails to compile here.
+        let LocalRigInfo {
+            telemetry_hz,
+            wind_speed,
+            flap_amplitude,
+            fold_amplitude,
+            crank_torque_per_amp,
+            max_frequency_hz,
+            max_ramp_hz_per_s,
+            servo_travel,
+        } = *i;
+        Self {
+            telemetry_hz,
+            wind_speed,
+            flap_amplitude,
+            fold_amplitude,
+            crank_torque_per_amp,
+            max_frequency_hz,
+            max_ramp_hz_per_s,
+            servo_travel,
+        }
+    }
 }
 
 /// An owner id as the protocol prints it (`batwing_protocol::OwnerId`'s Display).
@@ -161,6 +219,9 @@ impl From<&LocalStatus> for StatusJson {
             accepted,
             rejected,
             dropped,
+            dropped_unsigned,
+            dropped_forged,
+            dropped_replayed,
             sequence_gaps,
             watchdog_trips,
             rejection_seq,
@@ -168,6 +229,7 @@ impl From<&LocalStatus> for StatusJson {
             state,
             has_rejection,
             rejection_kind,
+            rejection_by,
             has_owner,
             owner,
             foreign,
@@ -175,6 +237,7 @@ impl From<&LocalStatus> for StatusJson {
             released_by,
             release,
             reserved: _,
+            info,
         } = *s;
         let has = has_rejection != 0;
         Self {
@@ -185,6 +248,9 @@ impl From<&LocalStatus> for StatusJson {
             accepted,
             rejected,
             dropped,
+            dropped_unsigned,
+            dropped_forged,
+            dropped_replayed,
             sequence_gaps,
             watchdog_trips,
             last_contact_ns,
@@ -199,11 +265,13 @@ impl From<&LocalStatus> for StatusJson {
             } else {
                 String::new()
             },
+            rejection_by: owner_hex(has, rejection_by),
             owner: owner_hex(has_owner != 0, owner),
             foreign,
             stale_seq,
             released_by: owner_hex(release != 0, released_by),
             released_by_owner: release == 2,
+            info: RigInfoJson::from(&info),
         }
     }
 }
@@ -413,8 +481,8 @@ mod tests {
                 ("last_rejection", "rejection_reason"),
                 ("last_release", "released_by"),
             ],
-            // The rig's fixed configuration does not change while it runs.
-            &["watchdog_ns", "info"],
+            // The watchdog period is the rig's own business.
+            &["watchdog_ns"],
         );
         // A command's sequence number is its wire_seq; its owner is the bridge's own id.
         let seq = [("seq", "wire_seq")];
@@ -473,6 +541,84 @@ mod tests {
         for (name, wire_keys, renamed) in &commands {
             assert_reaches(name, wire_keys, &command_schema().1, renamed, &["owner"]);
         }
+    }
+
+    /// The three signature drop counters, the sender of the last refusal and the rig's
+    /// configuration reach the status JSON (and through it the CDR form), each under its
+    /// own name.
+    #[test]
+    fn signature_drops_and_the_refused_sender_reach_the_status_json() {
+        use batwing_local::Header;
+        use batwing_protocol::{
+            CommandKind, DropCounters, OwnerId, RejectReason, Rejection, RigInfo, RigStatus,
+        };
+        let owner = OwnerId([7; 16]);
+        let mut by = [0u8; 16];
+        by[0] = 0xAB;
+        by[15] = 0x01;
+        let status = RigStatus {
+            seq: 3,
+            rig_time_ns: 5,
+            state: RigState::Running,
+            last_rejection: Some(Rejection {
+                kind: CommandKind::Motor,
+                by: OwnerId(by),
+                seq: 12,
+                reason: RejectReason::NotOwner(owner),
+                rig_time_ns: 4,
+            }),
+            accepted: 1,
+            rejected: 2,
+            dropped: DropCounters {
+                empty: 1,
+                unsigned: 11,
+                forged: 22,
+                replayed: 33,
+                ..DropCounters::default()
+            },
+            sequence_gaps: 0,
+            owner: Some(owner),
+            foreign: 2,
+            stale_seq: 0,
+            last_release: None,
+            watchdog_trips: 0,
+            last_contact_ns: 5,
+            watchdog_ns: 0,
+            info: RigInfo {
+                telemetry_hz: 0.0,
+                wind_speed: 0.0,
+                flap_amplitude: 0.0,
+                fold_amplitude: 0.75,
+                crank_torque_per_amp: 0.0,
+                max_frequency_hz: 0.0,
+                max_ramp_hz_per_s: 0.0,
+                servo_travel: 0.0,
+            },
+        };
+        let header = Header {
+            seq: 0,
+            publish_time_ns: 0,
+            session: 0,
+        };
+        let json = StatusJson::from(&LocalStatus::from_protocol(header, &status));
+        assert_eq!(json.dropped, 67);
+        assert_eq!(
+            (json.dropped_unsigned, json.dropped_forged, json.dropped_replayed),
+            (11, 22, 33)
+        );
+        assert_eq!(json.rejection_by, "1000000000000000000000000000ab");
+        assert_eq!(json.rejection_by, OwnerId(by).to_string());
+        assert_eq!(json.owner, owner.to_string());
+        assert_eq!(json.rejection_kind, "Motor");
+        assert_eq!(json.info.fold_amplitude, 0.75, "the rig's configuration");
+        let free = StatusJson::from(&LocalStatus::from_protocol(
+            header,
+            &RigStatus {
+                last_rejection: None,
+                ..status
+            },
+        ));
+        assert_eq!(free.rejection_by, "", "no refusal, no sender");
     }
 
     #[test]
