@@ -606,10 +606,11 @@ mod tests {
             (json.dropped_unsigned, json.dropped_forged, json.dropped_replayed),
             (11, 22, 33)
         );
-        assert_eq!(json.rejection_by, "1000000000000000000000000000ab");
+        // Byte 15 first (a little-endian u128 in hex): 01, fourteen zero bytes, ab.
+        assert_eq!(json.rejection_by, format!("1{}ab", "0".repeat(28)));
         assert_eq!(json.rejection_by, OwnerId(by).to_string());
         assert_eq!(json.owner, owner.to_string());
-        assert_eq!(json.rejection_kind, "Motor");
+        assert_eq!(json.rejection_kind, "motor");
         assert_eq!(json.info.fold_amplitude, 0.75, "the rig's configuration");
         let free = StatusJson::from(&LocalStatus::from_protocol(
             header,
