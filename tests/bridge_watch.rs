@@ -320,9 +320,10 @@ fn another_controllers_refusals_are_printed_as_theirs_and_the_flight_goes_on() {
         "the heartbeat refusal as theirs",
         theirs("Heartbeat", heartbeat),
     );
-    let s = obs.status().unwrap();
+    let s = obs
+        .wait_status(WAIT, |s| s.foreign >= 2)
+        .unwrap_or_else(|| panic!("both refused as another key's: {:?}", obs.status()));
     assert_eq!(s.owner, Some(owner));
-    assert!(s.foreign >= 2, "{s:?}");
     let (status, _) = b.exit_within(Duration::from_secs(30));
     assert!(status.success(), "{status:?}\n{}", b.text());
     let own: Vec<&str> = b
