@@ -341,11 +341,25 @@ fn text(out: &Output) -> String {
 /// lab gives a second operator: `second/bridge-cert.pem` and `second/bridge-key.pem`.
 fn second_bridge_certificate(dir: &Path) {
     use rcgen::{
-        CertificateParams, DnType, ExtendedKeyUsagePurpose, Issuer, KeyPair, KeyUsagePurpose,
+        BasicConstraints, CertificateParams, DnType, ExtendedKeyUsagePurpose, IsCa, Issuer,
+        KeyPair, KeyUsagePurpose,
     };
     let read = |f: &str| std::fs::read_to_string(dir.join("certs").join(f)).unwrap();
+    // The CA as `batwing certs` made it: its key, and its name as its certificate states
+    // it (checked against the certificate below, so that the new one names its issuer).
     let ca_key = KeyPair::from_pem(&read("ca-key.pem")).unwrap();
-    let issuer = Issuer::from_ca_cert_pem(&read("ca-cert.pem"), ca_key).unwrap();
+    let mut ca = CertificateParams::new(Vec::<String>::new()).unwrap();
+    ca.distinguished_name
+        .push(DnType::CommonName, "BatWing deployment CA");
+    ca.distinguished_name
+        .push(DnType::OrganizationName, "BatWing");
+    ca.is_ca = IsCa::Ca(BasicConstraints::Constrained(0));
+    ca.key_usages = vec![
+        KeyUsagePurpose::KeyCertSign,
+        KeyUsagePurpose::CrlSign,
+        KeyUsagePurpose::DigitalSignature,
+    ];
+    let issuer = Issuer::new(ca, ca_key);
     let mut p = CertificateParams::new(Vec::<String>::new()).unwrap();
     p.distinguished_name.push(DnType::CommonName, "bridge");
     p.distinguished_name.push(DnType::OrganizationName, "BatWing");
@@ -354,6 +368,15 @@ fn second_bridge_certificate(dir: &Path) {
     p.extended_key_usages = vec![ExtendedKeyUsagePurpose::ClientAuth];
     let key = KeyPair::generate().unwrap();
     let cert = p.signed_by(&key, &issuer).unwrap();
+    let ca_pem = read("ca-cert.pem");
+    let (_, ca_der) = x509_parser::pem::parse_x509_pem(ca_pem.as_bytes()).unwrap();
+    let ca_cert = ca_der.parse_x509().unwrap();
+    let (_, new) = x509_parser::parse_x509_certificate(cert.der()).unwrap();
+    assert_eq!(
+        new.issuer().as_raw(),
+        ca_cert.subject().as_raw(),
+        "the second certificate names the deployment's CA"
+    );
     let out = dir.join("second");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("bridge-cert.pem"), cert.pem()).unwrap();

@@ -5,12 +5,15 @@
 //! - [`record`]: `batwing log record` (subscribe, detect gaps, write chunked MCAP).
 //! - [`read`]: read a file, complete or cut short; `batwing log info`.
 //! - [`recover`]: `batwing log recover IN OUT` (a killed logger's file rewritten complete).
-//! - [`export`]: `batwing log export --csv`; [`plot`]: `batwing log plot`.
+//! - [`export`]: `batwing log export --csv`; [`fmi_input`]: `batwing log export
+//!   --fmi-input` (the commanded inputs as an FMPy input file for BatWing.fmu);
+//!   [`plot`]: `batwing log plot`.
 //! - [`schema`]: the JSON messages and their JSON Schemas, one channel per stream, and the
 //!   channel encodings; [`cdr`]: the binary one (ROS 2 CDR with its message definition).
 
 pub mod cdr;
 pub mod export;
+pub mod fmi_input;
 pub mod plot;
 pub mod read;
 pub mod record;
@@ -217,23 +220,45 @@ impl RecoverArgs {
 
 /// `batwing log export`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("what").required(true).multiple(true).args(["csv", "fmi_input"])))]
 pub struct ExportArgs {
     /// The MCAP file.
     pub file: PathBuf,
     /// Directory for the CSV files (one per channel).
     #[arg(long)]
-    pub csv: PathBuf,
+    pub csv: Option<PathBuf>,
+    /// The commanded inputs as an FMPy input file for BatWing.fmu (time, frequency,
+    /// pitch_phase, pitch_offset, twist_ratio, fold_amplitude; SI units, rad). Prints the
+    /// parameters to set beside it and time 0 as one JSON line.
+    #[arg(long, value_name = "FILE")]
+    pub fmi_input: Option<PathBuf>,
 }
 
 impl ExportArgs {
-    /// Writes the CSV files.
+    /// Writes the CSV files and/or the FMI input file.
     pub fn run(self) -> anyhow::Result<()> {
-        let (files, info) = export::export_csv(&self.file, &self.csv)?;
-        if let Some(t) = &info.truncated {
-            eprintln!("NOTE: {t}");
+        if let Some(dir) = &self.csv {
+            let (files, info) = export::export_csv(&self.file, dir)?;
+            if let Some(t) = &info.truncated {
+                eprintln!("NOTE: {t}");
+            }
+            for (path, rows) in files {
+                println!("{} ({rows} rows)", path.display());
+            }
         }
-        for (path, rows) in files {
-            println!("{} ({rows} rows)", path.display());
+        if let Some(out) = &self.fmi_input {
+            let (summary, info) = fmi_input::export_fmi_input(&self.file, out)?;
+            if let Some(t) = &info.truncated {
+                eprintln!("NOTE: {t}");
+            }
+            eprintln!(
+                "{}: {} rows from {} motor and {} servo commands",
+                out.display(),
+                summary.rows,
+                summary.motor_commands,
+                summary.servo_commands
+            );
+            println!("{}", serde_json::to_string(&summary)?);
         }
         Ok(())
     }
