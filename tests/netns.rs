@@ -620,10 +620,27 @@ fn rig_router_bridge_observer_across_namespaces() {
     );
     let flying = |l: &str| {
         serde_json::from_str::<serde_json::Value>(l).is_ok_and(|m| {
-            m["type"] == "telemetry" && m["running"] == true && m["crank_hz"].as_f64() > Some(4.0)
+            m["type"] == "telemetry"
+                && m["message"]["running"] == true
+                && m["message"]["crank_hz"].as_f64() > Some(4.0)
         })
     };
-    observer.wait_line(true, "the flight through the router", flying);
+    // The bridge trims before it arms: on a loaded machine that takes a while.
+    let start = Instant::now();
+    while !observer.out.lock().unwrap().iter().any(|l| flying(l)) {
+        if let Ok(Some(s)) = bridge.child.try_wait() {
+            std::thread::sleep(Duration::from_millis(200));
+            panic!("the bridge exited ({s}) before flying:\n{}", bridge.tail());
+        }
+        assert!(
+            start.elapsed() < 3 * WAIT,
+            "no flight through the router within {:?}:\nbridge:\n{}\nobserver:\n{}",
+            3 * WAIT,
+            bridge.tail(),
+            observer.tail()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
     let flight_seen_from = observer.out.lock().unwrap().len();
 
     // The second bridge holder, through the router: `bridge run` with its own key refuses
@@ -716,11 +733,11 @@ fn rig_router_bridge_observer_across_namespaces() {
     let telemetry: Vec<_> = during
         .iter()
         .filter(|m| m["type"] == "telemetry")
-        .take_while(|m| m["running"] == true)
+        .take_while(|m| m["message"]["running"] == true)
         .collect();
     assert!(telemetry.len() > 3000, "{} running samples", telemetry.len());
     for m in &telemetry {
-        let hz = m["crank_hz"].as_f64().unwrap_or(f64::NAN);
+        let hz = m["message"]["crank_hz"].as_f64().unwrap_or(f64::NAN);
         assert!((hz - SECOND_HZ).abs() > 1.0, "the second holder's frequency: {m}");
     }
     // The rig's own account, as every listener sees it: the second holder's refusals name
@@ -729,23 +746,23 @@ fn rig_router_bridge_observer_across_namespaces() {
     let statuses: Vec<_> = during.iter().filter(|m| m["type"] == "status").collect();
     let by_second = id_json(&second_id);
     assert!(
-        statuses.iter().any(|m| m["last_rejection"]["by"] == by_second
-            && m["last_rejection"]["reason"]["NotOwner"] == id_json(&owner_id)),
+        statuses.iter().any(|m| m["message"]["last_rejection"]["by"] == by_second
+            && m["message"]["last_rejection"]["reason"]["NotOwner"] == id_json(&owner_id)),
         "no refusal by {second_id} naming {owner_id}: {:?}",
         statuses.last()
     );
     assert!(
-        statuses.iter().all(|m| m["last_rejection"].is_null()
-            || m["last_rejection"]["by"] == by_second),
+        statuses.iter().all(|m| m["message"]["last_rejection"].is_null()
+            || m["message"]["last_rejection"]["by"] == by_second),
         "a refusal of someone else's frames: {statuses:?}"
     );
     let last = statuses.last().expect("statuses during the flight");
     assert!(
-        last["dropped"]["forged"].as_u64() >= Some(second_sent.into()),
+        last["message"]["dropped"]["forged"].as_u64() >= Some(second_sent.into()),
         "the frames under the owner's id: {last}"
     );
     assert!(
-        last["foreign"].as_u64() >= Some(second_sent.into()),
+        last["message"]["foreign"].as_u64() >= Some(second_sent.into()),
         "the frames under its own id: {last}"
     );
 

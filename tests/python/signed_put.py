@@ -100,7 +100,10 @@ def main():
             ]
             for suffix, message in frames:
                 key = f"{base}/{suffix}"
-                session.put(key, signer.frame(key, message))
+                # The bridge's command QoS: never dropped under congestion.
+                session.put(key, signer.frame(key, message),
+                            congestion_control=zenoh.CongestionControl.BLOCK,
+                            priority=zenoh.Priority.REAL_TIME, express=True)
                 sent += 1
                 time.sleep(0.02)
         # Let the puts leave before the session closes.
