@@ -223,21 +223,80 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     .unwrap();
 
     // The logged commands, read from the MCAP file.
+    // Times as the export computes them (s after time 0), negative before it.
+    let since_t0 = |p: u64| {
+        if p >= t0 {
+            (p - t0) as f64 * 1e-9
+        } else {
+            -((t0 - p) as f64 * 1e-9)
+        }
+    };
     let mut commands: Vec<(f64, CommandJson)> = Vec::new();
+    let mut fold: Option<f64> = None;
     scan(&run, |m| {
         if m.channel.topic == "/commands" {
             let c: CommandJson = serde_json::from_slice(m.data).unwrap();
             if c.outcome == "sent" && (c.kind == "motor" || c.kind == "servo") {
-                commands.push(((m.publish_time as f64 - t0 as f64) * 1e-9, c));
+                commands.push((since_t0(m.publish_time), c));
             }
+        }
+        if m.channel.topic == "/status" && fold.is_none() {
+            let v: Value = serde_json::from_slice(m.data).unwrap();
+            fold = v["info"]["fold_amplitude"].as_f64();
         }
     })
     .unwrap();
+    commands.sort_by(|a, b| a.0.total_cmp(&b.0));
     let servos: Vec<_> = commands.iter().filter(|(_, c)| c.kind == "servo").collect();
     let motors: Vec<_> = commands.iter().filter(|(_, c)| c.kind == "motor").collect();
     assert!(!servos.is_empty() && motors.len() >= 2, "{commands:?}");
 
-    // What the FMU received, sample by sample.
+    // The playback inputs: each servo command's values in the row after its step, each
+    // motor set point in the row where its ramp ends, bit for bit.
+    let (ihead, icols) = columns(&inputs);
+    assert_eq!(
+        ihead,
+        ["time", "frequency", "pitch_phase", "pitch_offset", "twist_ratio", "fold_amplitude"]
+    );
+    let rows: Vec<Vec<f64>> = (0..icols[0].len())
+        .map(|k| icols.iter().map(|c| c[k]).collect())
+        .collect();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (at, c) in &servos {
+        if *at < 0.0 {
+            continue; // before time 0: the first row carries it
+        }
+        let k = rows
+            .windows(2)
+            .position(|w| w[0][0] == *at && w[1][0] == *at)
+            .unwrap_or_else(|| panic!("no step at {at} s"));
+        let want = [c.pitch_phase, c.pitch_offset, c.twist_ratio].map(f64::from);
+        assert_eq!(bits(&rows[k + 1][2..5]), bits(&want), "servo step at {at} s");
+    }
+    let first_servo = servos.iter().rev().find(|(at, _)| *at <= 0.0).unwrap();
+    let want = [first_servo.1.pitch_phase, first_servo.1.pitch_offset, first_servo.1.twist_ratio]
+        .map(f64::from);
+    assert_eq!(bits(&rows[0][2..5]), bits(&want), "the servo at time 0");
+    for (i, (at, c)) in motors.iter().enumerate() {
+        let target = if c.flag { 0.0 } else { f64::from(c.frequency_hz) };
+        let until = motors.get(i + 1).map_or(f64::INFINITY, |m| m.0);
+        let k = rows.iter().position(|r| r[0] == *at).expect("a row per motor command");
+        let end = rows[k + 1..]
+            .iter()
+            .take_while(|r| r[0] <= until)
+            .find(|r| r[1].to_bits() == target.to_bits());
+        assert!(
+            end.is_some() || i + 1 < motors.len(),
+            "the ramp to {target} Hz at {at} s ends in the file"
+        );
+    }
+    // The fold: the rig's configuration, in every row.
+    let fold = f64::from(fold.expect("a status in the log") as f32);
+    assert!(rows.iter().all(|r| r[5].to_bits() == fold.to_bits()), "fold {fold}");
+
+    // What the FMU received, sample by sample: the same values, within one unit in the
+    // last place. FMPy interpolates a held input as w0·v + w1·v with w0 + w1 = 1 (its
+    // `Input.interpolate`), which is v or a neighbour of it.
     let (head, cols) = columns(&model_csv);
     let col = |name: &str| &cols[head.iter().position(|h| h == name).unwrap()];
     let (t, f, phase, offset, twist) = (
@@ -247,20 +306,23 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
         col("pitch_offset"),
         col("twist_ratio"),
     );
+    let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
     let end = *t.last().unwrap();
-    let mut checked = 0;
+    let (mut checked, mut off_by_one) = (0, 0);
     // Each servo command's values, while they held (1 ms clear of the steps).
     for (i, (at, c)) in servos.iter().enumerate() {
         let until = servos.get(i + 1).map_or(end, |s| s.0);
         for k in (0..t.len()).filter(|&k| t[k] > at + 1e-3 && t[k] < until - 1e-3) {
             let want = [c.pitch_phase, c.pitch_offset, c.twist_ratio].map(f64::from);
             let got = [phase[k], offset[k], twist[k]];
-            assert_eq!(
-                got.map(f64::to_bits),
-                want.map(f64::to_bits),
-                "servo inputs at {} s: {got:?}, logged {want:?}",
-                t[k]
-            );
+            for (g, w) in got.iter().zip(want) {
+                assert!(
+                    ulps(*g, w) <= 1,
+                    "servo inputs at {} s: {got:?}, logged {want:?}",
+                    t[k]
+                );
+                off_by_one += usize::from(ulps(*g, w) == 1);
+            }
             checked += 1;
         }
     }
@@ -268,22 +330,17 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     for (i, (at, c)) in motors.iter().enumerate() {
         let target = if c.flag { 0.0 } else { f64::from(c.frequency_hz) };
         let until = motors.get(i + 1).map_or(end, |m| m.0);
-        let held: Vec<usize> = (0..t.len())
-            .filter(|&k| t[k] > at && t[k] < until - 1e-3 && f[k] == target)
-            .collect();
-        let reached = held.first().copied();
+        let reached = (0..t.len())
+            .find(|&k| t[k] > *at && t[k] < until - 1e-3 && ulps(f[k], target) <= 1);
         if let Some(k0) = reached {
-            for k in k0..t.len() {
-                if t[k] >= until - 1e-3 {
-                    break;
-                }
-                assert_eq!(
-                    f[k].to_bits(),
-                    target.to_bits(),
+            for k in (k0..t.len()).take_while(|&k| t[k] < until - 1e-3) {
+                assert!(
+                    ulps(f[k], target) <= 1,
                     "frequency at {} s: {}, logged set point {target}",
                     t[k],
                     f[k]
                 );
+                off_by_one += usize::from(ulps(f[k], target) == 1);
                 checked += 1;
             }
         }
@@ -316,9 +373,10 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     std::fs::create_dir_all(&out).unwrap();
     figure(&out.join("playback.png"), &model, &rig);
     eprintln!(
-        "playback: {} rows, {checked} input samples equal to the log; settled means: lift \
-         model {model_lift:.4} N rig {rig_lift:.4} N, thrust model {model_thrust:.4} N rig \
-         {rig_thrust:.4} N; figure {}",
+        "playback: {} rows equal to the log; the FMU's inputs at {checked} samples within 1 \
+         ulp ({off_by_one} values 1 ulp off); settled means: lift model {model_lift:.4} N \
+         rig {rig_lift:.4} N, thrust model {model_thrust:.4} N rig {rig_thrust:.4} N; \
+         figure {}",
         summary["rows"],
         out.join("playback.png").display()
     );
