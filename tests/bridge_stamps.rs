@@ -30,7 +30,14 @@ const AHEAD: &str = "+120s";
 fn bridge_run(p: u16, id: &str, stamps: &Path, ahead: bool) -> Output {
     let mut c: Command = harness::batwing();
     c.args(["bridge", "run", "--id", id, "--port", &p.to_string()])
-        .args(["--duration", "2", "--no-local", "--rig-timeout", "20", "--json"])
+        .args([
+            "--duration",
+            "2",
+            "--no-local",
+            "--rig-timeout",
+            "20",
+            "--json",
+        ])
         .arg("--stamp-state")
         .arg(stamps);
     if ahead {
@@ -79,8 +86,15 @@ fn a_bridge_whose_wall_clock_stepped_back_signs_above_its_earlier_stamps() {
     let obs = harness::client(p, "stepped");
 
     let kept = dir.join("kept.stamps");
-    assert_flew(&bridge_run(p, "stepped", &kept, true), "the run with its clock ahead");
-    let reserved: u64 = std::fs::read_to_string(&kept).unwrap().trim().parse().unwrap();
+    assert_flew(
+        &bridge_run(p, "stepped", &kept, true),
+        "the run with its clock ahead",
+    );
+    let reserved: u64 = std::fs::read_to_string(&kept)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
     let now = batwing_session::signing::stamp_now();
     // 10 µs units: the first run signed about 120 s ahead of the clock.
     assert!(
@@ -109,13 +123,23 @@ fn a_bridge_whose_wall_clock_stepped_back_signs_above_its_earlier_stamps() {
 
     // The clock set right, the first run's stamp file kept: the run flies.
     let before = replayed(&obs.status().unwrap());
-    assert_flew(&bridge_run(p, "stepped", &kept, false), "the run after the step back");
+    assert_flew(
+        &bridge_run(p, "stepped", &kept, false),
+        "the run after the step back",
+    );
     assert_eq!(
         replayed(&obs.status().unwrap()),
         before,
         "nothing of the third run was taken for a replay"
     );
-    let after: u64 = std::fs::read_to_string(&kept).unwrap().trim().parse().unwrap();
-    assert!(after > reserved, "the reservation moved on: {after} ≤ {reserved}");
+    let after: u64 = std::fs::read_to_string(&kept)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(
+        after > reserved,
+        "the reservation moved on: {after} ≤ {reserved}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -84,12 +84,7 @@ fn logger(file: &Path, id: &str, prefix: &str) -> Proc {
 fn columns(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let head: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(String::from)
-        .collect();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     let mut cols = vec![Vec::new(); head.len()];
     for l in lines {
         for (c, v) in cols.iter_mut().zip(l.split(',')) {
@@ -104,7 +99,13 @@ fn means(v: &Value) -> Vec<(f64, f64, f64)> {
     v.as_array()
         .unwrap()
         .iter()
-        .map(|w| (w[0].as_f64().unwrap(), w[1].as_f64().unwrap(), w[2].as_f64().unwrap()))
+        .map(|w| {
+            (
+                w[0].as_f64().unwrap(),
+                w[1].as_f64().unwrap(),
+                w[2].as_f64().unwrap(),
+            )
+        })
         .collect()
 }
 
@@ -218,7 +219,10 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
         String::from_utf8_lossy(&played.stderr)
     );
     let result: Value = serde_json::from_str(
-        String::from_utf8_lossy(&played.stdout).lines().last().unwrap(),
+        String::from_utf8_lossy(&played.stdout)
+            .lines()
+            .last()
+            .unwrap(),
     )
     .unwrap();
 
@@ -256,7 +260,14 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     let (ihead, icols) = columns(&inputs);
     assert_eq!(
         ihead,
-        ["time", "frequency", "pitch_phase", "pitch_offset", "twist_ratio", "fold_amplitude"]
+        [
+            "time",
+            "frequency",
+            "pitch_phase",
+            "pitch_offset",
+            "twist_ratio",
+            "fold_amplitude"
+        ]
     );
     let rows: Vec<Vec<f64>> = (0..icols[0].len())
         .map(|k| icols.iter().map(|c| c[k]).collect())
@@ -271,16 +282,31 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
             .position(|w| w[0][0] == *at && w[1][0] == *at)
             .unwrap_or_else(|| panic!("no step at {at} s"));
         let want = [c.pitch_phase, c.pitch_offset, c.twist_ratio].map(f64::from);
-        assert_eq!(bits(&rows[k + 1][2..5]), bits(&want), "servo step at {at} s");
+        assert_eq!(
+            bits(&rows[k + 1][2..5]),
+            bits(&want),
+            "servo step at {at} s"
+        );
     }
     let first_servo = servos.iter().rev().find(|(at, _)| *at <= 0.0).unwrap();
-    let want = [first_servo.1.pitch_phase, first_servo.1.pitch_offset, first_servo.1.twist_ratio]
-        .map(f64::from);
+    let want = [
+        first_servo.1.pitch_phase,
+        first_servo.1.pitch_offset,
+        first_servo.1.twist_ratio,
+    ]
+    .map(f64::from);
     assert_eq!(bits(&rows[0][2..5]), bits(&want), "the servo at time 0");
     for (i, (at, c)) in motors.iter().enumerate() {
-        let target = if c.flag { 0.0 } else { f64::from(c.frequency_hz) };
+        let target = if c.flag {
+            0.0
+        } else {
+            f64::from(c.frequency_hz)
+        };
         let until = motors.get(i + 1).map_or(f64::INFINITY, |m| m.0);
-        let k = rows.iter().position(|r| r[0] == *at).expect("a row per motor command");
+        let k = rows
+            .iter()
+            .position(|r| r[0] == *at)
+            .expect("a row per motor command");
         let end = rows[k + 1..]
             .iter()
             .take_while(|r| r[0] <= until)
@@ -292,7 +318,10 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     }
     // The fold: the rig's configuration, in every row.
     let fold = f64::from(fold.expect("a status in the log") as f32);
-    assert!(rows.iter().all(|r| r[5].to_bits() == fold.to_bits()), "fold {fold}");
+    assert!(
+        rows.iter().all(|r| r[5].to_bits() == fold.to_bits()),
+        "fold {fold}"
+    );
 
     // What the FMU received, sample by sample: the same values, within one unit in the
     // last place. FMPy interpolates a held input as w0·v + w1·v with w0 + w1 = 1 (its
@@ -328,10 +357,14 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     }
     // Each motor set point once the ramp to it had ended, until the next command.
     for (i, (at, c)) in motors.iter().enumerate() {
-        let target = if c.flag { 0.0 } else { f64::from(c.frequency_hz) };
+        let target = if c.flag {
+            0.0
+        } else {
+            f64::from(c.frequency_hz)
+        };
         let until = motors.get(i + 1).map_or(end, |m| m.0);
-        let reached = (0..t.len())
-            .find(|&k| t[k] > *at && t[k] < until - 1e-3 && ulps(f[k], target) <= 1);
+        let reached =
+            (0..t.len()).find(|&k| t[k] > *at && t[k] < until - 1e-3 && ulps(f[k], target) <= 1);
         if let Some(k0) = reached {
             for k in (k0..t.len()).take_while(|&k| t[k] < until - 1e-3) {
                 assert!(
@@ -345,7 +378,10 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
             }
         }
         if i == 0 {
-            assert!(reached.is_some(), "the first set point {target} Hz was reached");
+            assert!(
+                reached.is_some(),
+                "the first set point {target} Hz was reached"
+            );
         }
     }
     assert!(checked > 3000, "{checked} input samples checked");
@@ -381,7 +417,10 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
         out.join("playback.png").display()
     );
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
-    assert!(rel(rig_lift, model_lift) < 0.10, "lift {rig_lift} vs {model_lift}");
+    assert!(
+        rel(rig_lift, model_lift) < 0.10,
+        "lift {rig_lift} vs {model_lift}"
+    );
     assert!(
         rel(rig_thrust, model_thrust) < 0.30,
         "thrust {rig_thrust} vs {model_thrust}"

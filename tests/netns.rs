@@ -362,7 +362,8 @@ fn second_bridge_certificate(dir: &Path) {
     let issuer = Issuer::new(ca, ca_key);
     let mut p = CertificateParams::new(Vec::<String>::new()).unwrap();
     p.distinguished_name.push(DnType::CommonName, "bridge");
-    p.distinguished_name.push(DnType::OrganizationName, "BatWing");
+    p.distinguished_name
+        .push(DnType::OrganizationName, "BatWing");
     p.use_authority_key_identifier_extension = true;
     p.key_usages = vec![KeyUsagePurpose::DigitalSignature];
     p.extended_key_usages = vec![ExtendedKeyUsagePurpose::ClientAuth];
@@ -417,8 +418,7 @@ fn signing_keys(dir: &Path) -> (String, String) {
     authorized.push_str(&std::fs::read_to_string(dir.join("second/operator.key")).unwrap());
     let path = dir.join("authorized_keys");
     std::fs::write(&path, authorized).unwrap();
-    std::fs::set_permissions(&path, std::os::unix::fs::PermissionsExt::from_mode(0o600))
-        .unwrap();
+    std::fs::set_permissions(&path, std::os::unix::fs::PermissionsExt::from_mode(0o600)).unwrap();
     (owner, second)
 }
 
@@ -524,8 +524,7 @@ fn rig_router_bridge_observer_across_namespaces() {
     let exe = Path::new(EXE);
     let py = common::python();
     let put_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/zenoh_put.py");
-    let signed_script =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/signed_put.py");
+    let signed_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/signed_put.py");
 
     let net = Net::new();
     let dir = TempDir(std::env::temp_dir().join(format!("batwing-netns-{}", std::process::id())));
@@ -692,7 +691,11 @@ fn rig_router_bridge_observer_across_namespaces() {
             )
             .output()
             .unwrap();
-        assert!(o.status.success(), "the second holder's frames ({claimed}): {}", text(&o));
+        assert!(
+            o.status.success(),
+            "the second holder's frames ({claimed}): {}",
+            text(&o)
+        );
         let v = common::example_summary(&o.stdout);
         assert_eq!(v["key_id"].as_str(), Some(second_id.as_str()), "{v}");
         assert_eq!(v["sent"], 4 * SECOND_ROUNDS, "{v}");
@@ -735,10 +738,17 @@ fn rig_router_bridge_observer_across_namespaces() {
         .filter(|m| m["type"] == "telemetry")
         .take_while(|m| m["message"]["running"] == true)
         .collect();
-    assert!(telemetry.len() > 3000, "{} running samples", telemetry.len());
+    assert!(
+        telemetry.len() > 3000,
+        "{} running samples",
+        telemetry.len()
+    );
     for m in &telemetry {
         let hz = m["message"]["crank_hz"].as_f64().unwrap_or(f64::NAN);
-        assert!((hz - SECOND_HZ).abs() > 1.0, "the second holder's frequency: {m}");
+        assert!(
+            (hz - SECOND_HZ).abs() > 1.0,
+            "the second holder's frequency: {m}"
+        );
     }
     // The rig's own account, as every listener sees it: the second holder's refusals name
     // it as the sender and the owner as the reason; its frames under the owner's id are
@@ -746,14 +756,18 @@ fn rig_router_bridge_observer_across_namespaces() {
     let statuses: Vec<_> = during.iter().filter(|m| m["type"] == "status").collect();
     let by_second = id_json(&second_id);
     assert!(
-        statuses.iter().any(|m| m["message"]["last_rejection"]["by"] == by_second
-            && m["message"]["last_rejection"]["reason"]["NotOwner"] == id_json(&owner_id)),
+        statuses
+            .iter()
+            .any(|m| m["message"]["last_rejection"]["by"] == by_second
+                && m["message"]["last_rejection"]["reason"]["NotOwner"] == id_json(&owner_id)),
         "no refusal by {second_id} naming {owner_id}: {:?}",
         statuses.last()
     );
     assert!(
-        statuses.iter().all(|m| m["message"]["last_rejection"].is_null()
-            || m["message"]["last_rejection"]["by"] == by_second),
+        statuses
+            .iter()
+            .all(|m| m["message"]["last_rejection"].is_null()
+                || m["message"]["last_rejection"]["by"] == by_second),
         "a refusal of someone else's frames: {statuses:?}"
     );
     let last = statuses.last().expect("statuses during the flight");

@@ -44,8 +44,8 @@ pub use ingress::{Controller, Ingress, Request, WAKE_TIMEOUT};
 pub use json::{Balance, TelemetryJson};
 pub use payload::type_names;
 pub use payload::{
-    Header, LocalCommand, LocalRigInfo, LocalStatus, LocalTelemetry, MotorRequest, Outcome,
-    Reason, ReasonCode, ServoRequest, Source, NO_FIELD,
+    Header, LocalCommand, LocalRigInfo, LocalStatus, LocalTelemetry, MotorRequest, Outcome, Reason,
+    ReasonCode, ServoRequest, Source, NO_FIELD,
 };
 pub use republisher::{RepublishCounters, Republisher};
 pub use service::{leaf, node, open_stream, open_wake, publisher, subscriber, Names};

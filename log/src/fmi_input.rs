@@ -91,23 +91,34 @@ impl Ramp {
     }
 }
 
-/// The sent motor and servo commands (publish time, command) and the first status of a
-/// file.
-fn read_flight(file: &Path) -> Result<(Vec<(u64, CommandJson)>, Option<StatusJson>, FileInfo), LogError> {
+/// The sent motor and servo commands of a flight (publish time, ns, and the command), in
+/// time order, and its first status.
+struct Flight {
+    commands: Vec<(u64, CommandJson)>,
+    status: Option<StatusJson>,
+}
+
+/// The flight of a file and the file's summary.
+fn read_flight(file: &Path) -> Result<(Flight, FileInfo), LogError> {
     let mut commands = Vec::new();
     let mut status: Option<StatusJson> = None;
     let mut decoder = Decoder::default();
     let mut err = None;
     let info = scan(file, |m| {
         let topic = m.channel.topic.as_str();
-        if err.is_some() || (topic != COMMANDS_TOPIC && (topic != STATUS_TOPIC || status.is_some())) {
+        if err.is_some() || (topic != COMMANDS_TOPIC && (topic != STATUS_TOPIC || status.is_some()))
+        {
             return;
         }
         let parsed = decoder.value(m).and_then(|v| {
             if topic == STATUS_TOPIC {
-                status = Some(serde_json::from_value(v).map_err(|e| LogError::Format(format!("{topic}: {e}")))?);
+                status = Some(
+                    serde_json::from_value(v)
+                        .map_err(|e| LogError::Format(format!("{topic}: {e}")))?,
+                );
             } else {
-                let c: CommandJson = serde_json::from_value(v).map_err(|e| LogError::Format(format!("{topic}: {e}")))?;
+                let c: CommandJson = serde_json::from_value(v)
+                    .map_err(|e| LogError::Format(format!("{topic}: {e}")))?;
                 if c.outcome == "sent" && (c.kind == "motor" || c.kind == "servo") {
                     commands.push((m.publish_time, c));
                 }
@@ -122,7 +133,7 @@ fn read_flight(file: &Path) -> Result<(Vec<(u64, CommandJson)>, Option<StatusJso
         return Err(e);
     }
     commands.sort_by_key(|(t, _)| *t);
-    Ok((commands, status, info))
+    Ok((Flight { commands, status }, info))
 }
 
 /// The rows of a flight's commands (sorted by time) with the rig's fold amplitude.
@@ -157,7 +168,11 @@ fn rows(commands: &[(u64, CommandJson)], fold: f64, t0_ns: u64) -> Vec<Row> {
             continue;
         }
         // A motor command: a new ramp from the frequency now to its set point.
-        let target = if c.flag { 0.0 } else { f64::from(c.frequency_hz) };
+        let target = if c.flag {
+            0.0
+        } else {
+            f64::from(c.frequency_hz)
+        };
         let rate = f64::from(c.ramp_hz_per_s).max(f64::MIN_POSITIVE);
         rows.push(row(t, f, servo));
         ramp = Ramp {
@@ -174,9 +189,12 @@ fn rows(commands: &[(u64, CommandJson)], fold: f64, t0_ns: u64) -> Vec<Row> {
 /// Writes the commanded inputs of `file` as an FMPy input file `out` (see the module
 /// documentation); returns what it wrote and the file summary.
 pub fn export_fmi_input(file: &Path, out: &Path) -> Result<(FmiInputSummary, FileInfo), LogError> {
-    let (commands, status, info) = read_flight(file)?;
+    let (Flight { commands, status }, info) = read_flight(file)?;
     let status = status.ok_or_else(|| {
-        LogError::Format(format!("{}: no /status message (the rig's configuration)", file.display()))
+        LogError::Format(format!(
+            "{}: no /status message (the rig's configuration)",
+            file.display()
+        ))
     })?;
     let first_motor = commands.iter().position(|(_, c)| c.kind == "motor");
     let first_servo = commands.iter().find(|(_, c)| c.kind == "servo");
@@ -196,7 +214,8 @@ pub fn export_fmi_input(file: &Path, out: &Path) -> Result<(FmiInputSummary, Fil
     }
     let rows = rows(&commands, f64::from(status.info.fold_amplitude), t0_ns);
     let text = csv_text(&rows);
-    let mut f = std::fs::File::create(out).map_err(|e| LogError::Io(out.display().to_string(), e))?;
+    let mut f =
+        std::fs::File::create(out).map_err(|e| LogError::Io(out.display().to_string(), e))?;
     f.write_all(text.as_bytes())
         .map_err(|e| LogError::Io(out.display().to_string(), e))?;
     let count = |kind: &str| commands.iter().filter(|(_, c)| c.kind == kind).count();
@@ -284,7 +303,19 @@ mod tests {
         assert!(text.starts_with(
             "time,frequency,pitch_phase,pitch_offset,twist_ratio,fold_amplitude\n0.0,0.0,"
         ));
-        let back: f64 = text.lines().nth(4).unwrap().split(',').nth(1).unwrap().parse().unwrap();
-        assert_eq!(back.to_bits(), f64::from(9.09f32).to_bits(), "read back bit for bit");
+        let back: f64 = text
+            .lines()
+            .nth(4)
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(
+            back.to_bits(),
+            f64::from(9.09f32).to_bits(),
+            "read back bit for bit"
+        );
     }
 }

@@ -603,7 +603,11 @@ mod tests {
         let json = StatusJson::from(&LocalStatus::from_protocol(header, &status));
         assert_eq!(json.dropped, 67);
         assert_eq!(
-            (json.dropped_unsigned, json.dropped_forged, json.dropped_replayed),
+            (
+                json.dropped_unsigned,
+                json.dropped_forged,
+                json.dropped_replayed
+            ),
             (11, 22, 33)
         );
         // Byte 15 first (a little-endian u128 in hex): 01, fourteen zero bytes, ab.
