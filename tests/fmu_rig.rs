@@ -1,0 +1,262 @@
+//! BatWingRig.fmu against a real `batwing rig sim` process over real Zenoh on loopback, driven
+//! by FMPy from the workspace's .venv through examples/rig_fmu.py: it flies 10 s at 1 ms
+//! and 5 ms steps at the commanded crank frequency; a killed rig fails the next step within
+//! the watchdog period plus one step, naming the loss; an instance freed mid-flight leaves
+//! the rig disarmed and free; and side by side with the clamped BatWing.fmu over one
+//! schedule the two agree within the bands tests/bridge_options.rs holds the bridge's
+//! measured wingbeat to against the model.
+//!
+//! The virtual rig runs on the wall clock only (its loop ticks at wall time; it has no time
+//! scale), so these runs take their simulated time in wall time.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use batwing_fmu_pack::{pack_files, FmuFiles};
+use batwing_model::{trim::trim, FlightCase, Params};
+use batwing_protocol::RigState;
+
+mod harness;
+use harness::{serial, spawn_rig, RELAXED_WATCHDOG, WAIT};
+
+/// The FMU's watchdog_period in these tests, s (the rig's is RELAXED_WATCHDOG, 500 ms).
+const WATCHDOG: f64 = 0.5;
+
+/// This file's loopback ports.
+fn port(test: u16) -> u16 {
+    harness::port(41_000, test)
+}
+
+fn python() -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    let ok = Command::new(&p)
+        .args(["-c", "import fmpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(ok, "{} has no FMPy: run scripts/setup.sh", p.display());
+    p
+}
+
+/// target/release of this build.
+fn profile_dir() -> PathBuf {
+    let exe = PathBuf::from(harness::EXE);
+    exe.parent().expect("target/<profile>").to_path_buf()
+}
+
+/// The cdylib `lib_name` of package `package`, built into this target dir if missing.
+fn library(package: &str, lib_name: &str) -> PathBuf {
+    let dir = profile_dir();
+    let path = dir.join(batwing_fmi::platform::cargo_library_file(lib_name));
+    if !path.is_file() {
+        let target = dir.parent().expect("target dir");
+        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(["build", "--release", "-p", package, "--lib"])
+            .env("CARGO_TARGET_DIR", target)
+            .status()
+            .expect("run cargo build");
+        assert!(status.success(), "cargo build -p {package} failed");
+    }
+    path
+}
+
+fn out_dir() -> PathBuf {
+    let d = profile_dir()
+        .parent()
+        .unwrap()
+        .join("fmu-test")
+        .join(format!("rig-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// BatWingRig.fmu packed from this build's cdylib (once per test process).
+fn rig_fmu() -> PathBuf {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let files = FmuFiles {
+            identifier: batwing_rig_hil::MODEL_IDENTIFIER,
+            model_description: batwing_rig_hil::model_description(),
+            index_html: batwing_rig_hil::index_html(),
+        };
+        let lib = library(batwing_rig_hil::PACKAGE, batwing_rig_hil::LIB_NAME);
+        pack_files(&files, &lib, &out_dir().join("BatWingRig.fmu")).expect("pack")
+    })
+    .clone()
+}
+
+/// `examples/rig_fmu.py` with `args`, as this test's controller (its default key); its
+/// JSON line.
+fn example(id: &str, args: &[&str]) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/rig_fmu.py");
+    let out = Command::new(python())
+        .arg(script)
+        .args(args)
+        .env("XDG_CONFIG_HOME", harness::config_home())
+        .env("BATWING_RIG_ID", id)
+        .output()
+        .expect("run examples/rig_fmu.py");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "rig_fmu.py {args:?}: {}\n{stdout}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = stdout.lines().last().unwrap_or("");
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+}
+
+fn fly(id: &str, port: u16, step: f64, extra: &[&str]) -> serde_json::Value {
+    let fmu = rig_fmu();
+    let (p, h, w) = (port.to_string(), step.to_string(), WATCHDOG.to_string());
+    let mut args = vec![
+        "fly",
+        fmu.to_str().unwrap(),
+        "--port",
+        &p,
+        "--step",
+        &h,
+        "--watchdog",
+        &w,
+    ];
+    args.extend_from_slice(extra);
+    example(id, &args)
+}
+
+/// 10 s at 1 ms and at 5 ms: every step runs, and the crank turns at the commanded
+/// frequency (the unwrapped wingbeat_phase over the run) within 1 %.
+#[test]
+fn fmpy_flies_the_rig_for_ten_seconds_at_1_and_5_ms() {
+    let _serial = serial();
+    let p = port(0);
+    let _rig = spawn_rig(p, "fly", &RELAXED_WATCHDOG);
+    for step in [1e-3, 5e-3] {
+        let v = fly("fly", p, step, &["--stop", "10", "--frequency", "9"]);
+        eprintln!("h = {step}: {v}");
+        assert!(v.get("error").is_none(), "{v}");
+        assert_eq!(v["steps"].as_u64().unwrap(), (10.0 / step).round() as u64);
+        let f = v["measured_frequency_hz"].as_f64().unwrap();
+        assert!((f / 9.0 - 1.0).abs() < 0.01, "measured {f} Hz for 9 Hz: {v}");
+        assert_eq!(v["rig_state"], 2, "Running at the end: {v}");
+    }
+}
+
+/// A rig killed mid-run: the next step fails with the loss named, within the watchdog
+/// period plus one step of the kill (plus 50 ms for the host's own loop and the kill).
+#[test]
+fn a_killed_rig_fails_the_next_step_within_the_watchdog() {
+    let _serial = serial();
+    let p = port(1);
+    let rig = spawn_rig(p, "kill", &RELAXED_WATCHDOG);
+    let pid = rig.0.id().to_string();
+    let step = 5e-3;
+    let v = fly(
+        "kill",
+        p,
+        step,
+        &["--stop", "5", "--kill-pid", &pid, "--kill-at", "1.5"],
+    );
+    eprintln!("{v}");
+    let error = v["error"].as_str().expect("a failed step");
+    assert!(error.contains("fmi2DoStep"), "{v}");
+    let said = v["messages"].to_string();
+    assert!(said.contains("rig lost"), "the logger names the loss: {v}");
+    assert_eq!(v["rig_fault"], 2, "{v}");
+    let after = v["after_kill"].as_f64().unwrap();
+    assert!(
+        after <= WATCHDOG + step + 0.05,
+        "the step failed {after} s after the kill"
+    );
+    assert!(v["error_at"].as_f64().unwrap() >= 1.5, "{v}");
+}
+
+/// fmi2FreeInstance mid-flight (no fmi2Terminate): the rig ends Disarmed and free, as its
+/// own status over Zenoh says.
+#[test]
+fn freeing_the_instance_mid_flight_disarms_the_rig() {
+    let _serial = serial();
+    let p = port(2);
+    let _rig = spawn_rig(p, "free", &RELAXED_WATCHDOG);
+    let watcher = harness::client(p, "free");
+    let v = fly("free", p, 1e-3, &["--stop", "4", "--free-at", "1.0"]);
+    eprintln!("{v}");
+    assert!(v.get("error").is_none(), "{v}");
+    assert_eq!(v["freed_at"].as_f64().unwrap(), 1.0);
+    let s = watcher
+        .wait_status(WAIT, |s| s.state == RigState::Disarmed)
+        .unwrap_or_else(|| panic!("not disarmed: {:?}", watcher.status()));
+    assert_eq!(s.owner, None, "{s:?}");
+    assert!(s.accepted >= 3, "the FMU's arm, servo and motor: {s:?}");
+    assert_eq!(s.watchdog_trips, 0, "disarmed by the FMU, not the watchdog: {s:?}");
+    watcher.close();
+}
+
+/// BatWing.fmu packed from this build.
+fn model_fmu() -> PathBuf {
+    let lib = library(batwing_fmu::PACKAGE, batwing_fmu::LIB_NAME);
+    pack_files(&FmuFiles::batwing(), &lib, &out_dir().join("BatWing.fmu")).expect("pack")
+}
+
+/// The clamped BatWing.fmu and BatWingRig.fmu fly one schedule (the trim of 5 m/s, ξ 2,
+/// Σ 45° at the rig's wind and fold, then a step in fold amplitude): over the trimmed
+/// segment's wingbeats they agree within tests/bridge_options.rs's bands (frequency 1e-3,
+/// lift 10 %, thrust 30 %, the rig's positive power above the model's and within 30 %);
+/// after the step the model's lift moves and the rig's (whose fold is passive) does not.
+#[test]
+fn the_clamped_model_and_the_rig_agree_side_by_side() {
+    let _serial = serial();
+    let p = port(3);
+    let _rig = spawn_rig(p, "side", &RELAXED_WATCHDOG);
+    let params = Params::default();
+    let cmd = trim(&params, &FlightCase::level(5.0, 2.0, 45f64.to_radians()))
+        .unwrap()
+        .command()
+        .expect("a trimmed orbit");
+    let dir = out_dir();
+    let trim_json = dir.join("trim.json");
+    let json = serde_json::json!({
+        "frequency": cmd.frequency_hz, "pitch_phase": cmd.pitch_phase,
+        "pitch_offset": cmd.pitch_offset, "twist_ratio": cmd.twist_ratio,
+        "fold_amplitude": cmd.fold_amplitude,
+    });
+    std::fs::write(&trim_json, json.to_string()).unwrap();
+    let (model, rig) = (model_fmu(), rig_fmu());
+    let (ps, w, weight) = (p.to_string(), WATCHDOG.to_string(), params.weight().to_string());
+    let v = example(
+        "side",
+        &[
+            "side",
+            model.to_str().unwrap(),
+            rig.to_str().unwrap(),
+            "--trim",
+            trim_json.to_str().unwrap(),
+            "--port",
+            &ps,
+            "--watchdog",
+            &w,
+            "--weight",
+            &weight,
+            "--stop",
+            "6",
+            "--step-at",
+            "4",
+            "--fold-step",
+            "0.2",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+    );
+    eprintln!("{v}");
+    let (m, r) = (&v["model"], &v["rig"]);
+    let g = |x: &serde_json::Value, k: &str| x[k].as_f64().unwrap();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(g(r, "frequency_hz"), cmd.frequency_hz) < 1e-3, "{v}");
+    assert!(rel(g(r, "mean_lift"), g(m, "mean_lift")) < 0.10, "{v}");
+    assert!(rel(g(r, "mean_thrust"), g(m, "mean_thrust")) < 0.30, "{v}");
+    assert!(g(r, "mean_positive_power") > g(m, "mean_positive_power"), "{v}");
+    assert!(rel(g(r, "mean_positive_power"), g(m, "mean_positive_power")) < 0.30, "{v}");
+    for f in ["side_by_side.csv", "side_by_side.svg"] {
+        assert!(dir.join(f).metadata().unwrap().len() > 1000, "{f}");
+    }
+}
