@@ -24,6 +24,7 @@ $BATWING_RIG_KEY (docs/rig_fmu.md).
 
 import argparse
 import csv
+import ctypes
 import json
 import math
 import os
@@ -36,6 +37,8 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 from fmpy import calloc, free
 
+LOGGER_WITH_ARG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
+                                   ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p)
 COMMAND = ["frequency", "pitch_phase", "pitch_offset", "twist_ratio", "fold_amplitude"]
 
 
@@ -51,11 +54,15 @@ class Fmu:
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.messages = []
 
-        def log(env, instance, status, category, message):
-            self.messages.append(message.decode("utf-8", "replace"))
+        def log(env, instance, status, category, message, arg):
+            # The FMU logs "%s" with the text as its one variadic argument; on x86-64 and
+            # aarch64 Linux a variadic pointer arrives like a sixth fixed argument.
+            text = arg if message == b"%s" and arg else message
+            self.messages.append(text.decode("utf-8", "replace"))
 
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(log)
+        self._log = LOGGER_WITH_ARG(log)
+        cb.logger = ctypes.cast(self._log, fmi2CallbackLoggerTYPE)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self.callbacks = cb
@@ -115,7 +122,7 @@ def fly(args):
         result["error"] = str(e)
         result["error_at"] = t
         result["messages"] = f.messages[-3:]
-        result["rig_fault"] = f.fmu.getInteger([f.vr["rig_fault"]])[0]
+        result["rig_fault"] = int(f.get(["rig_fault"])[0])
         if kill_wall is not None:
             result["after_kill"] = time.monotonic() - kill_wall
     steps = len(walls)
@@ -130,8 +137,8 @@ def fly(args):
         "wall_max": walls[-1] if steps else None,
     })
     if "error" not in result and "freed_at" not in result:
-        result["rig_state"] = f.fmu.getInteger([f.vr["rig_state"]])[0]
-        result["telemetry_gaps"] = f.fmu.getInteger([f.vr["telemetry_gaps"]])[0]
+        result["rig_state"] = int(f.get(["rig_state"])[0])
+        result["telemetry_gaps"] = int(f.get(["telemetry_gaps"])[0])
         f.close()
     print(json.dumps(result))
 

@@ -1,5 +1,6 @@
 //! One measurement of the rig at an instant between two telemetry samples: each channel
-//! interpolated linearly in rig time, the crank angle along the short way round.
+//! interpolated linearly in rig time, the crank angle by the whole turns its rate says it
+//! made (samples can lie far apart after a stall of the rig's loop).
 
 use std::f64::consts::{PI, TAU};
 
@@ -37,6 +38,19 @@ fn lerp(a: f64, b: f64, w: f64) -> f64 {
     a + w * (b - a)
 }
 
+/// How far the crank turned from `a` to `b`, `dt` s apart, rad: the wrapped difference of the
+/// angles plus the whole turns that bring it closest to the mean rate × `dt`.
+fn crank_advance(a: &Telemetry, b: &Telemetry, dt: f64) -> f64 {
+    let mut d = b.crank_angle as f64 - a.crank_angle as f64;
+    if d > PI {
+        d -= TAU;
+    } else if d < -PI {
+        d += TAU;
+    }
+    let expected = 0.5 * (a.crank_rate as f64 + b.crank_rate as f64) * dt;
+    d + TAU * ((expected - d) / TAU).round()
+}
+
 impl Sample {
     /// The measurement at rig time `at_ns` between samples `a` and `b` (`a` before `b`;
     /// at `b` when they coincide).
@@ -48,12 +62,7 @@ impl Sample {
             (at_ns.saturating_sub(a.rig_time_ns) as f64 / span as f64).clamp(0.0, 1.0)
         };
         let l = |x: f32, y: f32| lerp(x as f64, y as f64, w);
-        let mut d = b.crank_angle as f64 - a.crank_angle as f64;
-        if d > PI {
-            d -= TAU;
-        } else if d < -PI {
-            d += TAU;
-        }
+        let d = crank_advance(a, b, span as f64 * 1e-9);
         let current = l(a.motor_current, b.motor_current);
         let crank_rate = l(a.crank_rate, b.crank_rate);
         let crank_torque = current * info.crank_torque_per_amp as f64;
@@ -137,5 +146,16 @@ mod tests {
         assert_eq!(s.state_code(), 2);
         let at_b = Sample::between(&b, &b, 5_000_000, &info());
         assert_eq!(at_b.balance[2], 3.0);
+    }
+
+    #[test]
+    fn samples_a_stall_apart_keep_the_turns_the_rate_made() {
+        // 60 rad/s for 0.2 s: 12 rad, one whole turn and 5.717 rad, seen as −0.566 rad.
+        let a = t(0, 1.0, 0.0);
+        let b = t(200_000_000, (1.0 + 12.0f64).rem_euclid(TAU) as f32, 0.0);
+        let d = crank_advance(&a, &b, 0.2);
+        assert!((d - 12.0).abs() < 1e-5, "{d}");
+        let s = Sample::between(&a, &b, 100_000_000, &info());
+        assert!((s.wingbeat_phase - 7.0f64.rem_euclid(TAU)).abs() < 1e-5);
     }
 }

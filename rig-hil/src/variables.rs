@@ -66,10 +66,11 @@ fn build() -> Vec<Variable> {
         output("bus_voltage", "Bus voltage at the drive, V", |s| s.measured.bus_voltage),
         output("rig_time", "Rig time of the measurement, since the rig started", |s| s.measured.rig_time).unit("s"),
         output("rig_lag", "How far the newest telemetry was ahead of the step's end when the step returned (rig time)", |s| s.lag).unit("s"),
-        output("rig_state", "Rig state from the telemetry flags: 0 Disarmed, 1 Armed, 2 Running, 3 EStopped", |s| f64::from(s.measured.state_code())).ty(i),
-        output("rig_flags", "Telemetry flags (bits: 0 armed, 1 running, 2 e-stop latched, 3 watchdog tripped, 4 ramping, 5 servo saturated, 6 command echo, 7 current limit)", |s| f64::from(s.measured.flags)).ty(i),
-        output("rig_fault", "The fault that failed a step, latched: 0 none, 1 setup, 2 lost, 3 e-stopped, 4 foreign-commanded, 5 disarmed", |s| f64::from(s.fault)).ty(i),
-        output("telemetry_gaps", "Telemetry samples missed since initialisation (sequence gaps)", |s| s.gaps as f64).ty(i),
+        // Codes and counts as Reals: the framework declares no discrete variability.
+        output("rig_state", "Rig state from the telemetry flags: 0 Disarmed, 1 Armed, 2 Running, 3 EStopped", |s| f64::from(s.measured.state_code())),
+        output("rig_flags", "Telemetry flags (bits: 0 armed, 1 running, 2 e-stop latched, 3 watchdog tripped, 4 ramping, 5 servo saturated, 6 command echo, 7 current limit)", |s| f64::from(s.measured.flags)),
+        output("rig_fault", "The fault that failed a step, latched: 0 none, 1 setup, 2 lost, 3 e-stopped, 4 foreign-commanded, 5 disarmed", |s| f64::from(s.fault)),
+        output("telemetry_gaps", "Telemetry samples missed since initialisation (sequence gaps)", |s| s.gaps as f64),
         output("rig_fold_amplitude", "The rig's passive fold amplitude Σ (from its status)", |s| s.rig_fold_amplitude).unit("rad"),
         output("rig_wind_speed", "The rig's tunnel wind speed (from its status)", |s| s.rig_wind_speed).unit("m/s"),
         // Parameters: the link.
