@@ -137,7 +137,10 @@ fn fmpy_flies_the_rig_for_ten_seconds_at_1_and_5_ms() {
         assert!(v.get("error").is_none(), "{v}");
         assert_eq!(v["steps"].as_u64().unwrap(), (10.0 / step).round() as u64);
         let f = v["measured_frequency_hz"].as_f64().unwrap();
-        assert!((f / 9.0 - 1.0).abs() < 0.01, "measured {f} Hz for 9 Hz: {v}");
+        assert!(
+            (f / 9.0 - 1.0).abs() < 0.01,
+            "measured {f} Hz for 9 Hz: {v}"
+        );
         assert_eq!(v["rig_state"], 2, "Running at the end: {v}");
     }
 }
@@ -188,7 +191,10 @@ fn freeing_the_instance_mid_flight_disarms_the_rig() {
         .unwrap_or_else(|| panic!("not disarmed: {:?}", watcher.status()));
     assert_eq!(s.owner, None, "{s:?}");
     assert!(s.accepted >= 3, "the FMU's arm, servo and motor: {s:?}");
-    assert_eq!(s.watchdog_trips, 0, "disarmed by the FMU, not the watchdog: {s:?}");
+    assert_eq!(
+        s.watchdog_trips, 0,
+        "disarmed by the FMU, not the watchdog: {s:?}"
+    );
     watcher.close();
 }
 
@@ -222,7 +228,11 @@ fn the_clamped_model_and_the_rig_agree_side_by_side() {
     });
     std::fs::write(&trim_json, json.to_string()).unwrap();
     let (model, rig) = (model_fmu(), rig_fmu());
-    let (ps, w, weight) = (p.to_string(), WATCHDOG.to_string(), params.weight().to_string());
+    let (ps, w, weight) = (
+        p.to_string(),
+        WATCHDOG.to_string(),
+        params.weight().to_string(),
+    );
     let v = example(
         "side",
         &[
@@ -254,8 +264,14 @@ fn the_clamped_model_and_the_rig_agree_side_by_side() {
     assert!(rel(g(r, "frequency_hz"), cmd.frequency_hz) < 1e-3, "{v}");
     assert!(rel(g(r, "mean_lift"), g(m, "mean_lift")) < 0.10, "{v}");
     assert!(rel(g(r, "mean_thrust"), g(m, "mean_thrust")) < 0.30, "{v}");
-    assert!(g(r, "mean_positive_power") > g(m, "mean_positive_power"), "{v}");
-    assert!(rel(g(r, "mean_positive_power"), g(m, "mean_positive_power")) < 0.30, "{v}");
+    assert!(
+        g(r, "mean_positive_power") > g(m, "mean_positive_power"),
+        "{v}"
+    );
+    assert!(
+        rel(g(r, "mean_positive_power"), g(m, "mean_positive_power")) < 0.30,
+        "{v}"
+    );
     for f in ["side_by_side.csv", "side_by_side.svg"] {
         assert!(dir.join(f).metadata().unwrap().len() > 1000, "{f}");
     }

@@ -16,8 +16,8 @@ pub struct FmuArgs {
 #[derive(Debug, Clone, Subcommand)]
 pub enum FmuCommand {
     /// Build the portable libraries (cargo zigbuild, glibc 2.17 floor, stripped; debug info
-    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu and
-    /// target/fmu/BatWingAutopilot.fmu.
+    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu,
+    /// target/fmu/BatWingAutopilot.fmu and target/fmu/BatWingRig.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -31,7 +31,7 @@ pub enum FmuCommand {
 #[derive(Debug, Clone, Args)]
 pub struct BuildArgs {
     /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWingAutopilot.fmu
-    /// goes beside it.
+    /// and BatWingRig.fmu go beside it.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Pack BatWing.fmu alone, with this built shared library, instead of building the
@@ -39,7 +39,7 @@ pub struct BuildArgs {
     #[arg(long, conflicts_with = "native")]
     pub lib: Option<PathBuf>,
     /// Pack the libraries of the host build (`cargo build --release -p batwing-fmu -p
-    /// batwing-autopilot-fmu`, searched next to this executable and in target/release)
+    /// batwing-autopilot-fmu -p batwing-rig-fmu`, searched next to this executable and in target/release)
     /// instead of building the portable ones: they load only where glibc is as new as this
     /// machine's.
     #[arg(long)]
@@ -49,15 +49,20 @@ pub struct BuildArgs {
 impl BuildArgs {
     /// Packs the FMUs and returns their paths (BatWing.fmu first).
     pub fn run(&self) -> anyhow::Result<Vec<PathBuf>> {
-        use crate::locate::{default_output, find_autopilot_library, find_library, target_dir};
-        use crate::pack::{pack, pack_autopilot};
+        use crate::locate::{
+            default_output, find_autopilot_library, find_library, find_rig_library, target_dir,
+        };
+        use crate::pack::{pack, pack_autopilot, pack_rig};
         use crate::zigbuild::build_portable;
-        let (lib, autopilot) = match (&self.lib, self.native) {
+        let (lib, others) = match (&self.lib, self.native) {
             (Some(l), _) => (l.clone(), None),
-            (None, true) => (find_library()?, Some(find_autopilot_library()?)),
+            (None, true) => (
+                find_library()?,
+                Some((find_autopilot_library()?, find_rig_library()?)),
+            ),
             (None, false) => {
                 let built = build_portable(&target_dir().join("fmu"))?;
-                (built.batwing, Some(built.autopilot))
+                (built.batwing, Some((built.autopilot, built.rig)))
             }
         };
         let out = match (&self.out, self.native || self.lib.is_some()) {
@@ -66,9 +71,11 @@ impl BuildArgs {
             (None, false) => target_dir().join("fmu").join("BatWing.fmu"),
         };
         let mut written = vec![pack(&lib, &out)?];
-        if let Some(a) = autopilot {
+        if let Some((a, r)) = others {
             let name = format!("{}.fmu", batwing_autopilot::fmu::MODEL_IDENTIFIER);
             written.push(pack_autopilot(&a, &out.with_file_name(name))?);
+            let name = format!("{}.fmu", batwing_rig_hil::MODEL_IDENTIFIER);
+            written.push(pack_rig(&r, &out.with_file_name(name))?);
         }
         Ok(written)
     }

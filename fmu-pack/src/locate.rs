@@ -1,5 +1,5 @@
-//! Where things are: the workspace, its target directory, the built cdylibs of BatWing.fmu
-//! and BatWingAutopilot.fmu, and the default place of the packed FMU.
+//! Where things are: the workspace, its target directory, the built cdylibs of BatWing.fmu,
+//! BatWingAutopilot.fmu and BatWingRig.fmu, and the default place of the packed FMU.
 
 use std::path::{Path, PathBuf};
 
@@ -32,6 +32,11 @@ pub fn autopilot_library_file_name() -> String {
     cargo_library_file(batwing_autopilot::fmu::LIB_NAME)
 }
 
+/// File name of the rig FMU's cdylib (`libbatwing_rig_fmu.so` on Linux).
+pub fn rig_library_file_name() -> String {
+    cargo_library_file(batwing_rig_hil::LIB_NAME)
+}
+
 /// Where to look for the cdylib, in order: `$BATWING_FMU_LIB`; the directory of the running
 /// executable and its parent (`target/<profile>/` and `target/<profile>/deps/`);
 /// `$CARGO_TARGET_DIR/release`; `target/release` beside this crate's workspace.
@@ -42,6 +47,11 @@ pub fn library_candidates() -> Vec<PathBuf> {
 /// [`library_candidates`] for the autopilot's cdylib (`$BATWING_AUTOPILOT_FMU_LIB` first).
 pub fn autopilot_library_candidates() -> Vec<PathBuf> {
     candidates(&autopilot_library_file_name(), "BATWING_AUTOPILOT_FMU_LIB")
+}
+
+/// [`library_candidates`] for the rig FMU's cdylib (`$BATWING_RIG_FMU_LIB` first).
+pub fn rig_library_candidates() -> Vec<PathBuf> {
+    candidates(&rig_library_file_name(), "BATWING_RIG_FMU_LIB")
 }
 
 /// Where to look for the cdylib `name`, the variable `env` first.
@@ -78,6 +88,11 @@ pub fn find_autopilot_library() -> Result<PathBuf, PackageError> {
         autopilot_library_candidates(),
         autopilot_library_file_name(),
     )
+}
+
+/// The rig FMU's built cdylib: the first of [`rig_library_candidates`] that exists.
+pub fn find_rig_library() -> Result<PathBuf, PackageError> {
+    first_file(rig_library_candidates(), rig_library_file_name())
 }
 
 /// The first of `c` that is a file, else the error naming `name` and the places searched.

@@ -1,4 +1,4 @@
-//! Packs an FMU (BatWing.fmu or BatWingAutopilot.fmu): modelDescription.xml, the library under `binaries/<platform>/` and
+//! Packs an FMU (BatWing.fmu, BatWingAutopilot.fmu or BatWingRig.fmu): modelDescription.xml, the library under `binaries/<platform>/` and
 //! documentation/index.html, in a zip.
 
 use std::fs::File;
@@ -28,6 +28,15 @@ impl FmuFiles {
             identifier: batwing_fmu::MODEL_IDENTIFIER,
             model_description: batwing_fmu::model_description(),
             index_html: batwing_fmu::index_html(),
+        }
+    }
+
+    /// BatWingRig.fmu's files.
+    pub fn rig() -> Self {
+        Self {
+            identifier: batwing_rig_hil::MODEL_IDENTIFIER,
+            model_description: batwing_rig_hil::model_description(),
+            index_html: batwing_rig_hil::index_html(),
         }
     }
 
@@ -79,4 +88,9 @@ pub fn pack(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
 /// Packs BatWingAutopilot.fmu with `library` into `out`. Returns `out`.
 pub fn pack_autopilot(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
     pack_files(&FmuFiles::autopilot(), library, out)
+}
+
+/// Packs BatWingRig.fmu with `library` into `out`. Returns `out`.
+pub fn pack_rig(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
+    pack_files(&FmuFiles::rig(), library, out)
 }

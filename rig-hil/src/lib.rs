@@ -43,8 +43,20 @@ mod tests {
         let c = batwing_fmu::config::default_command();
         let i = Inputs::default();
         assert_eq!(
-            [i.frequency, i.pitch_phase, i.pitch_offset, i.twist_ratio, i.fold_amplitude],
-            [c.frequency_hz, c.pitch_phase, c.pitch_offset, c.twist_ratio, c.fold_amplitude]
+            [
+                i.frequency,
+                i.pitch_phase,
+                i.pitch_offset,
+                i.twist_ratio,
+                i.fold_amplitude
+            ],
+            [
+                c.frequency_hz,
+                c.pitch_phase,
+                c.pitch_offset,
+                c.twist_ratio,
+                c.fold_amplitude
+            ]
         );
     }
 }

@@ -108,9 +108,9 @@ impl Link {
         );
         let timeout = Duration::from_secs_f64(config.connect_timeout);
         let armed = arm(&client, timeout)?;
-        let telemetry = client.take_telemetry().ok_or(RigFault::Setup(
-            "the telemetry queue was taken".into(),
-        ))?;
+        let telemetry = client
+            .take_telemetry()
+            .ok_or(RigFault::Setup("the telemetry queue was taken".into()))?;
         let period = Duration::from_secs_f64(config.watchdog_period / 4.0);
         let heartbeats = Heartbeats::start(client.clone(), period);
         let mut link = Self {
@@ -209,9 +209,9 @@ impl Link {
                 Ok(Some(t))
             }
             Err(RecvTimeoutError::Timeout) => Ok(None),
-            Err(RecvTimeoutError::Disconnected) => Err(RigFault::Lost(
-                "the telemetry subscription ended".into(),
-            )),
+            Err(RecvTimeoutError::Disconnected) => {
+                Err(RigFault::Lost("the telemetry subscription ended".into()))
+            }
         }
     }
 
@@ -283,9 +283,9 @@ impl Link {
             let _ = self.client.arm(false);
             let alive = self.client.rig_alive() && self.fault.is_none();
             if alive {
-                let _ = self.client.wait_status(Duration::from_secs(1), |s| {
-                    s.state == RigState::Disarmed
-                });
+                let _ = self
+                    .client
+                    .wait_status(Duration::from_secs(1), |s| s.state == RigState::Disarmed);
             }
         }
         self.heartbeats.stop();
@@ -324,7 +324,9 @@ fn arm(client: &RigClient, timeout: Duration) -> Result<RigStatus, RigFault> {
         .map_err(|e| RigFault::Setup(e.to_string()))?;
     let me = client.owner();
     client
-        .wait_status(timeout, |s| s.state == RigState::Armed && s.owner == Some(me))
+        .wait_status(timeout, |s| {
+            s.state == RigState::Armed && s.owner == Some(me)
+        })
         .ok_or_else(|| {
             RigFault::Setup(format!(
                 "rig {id} did not arm within {} s (last refusal: {:?})",

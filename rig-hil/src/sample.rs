@@ -141,7 +141,11 @@ mod tests {
         assert!((s.rig_time - 1.25e-3).abs() < 1e-15);
         // 6.2 → 0.1 + 2π is a step of 0.183 rad; a quarter of it from 6.2.
         let want = (6.2f32 as f64 + 0.25 * (0.1f32 as f64 + TAU - 6.2f32 as f64)).rem_euclid(TAU);
-        assert!((s.wingbeat_phase - want).abs() < 1e-12, "{}", s.wingbeat_phase);
+        assert!(
+            (s.wingbeat_phase - want).abs() < 1e-12,
+            "{}",
+            s.wingbeat_phase
+        );
         assert!((s.power - 2.0 * 0.01 * 60.0).abs() < 1e-6);
         assert_eq!(s.state_code(), 2);
         let at_b = Sample::between(&b, &b, 5_000_000, &info());

@@ -94,7 +94,11 @@ impl Sim {
         sim.rig_wind_speed = link.info.wind_speed as f64;
         let message = format!(
             "rig {} armed at rig time {:.3} s, crank at {} Hz; wind {} m/s, passive fold {:.4} rad",
-            env.rig_id, measured.rig_time, inputs.frequency, link.info.wind_speed, link.info.fold_amplitude
+            env.rig_id,
+            measured.rig_time,
+            inputs.frequency,
+            link.info.wind_speed,
+            link.info.fold_amplitude
         );
         sim.clock = Some(Arc::new(Clock {
             link: Mutex::new(link),
