@@ -16,8 +16,8 @@ pub struct FmuArgs {
 #[derive(Debug, Clone, Subcommand)]
 pub enum FmuCommand {
     /// Build the portable libraries (cargo zigbuild, glibc 2.17 floor, stripped; debug info
-    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu,
-    /// target/fmu/BatWingAutopilot.fmu and target/fmu/BatWingRig.fmu.
+    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu and
+    /// target/fmu/BatWingAutopilot.fmu; with --native, also target/fmu/BatWingRig.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -31,7 +31,7 @@ pub enum FmuCommand {
 #[derive(Debug, Clone, Args)]
 pub struct BuildArgs {
     /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWingAutopilot.fmu
-    /// and BatWingRig.fmu go beside it.
+    /// (and with --native BatWingRig.fmu) go beside it.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Pack BatWing.fmu alone, with this built shared library, instead of building the
@@ -58,11 +58,13 @@ impl BuildArgs {
             (Some(l), _) => (l.clone(), None),
             (None, true) => (
                 find_library()?,
-                Some((find_autopilot_library()?, find_rig_library()?)),
+                Some((find_autopilot_library()?, Some(find_rig_library()?))),
             ),
             (None, false) => {
                 let built = build_portable(&target_dir().join("fmu"))?;
-                (built.batwing, Some((built.autopilot, built.rig)))
+                // BatWingRig.fmu has no portable build yet: its library links Zenoh and
+                // iceoryx2, whose glibc 2.17 cross build has not been checked.
+                (built.batwing, Some((built.autopilot, None)))
             }
         };
         let out = match (&self.out, self.native || self.lib.is_some()) {
@@ -74,8 +76,10 @@ impl BuildArgs {
         if let Some((a, r)) = others {
             let name = format!("{}.fmu", batwing_autopilot::fmu::MODEL_IDENTIFIER);
             written.push(pack_autopilot(&a, &out.with_file_name(name))?);
-            let name = format!("{}.fmu", batwing_rig_hil::MODEL_IDENTIFIER);
-            written.push(pack_rig(&r, &out.with_file_name(name))?);
+            if let Some(r) = r {
+                let name = format!("{}.fmu", batwing_rig_hil::MODEL_IDENTIFIER);
+                written.push(pack_rig(&r, &out.with_file_name(name))?);
+            }
         }
         Ok(written)
     }

@@ -1,4 +1,4 @@
-//! The portable build of the libraries of BatWing.fmu, BatWingAutopilot.fmu and BatWingRig.fmu: `cargo zigbuild` for the platform's target
+//! The portable build of the libraries of BatWing.fmu and BatWingAutopilot.fmu: `cargo zigbuild` for the platform's target
 //! with its glibc floor (no system C toolchain needed), split by objcopy into a stripped
 //! library and its debug info.
 
@@ -9,10 +9,7 @@ use batwing_fmi::platform::{GLIBC_FLOOR, PORTABLE_TARGET};
 use batwing_fmu::MODEL_IDENTIFIER;
 
 use crate::error::{io, PackageError};
-use crate::locate::{
-    autopilot_library_file_name, library_file_name, rig_library_file_name, target_dir,
-    workspace_dir,
-};
+use crate::locate::{autopilot_library_file_name, library_file_name, target_dir, workspace_dir};
 
 /// Runs `cmd`, refusing a failure to start or a non-zero exit.
 fn run(cmd: &mut Command) -> Result<(), PackageError> {
@@ -69,19 +66,17 @@ pub fn zig_toolchain() -> Result<PathBuf, PackageError> {
     Ok(bin)
 }
 
-/// The stripped portable libraries of the three FMUs.
+/// The stripped portable libraries of both FMUs.
 #[derive(Debug, Clone)]
 pub struct PortableLibraries {
     /// BatWing.so.
     pub batwing: PathBuf,
     /// BatWingAutopilot.so.
     pub autopilot: PathBuf,
-    /// BatWingRig.so.
-    pub rig: PathBuf,
 }
 
 /// Builds the shipped libraries: `cargo zigbuild --release --target
-/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu -p batwing-rig-fmu --lib` (glibc
+/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu --lib` (glibc
 /// 2.17 floor, no system toolchain needed), then splits each into the stripped
 /// `<identifier>.so` and its debug info `<identifier>.so.debug` (linked by a
 /// .gnu_debuglink) in `out_dir`.
@@ -101,8 +96,7 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
         .env("PATH", &path)
         .env("CARGO_TARGET_DIR", target_dir())
         .args(["zigbuild", "--release", "-p", batwing_fmu::PACKAGE])
-        .args(["-p", batwing_autopilot::fmu::PACKAGE])
-        .args(["-p", batwing_rig_hil::PACKAGE, "--lib", "--target"])
+        .args(["-p", batwing_autopilot::fmu::PACKAGE, "--lib", "--target"])
         .arg(format!("{PORTABLE_TARGET}.{GLIBC_FLOOR}")))?;
     let built = target_dir().join(PORTABLE_TARGET).join("release");
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
@@ -112,11 +106,6 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
             &built.join(autopilot_library_file_name()),
             out_dir,
             batwing_autopilot::fmu::MODEL_IDENTIFIER,
-        )?,
-        rig: split(
-            &built.join(rig_library_file_name()),
-            out_dir,
-            batwing_rig_hil::MODEL_IDENTIFIER,
         )?,
     })
 }
