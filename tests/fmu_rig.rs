@@ -272,6 +272,15 @@ fn the_clamped_model_and_the_rig_agree_side_by_side() {
         rel(g(r, "mean_positive_power"), g(m, "mean_positive_power")) < 0.30,
         "{v}"
     );
+    // The fold step reaches the model's lift and not the rig's passive fold.
+    assert!(
+        rel(g(m, "mean_lift_after_step"), g(m, "mean_lift")) > 0.05,
+        "{v}"
+    );
+    assert!(
+        rel(g(r, "mean_lift_after_step"), g(r, "mean_lift")) < 0.02,
+        "{v}"
+    );
     for f in ["side_by_side.csv", "side_by_side.svg"] {
         assert!(dir.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
