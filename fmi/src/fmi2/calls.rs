@@ -63,7 +63,8 @@ pub enum Func {
 pub struct Modes(u16);
 
 impl Modes {
-    const fn of(modes: &[Mode]) -> Self {
+    /// The set of `modes`.
+    pub const fn of(modes: &[Mode]) -> Self {
         let mut bits = 0;
         let mut k = 0;
         while k < modes.len() {

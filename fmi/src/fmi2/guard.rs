@@ -5,7 +5,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::calls::Func;
+use super::calls::{Func, Kinds, Modes};
 use super::ffi::{fmi2Component, fmi2Status, fmi2_status, FMI2_ERROR, FMI2_FATAL, FMI2_OK};
 use super::instance::{Instance, INSTANCE_MAGIC};
 use super::mode::Mode;
@@ -37,8 +37,11 @@ pub unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instanc
 
 /// Refuses a call the call sequence does not allow in the instance's interface type or
 /// state: fmi2Error, or fmi2Fatal in the Fatal state, with a log message.
-fn refuse_sequence<M: Model>(inst: &Instance<M>, name: &str, func: Func) -> Option<fmi2Status> {
-    let (kinds, modes) = func.allowed();
+fn refuse_sequence<M: Model>(
+    inst: &Instance<M>,
+    name: &str,
+    (kinds, modes): (Kinds, Modes),
+) -> Option<fmi2Status> {
     if !modes.contains(inst.mode) {
         if inst.mode == Mode::Fatal {
             inst.logger.log(
@@ -80,13 +83,28 @@ pub unsafe fn call<M: Model>(
     f: impl FnOnce(&mut Instance<M>) -> Result<Status, FmuError>,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
+    unsafe { call_allowed(c, name, func.allowed(), f) }
+}
+
+/// [`call`] with the call sequence given as the interface types and states the function
+/// may be called in (the FMI 3.0 adapter passes its own table's entry).
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn call_allowed<M: Model>(
+    c: fmi2Component,
+    name: &str,
+    allowed: (Kinds, Modes),
+    f: impl FnOnce(&mut Instance<M>) -> Result<Status, FmuError>,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return FMI2_ERROR;
     };
     if inst.logger.calls_enabled() {
         inst.logger.log(FMI2_OK, "logCalls", name);
     }
-    if let Some(status) = refuse_sequence(inst, name, func) {
+    if let Some(status) = refuse_sequence(inst, name, allowed) {
         return status;
     }
     match catch_unwind(AssertUnwindSafe(|| f(inst))) {

@@ -1,15 +1,23 @@
 //! The host's FMI 2.0 logger and which categories are on.
 
 use std::ffi::CString;
+use std::os::raw::{c_char, c_void};
 
 use super::ffi::{fmi2CallbackFunctions, fmi2Status};
 use crate::error::FmuError;
 use crate::log_categories::{Categories, LOG_CALLS, LOG_CATEGORIES};
 
-/// The host's logger and which categories are on.
+/// The FMI 3.0 host's logger, `fmi3LogMessageCallback`: `(instanceEnvironment, status,
+/// category, message)`, no format string.
+pub type Fmi3LogMessage =
+    unsafe extern "C" fn(*mut c_void, fmi2Status, *const c_char, *const c_char);
+
+/// The host's logger and which categories are on. FMI 2.0 and FMI 3.0 instances share it;
+/// only the callback differs.
 #[derive(Debug, Clone)]
 pub struct Logger {
     callbacks: Option<fmi2CallbackFunctions>,
+    fmi3: Option<(*mut c_void, Fmi3LogMessage)>,
     name: CString,
     categories: Categories,
 }
@@ -20,8 +28,23 @@ impl Logger {
     pub fn new(callbacks: Option<fmi2CallbackFunctions>, name: &str, logging_on: bool) -> Self {
         Self {
             callbacks,
+            fmi3: None,
             name: CString::new(name.replace('\0', " ")).unwrap_or_default(),
             categories: Categories::new(logging_on),
+        }
+    }
+
+    /// A logger for an FMI 3.0 instance `name`: the host's `logMessage` (None: no logging)
+    /// called with `environment`. Categories as [`Logger::new`].
+    pub fn fmi3(
+        environment: *mut c_void,
+        log_message: Option<Fmi3LogMessage>,
+        name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Self {
+            fmi3: log_message.map(|f| (environment, f)),
+            ..Self::new(None, name, logging_on)
         }
     }
 
@@ -50,6 +73,13 @@ impl Logger {
     /// Sends `message` to the host under `category` with `status`, when that category is on.
     pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
         if !self.enabled(category) {
+            return;
+        }
+        if let Some((env, f)) = self.fmi3 {
+            let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+            let cat = CString::new(category).unwrap_or_default();
+            // SAFETY: the host gave us this function pointer and its environment.
+            unsafe { f(env, status, cat.as_ptr(), msg.as_ptr()) };
             return;
         }
         let Some(cb) = self.callbacks else { return };
