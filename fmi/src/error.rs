@@ -12,7 +12,7 @@ pub enum FmuError {
     #[error("{0} is NULL")]
     NullPointer(&'static str),
     /// The call is not allowed in the instance's current state (FMI 2.0 state machine).
-    #[error("not allowed in state {state} (FMI 2.0 call sequence)")]
+    #[error("not allowed in state {state} (FMI call sequence)")]
     IllegalCall {
         /// The state the instance was in.
         state: &'static str,

@@ -3,6 +3,7 @@
 pub mod doc;
 pub mod error;
 pub mod fmi2;
+pub mod fmi3;
 pub mod fmu_state;
 pub mod log_categories;
 pub mod model;

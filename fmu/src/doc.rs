@@ -11,7 +11,7 @@ use crate::sim::{Sim, MAX_SUBSTEPS};
 /// and **bold**; rendered into documentation/index.html and docs/fmu.md.
 pub const REFUSALS: &[(&str, &str)] = &[
     (
-        "`not allowed in state S (FMI 2.0 call sequence)`",
+        "`not allowed in state S (FMI call sequence)`",
         "The call is not allowed in the instance's state S (table `batwing_fmi::fmi2::calls::Func::allowed`, from FMI 2.0 §3.2.3 and §4.2.4), e.g. `fmi2DoStep` before initialisation or after `fmi2Terminate`.",
     ),
     (
