@@ -1,9 +1,11 @@
 #![doc = include_str!("../README.md")]
 
+pub mod arrays;
 pub mod config;
 pub mod directional;
 pub mod doc;
 pub mod error;
+#[cfg(feature = "fmi2-exports")]
 pub mod export;
 pub mod inputs;
 pub mod model;
@@ -35,6 +37,16 @@ pub fn model_description() -> String {
 /// BatWing.fmu's documentation/index.html.
 pub fn index_html() -> String {
     batwing_fmi::fmi2::doc::index_html::<Sim>()
+}
+
+/// BatWing3.fmu's modelDescription.xml (FMI 3.0).
+pub fn model_description_3() -> String {
+    batwing_fmi::fmi3::xml::model_description::<Sim>()
+}
+
+/// BatWing3.fmu's documentation/index.html.
+pub fn index_html_3() -> String {
+    batwing_fmi::fmi3::doc::index_html::<Sim>()
 }
 
 /// Name of the cargo package that builds the cdylib.

@@ -308,6 +308,18 @@ impl Sim {
         o
     }
 
+    /// The left wing's blade-element loads at the current time, root to tip (one per
+    /// segment; evaluated with the outputs and cached with them).
+    pub fn segment_loads(&mut self) -> &[SegmentLoad] {
+        self.outputs();
+        &self.segments
+    }
+
+    /// Blade element `i` of the loads [`Sim::segment_loads`] last evaluated.
+    pub fn segment_load(&self, i: usize) -> &SegmentLoad {
+        &self.segments[i]
+    }
+
     fn evaluate(&mut self) -> Outputs {
         let params = self.model.params();
         let n = params.segments;
