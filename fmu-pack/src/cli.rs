@@ -16,8 +16,8 @@ pub struct FmuArgs {
 #[derive(Debug, Clone, Subcommand)]
 pub enum FmuCommand {
     /// Build the portable libraries (cargo zigbuild, glibc 2.17 floor, stripped; debug info
-    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu and
-    /// target/fmu/BatWingAutopilot.fmu.
+    /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu, target/fmu/BatWing3.fmu
+    /// (FMI 3.0) and target/fmu/BatWingAutopilot.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -30,8 +30,8 @@ pub enum FmuCommand {
 /// Options of `batwing fmu build`.
 #[derive(Debug, Clone, Args)]
 pub struct BuildArgs {
-    /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWingAutopilot.fmu
-    /// goes beside it.
+    /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWing3.fmu and
+    /// BatWingAutopilot.fmu go beside it.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Pack BatWing.fmu alone, with this built shared library, instead of building the
@@ -39,7 +39,7 @@ pub struct BuildArgs {
     #[arg(long, conflicts_with = "native")]
     pub lib: Option<PathBuf>,
     /// Pack the libraries of the host build (`cargo build --release -p batwing-fmu -p
-    /// batwing-autopilot-fmu`, searched next to this executable and in target/release)
+    /// batwing-fmu3 -p batwing-autopilot-fmu`, searched next to this executable and in target/release)
     /// instead of building the portable ones: they load only where glibc is as new as this
     /// machine's.
     #[arg(long)]
@@ -49,15 +49,20 @@ pub struct BuildArgs {
 impl BuildArgs {
     /// Packs the FMUs and returns their paths (BatWing.fmu first).
     pub fn run(&self) -> anyhow::Result<Vec<PathBuf>> {
-        use crate::locate::{default_output, find_autopilot_library, find_library, target_dir};
-        use crate::pack::{pack, pack_autopilot};
+        use crate::locate::{
+            default_output, find_autopilot_library, find_library, find_library3, target_dir,
+        };
+        use crate::pack::{pack, pack3, pack_autopilot};
         use crate::zigbuild::build_portable;
-        let (lib, autopilot) = match (&self.lib, self.native) {
+        let (lib, others) = match (&self.lib, self.native) {
             (Some(l), _) => (l.clone(), None),
-            (None, true) => (find_library()?, Some(find_autopilot_library()?)),
+            (None, true) => (
+                find_library()?,
+                Some((find_library3()?, find_autopilot_library()?)),
+            ),
             (None, false) => {
                 let built = build_portable(&target_dir().join("fmu"))?;
-                (built.batwing, Some(built.autopilot))
+                (built.batwing, Some((built.batwing3, built.autopilot)))
             }
         };
         let out = match (&self.out, self.native || self.lib.is_some()) {
@@ -66,7 +71,9 @@ impl BuildArgs {
             (None, false) => target_dir().join("fmu").join("BatWing.fmu"),
         };
         let mut written = vec![pack(&lib, &out)?];
-        if let Some(a) = autopilot {
+        if let Some((b3, a)) = others {
+            let name3 = format!("{}.fmu", batwing_fmu::arrays::MODEL_IDENTIFIER_3);
+            written.push(pack3(&b3, &out.with_file_name(name3))?);
             let name = format!("{}.fmu", batwing_autopilot::fmu::MODEL_IDENTIFIER);
             written.push(pack_autopilot(&a, &out.with_file_name(name))?);
         }

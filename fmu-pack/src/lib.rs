@@ -7,4 +7,4 @@ pub mod pack;
 pub mod zigbuild;
 
 pub use error::PackageError;
-pub use pack::{pack, pack_autopilot, pack_files, FmuFiles};
+pub use pack::{pack, pack3, pack_autopilot, pack_files, FmuFiles};

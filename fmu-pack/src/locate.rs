@@ -27,6 +27,21 @@ pub fn library_file_name() -> String {
     cargo_library_file(batwing_fmu::LIB_NAME)
 }
 
+/// File name of BatWing3.fmu's cdylib (`libbatwing_fmu3.so` on Linux).
+pub fn library3_file_name() -> String {
+    cargo_library_file(batwing_fmu::arrays::LIB_NAME_3)
+}
+
+/// [`library_candidates`] for BatWing3.fmu's cdylib (`$BATWING_FMU3_LIB` first).
+pub fn library3_candidates() -> Vec<PathBuf> {
+    candidates(&library3_file_name(), "BATWING_FMU3_LIB")
+}
+
+/// BatWing3.fmu's built cdylib: the first of [`library3_candidates`] that exists.
+pub fn find_library3() -> Result<PathBuf, PackageError> {
+    first_file(library3_candidates(), library3_file_name())
+}
+
 /// File name of the autopilot's cdylib (`libbatwing_autopilot_fmu.so` on Linux).
 pub fn autopilot_library_file_name() -> String {
     cargo_library_file(batwing_autopilot::fmu::LIB_NAME)

@@ -1,11 +1,11 @@
-//! Packs an FMU (BatWing.fmu or BatWingAutopilot.fmu): modelDescription.xml, the library under `binaries/<platform>/` and
+//! Packs an FMU (BatWing.fmu, BatWing3.fmu or BatWingAutopilot.fmu): modelDescription.xml, the library under `binaries/<platform>/` and
 //! documentation/index.html, in a zip.
 
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use batwing_fmi::platform::{binaries_folder, fmu_library_path};
+use batwing_fmi::platform::fmu_library_path;
 use zip::write::SimpleFileOptions;
 
 use crate::error::{io, PackageError};
@@ -28,6 +28,25 @@ impl FmuFiles {
             identifier: batwing_fmu::MODEL_IDENTIFIER,
             model_description: batwing_fmu::model_description(),
             index_html: batwing_fmu::index_html(),
+        }
+    }
+
+    /// BatWing3.fmu's files (FMI 3.0).
+    pub fn batwing3() -> Self {
+        Self {
+            identifier: batwing_fmu::arrays::MODEL_IDENTIFIER_3,
+            model_description: batwing_fmu::model_description_3(),
+            index_html: batwing_fmu::index_html_3(),
+        }
+    }
+
+    /// The library's path inside the FMU: `binaries/x86_64-linux/` for an FMI 3.0 model
+    /// description, `binaries/linux64/` for FMI 2.0.
+    pub fn library_path(&self) -> String {
+        if self.model_description.contains("fmiVersion=\"3.0\"") {
+            batwing_fmi::fmi3::fmu_library_path(self.identifier)
+        } else {
+            fmu_library_path(self.identifier)
         }
     }
 
@@ -57,9 +76,11 @@ pub fn pack_files(files: &FmuFiles, library: &Path, out: &Path) -> Result<PathBu
         zip.start_file("modelDescription.xml", opts)?;
         zip.write_all(files.model_description.as_bytes())
             .map_err(io(&tmp))?;
+        let lib_path = files.library_path();
+        let folder = lib_path.rsplit_once('/').map_or("binaries", |(d, _)| d);
         zip.add_directory("binaries/", opts)?;
-        zip.add_directory(format!("binaries/{}/", binaries_folder()), opts)?;
-        zip.start_file(fmu_library_path(files.identifier), opts)?;
+        zip.add_directory(format!("{folder}/"), opts)?;
+        zip.start_file(lib_path.as_str(), opts)?;
         zip.write_all(&lib).map_err(io(&tmp))?;
         zip.add_directory("documentation/", opts)?;
         zip.start_file("documentation/index.html", opts)?;
@@ -74,6 +95,11 @@ pub fn pack_files(files: &FmuFiles, library: &Path, out: &Path) -> Result<PathBu
 /// Packs BatWing.fmu with `library` into `out`. Returns `out`.
 pub fn pack(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
     pack_files(&FmuFiles::batwing(), library, out)
+}
+
+/// Packs BatWing3.fmu with `library` into `out`. Returns `out`.
+pub fn pack3(library: &Path, out: &Path) -> Result<PathBuf, PackageError> {
+    pack_files(&FmuFiles::batwing3(), library, out)
 }
 
 /// Packs BatWingAutopilot.fmu with `library` into `out`. Returns `out`.

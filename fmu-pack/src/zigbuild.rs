@@ -1,4 +1,4 @@
-//! The portable build of the libraries of BatWing.fmu and BatWingAutopilot.fmu: `cargo zigbuild` for the platform's target
+//! The portable build of the libraries of BatWing.fmu, BatWing3.fmu and BatWingAutopilot.fmu: `cargo zigbuild` for the platform's target
 //! with its glibc floor (no system C toolchain needed), split by objcopy into a stripped
 //! library and its debug info.
 
@@ -9,7 +9,9 @@ use batwing_fmi::platform::{GLIBC_FLOOR, PORTABLE_TARGET};
 use batwing_fmu::MODEL_IDENTIFIER;
 
 use crate::error::{io, PackageError};
-use crate::locate::{autopilot_library_file_name, library_file_name, target_dir, workspace_dir};
+use crate::locate::{
+    autopilot_library_file_name, library3_file_name, library_file_name, target_dir, workspace_dir,
+};
 
 /// Runs `cmd`, refusing a failure to start or a non-zero exit.
 fn run(cmd: &mut Command) -> Result<(), PackageError> {
@@ -73,10 +75,13 @@ pub struct PortableLibraries {
     pub batwing: PathBuf,
     /// BatWingAutopilot.so.
     pub autopilot: PathBuf,
+    /// BatWing3.so.
+    pub batwing3: PathBuf,
 }
 
 /// Builds the shipped libraries: `cargo zigbuild --release --target
-/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu --lib` (glibc
+/// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu --lib`, then the
+/// same for `-p batwing-fmu3` alone (glibc
 /// 2.17 floor, no system toolchain needed), then splits each into the stripped
 /// `<identifier>.so` and its debug info `<identifier>.so.debug` (linked by a
 /// .gnu_debuglink) in `out_dir`.
@@ -91,13 +96,23 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
     })?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     eprintln!("fmu build: cargo zigbuild for {PORTABLE_TARGET} with glibc {GLIBC_FLOOR}");
-    run(Command::new(cargo)
-        .current_dir(workspace_dir())
-        .env("PATH", &path)
-        .env("CARGO_TARGET_DIR", target_dir())
-        .args(["zigbuild", "--release", "-p", batwing_fmu::PACKAGE])
-        .args(["-p", batwing_autopilot::fmu::PACKAGE, "--lib", "--target"])
-        .arg(format!("{PORTABLE_TARGET}.{GLIBC_FLOOR}")))?;
+    // BatWing3.so on its own: built with the FMI 2.0 FMU's crate in one invocation, it
+    // would link that crate's FMI 2.0 exports too (features unify).
+    for packages in [
+        &[batwing_fmu::PACKAGE, batwing_autopilot::fmu::PACKAGE][..],
+        &[batwing_fmu::arrays::PACKAGE_3][..],
+    ] {
+        let mut cmd = Command::new(&cargo);
+        cmd.current_dir(workspace_dir())
+            .env("PATH", &path)
+            .env("CARGO_TARGET_DIR", target_dir())
+            .args(["zigbuild", "--release", "--lib", "--target"])
+            .arg(format!("{PORTABLE_TARGET}.{GLIBC_FLOOR}"));
+        for p in packages {
+            cmd.args(["-p", p]);
+        }
+        run(&mut cmd)?;
+    }
     let built = target_dir().join(PORTABLE_TARGET).join("release");
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
     Ok(PortableLibraries {
@@ -106,6 +121,11 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
             &built.join(autopilot_library_file_name()),
             out_dir,
             batwing_autopilot::fmu::MODEL_IDENTIFIER,
+        )?,
+        batwing3: split(
+            &built.join(library3_file_name()),
+            out_dir,
+            batwing_fmu::arrays::MODEL_IDENTIFIER_3,
         )?,
     })
 }

@@ -43,6 +43,11 @@ pub fn array_vr<M: Fmi3Model>(k: usize) -> u32 {
     (M::variables().len() + k) as u32
 }
 
+/// The value reference of the independent variable `time` (s), after the arrays.
+pub fn time_vr<M: Fmi3Model>() -> u32 {
+    (M::variables().len() + M::arrays().len()) as u32
+}
+
 /// The array with value reference `vr`, and its position.
 pub fn array_by_vr<M: Fmi3Model>(vr: u32) -> Option<(usize, &'static ArrayVar<M>)> {
     let k = (vr as usize).checked_sub(M::variables().len())?;

@@ -8,7 +8,7 @@
 use super::calls::Func;
 use super::ffi::*;
 use super::guard::call;
-use super::model::{array_by_vr, size_variable, Fmi3Model};
+use super::model::{array_by_vr, size_variable, time_vr, Fmi3Model};
 use crate::error::FmuError;
 use crate::fmi2::guard::{ok, slice, slice_mut};
 use crate::fmi2::{Instance, Mode};
@@ -117,6 +117,9 @@ pub fn get_float64_values<M: Fmi3Model>(
         if let Some((_, a)) = array_by_vr::<M>(vr) {
             (a.get)(&mut inst.sim, &mut out[at..at + n]);
             at += n;
+        } else if vr == time_vr::<M>() {
+            out[at] = inst.sim.time();
+            at += 1;
         } else {
             scalar_of::<M>(vr, Type3::Float64)?;
             inst.get(VarType::Real, &[vr], &mut out[at..=at])?;
@@ -157,6 +160,13 @@ fn set_scalars<M: Fmi3Model>(
                 name: a.name,
                 vr,
                 when: "ever (an output)",
+            });
+        }
+        if vr == time_vr::<M>() {
+            return Err(FmuError::NotSettable {
+                name: "time",
+                vr,
+                when: "ever (the independent variable)",
             });
         }
         t = scalar_of::<M>(vr, ty)?;

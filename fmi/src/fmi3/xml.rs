@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::fmt::Write;
 use std::sync::{Mutex, OnceLock};
 
-use super::model::{array_vr, size_variable, Fmi3Model};
+use super::model::{array_vr, size_variable, time_vr, Fmi3Model};
 use super::structure::{model_structure, Unknown3};
 use super::values::{scalar_type, Type3};
 use crate::fmi2::xml::{esc, real};
@@ -29,6 +29,7 @@ fn unit_definitions<M: Fmi3Model>(w: &mut String) {
     let used = |u: &str| {
         M::variables().iter().any(|v| v.unit == Some(u))
             || M::arrays().iter().any(|a| a.unit == Some(u))
+            || u == "s"
     };
     writeln!(w, "  <UnitDefinitions>").unwrap();
     for (name, [kg, m, s, rad], display) in UNITS {
@@ -124,7 +125,7 @@ fn scalar<M: Fmi3Model>(w: &mut String, v: &Var<M>) {
 }
 
 /// ModelVariables: every scalar of the table, then the arrays, each with one Dimension
-/// sized by the structural parameter.
+/// sized by the structural parameter, then the independent variable `time`.
 fn model_variables<M: Fmi3Model>(w: &mut String) {
     writeln!(w, "  <ModelVariables>").unwrap();
     for v in M::variables() {
@@ -149,6 +150,12 @@ fn model_variables<M: Fmi3Model>(w: &mut String) {
         )
         .unwrap();
     }
+    writeln!(
+        w,
+        "    <Float64 name=\"time\" valueReference=\"{}\" description=\"Simulated time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>",
+        time_vr::<M>()
+    )
+    .unwrap();
     writeln!(w, "  </ModelVariables>").unwrap();
 }
 
