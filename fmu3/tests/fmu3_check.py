@@ -27,9 +27,16 @@ md3, md2 = read_model_description(fmu3), read_model_description(fmu2)
 check(md3.fmiVersion == "3.0" and md3.coSimulation is not None and md3.modelExchange is not None,
       "FMI 3.0, CS and ME interfaces declared")
 by3 = {v.name: v for v in md3.modelVariables}
+
+
+def unit3(w):
+    """A variable's unit: its own, or its declared type's (BatWing3.fmu declares units there)."""
+    return w.unit or (w.declaredType.unit if w.declaredType else None)
+
+
 for v in md2.modelVariables:
     w = by3.get(v.name)
-    check(w is not None and w.unit == v.unit and w.causality in (v.causality, "structuralParameter"),
+    check(w is not None and unit3(w) == v.unit and w.causality in (v.causality, "structuralParameter"),
           f"FMI 2.0 scalar {v.name} kept (unit {v.unit}, causality {w.causality if w else None})")
 
 trim = {"start_on_trim": True, "trim_speed": 5.0, "trim_twist": 1.0, "trim_fold": math.radians(45.0)}

@@ -26,14 +26,9 @@ fn capabilities(w: &mut String, id: &str, derivatives: bool) {
 
 /// UnitDefinitions: only the units the scalars and arrays use.
 fn unit_definitions<M: Fmi3Model>(w: &mut String) {
-    let used = |u: &str| {
-        M::variables().iter().any(|v| v.unit == Some(u))
-            || M::arrays().iter().any(|a| a.unit == Some(u))
-            || u == "s"
-    };
     writeln!(w, "  <UnitDefinitions>").unwrap();
     for (name, [kg, m, s, rad], display) in UNITS {
-        if *name == "1" || !used(name) {
+        if *name == "1" || !unit_used::<M>(name) {
             continue;
         }
         let mut base = String::new();
@@ -50,6 +45,36 @@ fn unit_definitions<M: Fmi3Model>(w: &mut String) {
         writeln!(w, "    </Unit>").unwrap();
     }
     writeln!(w, "  </UnitDefinitions>").unwrap();
+}
+
+/// TypeDefinitions: one Float64Type per unit used, named as the unit, with its display unit
+/// (`deg` for `rad`, `deg/s` for `rad/s`). The variables name their unit through
+/// `declaredType`, which every FMI 3.0 importer reads (the `fmi` crate's schema 0.8 has no
+/// `unit` attribute on a variable).
+fn type_definitions<M: Fmi3Model>(w: &mut String) {
+    writeln!(w, "  <TypeDefinitions>").unwrap();
+    for (name, _, _) in UNITS {
+        if *name == "1" || !unit_used::<M>(name) {
+            continue;
+        }
+        let display = M::variables()
+            .iter()
+            .find(|v| v.unit == Some(name))
+            .and_then(|v| v.display_unit);
+        write!(w, "    <Float64Type name=\"{0}\" unit=\"{0}\"", esc(name)).unwrap();
+        if let Some(d) = display {
+            write!(w, " displayUnit=\"{}\"", esc(d)).unwrap();
+        }
+        writeln!(w, "/>").unwrap();
+    }
+    writeln!(w, "  </TypeDefinitions>").unwrap();
+}
+
+/// True when a scalar, an array or `time` (s) has unit `u`.
+fn unit_used<M: Fmi3Model>(u: &str) -> bool {
+    M::variables().iter().any(|v| v.unit == Some(u))
+        || M::arrays().iter().any(|a| a.unit == Some(u))
+        || u == "s"
 }
 
 /// LogCategories and DefaultExperiment.
@@ -93,10 +118,7 @@ fn scalar<M: Fmi3Model>(w: &mut String, v: &Var<M>) {
     }
     if ty == Type3::Float64 {
         if let Some(u) = v.unit {
-            write!(w, " unit=\"{}\"", esc(u)).unwrap();
-        }
-        if let Some(d) = v.display_unit {
-            write!(w, " displayUnit=\"{}\"", esc(d)).unwrap();
+            write!(w, " declaredType=\"{}\"", esc(u)).unwrap();
         }
     }
     let number = |x: f64| match ty {
@@ -142,7 +164,7 @@ fn model_variables<M: Fmi3Model>(w: &mut String) {
         )
         .unwrap();
         if let Some(u) = a.unit {
-            write!(w, " unit=\"{}\"", esc(u)).unwrap();
+            write!(w, " declaredType=\"{}\"", esc(u)).unwrap();
         }
         writeln!(
             w,
@@ -152,7 +174,7 @@ fn model_variables<M: Fmi3Model>(w: &mut String) {
     }
     writeln!(
         w,
-        "    <Float64 name=\"time\" valueReference=\"{}\" description=\"Simulated time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>",
+        "    <Float64 name=\"time\" valueReference=\"{}\" description=\"Simulated time\" causality=\"independent\" variability=\"continuous\" declaredType=\"s\"/>",
         time_vr::<M>()
     )
     .unwrap();
@@ -184,6 +206,7 @@ fn body<M: Fmi3Model>() -> String {
         M::PROVIDES_DIRECTIONAL_DERIVATIVE,
     );
     unit_definitions::<M>(&mut w);
+    type_definitions::<M>(&mut w);
     log_categories_and_experiment(&mut w, &M::INFO3);
     model_variables::<M>(&mut w);
     let s = model_structure::<M>();
