@@ -37,6 +37,11 @@ fn packed(cell: &'static OnceLock<PathBuf>, name: &str, pack: impl FnOnce(&Path)
     .clone()
 }
 
+/// The built BatWing3 library of this build.
+pub fn library3() -> PathBuf {
+    newest(&batwing_fmu_pack::locate::library3_file_name())
+}
+
 /// A freshly packed BatWing3.fmu.
 pub fn fmu3() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
@@ -63,12 +68,15 @@ pub fn python() -> PathBuf {
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python"))
 }
 
-/// Value reference of a scalar or an array by name.
+/// Value reference of a scalar, an array or `time` by name.
 pub fn vr(name: &str) -> u32 {
     use batwing_fmi::fmi3::model::{array_by_name, array_vr};
     use batwing_fmi::fmi3::Fmi3Model;
     if let Some(v) = batwing_fmu::variables::by_name(name) {
         return v.vr;
+    }
+    if name == "time" {
+        return batwing_fmi::fmi3::model::time_vr::<batwing_fmu::Sim>();
     }
     let a = array_by_name::<batwing_fmu::Sim>(name).unwrap_or_else(|| panic!("no variable {name}"));
     let k = <batwing_fmu::Sim as Fmi3Model>::arrays()
