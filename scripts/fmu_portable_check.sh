@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Portability check of the shipped BatWing.fmu and BatWingAutopilot.fmu, as a fresh clone makes them:
+# Portability check of the shipped BatWing.fmu, BatWing3.fmu (FMI 3.0) and BatWingAutopilot.fmu, as a
+# fresh clone makes them:
 #  1. `batwing fmu build` builds the portable libraries itself (cargo zigbuild, glibc 2.17 floor),
 #     strips them and packs them; each FMU is at most 1.5 MB and its binary carries no debug info;
 #  2. no symbol of either packed binary needs a GLIBC version above 2.17;
 #  3. in a Debian 11 root (glibc 2.31, `debootstrap --variant=minbase bullseye`), the dynamic
 #     loader finds every symbol version, and a small C host (built with zig cc for glibc 2.17)
 #     loads BatWing.fmu, resolves its 44 functions, trims and flies one wingbeat, with the same
-#     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so too.
+#     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so and
+#     BatWing3.so too;
+#  4. BatWing3.so exports the 75 FMI 3.0 functions and no FMI 2.0 one.
 # Runs as root (chroot). The Debian root is made once and cached in $BATWING_DEBIAN11_ROOT
 # (default /var/cache/batwing/debian11-root); making it takes about two minutes.
 set -euo pipefail
@@ -58,6 +61,26 @@ ahighest=$(objdump -T "$aso" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' |
   || fail "the packed autopilot binary needs GLIBC_$ahighest, above the 2.17 floor"
 ok "BatWingAutopilot.fmu is $asize bytes, stripped; highest GLIBC symbol version $ahighest (floor 2.17)"
 
+[ -f "$work/BatWing3.fmu" ] || fail "batwing fmu build wrote no BatWing3.fmu beside BatWing.fmu"
+size3=$(stat -c %s "$work/BatWing3.fmu")
+[ "$size3" -le 1572864 ] || fail "BatWing3.fmu is $size3 bytes, more than 1.5 MB"
+python3 - "$work" <<'PY'
+import sys, zipfile
+with zipfile.ZipFile(f"{sys.argv[1]}/BatWing3.fmu") as z:
+    z.extract("binaries/x86_64-linux/BatWing3.so", sys.argv[1])
+    assert "documentation/index.html" in z.namelist()
+PY
+so3="$work/binaries/x86_64-linux/BatWing3.so"
+if readelf -S "$so3" | grep -q '\.debug_'; then fail "the packed FMI 3.0 binary carries debug info"; fi
+highest3=$(objdump -T "$so3" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+[ -n "$highest3" ] || fail "no GLIBC symbol versions found in $so3"
+[ "$(printf '%s\n2.17\n' "$highest3" | sort -V | tail -1)" = "2.17" ] \
+  || fail "the packed FMI 3.0 binary needs GLIBC_$highest3, above the 2.17 floor"
+n3=$(objdump -T "$so3" | grep -c ' fmi3[A-Za-z]*$' || true)
+n2=$(objdump -T "$so3" | grep -c ' fmi2[A-Za-z]*$' || true)
+[ "$n3" -eq 75 ] && [ "$n2" -eq 0 ] || fail "BatWing3.so exports $n3 fmi3 and $n2 fmi2 functions (want 75 and 0)"
+ok "BatWing3.fmu is $size3 bytes, stripped; highest GLIBC symbol version $highest3 (floor 2.17); 75 fmi3 exports, no fmi2"
+
 root=${BATWING_DEBIAN11_ROOT:-/var/cache/batwing/debian11-root}
 if [ ! -f "$root/.batwing-debian11" ]; then
   echo "fmu portable check: making the Debian 11 root $root (debootstrap, about two minutes)"
@@ -73,7 +96,7 @@ case "$glibc" in *2.31*) ;; *) fail "the Debian 11 root has $glibc, not glibc 2.
 .venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader" fmu/tests/portable/loader.c
 inside=/tmp/batwing-portable
 rm -rf "$root$inside" && mkdir -p "$root$inside"
-cp "$so" "$aso" "$work/loader" "$root$inside/"
+cp "$so" "$aso" "$so3" "$work/loader" "$root$inside/"
 # ld.so --list exits 0 even when a version is missing: read what it prints.
 list=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing.so" 2>&1 || true)
 if echo "$list" | grep -q "not found"; then echo "$list"; fail "missing symbols in the Debian 11 root"; fi
@@ -81,6 +104,9 @@ ok "ld.so of the Debian 11 root ($glibc) resolves every symbol of BatWing.so"
 alist=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWingAutopilot.so" 2>&1 || true)
 if echo "$alist" | grep -q "not found"; then echo "$alist"; fail "missing symbols of BatWingAutopilot.so in the Debian 11 root"; fi
 ok "ld.so of the Debian 11 root resolves every symbol of BatWingAutopilot.so"
+list3=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing3.so" 2>&1 || true)
+if echo "$list3" | grep -q "not found"; then echo "$list3"; fail "missing symbols of BatWing3.so in the Debian 11 root"; fi
+ok "ld.so of the Debian 11 root resolves every symbol of BatWing3.so"
 
 args=$(python3 - "$work/modelDescription.xml" <<'PY'
 import sys, xml.etree.ElementTree as ET

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::sync::OnceLock;
 
 /// target/<profile>: the test executable lives in target/<profile>/deps/.
@@ -51,11 +52,19 @@ pub fn fmu3() -> PathBuf {
     })
 }
 
-/// A freshly packed BatWing.fmu (the library that `cargo test` builds for batwing-fmu,
-/// which this crate depends on).
+/// A freshly packed BatWing.fmu. `cargo test -p batwing-fmu3` builds batwing-fmu as a
+/// library only, so its cdylib is brought up to date here first (a no-op when it is).
 pub fn fmu2() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     packed(&FMU, "BatWing", |out| {
+        let dir = profile_dir();
+        let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+        cmd.args(["build", "-p", "batwing-fmu", "--lib"])
+            .env("CARGO_TARGET_DIR", dir.parent().expect("target dir"));
+        if dir.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        assert!(cmd.status().expect("run cargo build").success(), "cargo build -p batwing-fmu");
         let lib = newest(&batwing_fmu_pack::locate::library_file_name());
         batwing_fmu_pack::pack(&lib, out).expect("pack BatWing.fmu")
     })
