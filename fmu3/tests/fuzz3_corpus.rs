@@ -1,0 +1,25 @@
+//! Replays the FMI 3.0 fuzzer's kept corpus (fmu/fuzz/corpus/fmi3_calls) through the same
+//! harness the fuzzer runs (fmu/fuzz/harness3.rs), so that every input it found interesting
+//! is checked again on every test run.
+
+use std::path::Path;
+
+#[path = "../../fmu/fuzz/harness3.rs"]
+mod harness3;
+
+#[test]
+fn the_fmi3_fuzz_corpus_replays_clean() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmu/fuzz/corpus/fmi3_calls");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "the corpus is empty");
+    for f in &files {
+        let data = std::fs::read(f).unwrap();
+        let r = std::panic::catch_unwind(|| harness3::run(&data));
+        assert!(r.is_ok(), "fuzz input {} fails", f.display());
+    }
+}
