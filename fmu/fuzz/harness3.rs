@@ -40,8 +40,22 @@ impl Input<'_> {
     }
     fn real(&mut self) -> f64 {
         const PALETTE: [f64; 16] = [
-            0.0, 1.0, -1.0, 1e-3, 0.5, 2.0, 8.0, 64.0, 1e-9, 1e9, 1e300, -1e300,
-            f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE,
+            0.0,
+            1.0,
+            -1.0,
+            1e-3,
+            0.5,
+            2.0,
+            8.0,
+            64.0,
+            1e-9,
+            1e9,
+            1e300,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
         ];
         let b = self.u8();
         if b < 240 {
@@ -75,7 +89,10 @@ unsafe fn mode(c: *mut c_void) -> Mode {
 pub fn run(data: &[u8]) {
     let mut input = Input { data, at: 0 };
     let name = CString::new("fuzz").unwrap();
-    let token = CString::new(batwing_fmi::fmi3::xml::instantiation_token::<batwing_fmu::Sim>()).unwrap();
+    let token = CString::new(batwing_fmi::fmi3::xml::instantiation_token::<
+        batwing_fmu::Sim,
+    >())
+    .unwrap();
     let mut insts: Vec<*mut c_void> = Vec::new();
     let mut states: Vec<*mut c_void> = Vec::new();
     let mut bytes: Vec<u8> = Vec::new();
@@ -87,9 +104,30 @@ pub fn run(data: &[u8]) {
             if insts.len() < 2 {
                 let c = unsafe {
                     if input.u8() % 2 == 0 {
-                        fmi3InstantiateCoSimulation(name.as_ptr(), token.as_ptr(), ptr::null(), 0, 0, 0, 0, ptr::null(), 0, ptr::null_mut(), Some(log), None)
+                        fmi3InstantiateCoSimulation(
+                            name.as_ptr(),
+                            token.as_ptr(),
+                            ptr::null(),
+                            0,
+                            0,
+                            0,
+                            0,
+                            ptr::null(),
+                            0,
+                            ptr::null_mut(),
+                            Some(log),
+                            None,
+                        )
                     } else {
-                        fmi3InstantiateModelExchange(name.as_ptr(), token.as_ptr(), ptr::null(), 0, 0, ptr::null_mut(), Some(log))
+                        fmi3InstantiateModelExchange(
+                            name.as_ptr(),
+                            token.as_ptr(),
+                            ptr::null(),
+                            0,
+                            0,
+                            ptr::null_mut(),
+                            Some(log),
+                        )
                     }
                 };
                 assert!(!c.is_null(), "instantiation with the right token failed");
@@ -101,10 +139,23 @@ pub fn run(data: &[u8]) {
         let before = unsafe { mode(c) };
         let t0 = Instant::now();
         let status = unsafe { call(&mut input, c, op % 32, &mut states, &mut bytes) };
-        assert!(t0.elapsed() < CALL_TIME_BOUND, "op {op} took {:?}", t0.elapsed());
-        assert!((0..=3).contains(&status), "op {} returned status {status} (Fatal: a caught panic)", op % 32);
+        assert!(
+            t0.elapsed() < CALL_TIME_BOUND,
+            "op {op} took {:?}",
+            t0.elapsed()
+        );
+        assert!(
+            (0..=3).contains(&status),
+            "op {} returned status {status} (Fatal: a caught panic)",
+            op % 32
+        );
         if status == 3 {
-            assert_eq!(unsafe { mode(c) }, before, "op {} returned fmi3Error but changed the state", op % 32);
+            assert_eq!(
+                unsafe { mode(c) },
+                before,
+                "op {} returned fmi3Error but changed the state",
+                op % 32
+            );
         }
     }
     for c in insts {
@@ -114,10 +165,20 @@ pub fn run(data: &[u8]) {
 
 /// One call, op 1…31, with arguments from the input.
 #[allow(clippy::too_many_lines, reason = "one arm per function")]
-unsafe fn call(input: &mut Input, c: *mut c_void, op: u8, states: &mut Vec<*mut c_void>, bytes: &mut Vec<u8>) -> i32 {
+unsafe fn call(
+    input: &mut Input,
+    c: *mut c_void,
+    op: u8,
+    states: &mut Vec<*mut c_void>,
+    bytes: &mut Vec<u8>,
+) -> i32 {
     let nvr = input.count() % 6;
     let vrs: Vec<u32> = (0..nvr).map(|_| input.vr()).collect();
-    let nv = if input.u8() % 4 == 0 { input.count() } else { nvr * if input.u8() % 2 == 0 { 1 } else { 12 } };
+    let nv = if input.u8() % 4 == 0 {
+        input.count()
+    } else {
+        nvr * if input.u8() % 2 == 0 { 1 } else { 12 }
+    };
     let mut vals: Vec<f64> = (0..nv.max(1)).map(|_| input.real()).collect();
     let mut flags = [0u8; 6];
     let mut t = 0.0;
@@ -129,20 +190,41 @@ unsafe fn call(input: &mut Input, c: *mut c_void, op: u8, states: &mut Vec<*mut 
             4 => fmi3SetFloat64(c, vrs.as_ptr(), nvr, vals.as_ptr(), nv),
             5 => {
                 let mut u: Vec<u64> = vals.iter().map(|v| *v as u64).collect();
-                if input.u8() % 2 == 0 { fmi3SetUInt64(c, vrs.as_ptr(), nvr, u.as_ptr(), nv) } else { fmi3GetUInt64(c, vrs.as_ptr(), nvr, u.as_mut_ptr(), nv) }
+                if input.u8() % 2 == 0 {
+                    fmi3SetUInt64(c, vrs.as_ptr(), nvr, u.as_ptr(), nv)
+                } else {
+                    fmi3GetUInt64(c, vrs.as_ptr(), nvr, u.as_mut_ptr(), nv)
+                }
             }
             6 => {
                 let mut b: Vec<u8> = vals.iter().map(|v| *v as u8).collect();
-                if input.u8() % 2 == 0 { fmi3SetBoolean(c, vrs.as_ptr(), nvr, b.as_ptr(), nv) } else { fmi3GetBoolean(c, vrs.as_ptr(), nvr, b.as_mut_ptr(), nv) }
+                if input.u8() % 2 == 0 {
+                    fmi3SetBoolean(c, vrs.as_ptr(), nvr, b.as_ptr(), nv)
+                } else {
+                    fmi3GetBoolean(c, vrs.as_ptr(), nvr, b.as_mut_ptr(), nv)
+                }
             }
             7 => {
                 let mut i: Vec<i32> = vals.iter().map(|v| *v as i32).collect();
-                if input.u8() % 2 == 0 { fmi3SetInt32(c, vrs.as_ptr(), nvr, i.as_ptr(), nv) } else { fmi3GetInt32(c, vrs.as_ptr(), nvr, i.as_mut_ptr(), nv) }
+                if input.u8() % 2 == 0 {
+                    fmi3SetInt32(c, vrs.as_ptr(), nvr, i.as_ptr(), nv)
+                } else {
+                    fmi3GetInt32(c, vrs.as_ptr(), nvr, i.as_mut_ptr(), nv)
+                }
             }
             8 | 9 => {
                 let h = [1e-3, input.real(), 0.01, 1e-4][input.u8() as usize % 4];
                 let now = (*(c as *const Instance)).sim.time;
-                fmi3DoStep(c, if op == 8 { now } else { input.real() }, h, 0, &mut flags[0], &mut flags[1], &mut flags[2], &mut t)
+                fmi3DoStep(
+                    c,
+                    if op == 8 { now } else { input.real() },
+                    h,
+                    0,
+                    &mut flags[0],
+                    &mut flags[1],
+                    &mut flags[2],
+                    &mut t,
+                )
             }
             10 => fmi3SetTime(c, input.real()),
             11 => fmi3SetContinuousStates(c, vals.as_ptr(), nv.min(vals.len())),
@@ -150,20 +232,42 @@ unsafe fn call(input: &mut Input, c: *mut c_void, op: u8, states: &mut Vec<*mut 
             13 => fmi3GetContinuousStates(c, vals.as_mut_ptr(), nv.min(vals.len())),
             14 => fmi3EnterContinuousTimeMode(c),
             15 => fmi3EnterEventMode(c),
-            16 => fmi3UpdateDiscreteStates(c, &mut flags[0], &mut flags[1], &mut flags[2], &mut flags[3], &mut flags[4], &mut t),
+            16 => fmi3UpdateDiscreteStates(
+                c,
+                &mut flags[0],
+                &mut flags[1],
+                &mut flags[2],
+                &mut flags[3],
+                &mut flags[4],
+                &mut t,
+            ),
             17 => fmi3CompletedIntegratorStep(c, 0, &mut flags[0], &mut flags[1]),
             18 => {
-                let mut s: *mut c_void = if input.u8() % 2 == 0 { states.last().copied().unwrap_or(ptr::null_mut()) } else { ptr::null_mut() };
+                let mut s: *mut c_void = if input.u8() % 2 == 0 {
+                    states.last().copied().unwrap_or(ptr::null_mut())
+                } else {
+                    ptr::null_mut()
+                };
                 let r = fmi3GetFMUState(c, &mut s);
-                if r == 0 && !states.contains(&s) { states.push(s); }
+                if r == 0 && !states.contains(&s) {
+                    states.push(s);
+                }
                 r
             }
-            19 => fmi3SetFMUState(c, states.get(input.u8() as usize % (states.len() + 1)).copied().unwrap_or(ptr::null_mut())),
+            19 => fmi3SetFMUState(
+                c,
+                states
+                    .get(input.u8() as usize % (states.len() + 1))
+                    .copied()
+                    .unwrap_or(ptr::null_mut()),
+            ),
             20 => {
                 let Some(&s) = states.last() else { return 0 };
                 let mut n = 0usize;
                 let r = fmi3SerializedFMUStateSize(c, s, &mut n);
-                if r != 0 { return r; }
+                if r != 0 {
+                    return r;
+                }
                 bytes.resize(n, 0);
                 fmi3SerializeFMUState(c, s, bytes.as_mut_ptr(), n)
             }
@@ -174,14 +278,18 @@ unsafe fn call(input: &mut Input, c: *mut c_void, op: u8, states: &mut Vec<*mut 
                 }
                 let mut s = ptr::null_mut();
                 let r = fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut s);
-                if r == 0 { states.push(s); }
+                if r == 0 {
+                    states.push(s);
+                }
                 r
             }
             22 => {
                 let Some(s) = states.pop() else { return 0 };
                 let mut s = s;
                 let r = fmi3FreeFMUState(c, &mut s);
-                if r != 0 { states.push(s); }
+                if r != 0 {
+                    states.push(s);
+                }
                 r
             }
             23 | 24 => {
@@ -191,17 +299,52 @@ unsafe fn call(input: &mut Input, c: *mut c_void, op: u8, states: &mut Vec<*mut 
                 let mut out = vec![0.0; 16];
                 let (ns, no) = (input.count() % 16, input.count() % 16);
                 if op == 23 {
-                    fmi3GetDirectionalDerivative(c, vrs.as_ptr(), nvr, knowns.as_ptr(), nk, seed.as_ptr(), ns, out.as_mut_ptr(), no)
+                    fmi3GetDirectionalDerivative(
+                        c,
+                        vrs.as_ptr(),
+                        nvr,
+                        knowns.as_ptr(),
+                        nk,
+                        seed.as_ptr(),
+                        ns,
+                        out.as_mut_ptr(),
+                        no,
+                    )
                 } else {
-                    fmi3GetAdjointDerivative(c, vrs.as_ptr(), nvr, knowns.as_ptr(), nk, seed.as_ptr(), ns, out.as_mut_ptr(), no)
+                    fmi3GetAdjointDerivative(
+                        c,
+                        vrs.as_ptr(),
+                        nvr,
+                        knowns.as_ptr(),
+                        nk,
+                        seed.as_ptr(),
+                        ns,
+                        out.as_mut_ptr(),
+                        no,
+                    )
                 }
             }
             25 => {
                 let mut n = 0usize;
                 let r = fmi3GetNumberOfVariableDependencies(c, input.vr(), &mut n);
-                if r != 0 || n > 64 { return r; }
-                let (mut e, mut i, mut ei, mut k) = (vec![0usize; n], vec![0u32; n], vec![0usize; n], vec![0i32; n]);
-                fmi3GetVariableDependencies(c, vrs.first().copied().unwrap_or(0), e.as_mut_ptr(), i.as_mut_ptr(), ei.as_mut_ptr(), k.as_mut_ptr(), n)
+                if r != 0 || n > 64 {
+                    return r;
+                }
+                let (mut e, mut i, mut ei, mut k) = (
+                    vec![0usize; n],
+                    vec![0u32; n],
+                    vec![0usize; n],
+                    vec![0i32; n],
+                );
+                fmi3GetVariableDependencies(
+                    c,
+                    vrs.first().copied().unwrap_or(0),
+                    e.as_mut_ptr(),
+                    i.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    n,
+                )
             }
             26 => fmi3Terminate(c),
             27 => fmi3Reset(c),

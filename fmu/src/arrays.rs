@@ -41,14 +41,22 @@ static ARRAYS: LazyLock<Vec<ArrayVar<Sim>>> = LazyLock::new(|| {
             description: "Z force of each blade element of one wing, root to tip / weight m g",
             unit: None,
             dependencies: wings,
-            get: |s, out| per_element(s, out, |s, i| s.segment_load(i).force.z / s.model.params().weight()),
+            get: |s, out| {
+                per_element(s, out, |s, i| {
+                    s.segment_load(i).force.z / s.model.params().weight()
+                })
+            },
         },
         ArrayVar {
             name: "segment_thrust",
             description: "X force of each blade element of one wing, root to tip / weight m g",
             unit: None,
             dependencies: wings,
-            get: |s, out| per_element(s, out, |s, i| s.segment_load(i).force.x / s.model.params().weight()),
+            get: |s, out| {
+                per_element(s, out, |s, i| {
+                    s.segment_load(i).force.x / s.model.params().weight()
+                })
+            },
         },
         ArrayVar {
             name: "segment_aoa",
@@ -59,7 +67,8 @@ static ARRAYS: LazyLock<Vec<ArrayVar<Sim>>> = LazyLock::new(|| {
         },
         ArrayVar {
             name: "segment_station",
-            description: "Spanwise station r_i = (i − 1/2) R/N of each blade element from the wing root",
+            description:
+                "Spanwise station r_i = (i − 1/2) R/N of each blade element from the wing root",
             unit: Some("m"),
             dependencies: &[],
             get: |s, out| per_element(s, out, |s, i| s.model.params().station(i)),

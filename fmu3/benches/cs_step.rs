@@ -42,14 +42,17 @@ fn run2(imp: &Fmi2Import, vrs: &[u32]) -> f64 {
 
 /// One FMI 3.0 run, reading `vrs` (`n` values) after each step; wall time per step, s.
 fn run3(imp: &Fmi3Import, vrs: &[u32], n: usize) -> f64 {
-    let mut inst = imp.instantiate_cs("bench", false, false, false, false, &[]).unwrap();
+    let mut inst = imp
+        .instantiate_cs("bench", false, false, false, false, &[])
+        .unwrap();
     Common3::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     Common3::exit_initialization_mode(&mut inst).unwrap();
     let mut vals = vec![0.0; n];
     let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
     let t0 = Instant::now();
     for k in 0..STEPS {
-        inst.do_step(k as f64 * H, H, true, &mut a, &mut b, &mut c, &mut last).unwrap();
+        inst.do_step(k as f64 * H, H, true, &mut a, &mut b, &mut c, &mut last)
+            .unwrap();
         if !vrs.is_empty() {
             inst.get_float64(vrs, &mut vals).unwrap();
         }

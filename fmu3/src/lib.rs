@@ -2,7 +2,9 @@
 
 pub mod export;
 
-pub use batwing_fmu::arrays::{LIB_NAME_3 as LIB_NAME, MODEL_IDENTIFIER_3 as MODEL_IDENTIFIER, PACKAGE_3 as PACKAGE};
+pub use batwing_fmu::arrays::{
+    LIB_NAME_3 as LIB_NAME, MODEL_IDENTIFIER_3 as MODEL_IDENTIFIER, PACKAGE_3 as PACKAGE,
+};
 
 #[cfg(test)]
 mod tests {

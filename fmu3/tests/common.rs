@@ -26,7 +26,11 @@ fn newest(name: &str) -> PathBuf {
         .unwrap_or_else(|| panic!("{name} is not built in {}", dir.display()))
 }
 
-fn packed(cell: &'static OnceLock<PathBuf>, name: &str, pack: impl FnOnce(&Path) -> PathBuf) -> PathBuf {
+fn packed(
+    cell: &'static OnceLock<PathBuf>,
+    name: &str,
+    pack: impl FnOnce(&Path) -> PathBuf,
+) -> PathBuf {
     cell.get_or_init(|| {
         let out = profile_dir()
             .parent()
@@ -64,7 +68,10 @@ pub fn fmu2() -> PathBuf {
         if dir.file_name().is_some_and(|n| n == "release") {
             cmd.arg("--release");
         }
-        assert!(cmd.status().expect("run cargo build").success(), "cargo build -p batwing-fmu");
+        assert!(
+            cmd.status().expect("run cargo build").success(),
+            "cargo build -p batwing-fmu"
+        );
         let lib = newest(&batwing_fmu_pack::locate::library_file_name());
         batwing_fmu_pack::pack(&lib, out).expect("pack BatWing.fmu")
     })

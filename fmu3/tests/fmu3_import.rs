@@ -14,7 +14,12 @@ use fmi::traits::FmiImport;
 use common::{fmu3, vr};
 
 const N: usize = 12;
-const ARRAYS: [&str; 4] = ["segment_lift", "segment_thrust", "segment_aoa", "segment_station"];
+const ARRAYS: [&str; 4] = [
+    "segment_lift",
+    "segment_thrust",
+    "segment_aoa",
+    "segment_station",
+];
 
 fn import() -> Fmi3Import {
     fmi::import::from_path(fmu3()).expect("import BatWing3.fmu")
@@ -25,7 +30,9 @@ fn reference() -> Sim {
     let mut config = Config::default();
     config.params.segments = N;
     config.start_on_trim = true;
-    <Sim as Model>::start(&config, default_inputs(), 0.0).expect("start").0
+    <Sim as Model>::start(&config, default_inputs(), 0.0)
+        .expect("start")
+        .0
 }
 
 /// The model's per-element values of `sim`: lift, thrust, eAoA, station.
@@ -48,10 +55,13 @@ fn fmu_arrays(inst: &mut impl GetSet) -> [Vec<f64>; 4] {
     })
 }
 
-fn configure(inst: &mut (impl GetSet + Common)) {
-    inst.set_uint64(&[vr("segments")], &[N as u64]).expect("set segments");
-    inst.set_boolean(&[vr("start_on_trim")], &[true]).expect("set start_on_trim");
-    inst.enter_initialization_mode(None, 0.0, None).expect("enter init");
+fn configure(inst: &mut impl Common) {
+    inst.set_uint64(&[vr("segments")], &[N as u64])
+        .expect("set segments");
+    inst.set_boolean(&[vr("start_on_trim")], &[true])
+        .expect("set start_on_trim");
+    inst.enter_initialization_mode(None, 0.0, None)
+        .expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
 }
 
@@ -86,9 +96,16 @@ fn co_simulation_steps_and_the_arrays_equal_the_models_elements() {
             .expect("do_step");
         sim.do_step(1e-3).unwrap();
         assert!(!ev && !term && !early);
-        assert!((last - (t + 1e-3)).abs() < 1e-12, "last successful time {last}");
+        assert!(
+            (last - (t + 1e-3)).abs() < 1e-12,
+            "last successful time {last}"
+        );
         if k % 45 == 0 || k == 136 {
-            assert_eq!(fmu_arrays(&mut inst), model_arrays(&mut sim), "after step {k}");
+            assert_eq!(
+                fmu_arrays(&mut inst),
+                model_arrays(&mut sim),
+                "after step {k}"
+            );
         }
     }
     let mut x = [0.0];
@@ -102,11 +119,14 @@ fn co_simulation_steps_and_the_arrays_equal_the_models_elements() {
 #[test]
 fn model_exchange_integrates_and_the_arrays_follow_the_host_state() {
     let imp = import();
-    let mut inst = imp.instantiate_me("me", false, true).expect("instantiate ME");
+    let mut inst = imp
+        .instantiate_me("me", false, true)
+        .expect("instantiate ME");
     configure(&mut inst);
     let mut sim = reference();
     let mut flags = Default::default();
-    inst.update_discrete_states(&mut flags).expect("update discrete states");
+    inst.update_discrete_states(&mut flags)
+        .expect("update discrete states");
     inst.enter_continuous_time_mode().expect("continuous time");
     assert_eq!(inst.get_number_of_continuous_states().unwrap(), 8);
     let (mut x, mut dx) = ([0.0; 8], [0.0; 8]);
@@ -121,7 +141,8 @@ fn model_exchange_integrates_and_the_arrays_follow_the_host_state() {
         inst.set_time(t).unwrap();
         inst.set_continuous_states(&x).unwrap();
         let (mut enter, mut stop) = (false, false);
-        inst.completed_integrator_step(true, &mut enter, &mut stop).unwrap();
+        inst.completed_integrator_step(true, &mut enter, &mut stop)
+            .unwrap();
         assert!(!enter && !stop);
     }
     sim.time = 200.0 * h;

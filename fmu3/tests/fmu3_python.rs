@@ -9,7 +9,9 @@ use std::process::Command;
 use common::{fmu2, fmu3, python};
 
 fn run(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e} (the venv with FMPy)"));
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e} (the venv with FMPy)"));
     let text = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),

@@ -113,9 +113,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SerializedFMUstateSize", Func::FmuState, |inst| unsafe {
-        state_size(inst, state, size)
-    })
+    call::<M>(
+        c,
+        "fmi2SerializedFMUstateSize",
+        Func::FmuState,
+        |inst| unsafe { state_size(inst, state, size) },
+    )
 }
 
 /// The body of fmi2SerializedFMUstateSize and fmi3SerializedFMUStateSize.
@@ -178,9 +181,12 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2DeSerializeFMUstate", Func::FmuState, |inst| unsafe {
-        deserialize_state(inst, serialized as *const u8, size, state)
-    })
+    call::<M>(
+        c,
+        "fmi2DeSerializeFMUstate",
+        Func::FmuState,
+        |inst| unsafe { deserialize_state(inst, serialized as *const u8, size, state) },
+    )
 }
 
 /// The body of fmi2DeSerializeFMUstate and fmi3DeserializeFMUState: the bytes decoded and

@@ -119,7 +119,12 @@ mod tests {
 
     #[test]
     fn fatal_admits_only_reset() {
-        for f in [Func::DoStep, Func::GetValues, Func::FmuState, Func::Derivatives] {
+        for f in [
+            Func::DoStep,
+            Func::GetValues,
+            Func::FmuState,
+            Func::Derivatives,
+        ] {
             assert!(!f.allowed().1.contains(Mode::Fatal), "{f:?}");
         }
         assert!(Func::Reset.allowed().1.contains(Mode::Fatal));

@@ -11,7 +11,12 @@ use crate::status::Status;
 
 /// The out-pointers of fmi3DoStep: eventHandlingNeeded, terminateSimulation, earlyReturn,
 /// lastSuccessfulTime.
-pub type StepOut = (*mut fmi3Boolean, *mut fmi3Boolean, *mut fmi3Boolean, *mut fmi3Float64);
+pub type StepOut = (
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Float64,
+);
 
 /// fmi3DoStep: one communication step; the out-pointers are checked before it and written
 /// after it, also when it fails (the last successful time then says how far it got).
@@ -41,13 +46,22 @@ pub unsafe fn do_step<M: Fmi3Model>(
 
 /// fmi3GetOutputDerivatives: not provided (maxOutputDerivativeOrder="0").
 pub unsafe fn get_output_derivatives<M: Fmi3Model>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, "fmi3GetOutputDerivatives", Func::GetOutputDerivatives, |_| {
-        Err(FmuError::Unsupported("fmi3GetOutputDerivatives (maxOutputDerivativeOrder=\"0\")"))
-    })
+    call::<M>(
+        c,
+        "fmi3GetOutputDerivatives",
+        Func::GetOutputDerivatives,
+        |_| {
+            Err(FmuError::Unsupported(
+                "fmi3GetOutputDerivatives (maxOutputDerivativeOrder=\"0\")",
+            ))
+        },
+    )
 }
 
 /// fmi3EnterStepMode: Co-Simulation without event mode is never in Event Mode, so the call
 /// table refuses it.
 pub unsafe fn enter_step_mode<M: Fmi3Model>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, "fmi3EnterStepMode", Func::EnterStepMode, |_| Ok(Status::Ok))
+    call::<M>(c, "fmi3EnterStepMode", Func::EnterStepMode, |_| {
+        Ok(Status::Ok)
+    })
 }

@@ -16,9 +16,21 @@ use crate::status::Status;
 use crate::variable::DependencyKind;
 
 /// Refuses an array among `vrs` (derivatives are over scalars only).
-fn scalars_only<M: Fmi3Model>(vrs: &[u32], part: &'static str, kind: &'static str) -> Result<(), FmuError> {
-    match vrs.iter().find_map(|&vr| array_by_vr::<M>(vr).map(|(_, a)| (vr, a))) {
-        Some((vr, a)) => Err(FmuError::NotDifferentiable { name: a.name, vr, part, kind }),
+fn scalars_only<M: Fmi3Model>(
+    vrs: &[u32],
+    part: &'static str,
+    kind: &'static str,
+) -> Result<(), FmuError> {
+    match vrs
+        .iter()
+        .find_map(|&vr| array_by_vr::<M>(vr).map(|(_, a)| (vr, a)))
+    {
+        Some((vr, a)) => Err(FmuError::NotDifferentiable {
+            name: a.name,
+            vr,
+            part,
+            kind,
+        }),
         None => Ok(()),
     }
 }
@@ -42,7 +54,11 @@ pub fn adjoint<M: Fmi3Model>(
     out: &mut [f64],
 ) -> Result<(), FmuError> {
     if let Some(k) = seed.iter().position(|s| !s.is_finite()) {
-        return Err(FmuError::out_of_range(format!("seed {k}"), seed[k], "finite"));
+        return Err(FmuError::out_of_range(
+            format!("seed {k}"),
+            seed[k],
+            "finite",
+        ));
     }
     let mut column = vec![0.0; unknowns.len()];
     let mut result = vec![0.0; knowns.len()];
@@ -79,7 +95,11 @@ pub unsafe fn derivative<M: Fmi3Model>(
         let kind = inst.kind.name();
         scalars_only::<M>(u, "an unknown", kind)?;
         scalars_only::<M>(k, "a known", kind)?;
-        let (seed_len, out_len) = if adjoint_mode { (u.len(), k.len()) } else { (k.len(), u.len()) };
+        let (seed_len, out_len) = if adjoint_mode {
+            (u.len(), k.len())
+        } else {
+            (k.len(), u.len())
+        };
         check_len("nSeed", s.len(), seed_len)?;
         check_len("nSensitivity", out.len(), out_len)?;
         if adjoint_mode {
@@ -94,7 +114,9 @@ pub unsafe fn derivative<M: Fmi3Model>(
 }
 
 /// The declared knowns of `dependent` (an output or a state derivative).
-fn known_list<M: Fmi3Model>(dependent: u32) -> Result<Vec<(u32, Option<DependencyKind>)>, FmuError> {
+fn known_list<M: Fmi3Model>(
+    dependent: u32,
+) -> Result<Vec<(u32, Option<DependencyKind>)>, FmuError> {
     match dependencies_of::<M>(dependent) {
         Some(Some(list)) => Ok(list),
         _ => Err(FmuError::out_of_range(
@@ -111,11 +133,16 @@ pub unsafe fn number_of_dependencies<M: Fmi3Model>(
     dependent: fmi3ValueReference,
     n: *mut usize,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3GetNumberOfVariableDependencies", Func::Dependencies, |_| {
-        let n = unsafe { out(n, "nDependencies") }?;
-        *n = known_list::<M>(dependent)?.len();
-        Ok(Status::Ok)
-    })
+    call::<M>(
+        c,
+        "fmi3GetNumberOfVariableDependencies",
+        Func::Dependencies,
+        |_| {
+            let n = unsafe { out(n, "nDependencies") }?;
+            *n = known_list::<M>(dependent)?.len();
+            Ok(Status::Ok)
+        },
+    )
 }
 
 /// fmi3GetVariableDependencies: whole variables (element index 0), as ModelStructure says.

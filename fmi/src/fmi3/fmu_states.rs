@@ -23,7 +23,10 @@ pub unsafe fn set_fmu_state<M: Fmi3Model>(c: fmi3Instance, state: fmi3FMUState) 
 }
 
 /// fmi3FreeFMUState.
-pub unsafe fn free_fmu_state<M: Fmi3Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+pub unsafe fn free_fmu_state<M: Fmi3Model>(
+    c: fmi3Instance,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
     call::<M>(c, "fmi3FreeFMUState", Func::FmuState, |inst| unsafe {
         body::free_state(inst, state)
     })
@@ -35,9 +38,12 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
     state: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3SerializedFMUStateSize", Func::FmuState, |inst| unsafe {
-        body::state_size(inst, state, size)
-    })
+    call::<M>(
+        c,
+        "fmi3SerializedFMUStateSize",
+        Func::FmuState,
+        |inst| unsafe { body::state_size(inst, state, size) },
+    )
 }
 
 /// fmi3SerializeFMUState.
@@ -59,7 +65,10 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
     size: usize,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    call::<M>(c, "fmi3DeserializeFMUState", Func::FmuState, |inst| unsafe {
-        body::deserialize_state(inst, serialized, size, state)
-    })
+    call::<M>(
+        c,
+        "fmi3DeserializeFMUState",
+        Func::FmuState,
+        |inst| unsafe { body::deserialize_state(inst, serialized, size, state) },
+    )
 }

@@ -37,7 +37,12 @@ fn unit_definitions<M: Fmi3Model>(w: &mut String) {
                 write!(base, " {k}=\"{e}\"").unwrap();
             }
         }
-        writeln!(w, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>", esc(name)).unwrap();
+        writeln!(
+            w,
+            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>",
+            esc(name)
+        )
+        .unwrap();
         for (d, f) in display.iter() {
             let (d, f) = (esc(d), real(*f));
             writeln!(w, "      <DisplayUnit name=\"{d}\" factor=\"{f}\"/>").unwrap();
@@ -81,7 +86,12 @@ fn unit_used<M: Fmi3Model>(u: &str) -> bool {
 fn log_categories_and_experiment(w: &mut String, info: &ModelInfo) {
     writeln!(w, "  <LogCategories>").unwrap();
     for (name, d) in LOG_CATEGORIES {
-        writeln!(w, "    <Category name=\"{name}\" description=\"{}\"/>", esc(d)).unwrap();
+        writeln!(
+            w,
+            "    <Category name=\"{name}\" description=\"{}\"/>",
+            esc(d)
+        )
+        .unwrap();
     }
     writeln!(w, "  </LogCategories>").unwrap();
     let [start, stop, step] = info.default_experiment.map(real);
@@ -189,7 +199,10 @@ fn unknowns(w: &mut String, tag: &str, list: &[Unknown3]) {
             let vrs: Vec<String> = deps.iter().map(|(vr, _)| vr.to_string()).collect();
             write!(w, " dependencies=\"{}\"", vrs.join(" ")).unwrap();
             if !deps.is_empty() && deps.iter().all(|(_, k)| k.is_some()) {
-                let kinds: Vec<&str> = deps.iter().map(|(_, k)| k.map_or("", |k| k.name())).collect();
+                let kinds: Vec<&str> = deps
+                    .iter()
+                    .map(|(_, k)| k.map_or("", |k| k.name()))
+                    .collect();
                 write!(w, " dependenciesKind=\"{}\"", kinds.join(" ")).unwrap();
             }
         }
