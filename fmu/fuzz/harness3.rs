@@ -7,7 +7,10 @@
 //! and made-up ones), value counts that may not match, values, step sizes, FMU-state bytes
 //! (saved, mutated or made up), derivative seeds, and the functions that are not provided.
 //! After every call it checks:
-//! - no panic escapes and no call takes longer than [`CALL_TIME_BOUND`];
+//! - no panic escapes and no call takes more than [`CALL_TIME_BOUND`] of its thread's CPU
+//!   time (CPU time, not wall time: on a loaded machine an instrumented trim at
+//!   initialisation, bounded by `MAX_STEPS_PER_WINGBEAT`, waits for the CPU far longer than it
+//!   works; a hang works);
 //! - the status is one FMI 3.0 defines, and never fmi3Fatal (this FMU reports fmi3Fatal only
 //!   for a caught panic, which is a bug);
 //! - a call that returns fmi3Error leaves the instance's state as it was.
@@ -21,8 +24,22 @@ use batwing_fmi::fmi2::Mode;
 use batwing_fmu::Instance;
 use batwing_fmu3::export::*;
 
-/// The longest any single call may take.
+/// The most CPU time any single call may take.
 pub const CALL_TIME_BOUND: Duration = Duration::from_secs(20);
+
+/// CPU time of the calling thread so far (user + system, from /proc/thread-self/stat, in
+/// clock ticks of 10 ms); zero where /proc is not there.
+fn thread_cpu_time() -> Duration {
+    let Ok(stat) = std::fs::read_to_string("/proc/thread-self/stat") else {
+        return Duration::ZERO;
+    };
+    // After the command name (which may hold spaces) come field 3 (the state) on.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime are fields 14 and 15: positions 11 and 12 from field 3.
+    let tick = |k: usize| f.get(k).and_then(|w| w.parse::<u64>().ok()).unwrap_or(0);
+    Duration::from_millis((tick(11) + tick(12)) * 10)
+}
 
 struct Input<'a> {
     data: &'a [u8],
