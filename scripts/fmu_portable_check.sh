@@ -9,7 +9,9 @@
 #     loads BatWing.fmu, resolves its 44 functions, trims and flies one wingbeat, with the same
 #     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so and
 #     BatWing3.so too;
-#  4. BatWing3.so exports the 75 FMI 3.0 functions and no FMI 2.0 one.
+#  4. BatWing3.so exports the 75 FMI 3.0 functions and no FMI 2.0 one, and a C host of FMI 3.0
+#     (fmu/tests/portable/loader3.c) flies the same trimmed wingbeat with it in the Debian 11
+#     root as BatWing.so gives on this machine.
 # Runs as root (chroot). The Debian root is made once and cached in $BATWING_DEBIAN11_ROOT
 # (default /var/cache/batwing/debian11-root); making it takes about two minutes.
 set -euo pipefail
@@ -69,6 +71,7 @@ import sys, zipfile
 with zipfile.ZipFile(f"{sys.argv[1]}/BatWing3.fmu") as z:
     z.extract("binaries/x86_64-linux/BatWing3.so", sys.argv[1])
     assert "documentation/index.html" in z.namelist()
+    open(f"{sys.argv[1]}/modelDescription3.xml", "wb").write(z.read("modelDescription.xml"))
 PY
 so3="$work/binaries/x86_64-linux/BatWing3.so"
 if readelf -S "$so3" | grep -q '\.debug_'; then fail "the packed FMI 3.0 binary carries debug info"; fi
@@ -94,9 +97,10 @@ glibc=$(chroot "$root" ldd --version | sed -n 1p)
 case "$glibc" in *2.31*) ;; *) fail "the Debian 11 root has $glibc, not glibc 2.31" ;; esac
 
 .venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader" fmu/tests/portable/loader.c
+.venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader3" fmu/tests/portable/loader3.c
 inside=/tmp/batwing-portable
 rm -rf "$root$inside" && mkdir -p "$root$inside"
-cp "$so" "$aso" "$so3" "$work/loader" "$root$inside/"
+cp "$so" "$aso" "$so3" "$work/loader" "$work/loader3" "$root$inside/"
 # ld.so --list exits 0 even when a version is missing: read what it prints.
 list=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing.so" 2>&1 || true)
 if echo "$list" | grep -q "not found"; then echo "$list"; fail "missing symbols in the Debian 11 root"; fi
@@ -125,4 +129,20 @@ a, b = ([float(w) for w in s.replace(",", " ").split() if w[0].isdigit() or w[0]
 assert len(a) == 3 and all(abs(x - y) <= 1e-9 * max(abs(x), abs(y)) for x, y in zip(a, b)), (a, b)
 PY
 ok "one trimmed wingbeat in the Debian 11 root: $there (this machine: $here)"
+
+args3=$(python3 - "$work/modelDescription3.xml" <<'PY'
+import sys, xml.etree.ElementTree as ET
+md = ET.parse(sys.argv[1]).getroot()
+vr = {v.get("name"): v.get("valueReference") for v in md.find("ModelVariables")}
+print(md.get("instantiationToken"), *(vr[n] for n in ["start_on_trim", "trim_fold", "frequency", "x", "cost_of_transport", "segments", "segment_lift"]))
+PY
+)
+# shellcheck disable=SC2086
+there3=$(chroot "$root" "$inside/loader3" "$inside/BatWing3.so" $args3) || fail "the FMI 3.0 C host in the Debian 11 root: $there3"
+python3 - "$there3" "$here" <<'PY' || fail "BatWing3.so in the Debian 11 root and BatWing.so here disagree: $there3 / $here"
+import sys
+a, b = ([float(w) for w in s.replace(",", " ").split() if w[0].isdigit() or w[0] == "-"] for s in sys.argv[1:])
+assert len(a) == 4 and all(abs(x - y) <= 1e-9 * max(abs(x), abs(y)) for x, y in zip(a[:3], b)), (a, b)
+PY
+ok "BatWing3.fmu flies the same trimmed wingbeat in the Debian 11 root through a C host of FMI 3.0: $there3"
 echo "fmu portable check: $passed passed, 0 failed"
