@@ -79,8 +79,8 @@ highest3=$(objdump -T "$so3" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' |
 [ -n "$highest3" ] || fail "no GLIBC symbol versions found in $so3"
 [ "$(printf '%s\n2.17\n' "$highest3" | sort -V | tail -1)" = "2.17" ] \
   || fail "the packed FMI 3.0 binary needs GLIBC_$highest3, above the 2.17 floor"
-n3=$(objdump -T "$so3" | grep -c ' fmi3[A-Za-z]*$' || true)
-n2=$(objdump -T "$so3" | grep -c ' fmi2[A-Za-z]*$' || true)
+n3=$(objdump -T "$so3" | grep -c ' fmi3[A-Za-z0-9]*$' || true)
+n2=$(objdump -T "$so3" | grep -c ' fmi2[A-Za-z0-9]*$' || true)
 [ "$n3" -eq 75 ] && [ "$n2" -eq 0 ] || fail "BatWing3.so exports $n3 fmi3 and $n2 fmi2 functions (want 75 and 0)"
 ok "BatWing3.fmu is $size3 bytes, stripped; highest GLIBC symbol version $highest3 (floor 2.17); 75 fmi3 exports, no fmi2"
 
