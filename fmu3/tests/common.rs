@@ -56,22 +56,23 @@ pub fn fmu3() -> PathBuf {
     })
 }
 
-/// A freshly packed BatWing.fmu. `cargo test -p batwing-fmu3` builds batwing-fmu as a
-/// library only, so its cdylib is brought up to date here first (a no-op when it is).
+/// A freshly packed BatWing.fmu, from the cdylib `cargo test --workspace` builds (built here
+/// with cargo when it is missing, as batwing-fmu's own tests do). A library older than the
+/// variable table refuses the GUID, so a stale one fails the test rather than passing it.
 pub fn fmu2() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     packed(&FMU, "BatWing", |out| {
         let dir = profile_dir();
-        let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-        cmd.args(["build", "-p", "batwing-fmu", "--lib"])
-            .env("CARGO_TARGET_DIR", dir.parent().expect("target dir"));
-        if dir.file_name().is_some_and(|n| n == "release") {
-            cmd.arg("--release");
+        let name = batwing_fmu_pack::locate::library_file_name();
+        if !dir.join("deps").join(&name).is_file() && !dir.join(&name).is_file() {
+            let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+            cmd.args(["build", "-p", "batwing-fmu", "--lib"])
+                .env("CARGO_TARGET_DIR", dir.parent().expect("target dir"));
+            if dir.file_name().is_some_and(|n| n == "release") {
+                cmd.arg("--release");
+            }
+            assert!(cmd.status().expect("run cargo build").success(), "cargo build -p batwing-fmu");
         }
-        assert!(
-            cmd.status().expect("run cargo build").success(),
-            "cargo build -p batwing-fmu"
-        );
         let lib = newest(&batwing_fmu_pack::locate::library_file_name());
         batwing_fmu_pack::pack(&lib, out).expect("pack BatWing.fmu")
     })
