@@ -71,7 +71,10 @@ pub fn fmu2() -> PathBuf {
             if dir.file_name().is_some_and(|n| n == "release") {
                 cmd.arg("--release");
             }
-            assert!(cmd.status().expect("run cargo build").success(), "cargo build -p batwing-fmu");
+            assert!(
+                cmd.status().expect("run cargo build").success(),
+                "cargo build -p batwing-fmu"
+            );
         }
         let lib = newest(&batwing_fmu_pack::locate::library_file_name());
         batwing_fmu_pack::pack(&lib, out).expect("pack BatWing.fmu")

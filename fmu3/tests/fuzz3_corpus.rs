@@ -26,7 +26,10 @@ fn replay(dir: &str) -> usize {
 
 #[test]
 fn the_fmi3_fuzz_corpus_replays_clean() {
-    assert!(replay("../fmu/fuzz/corpus/fmi3_calls") > 0, "the corpus is empty");
+    assert!(
+        replay("../fmu/fuzz/corpus/fmi3_calls") > 0,
+        "the corpus is empty"
+    );
 }
 
 #[test]
