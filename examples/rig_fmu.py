@@ -24,7 +24,6 @@ $BATWING_RIG_KEY (docs/rig_fmu.md).
 
 import argparse
 import csv
-import ctypes
 import json
 import math
 import os
@@ -37,8 +36,6 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 from fmpy import calloc, free
 
-LOGGER_WITH_ARG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
-                                   ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p)
 COMMAND = ["frequency", "pitch_phase", "pitch_offset", "twist_ratio", "fold_amplitude"]
 
 
@@ -54,15 +51,13 @@ class Fmu:
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.messages = []
 
-        def log(env, instance, status, category, message, arg):
-            # The FMU logs "%s" with the text as its one variadic argument; on x86-64 and
-            # aarch64 Linux a variadic pointer arrives like a sixth fixed argument.
-            text = arg if message == b"%s" and arg else message
-            self.messages.append(text.decode("utf-8", "replace"))
+        def log(env, instance, status, category, message):
+            # The FMU passes its text as the format, with no arguments ("%" written "%%").
+            self.messages.append(message.replace(b"%%", b"%").decode("utf-8", "replace"))
 
         cb = fmi2CallbackFunctions()
-        self._log = LOGGER_WITH_ARG(log)
-        cb.logger = ctypes.cast(self._log, fmi2CallbackLoggerTYPE)
+        self._log = fmi2CallbackLoggerTYPE(log)
+        cb.logger = self._log
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self.callbacks = cb

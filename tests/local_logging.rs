@@ -547,8 +547,8 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
     let file = d.join("slow.mcap");
     let _rig = spawn_rig(p, id);
     // A writer that takes 3 ms per sample against 1 kHz, behind a 64-sample queue and a
-    // 64-sample iceoryx2 buffer: the queue fills, the receiving thread waits for room, the
-    // buffer overflows.
+    // 64-sample iceoryx2 buffer: the queue fills, the receiving thread holds 64 more, then
+    // waits for room, and the buffer overflows.
     let log = logger(
         &file,
         id,
@@ -591,8 +591,8 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
         "every sample from the join on either written or counted lost: {l}"
     );
     assert!(
-        l["queue_full"].as_u64().unwrap() > 0,
-        "the receiving thread waited for the writer: {l}"
+        l["queue_full"].as_u64().unwrap() > 0 && l["queue_waits"].as_u64().unwrap() > 0,
+        "the receiving thread held its batch, then waited for the writer: {l}"
     );
     let info = info_json(&file);
     assert_eq!(

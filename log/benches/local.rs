@@ -459,7 +459,7 @@ fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
     let batches = r.get("batches").and_then(serde_json::Value::as_u64);
     println!();
     println!(
-        "sustained ({args}): published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB ({:.0} B/sample); queue full {}, longest writer step {} µs, mean batch {}; load {load0} → {load1}",
+        "sustained ({args}): published {m} samples in {publish_s:.2} s ({:.0}/s); logger wrote {} in {span:.2} s ({:.0}/s), gaps {}, lost {}; file {:.1} MB ({:.0} B/sample); queue full {} (waited {}), longest writer step {} µs, mean batch {}; load {load0} → {load1}",
         m as f64 / publish_s,
         ch.messages,
         ch.messages as f64 / span.max(1e-9),
@@ -468,6 +468,7 @@ fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
         info.bytes as f64 / 1e6,
         info.bytes as f64 / ch.messages.max(1) as f64,
         r.get("queue_full").map_or("n/a".into(), |v| v.to_string()),
+        r.get("queue_waits").map_or("n/a".into(), |v| v.to_string()),
         r.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
         batches.map_or("n/a".into(), |b| format!("{:.0}", ch.messages as f64 / b.max(1) as f64)),
     );

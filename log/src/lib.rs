@@ -129,9 +129,9 @@ pub struct RecordArgs {
     /// it; memory is taken only while the writer is behind).
     #[arg(long, default_value_t = record::RATE)]
     pub rate: u64,
-    /// Samples the receiving thread can queue for the writer thread before it waits for it
-    /// (then the telemetry buffer fills, and what it overflows is recorded as gaps); default:
-    /// sized from --rate.
+    /// Samples the receiving thread can queue for the writer thread, and then hold in its own
+    /// batch as many more, before it waits for it (then the telemetry buffer fills, and what
+    /// it overflows is recorded as gaps); default: sized from --rate.
     #[arg(long)]
     pub queue: Option<usize>,
     /// For tests only: the writer sleeps this many µs after every telemetry sample, to make

@@ -8,13 +8,16 @@
 //! takes each sample out of shared memory, stamps it with the wall clock at receipt and
 //! copies it (a fixed-size value) into a batch; a batch goes to a bounded queue when it is
 //! full ([`BATCH`] samples) or when the subscribers are empty, so a busy stream costs one
-//! hand-off per [`BATCH`] samples and a quiet one is handed over at once. Emptied batches
+//! hand-off per [`BATCH`] samples and a quiet one is handed over at once. The queue is
+//! bounded in samples, not batches: while the writer holds a whole queue's worth, the
+//! receiving thread keeps filling its batch past [`BATCH`] instead of waiting. Emptied batches
 //! come back for reuse, so nothing allocates once the pool is warm. The writer thread
 //! checks sequence numbers (and writes `/gaps`), encodes each sample and appends its record
 //! to the open MCAP chunk in memory; the file thread (`chunks.rs`) compresses and
 //! writes each closed chunk. The receiving path therefore never waits for the encoder, the
-//! compressor or the disk — only, when the writer has fallen a whole queue behind, for room
-//! in the queue (counted in [`RecordSummary::queue_full`]); the samples that arrive
+//! compressor or the disk — only, when the writer has fallen a whole queue behind and the
+//! held batch is a whole queue long too, for room (counted in
+//! [`RecordSummary::queue_waits`]); the samples that arrive
 //! meanwhile wait in the iceoryx2 buffer, and what that overflows is counted and written as
 //! `/gaps`.
 //!
@@ -28,8 +31,9 @@
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, SyncSender, TrySendError};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_local::{
@@ -90,8 +94,9 @@ pub struct RecordOptions {
     pub encoding: Encoding,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
     pub buffer: usize,
-    /// Samples the receiving thread can hand to the writer thread before it waits for it
-    /// (rounded up to whole batches; default [`queue_for_rate`] of [`RATE`]).
+    /// Samples handed to the writer thread and not yet written, at most; the receiving
+    /// thread holds as many more in its batch before it waits (default [`queue_for_rate`]
+    /// of [`RATE`]).
     pub queue: usize,
     /// Test only: the writer sleeps this long after every telemetry sample, to simulate a
     /// logger that cannot keep up.
@@ -207,9 +212,13 @@ pub struct RecordSummary {
     /// chunks it fills; the file thread compresses and writes them) or one timed close. The
     /// receiving thread goes on meanwhile.
     pub max_write_us: u64,
-    /// Times the receiving thread found the writer's queue full and waited for room (0 while
-    /// the writer keeps up).
+    /// Times the receiving thread found the writer's queue full (a whole queue of samples not
+    /// yet written) and kept filling its batch instead of handing it over (0 while the writer
+    /// keeps up).
     pub queue_full: u64,
+    /// Times the receiving thread waited for the writer because its held batch had grown to
+    /// a whole queue as well (0 unless the writer falls two queues behind).
+    pub queue_waits: u64,
     /// Batches handed to the writer (samples / batches: the mean batch).
     pub batches: u64,
 }
@@ -542,12 +551,14 @@ impl WriterState {
 type Batch = Vec<Receipt>;
 
 /// The writer thread: takes batches in order until the queue closes and writes them,
-/// closing a chunk at most `flush_every` after its first message; returns every emptied
-/// batch on `spare`; then finishes the file.
+/// closing a chunk at most `flush_every` after its first message; takes each written
+/// batch's length off `queued` and returns the emptied batch on `spare`; then finishes the
+/// file.
 fn write_all(
     out: Out,
     queue: Receiver<Batch>,
     spare: Sender<Batch>,
+    queued: Arc<AtomicUsize>,
     flush_every: Duration,
     sample_delay: Option<Duration>,
 ) -> Result<Written, LogError> {
@@ -572,6 +583,7 @@ fn write_all(
         match next {
             Ok(mut batch) => {
                 let t = Instant::now();
+                let n = batch.len();
                 for r in batch.drain(..) {
                     let closed = w.out.chunks.closed();
                     w.take(r)?;
@@ -580,6 +592,7 @@ fn write_all(
                     }
                 }
                 timed(t);
+                queued.fetch_sub(n, Ordering::Release);
                 // The receiving side may have stopped; then the batch is simply dropped.
                 let _ = spare.send(batch);
             }
@@ -609,53 +622,82 @@ fn write_all(
     })
 }
 
-/// The receiving side's hand-off to the writer: fills a batch and sends it when full or
-/// when asked; `false` once the writer has gone (it failed; its error is reported when it
-/// is joined).
+/// The receiving side's hand-off to the writer: fills a batch and sends it when it reaches a
+/// multiple of [`BATCH`] or when asked, as long as fewer than `limit` samples are queued and
+/// not yet written; otherwise it keeps the batch and fills it further, and waits only once
+/// the batch itself holds `limit`. `false` once the writer has gone (it failed; its error is
+/// reported when it is joined).
 struct Handoff {
-    queue: SyncSender<Batch>,
+    queue: Sender<Batch>,
     spare: Receiver<Batch>,
+    queued: Arc<AtomicUsize>,
+    limit: usize,
     batch: Batch,
     full: u64,
+    waits: u64,
     batches: u64,
 }
 
 impl Handoff {
-    fn new(queue: SyncSender<Batch>, spare: Receiver<Batch>) -> Self {
+    fn new(
+        queue: Sender<Batch>,
+        spare: Receiver<Batch>,
+        queued: Arc<AtomicUsize>,
+        limit: usize,
+    ) -> Self {
         Self {
             queue,
             spare,
+            queued,
+            limit: limit.max(1),
             batch: Vec::with_capacity(BATCH),
             full: 0,
+            waits: 0,
             batches: 0,
         }
     }
 
-    /// Adds a receipt; sends the batch once it holds [`BATCH`].
+    /// Adds a receipt; tries to send the batch at every [`BATCH`] samples.
     fn push(&mut self, r: Receipt) -> bool {
         self.batch.push(r);
-        self.batch.len() < BATCH || self.send()
+        self.batch.len() % BATCH != 0 || self.send()
     }
 
-    /// Sends the batch (if any) and starts the next one in a returned batch.
+    /// Sends the batch (if any) when the writer has room for it, and starts the next one in
+    /// a returned batch; keeps it otherwise, unless it holds `limit` already: then waits for
+    /// the writer.
     fn send(&mut self) -> bool {
         if self.batch.is_empty() {
             return true;
+        }
+        let n = self.batch.len();
+        if self.queued.load(Ordering::Acquire) + n > self.limit {
+            self.full += 1;
+            if n < self.limit {
+                return true;
+            }
+            self.waits += 1;
+            while self.queued.load(Ordering::Acquire) > 0 {
+                if self.writer_gone() {
+                    return false;
+                }
+                std::thread::sleep(Duration::from_micros(200));
+            }
         }
         let next = self
             .spare
             .try_recv()
             .unwrap_or_else(|_| Vec::with_capacity(BATCH));
         let batch = std::mem::replace(&mut self.batch, next);
+        self.queued.fetch_add(n, Ordering::Release);
         self.batches += 1;
-        match self.queue.try_send(batch) {
-            Ok(()) => true,
-            Err(TrySendError::Full(batch)) => {
-                self.full += 1;
-                self.queue.send(batch).is_ok()
-            }
-            Err(TrySendError::Disconnected(_)) => false,
-        }
+        // The channel is unbounded: `queued` is its bound.
+        self.queue.send(batch).is_ok()
+    }
+
+    /// True when the writer thread has stopped (its end of the spare channel is closed).
+    fn writer_gone(&self) -> bool {
+        matches!(self.spare.try_recv(), Err(mpsc::TryRecvError::Disconnected))
     }
 }
 
@@ -772,20 +814,23 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
     let ports = Ports::open(&node, &names, buffer)?;
 
     let out = create(opts, &names, buffer)?;
-    let (tx, rx) = mpsc::sync_channel::<Batch>(opts.queue.div_ceil(BATCH).max(1));
+    let limit = opts.queue.max(1);
+    let (tx, rx) = mpsc::channel::<Batch>();
     let (spare_tx, spare_rx) = mpsc::channel::<Batch>();
+    let queued = Arc::new(AtomicUsize::new(0));
     let (flush_every, sample_delay) = (opts.flush_every, opts.sample_delay);
+    let in_writer = Arc::clone(&queued);
     let writer = std::thread::Builder::new()
         .name("batwing-log-writer".into())
-        .spawn(move || write_all(out, rx, spare_tx, flush_every, sample_delay))
+        .spawn(move || write_all(out, rx, spare_tx, in_writer, flush_every, sample_delay))
         .map_err(|e| LogError::Io("starting the writer thread".into(), e))?;
-    let mut handoff = Handoff::new(tx, spare_rx);
+    let mut handoff = Handoff::new(tx, spare_rx, queued, limit);
 
     let t0 = Instant::now();
     tracing::info!(file = %opts.out.display(), prefix = %opts.prefix, id = %opts.id, "recording");
     let received = ports.receive(stop, opts.duration, t0, &mut handoff);
     let elapsed = t0.elapsed().as_secs_f64();
-    let (queue_full, batches) = (handoff.full, handoff.batches);
+    let (queue_full, queue_waits, batches) = (handoff.full, handoff.waits, handoff.batches);
     // Closing the queue lets the writer write what is left, the summary and the end.
     drop(handoff);
     let written = writer
@@ -804,6 +849,7 @@ pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, 
         timed_flushes: written.timed_flushes,
         max_write_us: written.max_write_us,
         queue_full,
+        queue_waits,
         batches,
     };
     tracing::info!(?summary.telemetry, "recording finished");
@@ -845,7 +891,8 @@ mod tests {
         let (tx, rx) = mpsc::sync_channel(1);
         let (spare, _returned) = mpsc::channel();
         let ms100 = Duration::from_millis(100);
-        let writer = std::thread::spawn(move || write_all(out, rx, spare, ms100, None));
+        let queued = Arc::new(AtomicUsize::new(usize::MAX / 2));
+        let writer = std::thread::spawn(move || write_all(out, rx, spare, queued, ms100, None));
         tx.send([0, 1, 2, 5].map(|seq| telemetry(7, seq)).to_vec())
             .unwrap();
         tx.send(vec![telemetry(7, 4), telemetry(7, 6)]).unwrap();

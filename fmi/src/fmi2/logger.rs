@@ -84,17 +84,19 @@ impl Logger {
         }
         let Some(cb) = self.callbacks else { return };
         let Some(logger) = cb.logger else { return };
-        let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // The text is the format itself, with every '%' doubled and no arguments: a host that
+        // formats it (as the standard asks) and one that prints it as it is (FMPy's default
+        // logger) both show the text.
+        let msg = CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
         let cat = CString::new(category).unwrap_or_default();
-        // SAFETY: the host gave us this function pointer; "%s" with one C string matches
-        // the printf-style contract.
+        // SAFETY: the host gave us this function pointer; a format without conversions
+        // takes no arguments.
         unsafe {
             logger(
                 cb.componentEnvironment,
                 self.name.as_ptr(),
                 status,
                 cat.as_ptr(),
-                c"%s".as_ptr(),
                 msg.as_ptr(),
             );
         }
