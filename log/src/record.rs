@@ -660,7 +660,7 @@ impl Handoff {
     /// Adds a receipt; tries to send the batch at every [`BATCH`] samples.
     fn push(&mut self, r: Receipt) -> bool {
         self.batch.push(r);
-        self.batch.len() % BATCH != 0 || self.send()
+        !self.batch.len().is_multiple_of(BATCH) || self.send()
     }
 
     /// Sends the batch (if any) when the writer has room for it, and starts the next one in
