@@ -7,6 +7,7 @@ pub mod law;
 pub mod lqr;
 pub mod map;
 pub mod periodic;
+pub mod weights;
 
 pub use design::{design, Design, Weights};
 pub use error::DesignError;

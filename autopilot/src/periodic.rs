@@ -12,14 +12,28 @@ use batwing_model::floquet::{self, FloquetMultiplier};
 use batwing_model::{BodyState, FlightState, Orbit, WingBody};
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::{refuse_unstable, Weights, DIFFERENCE_STEP};
 use crate::error::DesignError;
 use crate::law::{Law, MAX_INTERVALS};
 use crate::lqr::periodic_lqr;
 use crate::map::{Held, Reduced, WingbeatMap, INPUT_LEN, STATE_LEN};
+use crate::weights::{Weights, DIFFERENCE_STEP};
 
 /// Length of the design's state z = (s, u_{k−1}).
 const AUGMENTED_LEN: usize = STATE_LEN + INPUT_LEN;
+
+/// Refuses a closed loop with a multiplier |μ| ≥ 1 (or one that is not a number).
+pub fn refuse_unstable(closed_loop: &[FloquetMultiplier]) -> Result<(), DesignError> {
+    let max_modulus = closed_loop
+        .iter()
+        .map(|m| m.modulus)
+        .fold(0.0, |a: f64, m| if m.is_nan() { m } else { a.max(m) });
+    let stable = max_modulus < 1.0;
+    if stable {
+        Ok(())
+    } else {
+        Err(DesignError::Unstable { max_modulus })
+    }
+}
 
 /// The delay the design assumes for host communication steps of `host_step` s: the
 /// crossing is sampled on average half a step late, and the command reaches the plant one
