@@ -44,11 +44,20 @@ fn profile_dir() -> PathBuf {
     exe.parent().expect("target/<profile>").to_path_buf()
 }
 
-/// The cdylib `lib_name` of package `package`, built into this target dir if missing.
+/// The cdylib `lib_name` of package `package`: the newer of the one `cargo test` builds into
+/// deps/ and the one `cargo build` copies up, built here only if neither exists (a `cargo
+/// build -p` of one package inside the test run would rebuild its rlib with other features
+/// under the same file name, and the doctests that link it would then fail).
 fn library(package: &str, lib_name: &str) -> PathBuf {
     let dir = profile_dir();
-    let path = dir.join(batwing_fmi::platform::cargo_library_file(lib_name));
-    if !path.is_file() {
+    let name = batwing_fmi::platform::cargo_library_file(lib_name);
+    let newest = || {
+        [dir.join("deps").join(&name), dir.join(&name)]
+            .into_iter()
+            .filter(|p| p.is_file())
+            .max_by_key(|p| p.metadata().and_then(|m| m.modified()).ok())
+    };
+    if newest().is_none() {
         let target = dir.parent().expect("target dir");
         let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
             .args(["build", "--release", "-p", package, "--lib"])
@@ -57,7 +66,7 @@ fn library(package: &str, lib_name: &str) -> PathBuf {
             .expect("run cargo build");
         assert!(status.success(), "cargo build -p {package} failed");
     }
-    path
+    newest().expect("the built library")
 }
 
 fn out_dir() -> PathBuf {

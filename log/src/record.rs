@@ -695,6 +695,18 @@ impl Handoff {
         self.queue.send(batch).is_ok()
     }
 
+    /// Hands over the batch it holds, whether or not the writer has room: the last one, so
+    /// that nothing received is dropped at the stop.
+    fn finish(&mut self) -> bool {
+        if self.batch.is_empty() {
+            return true;
+        }
+        let batch = std::mem::take(&mut self.batch);
+        self.queued.fetch_add(batch.len(), Ordering::Release);
+        self.batches += 1;
+        self.queue.send(batch).is_ok()
+    }
+
     /// True when the writer thread has stopped (its end of the spare channel is closed).
     fn writer_gone(&self) -> bool {
         matches!(self.spare.try_recv(), Err(mpsc::TryRecvError::Disconnected))
@@ -797,7 +809,11 @@ impl Ports {
                 "receiving commands",
                 handoff,
             )? && drain(&self.status, Sample::Status, "receiving status", handoff)?
-                && handoff.send();
+                && if finishing {
+                    handoff.finish()
+                } else {
+                    handoff.send()
+                };
             if !open || finishing {
                 return Ok(());
             }
