@@ -92,7 +92,7 @@ impl WingbeatMap {
 
     /// The part-wingbeat map with a late command: from `s` at phase `from` (rad), `delay` s
     /// under the previous inputs `before`, then under `u` until the phase reaches `to`
-    /// (rad). Each part takes RK4 steps no longer than the trim's 1/(f · steps_per_wingbeat);
+    /// (rad). Each part takes RK4 steps of at most the trim's 1/(f · steps_per_wingbeat);
     /// `None` when the delay reaches past `to`.
     pub fn interval(
         &self,

@@ -325,7 +325,7 @@ impl RigClient {
     }
 
     /// Keeps this client's signature stamps reserved in `stamps` (opened by the caller;
-    /// the signer was made with `stamps.floor()` as its floor).
+    /// the signer must start from `stamps.floor()`).
     pub fn keep_stamps(&self, stamps: StampReserve) {
         let mut guard = self.signer.lock().unwrap_or_else(|p| p.into_inner());
         guard.1 = Some(stamps);

@@ -13,7 +13,7 @@
 //!   works; a hang works);
 //! - the status is one FMI 3.0 defines, and never fmi3Fatal (this FMU reports fmi3Fatal only
 //!   for a caught panic, which is a bug);
-//! - a call that returns fmi3Error leaves the instance's state as it was.
+//! - a call that returns fmi3Error leaves the instance's state unchanged.
 #![allow(clippy::missing_safety_doc, dead_code)]
 
 use std::ffi::{c_void, CString};
