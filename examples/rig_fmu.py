@@ -23,10 +23,12 @@ $BATWING_RIG_KEY (docs/rig_fmu.md).
 """
 
 import argparse
+import atexit
 import csv
 import json
 import math
 import os
+import shutil
 import signal
 import sys
 import time
@@ -45,6 +47,8 @@ class Fmu:
     def __init__(self, path, name, params):
         md = read_model_description(path)
         self.where = extract(path)
+        # The unpacked FMU goes when the script ends, however it ends short of a kill.
+        atexit.register(shutil.rmtree, self.where, True)
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.types = {v.name: v.type for v in md.modelVariables}
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.where,

@@ -73,7 +73,7 @@ fn the_readme_script_runs() {
 #[test]
 fn fmpy_reads_exact_directional_derivatives() {
     let script = r#"
-import sys
+import atexit, shutil, sys
 from ctypes import c_double
 from fmpy import read_model_description, extract
 from fmpy.fmi2 import FMU2Model, FMU2Slave
@@ -82,6 +82,7 @@ md = read_model_description(fmu)
 assert md.modelExchange.providesDirectionalDerivative and md.coSimulation.providesDirectionalDerivative
 vr = {v.name: v.valueReference for v in md.modelVariables}
 d = extract(fmu)
+atexit.register(shutil.rmtree, d, True)
 worst = 0.0
 def check(exact, fd, what):
     global worst
