@@ -663,11 +663,15 @@ fn local_commands_are_validated_and_forwarded_by_the_bridge() {
     let (p, id, pre) = (port(5), "localctl", prefix("ctl"));
     let _rig = spawn_rig(p, id);
     let names = Names::new(&pre, id);
-    let node = local::node("ctl-test").unwrap();
-    let commands =
-        local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)
-            .unwrap();
-    let telemetry = local::subscriber::<LocalTelemetry>(
+    let node = local::node::<local::Ipc>("ctl-test").unwrap();
+    let commands = local::subscriber::<local::Ipc, LocalCommand>(
+        &node,
+        &names,
+        leaf::COMMANDS,
+        local::EVENT_BUFFER,
+    )
+    .unwrap();
+    let telemetry = local::subscriber::<local::Ipc, LocalTelemetry>(
         &node,
         &names,
         leaf::TELEMETRY,

@@ -17,9 +17,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let prefix = args.next().unwrap_or_else(|| local::DEFAULT_PREFIX.into());
     let names = Names::new(&prefix, &id);
     let mut controller = local::Controller::new(&names)?;
-    let node = local::node(&format!("local-controller-{}", std::process::id()))?;
-    let commands =
-        local::subscriber::<LocalCommand>(&node, &names, leaf::COMMANDS, local::EVENT_BUFFER)?;
+    let node = local::node::<local::Ipc>(&format!("local-controller-{}", std::process::id()))?;
+    let commands = local::subscriber::<local::Ipc, LocalCommand>(
+        &node,
+        &names,
+        leaf::COMMANDS,
+        local::EVENT_BUFFER,
+    )?;
 
     // Sweep the flapping frequency 6 → 9 Hz, then ask for one out-of-range frequency.
     let plan = [6.0, 7.0, 8.0, 9.0, 30.0];

@@ -55,6 +55,12 @@ pub use service::{leaf, node, open_stream, open_wake, publisher, subscriber, Nam
 /// its shared-memory layout with `ipc::Service`.
 pub type Ipc = ipc_threadsafe::Service;
 
+/// The same inter-process variant with ports confined to the thread that created them (its
+/// node and ports are neither `Send` nor `Sync`): no lock or shared reference count per
+/// sample, so a loan, send or receive costs less. Its ports talk to [`Ipc`] ports on the
+/// same services (the shared memory is the same); the logger's receiving thread uses it.
+pub type IpcSingleThread = ipc::Service;
+
 /// Default service prefix: `batwing/<id>/...`.
 pub const DEFAULT_PREFIX: &str = "batwing";
 
@@ -143,9 +149,9 @@ mod tests {
     fn publish_subscribe_round_trip_with_gaps_on_overflow() {
         let names = Names::new(&format!("batwing-test-{}", std::process::id()), "unit");
         let rp = Republisher::new(names.clone()).unwrap();
-        let n = node("unit-sub").unwrap();
-        let sub =
-            subscriber::<LocalTelemetry>(&n, &names, leaf::TELEMETRY, TELEMETRY_BUFFER).unwrap();
+        let n = node::<Ipc>("unit-sub").unwrap();
+        let sub = subscriber::<Ipc, LocalTelemetry>(&n, &names, leaf::TELEMETRY, TELEMETRY_BUFFER)
+            .unwrap();
         let t = Telemetry {
             seq: 7,
             rig_time_ns: 1,

@@ -127,6 +127,24 @@ impl Republisher {
         self.done("telemetry", send(&s.publisher, v));
     }
 
+    /// Republishes a burst of raw local telemetry records (each header is replaced), as a rig
+    /// that samples in bursts hands them over, and wakes the subscribers once after the
+    /// last: one wake-up per burst instead of one per sample. For benchmarks and replays.
+    pub fn telemetry_burst(&self, records: impl IntoIterator<Item = LocalTelemetry>) {
+        let s = &self.telemetry;
+        let mut any = false;
+        for mut v in records {
+            v.header = self.header(&s.seq);
+            match send(&s.publisher, v) {
+                Ok(_) => any = true,
+                Err(e) => self.failed("telemetry", e),
+            }
+        }
+        if any {
+            self.done("telemetry", Ok(1));
+        }
+    }
+
     /// Republishes a status change.
     pub fn status(&self, st: &RigStatus) {
         let s = &self.status;

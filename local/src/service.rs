@@ -4,8 +4,9 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::{event, publish_subscribe};
+use iceoryx2::service::Service;
 
-use crate::{iox, Ipc, LocalError, MAX_NODES, MAX_PUBLISHERS, MAX_SUBSCRIBERS};
+use crate::{iox, LocalError, MAX_NODES, MAX_PUBLISHERS, MAX_SUBSCRIBERS};
 
 /// The service names of one rig under one prefix.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -54,12 +55,12 @@ pub mod leaf {
 
 /// Creates a node named `name` that leaves signals to the application, after removing the
 /// stale resources of dead nodes (a killed logger, bridge or controller).
-pub fn node(name: &str) -> Result<Node<Ipc>, LocalError> {
+pub fn node<S: Service>(name: &str) -> Result<Node<S>, LocalError> {
     let node_name = NodeName::new(name).map_err(|_| LocalError::BadName(name.to_string()))?;
     let node = NodeBuilder::new()
         .name(&node_name)
         .signal_handling_mode(SignalHandlingMode::Disabled)
-        .create::<Ipc>()
+        .create::<S>()
         .map_err(iox("creating node"))?;
     let report = node.try_cleanup_dead_nodes();
     tracing::debug!(?report, "iceoryx2 dead-node cleanup");
@@ -68,12 +69,12 @@ pub fn node(name: &str) -> Result<Node<Ipc>, LocalError> {
 
 /// Opens (or creates) the publish-subscribe service `leaf` with the attributes every party
 /// uses: safe overflow, `buffer` samples per subscriber, no history.
-pub fn open_stream<T: std::fmt::Debug + ZeroCopySend>(
-    node: &Node<Ipc>,
+pub fn open_stream<S: Service, T: std::fmt::Debug + ZeroCopySend>(
+    node: &Node<S>,
     names: &Names,
     leaf: &str,
     buffer: usize,
-) -> Result<publish_subscribe::PortFactory<Ipc, T, ()>, LocalError> {
+) -> Result<publish_subscribe::PortFactory<S, T, ()>, LocalError> {
     node.service_builder(&names.service(leaf)?)
         .publish_subscribe::<T>()
         .enable_safe_overflow(true)
@@ -88,7 +89,10 @@ pub fn open_stream<T: std::fmt::Debug + ZeroCopySend>(
 }
 
 /// Opens (or creates) the wake-up event service.
-pub fn open_wake(node: &Node<Ipc>, names: &Names) -> Result<event::PortFactory<Ipc>, LocalError> {
+pub fn open_wake<S: Service>(
+    node: &Node<S>,
+    names: &Names,
+) -> Result<event::PortFactory<S>, LocalError> {
     node.service_builder(&names.service(leaf::WAKE)?)
         .event()
         .max_notifiers(MAX_PUBLISHERS)
@@ -99,13 +103,13 @@ pub fn open_wake(node: &Node<Ipc>, names: &Names) -> Result<event::PortFactory<I
 }
 
 /// A subscriber of a bridge → local stream.
-pub fn subscriber<T: std::fmt::Debug + ZeroCopySend>(
-    node: &Node<Ipc>,
+pub fn subscriber<S: Service, T: std::fmt::Debug + ZeroCopySend>(
+    node: &Node<S>,
     names: &Names,
     leaf: &str,
     buffer: usize,
-) -> Result<Subscriber<Ipc, T, ()>, LocalError> {
-    open_stream::<T>(node, names, leaf, buffer)?
+) -> Result<Subscriber<S, T, ()>, LocalError> {
+    open_stream::<S, T>(node, names, leaf, buffer)?
         .subscriber_builder()
         .buffer_size(buffer)
         .create()
@@ -113,13 +117,13 @@ pub fn subscriber<T: std::fmt::Debug + ZeroCopySend>(
 }
 
 /// A publisher that never waits: a full subscriber loses its oldest sample.
-pub fn publisher<T: std::fmt::Debug + ZeroCopySend>(
-    node: &Node<Ipc>,
+pub fn publisher<S: Service, T: std::fmt::Debug + ZeroCopySend>(
+    node: &Node<S>,
     names: &Names,
     leaf: &str,
     buffer: usize,
-) -> Result<Publisher<Ipc, T, ()>, LocalError> {
-    open_stream::<T>(node, names, leaf, buffer)?
+) -> Result<Publisher<S, T, ()>, LocalError> {
+    open_stream::<S, T>(node, names, leaf, buffer)?
         .publisher_builder()
         .backpressure_strategy(BackpressureStrategy::DiscardData)
         .max_loaned_samples(4)
@@ -127,8 +131,8 @@ pub fn publisher<T: std::fmt::Debug + ZeroCopySend>(
         .map_err(iox(format!("publishing on {}", names.name(leaf))))
 }
 
-pub(crate) fn send<T: std::fmt::Debug + ZeroCopySend>(
-    p: &Publisher<Ipc, T, ()>,
+pub(crate) fn send<S: Service, T: std::fmt::Debug + ZeroCopySend>(
+    p: &Publisher<S, T, ()>,
     value: T,
 ) -> Result<usize, String> {
     let s = p.loan_uninit().map_err(|e| format!("{e:?}"))?;

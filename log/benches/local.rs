@@ -20,7 +20,10 @@
 //! is how long a logger gets to subscribe before the publisher starts (longer under
 //! valgrind); `BENCH_LOGGER` runs another `batwing-log`
 //! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
-//! runs the three paths one after the other instead of interleaving them.
+//! runs the three paths one after the other instead of interleaving them; `BENCH_KEEP` keeps
+//! the recorded files; `BENCH_PUBLISHER=spin` runs the throughput run's earlier publisher (a
+//! wake-up per sample, and paced as the latency runs are: sleep, then spin the last 200 µs of
+//! every ms) instead of one wake-up per 1 ms burst and sleeping only.
 
 #![allow(
     clippy::too_many_lines,
@@ -154,19 +157,17 @@ fn sink(prefix: &str, n: u64) {
     );
 }
 
-/// Waits until `*next + period` (sleeps, then spins the last 200 µs). With `catch_up` a
-/// missed slot is made up at once, so the average rate holds (the throughput run); without,
-/// the schedule restarts from now, so a publisher held up by the machine never sends a
-/// burst of samples back to back (the latency runs: a burst queues up in an open-loop
-/// subscriber such as the logger but never in the closed-loop ping-pong, which would
-/// compare different traffic). Returns whether the slot was missed.
-fn pace(next: &mut Instant, period: Duration, catch_up: bool) -> bool {
+/// The latency runs' pacing: waits until `*next + period` (sleeps, then spins the last
+/// 200 µs, so that the three paths keep their 1/3 ms spacing). A missed slot restarts the
+/// schedule from now, so a publisher held up by the machine never sends a burst of samples
+/// back to back (a burst queues up in an open-loop subscriber such as the logger but never
+/// in the closed-loop ping-pong, which would compare different traffic). Returns whether
+/// the slot was missed.
+fn pace(next: &mut Instant, period: Duration) -> bool {
     *next += period;
     let now = Instant::now();
     if now > *next {
-        if !catch_up {
-            *next = now;
-        }
+        *next = now;
         return true;
     }
     while Instant::now() < *next {
@@ -176,6 +177,35 @@ fn pace(next: &mut Instant, period: Duration, catch_up: bool) -> bool {
         }
     }
     false
+}
+
+/// Waits until `*next + period` by sleeping only (no spin), and makes a missed slot up at
+/// once, so the average rate holds: the sustained run's publisher, which like a rig
+/// publisher sends a burst per tick and sleeps, leaving the cores to the logger.
+fn tick(next: &mut Instant, period: Duration) {
+    *next += period;
+    let now = Instant::now();
+    if *next > now {
+        std::thread::sleep(*next - now);
+    }
+}
+
+/// The earlier sustained pacing (`BENCH_PACE=spin`): as [`pace`], but a missed slot is made
+/// up at once.
+fn pace_catching_up(next: &mut Instant, period: Duration) {
+    let late = *next + period;
+    if pace(next, period) {
+        *next = late;
+    }
+}
+
+/// Run time (user and kernel) of the calling thread so far, ns, from
+/// `/proc/thread-self/schedstat` (0 if it cannot be read).
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
 }
 
 /// The ping side of the bare ping-pong; the pong is this binary re-run as a child.
@@ -296,6 +326,27 @@ impl Logger {
         Logger(c)
     }
 
+    /// Each thread of the logger process by name, and its run time so far, ns (from
+    /// `/proc/<pid>/task/*/schedstat`).
+    fn threads(&self) -> Vec<(String, u64)> {
+        let dir = format!("/proc/{}/task", self.0.id());
+        let mut v: Vec<(String, u64)> = std::fs::read_dir(dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|t| {
+                let p = t.path();
+                let name = std::fs::read_to_string(p.join("comm")).ok()?;
+                let ns = std::fs::read_to_string(p.join("schedstat")).ok()?;
+                let ns = ns.split_whitespace().next()?.parse().ok()?;
+                Some((name.trim().to_string(), ns))
+            })
+            .filter(|(_, ns)| *ns > 0)
+            .collect();
+        v.sort();
+        v
+    }
+
     fn stop(self) -> serde_json::Value {
         std::thread::sleep(Duration::from_millis(300));
         Command::new("kill")
@@ -327,11 +378,11 @@ fn latency(prefix: &str, dir: &std::path::Path, rp: &Republisher, n: u64) {
     let ms = Duration::from_millis(1);
     if sequential {
         for i in 0..n {
-            missed += pace(&mut next, ms, false) as u64;
+            missed += pace(&mut next, ms) as u64;
             bare.ping(i);
         }
         for i in 0..n {
-            missed += pace(&mut next, ms, false) as u64;
+            missed += pace(&mut next, ms) as u64;
             sink.send(i);
         }
     }
@@ -340,13 +391,13 @@ fn latency(prefix: &str, dir: &std::path::Path, rp: &Republisher, n: u64) {
     let third = ms / 3;
     for i in 0..n {
         if sequential {
-            missed += pace(&mut next, ms, false) as u64;
+            missed += pace(&mut next, ms) as u64;
         } else {
-            missed += pace(&mut next, third, false) as u64;
+            missed += pace(&mut next, third) as u64;
             bare.ping(i);
-            missed += pace(&mut next, third, false) as u64;
+            missed += pace(&mut next, third) as u64;
             sink.send(i);
-            missed += pace(&mut next, third, false) as u64;
+            missed += pace(&mut next, third) as u64;
         }
         rp.telemetry_record(sample(i));
     }
@@ -423,8 +474,12 @@ fn latency(prefix: &str, dir: &std::path::Path, rp: &Republisher, n: u64) {
     );
 }
 
-/// The sustained run: `rate` samples/s in bursts of rate/1000 per ms, for `BENCH_RATE_S`
-/// seconds (or `BENCH_RATE_SAMPLES` samples); prints what the logger wrote and lost.
+/// The sustained run: `rate` samples/s in bursts of rate/1000 per ms, each burst published
+/// back to back with one wake-up after it, the publisher sleeping between bursts (a missed
+/// ms is made up at once, so the offered rate holds on average; the line says what it
+/// reached), for `BENCH_RATE_S` seconds (or `BENCH_RATE_SAMPLES` samples); prints what the
+/// logger wrote and lost, and the CPU time per sample of the publisher and of each logger
+/// thread.
 fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
     let rate = env_or("BENCH_RATE", 100_000);
     let m = std::env::var("BENCH_RATE_SAMPLES")
@@ -436,18 +491,33 @@ fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
     let args = std::env::var("BENCH_RATE_ARGS").unwrap_or_else(|_| "--encoding cdr".into());
     let load0 = loadavg();
     let logger = Logger::start(prefix, &file, &args);
+    // BENCH_PUBLISHER=spin: the earlier publisher (a wake-up per sample; sleep, then spin the
+    // last 200 µs of every ms), to measure what it cost.
+    let spin = std::env::var("BENCH_PUBLISHER").is_ok_and(|v| v == "spin");
+    let cpu0 = thread_cpu_ns();
     let t0 = Instant::now();
     let mut next = Instant::now();
     let mut i = 0;
     while i < m {
-        for _ in 0..burst.min(m - i) {
-            rp.telemetry_record(sample(i));
-            i += 1;
+        let n = burst.min(m - i);
+        if spin {
+            for k in i..i + n {
+                rp.telemetry_record(sample(k));
+            }
+        } else {
+            rp.telemetry_burst((i..i + n).map(sample));
         }
-        pace(&mut next, Duration::from_millis(1), true);
+        i += n;
+        if spin {
+            pace_catching_up(&mut next, Duration::from_millis(1));
+        } else {
+            tick(&mut next, Duration::from_millis(1));
+        }
     }
     let publish_s = t0.elapsed().as_secs_f64();
+    let publisher_ns = thread_cpu_ns().saturating_sub(cpu0);
     let load1 = loadavg();
+    let threads = logger.threads();
     let r = logger.stop();
     let info = scan(&file, |_| {}).unwrap();
     let ch = info
@@ -472,6 +542,28 @@ fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
         r.get("max_write_us").map_or("n/a".into(), |v| v.to_string()),
         batches.map_or("n/a".into(), |b| format!("{:.0}", ch.messages as f64 / b.max(1) as f64)),
     );
+    // CPU time (user and kernel, from schedstat) per sample published: the publisher's
+    // thread over the publishing loop, each logger thread over its whole life.
+    let per = |ns: u64| ns as f64 / m.max(1) as f64;
+    let pacing = if spin {
+        "a wake-up per sample, sleep then spin"
+    } else {
+        "a wake-up per burst, sleep"
+    };
+    let mut cpu = format!(
+        "CPU ns per sample: publisher ({pacing}) {:.0}",
+        per(publisher_ns)
+    );
+    let mut total = publisher_ns;
+    for (name, ns) in &threads {
+        cpu += &format!(", logger {name} {:.0}", per(*ns));
+        total += ns;
+    }
+    println!(
+        "{cpu}; all {:.0} (of 2 cores: {:.0} % busy at the offered rate)",
+        per(total),
+        per(total) * rate as f64 / 2e9 * 100.0
+    );
 }
 
 fn main() {
@@ -495,5 +587,9 @@ fn main() {
         latency(&prefix, &dir, &rp, n);
     }
     sustained(&prefix, &dir, &rp);
-    let _ = std::fs::remove_dir_all(&dir);
+    if std::env::var_os("BENCH_KEEP").is_some() {
+        println!("files kept in {}", dir.display());
+    } else {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -185,6 +185,11 @@ impl Chunks {
     }
 }
 
+/// Default zstd level of the chunks: -1, zstd's first fast level. On the logger's CDR
+/// telemetry it compresses about as well as level 1 and costs less per message
+/// (docs/logging.md has the figures); readers decompress every level alike.
+pub const ZSTD_LEVEL: i32 = -1;
+
 /// The file thread's side: the file, the compressor and what the summary will say.
 pub struct FileWriter {
     file: File,
@@ -207,18 +212,20 @@ pub struct FileWriter {
 
 impl FileWriter {
     /// Creates `path` and writes the magic and the header record (`library` names the
-    /// writer).
+    /// writer); zstd chunks are compressed at `zstd_level` (see [`ZSTD_LEVEL`]).
     pub fn create(
         path: &std::path::Path,
         compression: Option<Compression>,
+        zstd_level: i32,
         library: &str,
     ) -> Result<Self, LogError> {
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| LogError::Io(name.clone(), e))?;
         let zstd = match compression {
-            Some(Compression::Zstd) => {
-                Some(zstd::bulk::Compressor::new(1).map_err(|e| LogError::Io("zstd".into(), e))?)
-            }
+            Some(Compression::Zstd) => Some(
+                zstd::bulk::Compressor::new(zstd_level)
+                    .map_err(|e| LogError::Io(format!("zstd level {zstd_level}"), e))?,
+            ),
             _ => None,
         };
         let mut w = Self {
@@ -444,7 +451,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let name = compression.map_or("none".into(), |c| format!("{c:?}"));
         let path = dir.join(format!("{name}.mcap"));
-        let mut f = FileWriter::create(&path, compression, "test").unwrap();
+        let mut f = FileWriter::create(&path, compression, ZSTD_LEVEL, "test").unwrap();
         let s = f.schema("S", "jsonschema", b"{}").unwrap();
         let a = f.channel(s, "/a", "json", BTreeMap::new()).unwrap();
         let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);

@@ -85,7 +85,7 @@ impl LogArgs {
 /// Chunk compression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CompressionArg {
-    /// Zstandard (level 1).
+    /// Zstandard (at --zstd-level).
     Zstd,
     /// LZ4.
     Lz4,
@@ -118,6 +118,15 @@ pub struct RecordArgs {
     /// Chunk compression.
     #[arg(long, value_enum, default_value = "zstd")]
     pub compression: CompressionArg,
+    /// zstd level for --compression zstd: negative levels are zstd's fast ones, 1 to 22 the
+    /// usual (slower, smaller).
+    #[arg(
+        long,
+        default_value_t = chunks::ZSTD_LEVEL,
+        allow_negative_numbers = true,
+        value_parser = clap::value_parser!(i32).range(-100..=22)
+    )]
+    pub zstd_level: i32,
     /// Message encoding of /telemetry, /commands and /status (/gaps is always JSON): json
     /// (read by every tool here) or cdr (ROS 2 CDR: far cheaper to write, for high rates).
     #[arg(long, value_enum, default_value = "json")]
@@ -155,6 +164,7 @@ impl RecordArgs {
             CompressionArg::Lz4 => Some(mcap::Compression::Lz4),
             CompressionArg::None => None,
         };
+        opts.zstd_level = self.zstd_level;
         opts.buffer = self.buffer;
         opts.encoding = self.encoding;
         opts.queue = self

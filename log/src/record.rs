@@ -37,8 +37,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_local::{
-    leaf, now_ns, open_wake, subscriber, Header, Ipc, LocalCommand, LocalStatus, LocalTelemetry,
-    Names, EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
+    leaf, now_ns, open_wake, subscriber, Header, IpcSingleThread as Ipc, LocalCommand, LocalStatus,
+    LocalTelemetry, Names, EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
 };
 use iceoryx2::node::Node;
 use iceoryx2::port::listener::Listener;
@@ -90,6 +90,8 @@ pub struct RecordOptions {
     pub chunk_size: u64,
     /// Chunk compression (None: uncompressed).
     pub compression: Option<Compression>,
+    /// zstd level, when `compression` is zstd (negative: zstd's fast levels).
+    pub zstd_level: i32,
     /// Message encoding of the telemetry, command and status channels.
     pub encoding: Encoding,
     /// Subscriber buffer of the telemetry stream, samples (1…[`TELEMETRY_BUFFER`]).
@@ -114,6 +116,7 @@ impl RecordOptions {
             flush_every: Duration::from_millis(100),
             chunk_size: 256 * 1024,
             compression: Some(Compression::Zstd),
+            zstd_level: crate::chunks::ZSTD_LEVEL,
             encoding: Encoding::default(),
             buffer: TELEMETRY_BUFFER,
             queue: queue_for_rate(RATE),
@@ -405,7 +408,7 @@ struct Written {
 /// that they are on disk before the first sample.
 fn create(opts: &RecordOptions, names: &Names, buffer: usize) -> Result<Out, LogError> {
     let library = concat!("batwing-log ", env!("CARGO_PKG_VERSION"));
-    let mut writer = FileWriter::create(&opts.out, opts.compression, library)?;
+    let mut writer = FileWriter::create(&opts.out, opts.compression, opts.zstd_level, library)?;
     let e = opts.encoding;
     let telemetry = TelemetryJson::from(&LocalTelemetry::default());
     let command = CommandJson::from(&LocalCommand::default());
@@ -757,7 +760,7 @@ impl Ports {
                 error: format!("{e:?}"),
             })
         };
-        let telemetry = batwing_local::open_stream::<LocalTelemetry>(
+        let telemetry = batwing_local::open_stream::<Ipc, LocalTelemetry>(
             node,
             names,
             leaf::TELEMETRY,
@@ -769,8 +772,8 @@ impl Ports {
         .map_err(|e| iox("subscribing to telemetry", &e))?;
         Ok(Self {
             telemetry,
-            commands: subscriber::<LocalCommand>(node, names, leaf::COMMANDS, EVENT_BUFFER)?,
-            status: subscriber::<LocalStatus>(node, names, leaf::STATUS, EVENT_BUFFER)?,
+            commands: subscriber::<Ipc, LocalCommand>(node, names, leaf::COMMANDS, EVENT_BUFFER)?,
+            status: subscriber::<Ipc, LocalStatus>(node, names, leaf::STATUS, EVENT_BUFFER)?,
             wake: open_wake(node, names)?
                 .listener_builder()
                 .create()
@@ -825,7 +828,8 @@ impl Ports {
 /// the counters.
 pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, LogError> {
     let names = Names::new(&opts.prefix, &opts.id);
-    let node = batwing_local::node(&format!("batwing-log-{}", std::process::id()))?;
+    // The ports stay on this thread (the receiving thread), so they need no locks.
+    let node = batwing_local::node::<Ipc>(&format!("batwing-log-{}", std::process::id()))?;
     let buffer = opts.buffer.clamp(1, TELEMETRY_BUFFER);
     let ports = Ports::open(&node, &names, buffer)?;
 
