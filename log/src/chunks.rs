@@ -339,9 +339,13 @@ impl FileWriter {
             }
             Some(Compression::Lz4) => {
                 self.compressed.clear();
+                // The chunk's CRC covers the data, so the frame carries no checksum of its
+                // own, and its blocks are independent (no dictionary carried between them).
                 let mut e = lz4::EncoderBuilder::new()
                     .level(1)
                     .block_checksum(lz4::liblz4::BlockChecksum::NoBlockChecksum)
+                    .checksum(lz4::liblz4::ContentChecksum::NoChecksum)
+                    .block_mode(lz4::liblz4::BlockMode::Independent)
                     .build(std::mem::take(&mut self.compressed))
                     .map_err(io)?;
                 e.write_all(raw).map_err(io)?;

@@ -177,7 +177,8 @@ impl StreamSummary {
     }
 }
 
-/// Delivery latency publish → logger, ns.
+/// Delivery latency publish → logger, ns: the percentiles to 3 significant digits (from a
+/// fixed-size histogram of every telemetry sample), the largest exact.
 #[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
 pub struct Latency {
     /// Samples measured.
@@ -386,12 +387,42 @@ fn add<T: Serialize>(
     w.channel(sid, topic, encoding.message_encoding(), meta)
 }
 
-fn percentile(sorted: &[u64], p: f64) -> u64 {
-    if sorted.is_empty() {
-        return 0;
+/// The largest latency the histogram holds to 3 significant digits, ns (1 h); a longer one
+/// counts as 1 h in the percentiles (the largest stays exact).
+const LATENCY_MAX_NS: u64 = 3_600_000_000_000;
+
+/// Telemetry delivery latencies: a histogram of fixed size (≈ 200 KiB, whatever the
+/// recording's length) and the exact largest.
+struct Latencies {
+    hist: hdrhistogram::Histogram<u64>,
+    max: u64,
+}
+
+impl Latencies {
+    fn new() -> Result<Self, LogError> {
+        let hist = hdrhistogram::Histogram::new_with_bounds(1, LATENCY_MAX_NS, 3)
+            .map_err(|e| LogError::Format(format!("latency histogram: {e}")))?;
+        Ok(Self { hist, max: 0 })
     }
-    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
-    sorted[i]
+
+    /// Counts one latency, ns.
+    fn record(&mut self, ns: u64) {
+        self.hist.saturating_record(ns.max(1));
+        self.max = self.max.max(ns);
+    }
+
+    fn summary(&self) -> Latency {
+        let q = |p| match self.hist.len() {
+            0 => 0,
+            _ => self.hist.value_at_quantile(p),
+        };
+        Latency {
+            count: self.hist.len(),
+            p50_ns: q(0.5),
+            p99_ns: q(0.99),
+            max_ns: self.max,
+        }
+    }
 }
 
 /// What the writer thread hands back once the queue is closed and the file finished.
@@ -452,7 +483,7 @@ struct WriterState {
     telemetry: StreamSummary,
     commands: StreamSummary,
     status: StreamSummary,
-    latencies: Vec<u64>,
+    latencies: Latencies,
     sample_delay: Option<Duration>,
 }
 
@@ -465,7 +496,7 @@ impl WriterState {
             Sample::Telemetry(v) => {
                 let h = v.header;
                 self.latencies
-                    .push(log_time.saturating_sub(h.publish_time_ns));
+                    .record(log_time.saturating_sub(h.publish_time_ns));
                 let channel = out.ch.telemetry;
                 let json = || TelemetryJson::from(&v);
                 let stats = &mut self.telemetry;
@@ -516,14 +547,7 @@ impl WriterState {
     fn finish(
         mut self,
     ) -> Result<(StreamSummary, StreamSummary, StreamSummary, Latency), LogError> {
-        let latencies = &mut self.latencies;
-        latencies.sort_unstable();
-        let latency = Latency {
-            count: latencies.len() as u64,
-            p50_ns: percentile(latencies, 0.5),
-            p99_ns: percentile(latencies, 0.99),
-            max_ns: latencies.last().copied().unwrap_or(0),
-        };
+        let latency = self.latencies.summary();
         let (ts, cs, ss) = (self.telemetry, self.commands, self.status);
         self.out.gap_log.flush();
         let mut meta = BTreeMap::new();
@@ -570,7 +594,7 @@ fn write_all(
         telemetry: StreamSummary::default(),
         commands: StreamSummary::default(),
         status: StreamSummary::default(),
-        latencies: Vec::with_capacity(1 << 16),
+        latencies: Latencies::new()?,
         sample_delay,
     };
     let (mut timed_flushes, mut max_write_us) = (0u64, 0u64);
@@ -895,6 +919,25 @@ mod tests {
                 ..LocalTelemetry::default()
             }),
         }
+    }
+
+    /// The percentiles from the histogram agree with those of the sorted list to 3
+    /// significant digits, and the largest is exact.
+    #[test]
+    fn latency_percentiles_come_from_the_histogram_to_three_digits() {
+        let mut l = Latencies::new().unwrap();
+        assert_eq!(l.summary(), Latency::default(), "nothing recorded");
+        // 1 µs … 100 ms in 100 000 steps of 1 µs, and one outlier of 2 h.
+        for us in 1..=100_000u64 {
+            l.record(us * 1_000);
+        }
+        l.record(7_200_000_000_000);
+        let s = l.summary();
+        assert_eq!(s.count, 100_001);
+        assert_eq!(s.max_ns, 7_200_000_000_000, "the largest is exact");
+        let near = |got: u64, want: f64| (got as f64 - want).abs() <= want * 1e-3;
+        assert!(near(s.p50_ns, 50_001_000.0), "p50 {}", s.p50_ns);
+        assert!(near(s.p99_ns, 99_000_000.0), "p99 {}", s.p99_ns);
     }
 
     /// The writer thread on its own: receipts in, a complete file out, with the gaps, the
