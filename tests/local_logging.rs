@@ -1016,6 +1016,7 @@ with open(sys.argv[1], "rb") as f:
         out["channels"][c.topic] = [c.message_encoding, sc.encoding, sc.name]
         if c.message_encoding == "cdr":
             decoders[c.id] = factory.decoder_for("cdr", sc)
+    out["compression"] = sorted({ci.compression for ci in s.chunk_indexes})
     for schema, channel, message in r.iter_messages():
         if channel.message_encoding == "cdr":
             v = plain(decoders[channel.id](message.data))
@@ -1054,7 +1055,8 @@ fn assert_same(a: &Value, b: &Value, at: &str) {
 }
 
 /// Two loggers on the same streams, one writing CDR and one JSON: Python decodes the CDR
-/// file (`mcap-ros2-support`) into exactly the messages it reads from the JSON one.
+/// file (`mcap-ros2-support`) into exactly the messages it reads from the JSON one. The CDR
+/// file has the default zstd chunks, the JSON one LZ4 chunks, so Python reads both.
 #[test]
 fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
     let _s = serial();
@@ -1062,7 +1064,12 @@ fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
     let (cdr, json) = (d.join("cdr.mcap"), d.join("json.mcap"));
     let rp = local::Republisher::new(Names::new(&pre, "enc")).unwrap();
     let a = logger(&cdr, "enc", &pre, &["--encoding", "cdr"]);
-    let b = logger(&json, "enc", &pre, &["--encoding", "json"]);
+    let b = logger(
+        &json,
+        "enc",
+        &pre,
+        &["--encoding", "json", "--compression", "lz4"],
+    );
     for i in 0..2000u64 {
         let x = i as f32;
         rp.telemetry_record(LocalTelemetry {
@@ -1112,6 +1119,8 @@ fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
         );
     }
     assert_eq!(c["channels"]["/gaps"][0], "json", "/gaps stays JSON");
+    assert_eq!(c["compression"], serde_json::json!(["zstd"]), "{c}");
+    assert_eq!(j["compression"], serde_json::json!(["lz4"]), "{j}");
     assert_eq!(j["channels"]["/telemetry"][0], "json");
     for topic in ["/telemetry", "/commands"] {
         let (x, y) = (&c["messages"][topic], &j["messages"][topic]);
