@@ -227,16 +227,18 @@ pub struct RecordSummary {
     pub batches: u64,
 }
 
-/// A sample as the receiving thread took it out of shared memory.
-#[derive(Debug, Clone, Copy)]
+/// A sample as the receiving thread took it out of shared memory. A status (232 B, a few
+/// a second) is boxed, so that every receipt is not its size: a receipt is then 128 B (a
+/// command's size) rather than 248 B, in the batches and in every copy.
+#[derive(Debug, Clone)]
 enum Sample {
     Telemetry(LocalTelemetry),
     Command(LocalCommand),
-    Status(LocalStatus),
+    Status(Box<LocalStatus>),
 }
 
 /// A sample and the logger's wall clock when it was received, ns.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Receipt {
     log_time: u64,
     sample: Sample,
@@ -520,7 +522,7 @@ impl WriterState {
             }
             Sample::Status(v) => {
                 let channel = out.ch.status;
-                let json = || StatusJson::from(&v);
+                let json = || StatusJson::from(&*v);
                 out.record(
                     &mut self.status,
                     "status",
@@ -835,12 +837,16 @@ impl Ports {
                 Sample::Command,
                 "receiving commands",
                 handoff,
-            )? && drain(&self.status, Sample::Status, "receiving status", handoff)?
-                && if finishing {
-                    handoff.finish()
-                } else {
-                    handoff.send()
-                };
+            )? && drain(
+                &self.status,
+                |s| Sample::Status(Box::new(s)),
+                "receiving status",
+                handoff,
+            )? && if finishing {
+                handoff.finish()
+            } else {
+                handoff.send()
+            };
             if !open || finishing {
                 return Ok(());
             }
@@ -919,6 +925,18 @@ mod tests {
                 ..LocalTelemetry::default()
             }),
         }
+    }
+
+    /// A receipt is the size of a command receipt, not of a status: the rare, large status
+    /// is boxed.
+    #[test]
+    fn a_receipt_is_not_the_size_of_a_status() {
+        let receipt = std::mem::size_of::<Receipt>();
+        assert!(
+            receipt <= std::mem::size_of::<LocalCommand>() + 16,
+            "{receipt} B"
+        );
+        assert!(receipt < std::mem::size_of::<LocalStatus>(), "{receipt} B");
     }
 
     /// The percentiles from the histogram agree with those of the sorted list to 3
