@@ -2,15 +2,23 @@
 through FMPy's FMU2Slave: one host loop drives either FMU, since the two share the input
 names and the outputs of the same quantities.
 
-    python examples/rig_fmu.py fly BatWingRig.fmu --port 7448 --step 0.001 --stop 10 \
-        --frequency 9 [--kill-pid PID --kill-at 2] [--free-at 2] [--rtf 1]
+    python examples/rig_fmu.py fly BatWingRig.fmu --rig-id rig1 --port 7448 --step 0.001 \
+        --stop 10 --frequency 9 [--kill-pid PID --kill-at 2] [--free-at 2] \
+        [--terminate-at 2 --hold 3] [--rtf 1]
+    python examples/rig_fmu.py strings BatWingRig.fmu --rig-id nosuch --port 7448
     python examples/rig_fmu.py side BatWing.fmu BatWingRig.fmu --port 7448 \
         --trim trim.json --fold-step 0.4 --step-at 4 --stop 8 --weight W --out DIR
 
 `fly` prints one JSON line: the steps run, the measured crank frequency (the unwrapped
 wingbeat_phase's slope), each DoStep's wall time (p50, p99), and, when a step failed, its
 message from the FMU's logger and how long after the kill it came. --free-at frees the
-instance mid-flight without fmi2Terminate.
+instance mid-flight without fmi2Terminate; --terminate-at calls fmi2Terminate mid-flight,
+waits --hold seconds, then frees the instance. It also prints {"flying": true} once the
+first step has returned, for a caller that acts on the rig during the flight.
+
+`strings` shows the String parameters at work: it reads rig_id's start value, refuses
+fmi2SetString on a Real's value reference, sets rig_id, and initialises with it, printing
+what each call returned and what the logger said.
 
 `side` runs the schedule (the trimmed command of trim.json, then the fold amplitude stepped
 to --fold-step at --step-at) through both FMUs, writes side_by_side.csv and
@@ -18,8 +26,8 @@ side_by_side.svg (the balance forces and the power of both on shared time axes, 
 lift and thrust times --weight to be in N), and prints one JSON line with both FMUs' means
 over whole wingbeats of the trimmed segment.
 
-The rig id, Zenoh file and key come from $BATWING_RIG_ID, $BATWING_ZENOH_CONFIG and
-$BATWING_RIG_KEY (docs/rig_fmu.md).
+The rig id, Zenoh file and key file are the FMU's String parameters rig_id, zenoh_config
+and rig_key (--rig-id, --zenoh-config, --key; docs/rig_fmu.md).
 """
 
 import argparse
@@ -73,6 +81,8 @@ class Fmu:
         for k, v in values.items():
             if self.types[k] == "Integer":
                 self.fmu.setInteger([self.vr[k]], [int(v)])
+            elif self.types[k] == "String":
+                self.fmu.setString([self.vr[k]], [str(v)])
             else:
                 self.fmu.setReal([self.vr[k]], [float(v)])
 
@@ -89,11 +99,25 @@ class Fmu:
         self.fmu.freeInstance()
 
 
+def link_params(args):
+    """The rig FMU's link parameters from the command line (String parameters included)."""
+    p = {"rig_id": args.rig_id, "rig_port": args.port, "watchdog_period": args.watchdog,
+         "connect_timeout": args.connect_timeout}
+    if args.zenoh_config:
+        p["zenoh_config"] = args.zenoh_config
+    if args.key:
+        p["rig_key"] = args.key
+    return p
+
+
 def fly(args):
-    params = {"rig_port": args.port, "watchdog_period": args.watchdog,
-              "real_time_factor": args.rtf, "frequency": args.frequency}
+    params = dict(link_params(args), real_time_factor=args.rtf, frequency=args.frequency)
     f = Fmu(args.fmu, "rig", params)
-    f.start()
+    try:
+        f.start()
+    except Exception as e:
+        print(json.dumps({"error": str(e), "messages": f.messages[-3:], "steps": 0}))
+        return
     n = int(round(args.stop / args.step))
     walls, t, unwrapped, last = [], 0.0, 0.0, None
     rate_sum, result = 0.0, {}
@@ -107,9 +131,18 @@ def fly(args):
                 f.close(terminate=False)
                 result["freed_at"] = t
                 break
+            if args.terminate_at is not None and t >= args.terminate_at:
+                f.fmu.terminate()
+                result["terminated_at"] = t
+                result["rig_state_after_terminate"] = int(f.get(["rig_state"])[0])
+                time.sleep(args.hold)
+                f.fmu.freeInstance()
+                break
             w0 = time.perf_counter()
             f.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=args.step)
             walls.append(time.perf_counter() - w0)
+            if k == 0:
+                print(json.dumps({"flying": True}), flush=True)
             t = (k + 1) * args.step
             phase, rate = f.get(["wingbeat_phase", "crank_rate"])
             if last is not None:
@@ -135,7 +168,7 @@ def fly(args):
         "wall_p99": walls[min(steps - 1, int(0.99 * steps))] if steps else None,
         "wall_max": walls[-1] if steps else None,
     })
-    if "error" not in result and "freed_at" not in result:
+    if not {"error", "freed_at", "terminated_at"} & result.keys():
         result["rig_state"] = int(f.get(["rig_state"])[0])
         result["telemetry_gaps"] = int(f.get(["telemetry_gaps"])[0])
         f.close()
@@ -204,7 +237,7 @@ def side(args):
     trim = json.load(open(args.trim))
     model = Fmu(args.model, "model", {"body_mode": 1, "wind_speed": args.wind})
     m_rows = run(model, trim, args, ["lift", "thrust", "power", "wingbeat_phase"])
-    rig = Fmu(args.rig, "rig", {"rig_port": args.port, "watchdog_period": args.watchdog})
+    rig = Fmu(args.rig, "rig", link_params(args))
     r_rows = run(rig, trim, args, ["balance_force_z", "balance_force_x", "power",
                                    "wingbeat_phase", "crank_rate"])
     W = args.weight
@@ -242,6 +275,32 @@ def side(args):
     }))
 
 
+def strings(args):
+    """The String parameters through FMPy, in initialisation mode: rig_id's start, a refused
+    setString on a Real's value reference, rig_id set, and the initialisation with it."""
+    f = Fmu(args.fmu, "rig", {})
+    f.fmu.enterInitializationMode()  # FMI 2.0 reads no variable before it
+    out = {"start_rig_id": f.fmu.getString([f.vr["rig_id"]])[0].decode()}
+    try:
+        f.fmu.setString([f.vr["rig_port"]], ["7448"])
+        out["set_string_on_real"] = "accepted"
+    except Exception as e:
+        out["set_string_on_real"] = str(e)
+        out["set_string_on_real_said"] = f.messages[-1:]
+    f.set(link_params(args))
+    out["rig_id"] = f.fmu.getString([f.vr["rig_id"]])[0].decode()
+    try:
+        f.fmu.exitInitializationMode()
+        out["initialised"] = True
+        f.close()
+    except Exception as e:
+        out["initialised"] = False
+        out["error"] = str(e)
+        out["messages"] = f.messages[-2:]
+        f.fmu.freeInstance()
+    print(json.dumps(out))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -251,6 +310,8 @@ def main():
     a.add_argument("--kill-pid", type=int)
     a.add_argument("--kill-at", type=float, default=2.0)
     a.add_argument("--free-at", type=float)
+    a.add_argument("--terminate-at", type=float)
+    a.add_argument("--hold", type=float, default=3.0)
     a.add_argument("--rtf", type=float, default=1.0)
     b = sub.add_parser("side")
     b.add_argument("model")
@@ -261,13 +322,19 @@ def main():
     b.add_argument("--weight", type=float, required=True)
     b.add_argument("--wind", type=float, default=5.0)
     b.add_argument("--out", required=True)
-    for p in (a, b):
+    c = sub.add_parser("strings")
+    c.add_argument("fmu")
+    for p in (a, b, c):
+        p.add_argument("--rig-id", default="rig1")
+        p.add_argument("--zenoh-config", default="")
+        p.add_argument("--key", default="")
+        p.add_argument("--connect-timeout", type=float, default=20.0)
         p.add_argument("--port", type=int, default=7448)
         p.add_argument("--step", type=float, default=1e-3)
         p.add_argument("--stop", type=float, default=10.0)
         p.add_argument("--watchdog", type=float, default=0.5)
     args = ap.parse_args()
-    (fly if args.cmd == "fly" else side)(args)
+    {"fly": fly, "side": side, "strings": strings}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -1,21 +1,28 @@
 //! BatWingRig.fmu against a real `batwing rig sim` process over real Zenoh on loopback, driven
-//! by FMPy from the workspace's .venv through examples/rig_fmu.py: it flies 10 s at 1 ms
-//! and 5 ms steps at the commanded crank frequency; a killed rig fails the next step within
-//! the watchdog period plus one step, naming the loss; an instance freed mid-flight leaves
-//! the rig disarmed and free; and side by side with the clamped BatWing.fmu over one
+//! by FMPy from the workspace's .venv through examples/rig_fmu.py, each flight naming its rig
+//! by the String parameter `rig_id`: it flies 10 s at 1 ms and 5 ms steps at the commanded
+//! crank frequency; a wrong rig id fails initialisation naming the id, and a String set on a
+//! Real's value reference is refused; a killed rig fails the next step within the watchdog
+//! period plus one step, naming the loss once; an e-stop and another sender's command fail
+//! the next step, naming each (another key's refused command does not); fmi2Terminate
+//! disarms the rig and the later FreeInstance does not repeat it; an instance freed
+//! mid-flight leaves the rig disarmed and free; `fmpy validate` finds nothing in the
+//! Co-Simulation-only description; and side by side with the clamped BatWing.fmu over one
 //! schedule the two agree within the bands tests/bridge_options.rs holds the bridge's
 //! measured wingbeat to against the model.
 //!
 //! The virtual rig runs on the wall clock only (its loop ticks at wall time; it has no time
 //! scale), so these runs take their simulated time in wall time.
 
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, Command, Stdio};
 use std::sync::OnceLock;
+use std::time::{Duration, Instant};
 
 use batwing_fmu_pack::{pack_files, FmuFiles};
 use batwing_model::{trim::trim, FlightCase, Params};
-use batwing_protocol::RigState;
+use batwing_protocol::{EStopAction, RigState};
 
 mod harness;
 use harness::{serial, spawn_rig, RELAXED_WATCHDOG, WAIT};
@@ -94,15 +101,27 @@ fn rig_fmu() -> PathBuf {
     .clone()
 }
 
-/// `examples/rig_fmu.py` with `args`, as this test's controller (its default key); its
-/// JSON line.
-fn example(id: &str, args: &[&str]) -> serde_json::Value {
+/// `examples/rig_fmu.py` for rig `id` (the String parameter `rig_id`) with `args`, as this
+/// test's controller (its default key), stdout piped.
+fn example_command(id: &str, args: &[&str]) -> Command {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/rig_fmu.py");
-    let out = Command::new(python())
-        .arg(script)
+    let mut c = Command::new(python());
+    c.arg(script)
         .args(args)
-        .env("XDG_CONFIG_HOME", harness::config_home())
-        .env("BATWING_RIG_ID", id)
+        .args(["--rig-id", id])
+        .env("XDG_CONFIG_HOME", harness::config_home());
+    c
+}
+
+/// The example's last stdout line, as JSON.
+fn last_json(stdout: &str) -> serde_json::Value {
+    let line = stdout.lines().last().unwrap_or("");
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+}
+
+/// `examples/rig_fmu.py` for rig `id` with `args`, run to its end; its JSON line.
+fn example(id: &str, args: &[&str]) -> serde_json::Value {
+    let out = example_command(id, args)
         .output()
         .expect("run examples/rig_fmu.py");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -112,8 +131,46 @@ fn example(id: &str, args: &[&str]) -> serde_json::Value {
         out.status,
         String::from_utf8_lossy(&out.stderr)
     );
-    let line = stdout.lines().last().unwrap_or("");
-    serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+    last_json(&stdout)
+}
+
+/// A `fly` run in the background: returns once its first step has returned (the rig armed
+/// and spun up); [`Flight::finish`] reads its JSON line.
+struct Flight {
+    child: Child,
+    lines: std::io::Lines<BufReader<std::process::ChildStdout>>,
+}
+
+impl Flight {
+    fn start(id: &str, port: u16, extra: &[&str]) -> Self {
+        let fmu = rig_fmu();
+        let (p, w) = (port.to_string(), WATCHDOG.to_string());
+        let mut args = vec!["fly", fmu.to_str().unwrap(), "--port", &p, "--watchdog", &w];
+        args.extend_from_slice(extra);
+        let mut child = example_command(id, &args)
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("spawn examples/rig_fmu.py");
+        let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+        let first = lines.next().and_then(Result::ok).unwrap_or_default();
+        assert!(
+            first.contains("flying"),
+            "the flight did not start: {first:?}"
+        );
+        Self { child, lines }
+    }
+
+    /// True while the script runs.
+    fn running(&mut self) -> bool {
+        self.child.try_wait().unwrap().is_none()
+    }
+
+    fn finish(mut self) -> serde_json::Value {
+        let rest: Vec<String> = self.lines.by_ref().map_while(Result::ok).collect();
+        let status = self.child.wait().unwrap();
+        assert!(status.success(), "rig_fmu.py fly: {status}: {rest:?}");
+        last_json(&rest.join("\n"))
+    }
 }
 
 fn fly(id: &str, port: u16, step: f64, extra: &[&str]) -> serde_json::Value {
@@ -173,7 +230,11 @@ fn a_killed_rig_fails_the_next_step_within_the_watchdog() {
     let error = v["error"].as_str().expect("a failed step");
     assert!(error.contains("fmi2DoStep"), "{v}");
     let said = v["messages"].to_string();
-    assert!(said.contains("rig lost"), "the logger names the loss: {v}");
+    assert!(
+        said.contains("rig lost: rig kill: its liveliness token is gone")
+            || said.contains("rig lost: rig kill: no telemetry"),
+        "the logger names the loss once: {v}"
+    );
     assert_eq!(v["rig_fault"], 2, "{v}");
     let after = v["after_kill"].as_f64().unwrap();
     assert!(
@@ -205,6 +266,179 @@ fn freeing_the_instance_mid_flight_disarms_the_rig() {
         "disarmed by the FMU, not the watchdog: {s:?}"
     );
     watcher.close();
+}
+
+/// The String parameters through FMPy: rig_id starts as "rig1"; fmi2SetString on a Real's
+/// value reference (rig_port's) is refused naming it; a rig id no rig answers to fails
+/// initialisation with "rig setup:" naming that id, while the rig of another id runs.
+#[test]
+fn a_wrong_rig_id_fails_initialisation_naming_it() {
+    let _serial = serial();
+    let p = port(4);
+    let _rig = spawn_rig(p, "strings", &RELAXED_WATCHDOG);
+    let fmu = rig_fmu();
+    let ps = p.to_string();
+    let v = example(
+        "nosuch",
+        &[
+            "strings",
+            fmu.to_str().unwrap(),
+            "--port",
+            &ps,
+            "--connect-timeout",
+            "1",
+        ],
+    );
+    eprintln!("{v}");
+    assert_eq!(v["start_rig_id"], "rig1", "{v}");
+    let rig_port = batwing_fmi::model::by_name::<batwing_rig_hil::Sim>("rig_port")
+        .unwrap()
+        .vr;
+    let refused = v["set_string_on_real_said"].to_string();
+    assert!(
+        refused.contains(&format!(
+            "fmi2SetString: unknown value reference {rig_port} for a String variable"
+        )),
+        "{v}"
+    );
+    assert_eq!(v["rig_id"], "nosuch", "{v}");
+    assert_eq!(v["initialised"], false, "{v}");
+    let said = v["messages"].to_string();
+    assert!(
+        said.contains("rig setup: ") && said.contains("no rig nosuch found"),
+        "{v}"
+    );
+}
+
+/// fmi2Terminate mid-flight: the rig reports Disarmed, with no owner and no watchdog trip,
+/// while the instance still exists; the FreeInstance after it sends the rig nothing more
+/// (its accepted and refused counts stay).
+#[test]
+fn terminate_disarms_the_rig_and_free_does_not_repeat_it() {
+    let _serial = serial();
+    let p = port(5);
+    let _rig = spawn_rig(p, "term", &RELAXED_WATCHDOG);
+    let watcher = harness::client(p, "term");
+    let mut flight = Flight::start(
+        "term",
+        p,
+        &["--stop", "6", "--terminate-at", "1.0", "--hold", "4"],
+    );
+    let s = watcher
+        .wait_status(WAIT, |s| s.state == RigState::Disarmed && s.owner.is_none())
+        .unwrap_or_else(|| panic!("not disarmed: {:?}", watcher.status()));
+    assert!(
+        flight.running(),
+        "disarmed by Terminate, before FreeInstance"
+    );
+    assert_eq!(s.watchdog_trips, 0, "disarmed by the FMU: {s:?}");
+    let v = flight.finish();
+    eprintln!("{v}");
+    assert!(v.get("error").is_none(), "{v}");
+    assert_eq!(v["terminated_at"].as_f64().unwrap(), 1.0, "{v}");
+    std::thread::sleep(Duration::from_millis(500));
+    let after = watcher.status().unwrap();
+    assert_eq!(
+        (after.accepted, after.rejected, after.state),
+        (s.accepted, s.rejected, RigState::Disarmed),
+        "FreeInstance sent nothing: {s:?} then {after:?}"
+    );
+    watcher.close();
+}
+
+/// The rig's e-stop pressed mid-run (by another process of the operator, as
+/// tests/rig_process.rs presses it): the next step fails with "rig e-stopped:" and
+/// rig_fault 3.
+#[test]
+fn an_estop_mid_run_fails_the_next_step() {
+    let _serial = serial();
+    let p = port(6);
+    let _rig = spawn_rig(p, "estop", &RELAXED_WATCHDOG);
+    let operator = harness::client(p, "estop");
+    let flight = Flight::start("estop", p, &["--stop", "10", "--step", "0.005"]);
+    std::thread::sleep(Duration::from_millis(500));
+    let pressed = Instant::now();
+    operator.estop(EStopAction::Stop).unwrap();
+    let v = flight.finish();
+    let took = pressed.elapsed();
+    eprintln!("{v} ({took:?} after the press)");
+    assert!(
+        v["error"]
+            .as_str()
+            .expect("a failed step")
+            .contains("fmi2DoStep"),
+        "{v}"
+    );
+    let said = v["messages"].to_string();
+    assert!(said.contains("rig e-stopped: "), "{v}");
+    assert_eq!(v["rig_fault"], 3, "{v}");
+    assert!(
+        v["time"].as_f64().unwrap() < 9.0,
+        "failed long before the end: {v}"
+    );
+    operator.close();
+}
+
+/// Another controller's motor command (a second key the rig accepts, not the owner) is
+/// refused by the rig and the flight goes on; a command under the FMU's own key from another
+/// process (one the rig takes as the owner's, so that it acts on it) fails the next step
+/// with "rig foreign-commanded:" and rig_fault 4.
+#[test]
+fn another_senders_command_fails_the_next_step() {
+    let _serial = serial();
+    let p = port(7);
+    let keys = harness::authorized_both();
+    let _rig = spawn_rig(
+        p,
+        "foreign",
+        &[
+            RELAXED_WATCHDOG[0],
+            RELAXED_WATCHDOG[1],
+            "--authorized-keys",
+            keys.to_str().unwrap(),
+        ],
+    );
+    let other = harness::client_with(p, "foreign", harness::second_key().0);
+    let mut flight = Flight::start("foreign", p, &["--stop", "10", "--step", "0.005"]);
+    other.motor(6.0, 10.0, false).unwrap();
+    let s = other
+        .wait_status(WAIT, |s| s.foreign >= 1)
+        .unwrap_or_else(|| panic!("refused as another key's: {:?}", other.status()));
+    assert!(s.owner.is_some_and(|o| o != other.owner()), "{s:?}");
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(
+        flight.running(),
+        "another key's refused command does not end the flight"
+    );
+    let same_key = harness::client(p, "foreign");
+    same_key.motor(6.0, 10.0, false).unwrap();
+    let v = flight.finish();
+    eprintln!("{v}");
+    let said = v["messages"].to_string();
+    assert!(said.contains("rig foreign-commanded: "), "{v}");
+    assert_eq!(v["rig_fault"], 4, "{v}");
+    other.close();
+    same_key.close();
+}
+
+/// BatWingRig.fmu declares Co-Simulation only, and `fmpy validate` finds no problem in it.
+#[test]
+fn the_rig_fmu_is_co_simulation_only_and_valid() {
+    let md = batwing_rig_hil::model_description();
+    assert!(
+        md.contains("<CoSimulation ") && !md.contains("<ModelExchange"),
+        "{md}"
+    );
+    let fmpy = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/fmpy");
+    let out = Command::new(fmpy)
+        .arg("validate")
+        .arg(rig_fmu())
+        .output()
+        .expect("run fmpy validate");
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("No problems found"), "{text}");
 }
 
 /// BatWing.fmu packed from this build.

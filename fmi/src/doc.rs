@@ -37,16 +37,42 @@ pub fn row<M: Model>(v: &Var<M>) -> [String; 9] {
     ]
 }
 
+/// The cells of the rows of the String parameters, in [`HEAD`] order (the start quoted).
+pub fn string_rows<M: Model>() -> Vec<[String; 9]> {
+    let defaults = M::Config::default();
+    let first = M::variables().len();
+    M::string_parameters()
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            [
+                p.name.to_string(),
+                (first + k).to_string(),
+                "parameter".into(),
+                "fixed".into(),
+                "text".into(),
+                format!("{:?}", (p.get)(&defaults)),
+                String::new(),
+                String::new(),
+                p.description.to_string(),
+            ]
+        })
+        .collect()
+}
+
+/// Every row of `M`'s tables: the variables, then the String parameters.
+fn all_rows<M: Model>() -> impl Iterator<Item = [String; 9]> {
+    M::variables()
+        .iter()
+        .map(row::<M>)
+        .chain(string_rows::<M>())
+}
+
 /// The variable table of `M` as Markdown.
 pub fn markdown_variables<M: Model>() -> String {
     let mut s = format!("| {} |\n|{}\n", HEAD.join(" | "), "---|".repeat(HEAD.len()));
-    for v in M::variables() {
-        writeln!(
-            s,
-            "| {} |",
-            row::<M>(v).map(|c| c.replace('|', "\\|")).join(" | ")
-        )
-        .unwrap();
+    for r in all_rows::<M>() {
+        writeln!(s, "| {} |", r.map(|c| c.replace('|', "\\|")).join(" | ")).unwrap();
     }
     s
 }
@@ -109,9 +135,9 @@ pub fn html_variables<M: Model>() -> String {
         write!(s, "<th>{h}</th>").unwrap();
     }
     s.push_str("</tr>\n");
-    for v in M::variables() {
+    for r in all_rows::<M>() {
         s.push_str("<tr>");
-        for c in row::<M>(v) {
+        for c in r {
             write!(s, "<td>{}</td>", esc(&c)).unwrap();
         }
         s.push_str("</tr>\n");

@@ -9,7 +9,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::FmuError;
-use crate::variable::{Access, Variable};
+use crate::variable::{Access, StringParam, Variable};
 
 /// The interface type an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,8 +99,17 @@ pub trait Model: Clone + Sized + 'static {
     /// model says otherwise.
     const STATES_START_FROM_INPUTS: bool = true;
 
+    /// The interface types the FMU provides: modelDescription.xml declares these and
+    /// fmi2Instantiate refuses the others. Both unless the model says otherwise.
+    const INTERFACES: &'static [Kind] = &[Kind::ModelExchange, Kind::CoSimulation];
+
     /// Every variable, in value-reference order.
     fn variables() -> &'static [Var<Self>];
+    /// The String parameters, in value-reference order after [`Model::variables`]; none
+    /// unless the model says otherwise.
+    fn string_parameters() -> &'static [StringParam<Self::Config>] {
+        &[]
+    }
     /// The model's parts of its documentation page.
     fn documentation() -> Documentation;
     /// The inputs' start values.
@@ -141,6 +150,12 @@ pub trait Model: Clone + Sized + 'static {
     fn do_step(&mut self, h: f64) -> Result<(), FmuError>;
     /// Model Exchange: the host accepted the current time and state as a completed step.
     fn completed_integrator_step(&mut self);
+    /// fmi2Terminate: the simulation is over; the model releases what it holds outside
+    /// itself (a connection, a device). Called once per started simulation; nothing unless
+    /// the model says otherwise.
+    fn terminate(&mut self) -> Result<(), FmuError> {
+        Ok(())
+    }
     /// Whether [`Model::directional_derivative`] is provided (`providesDirectionalDerivative`
     /// for both interface types); false unless the model says so.
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
@@ -182,6 +197,24 @@ pub trait Model: Clone + Sized + 'static {
 /// The variable of `M` with value reference `vr`.
 pub fn by_vr<M: Model>(vr: u32) -> Option<&'static Var<M>> {
     M::variables().get(vr as usize)
+}
+
+/// The String parameter of `M` with value reference `vr` (the table after
+/// [`Model::variables`]).
+pub fn string_by_vr<M: Model>(vr: u32) -> Option<&'static StringParam<M::Config>> {
+    (vr as usize)
+        .checked_sub(M::variables().len())
+        .and_then(|k| M::string_parameters().get(k))
+}
+
+/// The value reference of `M`'s String parameter `name`, and the parameter.
+pub fn string_by_name<M: Model>(name: &str) -> Option<(u32, &'static StringParam<M::Config>)> {
+    let first = M::variables().len();
+    M::string_parameters()
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.name == name)
+        .map(|(k, p)| ((first + k) as u32, p))
 }
 
 /// The variable of `M` named `name`.

@@ -4,6 +4,10 @@
 //! position in the table; its ModelVariables index is that plus one.
 //!
 //! `C` is the model's settings (parameters), `I` its inputs and `S` the running simulation.
+//!
+//! Text settings are a second, shorter table of [`StringParam`]s: String parameters, set
+//! before initialisation. Their value references follow the first table's (the k-th is
+//! `variables().len() + k`), so one value reference names one variable of either table.
 
 use crate::error::FmuError;
 
@@ -252,6 +256,28 @@ impl<C, I, S> Variable<C, I, S> {
         self.vr as usize + 1
     }
 }
+
+/// A String parameter: a text field of the settings `C`, settable before initialisation
+/// (causality parameter, variability fixed, initial exact; its start is the default
+/// settings' value).
+pub struct StringParam<C> {
+    /// Name (flat naming convention).
+    pub name: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Reads the field.
+    pub get: fn(&C) -> &str,
+    /// Writes the field (any UTF-8 text; what the model cannot take it refuses at
+    /// initialisation).
+    pub set: fn(&mut C, String),
+}
+
+impl<C> Clone for StringParam<C> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<C> Copy for StringParam<C> {}
 
 /// One row of a variable table under construction: [`Row::param`], [`Row::input`],
 /// [`Row::state`], [`Row::output`] or [`Row::local`], then the unit, range and type;

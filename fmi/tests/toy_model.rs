@@ -8,7 +8,7 @@ use std::sync::LazyLock;
 
 use batwing_fmi::fmi2::ffi::*;
 use batwing_fmi::fmi2::{co_simulation, common, fmu_states, model_exchange, values, xml};
-use batwing_fmi::variable::{table, Causality, Row};
+use batwing_fmi::variable::{table, Causality, Row, StringParam};
 use batwing_fmi::{Documentation, FmuError, Kind, Model, ModelInfo, Var};
 use serde::{Deserialize, Serialize};
 
@@ -16,13 +16,33 @@ use serde::{Deserialize, Serialize};
 struct Config {
     k: f64,
     x0: f64,
+    label: String,
 }
 
 impl Default for Config {
     fn default() -> Self {
-        Self { k: 2.0, x0: 1.0 }
+        Self {
+            k: 2.0,
+            x0: 1.0,
+            label: "toy".into(),
+        }
     }
 }
+
+fn label(c: &Config) -> &str {
+    &c.label
+}
+
+fn set_label(c: &mut Config, v: String) {
+    c.label = v;
+}
+
+static STRINGS: [StringParam<Config>; 1] = [StringParam {
+    name: "label",
+    description: "A label",
+    get: label,
+    set: set_label,
+}];
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Inputs {
@@ -42,6 +62,8 @@ struct Toy {
     time: f64,
     x: f64,
     inputs: Inputs,
+    /// How often fmi2Terminate reached the model.
+    terminated: u32,
 }
 
 static VARIABLES: LazyLock<Vec<Var<Toy>>> = LazyLock::new(|| {
@@ -55,6 +77,9 @@ static VARIABLES: LazyLock<Vec<Var<Toy>>> = LazyLock::new(|| {
             .unit("Hz")
             .min(0.0),
         Row::param("x0", "Initial x", |c: &Config| c.x0, |c, v| c.x0 = v),
+        Row::local("terminated", "Terminations seen", |s: &mut Toy| {
+            f64::from(s.terminated)
+        }),
     ])
 });
 
@@ -79,6 +104,13 @@ impl Model for Toy {
 
     fn variables() -> &'static [Var<Self>] {
         &VARIABLES
+    }
+    fn string_parameters() -> &'static [StringParam<Config>] {
+        &STRINGS
+    }
+    fn terminate(&mut self) -> Result<(), FmuError> {
+        self.terminated += 1;
+        Ok(())
     }
     fn documentation() -> Documentation {
         Documentation {
@@ -105,6 +137,7 @@ impl Model for Toy {
             time,
             x: c.x0,
             inputs,
+            terminated: 0,
         }
     }
     fn start(c: &Config, i: Inputs, t: f64) -> Result<(Self, Option<String>), FmuError> {
@@ -167,6 +200,7 @@ impl Model for Toy {
             time: s.time,
             x: s.x,
             inputs: Inputs { u: s.u },
+            terminated: 0,
         }
     }
 }
@@ -283,4 +317,144 @@ fn a_toy_model_has_its_own_derivatives_and_description() {
     assert_ne!(xml::guid::<Toy>(), "", "a GUID of its own");
     let page = batwing_fmi::fmi2::doc::index_html::<Toy>();
     assert!(page.contains("<title>Toy FMU</title>") && page.contains("a negative rate"));
+}
+
+/// Value references of the toy's String parameter and of the `terminated` local.
+const LABEL: u32 = 6;
+const TERMINATED: u32 = 5;
+
+/// fmi2GetString of `vr`, the status and the text.
+unsafe fn get_label(c: fmi2Component, vr: u32) -> (fmi2Status, Option<String>) {
+    let mut p: fmi2String = ptr::null();
+    let s = unsafe { values::get_string::<Toy>(c, [vr].as_ptr(), 1, &mut p) };
+    let text = (!p.is_null()).then(|| {
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_str()
+            .unwrap()
+            .to_owned()
+    });
+    (s, text)
+}
+
+#[test]
+#[allow(
+    clippy::too_many_lines,
+    reason = "one call sequence, a refusal per line"
+)]
+fn string_parameters_are_set_and_read_and_refused_with_reasons() {
+    let c = instantiate(FMI2_CO_SIMULATION);
+    unsafe {
+        // Set before initialisation; read (FMI 2.0 reads nothing before it) in
+        // initialisation mode, from a copy the FMU keeps.
+        let first = c"first".as_ptr();
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, &first),
+            FMI2_OK
+        );
+        assert_eq!(
+            get_label(c, LABEL).0,
+            FMI2_ERROR,
+            "not in state Instantiated"
+        );
+        assert_eq!(common::enter_initialization_mode::<Toy>(c), FMI2_OK);
+        assert_eq!(get_label(c, LABEL), (FMI2_OK, Some("first".into())));
+        let v = c"rig 7 – ψ".as_ptr();
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, &v),
+            FMI2_OK
+        );
+        assert_eq!(get_label(c, LABEL), (FMI2_OK, Some("rig 7 – ψ".into())));
+        // Refused, each changing nothing: a NULL value, a NULL array, bad UTF-8, the
+        // value reference of a Real, an unknown one, and a Real set on the String's vr.
+        let null: fmi2String = ptr::null();
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, &null),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, ptr::null()),
+            FMI2_ERROR
+        );
+        assert_eq!(values::set_string::<Toy>(c, ptr::null(), 1, &v), FMI2_ERROR);
+        let bad = [0xffu8, 0xfe, 0];
+        let bad_p = bad.as_ptr() as fmi2String;
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, &bad_p),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            values::set_string::<Toy>(c, [3].as_ptr(), 1, &v),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            values::set_string::<Toy>(c, [99].as_ptr(), 1, &v),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            values::set_real::<Toy>(c, [LABEL].as_ptr(), 1, [1.0].as_ptr()),
+            FMI2_ERROR
+        );
+        let mut r = [0.0];
+        assert_eq!(
+            values::get_real::<Toy>(c, [LABEL].as_ptr(), 1, r.as_mut_ptr()),
+            FMI2_ERROR
+        );
+        assert_eq!(get_label(c, 3).0, FMI2_ERROR, "a Real's vr is no String");
+        let mut out: fmi2String = ptr::null();
+        assert_eq!(
+            values::get_string::<Toy>(c, ptr::null(), 1, &mut out),
+            FMI2_ERROR
+        );
+        assert_eq!(
+            values::get_string::<Toy>(c, [LABEL].as_ptr(), 1, ptr::null_mut()),
+            FMI2_ERROR
+        );
+        assert_eq!(get_label(c, LABEL), (FMI2_OK, Some("rig 7 – ψ".into())));
+        // Fixed after initialisation.
+        assert_eq!(common::exit_initialization_mode::<Toy>(c), FMI2_OK);
+        let w = c"later".as_ptr();
+        assert_eq!(
+            values::set_string::<Toy>(c, [LABEL].as_ptr(), 1, &w),
+            FMI2_ERROR
+        );
+        assert_eq!(get_label(c, LABEL), (FMI2_OK, Some("rig 7 – ψ".into())));
+        // Reset brings the start value back.
+        assert_eq!(common::reset::<Toy>(c), FMI2_OK);
+        assert_eq!(common::enter_initialization_mode::<Toy>(c), FMI2_OK);
+        assert_eq!(get_label(c, LABEL), (FMI2_OK, Some("toy".into())));
+        common::free_instance::<Toy>(c);
+    }
+    let md = xml::model_description::<Toy>();
+    assert!(
+        md.contains("<ScalarVariable name=\"label\" valueReference=\"6\" description=\"A label\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\">\n      <String start=\"toy\"/>"),
+        "{md}"
+    );
+}
+
+#[test]
+fn terminate_reaches_the_model_once() {
+    let c = instantiate(FMI2_CO_SIMULATION);
+    unsafe {
+        assert_eq!(common::enter_initialization_mode::<Toy>(c), FMI2_OK);
+        assert_eq!(common::exit_initialization_mode::<Toy>(c), FMI2_OK);
+        let mut v = [0.0];
+        assert_eq!(
+            values::get_real::<Toy>(c, [TERMINATED].as_ptr(), 1, v.as_mut_ptr()),
+            FMI2_OK
+        );
+        assert_eq!(v[0], 0.0);
+        assert_eq!(common::terminate::<Toy>(c), FMI2_OK);
+        assert_eq!(
+            values::get_real::<Toy>(c, [TERMINATED].as_ptr(), 1, v.as_mut_ptr()),
+            FMI2_OK
+        );
+        assert_eq!(v[0], 1.0, "the hook ran");
+        assert_eq!(common::terminate::<Toy>(c), FMI2_ERROR, "not twice");
+        assert_eq!(
+            values::get_real::<Toy>(c, [TERMINATED].as_ptr(), 1, v.as_mut_ptr()),
+            FMI2_OK
+        );
+        assert_eq!(v[0], 1.0);
+        common::free_instance::<Toy>(c);
+    }
 }

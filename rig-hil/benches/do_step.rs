@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_protocol::safety::Limits;
-use batwing_rig_hil::config::{Config, ENV_KEY, ENV_RIG_ID};
+use batwing_rig_hil::config::Config;
 use batwing_rig_hil::inputs::Inputs;
 use batwing_rig_hil::Sim;
 use batwing_rig_sim::node::{RigConfig, RigNode};
@@ -25,8 +25,6 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("batwing-rig-bench-{}", std::process::id()));
     let key = dir.join("key");
     write_new(&key, "bench").expect("a key");
-    std::env::set_var(ENV_KEY, &key);
-    std::env::set_var(ENV_RIG_ID, "bench");
     let rig = RigConfig {
         id: "bench".into(),
         telemetry_hz: 1000.0,
@@ -36,7 +34,11 @@ fn main() {
             ..Limits::default()
         },
         duration: None,
-        keys: KeyArgs { key: Some(key) }.keyring(None).expect("keyring"),
+        keys: KeyArgs {
+            key: Some(key.clone()),
+        }
+        .keyring(None)
+        .expect("keyring"),
         replay_state: None,
     };
     let stop = Arc::new(AtomicBool::new(false));
@@ -49,7 +51,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for rtf in [1.0, 0.1] {
         for h in [1e-3, 5e-3] {
-            row(h, rtf);
+            row(h, rtf, &key);
         }
     }
     stop.store(true, Ordering::Relaxed);
@@ -57,11 +59,13 @@ fn main() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-fn row(h: f64, rtf: f64) {
+fn row(h: f64, rtf: f64, key: &std::path::Path) {
     let config = Config {
         rig_port: PORT,
         watchdog_period: 0.5,
         real_time_factor: rtf,
+        rig_id: "bench".into(),
+        rig_key: key.display().to_string(),
         ..Config::default()
     };
     let inputs = Inputs {

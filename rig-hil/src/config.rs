@@ -1,21 +1,12 @@
-//! BatWingRig.fmu's settings: the numeric parameters of its variable table and the three
-//! text settings (rig id, Zenoh configuration file, key file) read from the environment at
-//! initialisation, because the `batwing-fmi` framework has no String variables.
+//! BatWingRig.fmu's settings: the numeric parameters of its variable table and its three
+//! String parameters (rig id, Zenoh configuration file, key file).
 
 use std::path::PathBuf;
 
 use batwing_session::DEFAULT_PORT;
 use serde::{Deserialize, Serialize};
 
-/// Environment variable naming the rig id (`batwing/rig/<id>/…`); default `rig1`.
-pub const ENV_RIG_ID: &str = "BATWING_RIG_ID";
-/// Environment variable naming a Zenoh configuration file (JSON5) that replaces the
-/// loopback default and `rig_port`.
-pub const ENV_ZENOH_CONFIG: &str = "BATWING_ZENOH_CONFIG";
-/// Environment variable naming this controller's key file (one key, mode 0600); default
-/// the user's default key, `<config dir>/batwing/key`.
-pub const ENV_KEY: &str = "BATWING_RIG_KEY";
-/// The rig id when [`ENV_RIG_ID`] is unset (the virtual rig's default).
+/// The rig id by default (the virtual rig's default).
 pub const DEFAULT_RIG_ID: &str = "rig1";
 
 /// Everything a host may set before initialisation. Times in s, angles in rad.
@@ -33,6 +24,14 @@ pub struct Config {
     pub pitch_amplitude: f64,
     /// How long initialisation waits for the rig to appear, arm and spin up, s.
     pub connect_timeout: f64,
+    /// The rig's id: its key expressions are `batwing/rig/<id>/…`.
+    pub rig_id: String,
+    /// A Zenoh configuration file (JSON5) for the session; empty: the loopback default on
+    /// 127.0.0.1:`rig_port`.
+    pub zenoh_config: String,
+    /// This controller's key file (one key, mode 0600); empty: the user's default key,
+    /// `<config dir>/batwing/key`.
+    pub rig_key: String,
 }
 
 impl Default for Config {
@@ -43,32 +42,21 @@ impl Default for Config {
             real_time_factor: 1.0,
             pitch_amplitude: batwing_model::Params::default().pitch_amplitude,
             connect_timeout: 20.0,
+            rig_id: DEFAULT_RIG_ID.into(),
+            zenoh_config: String::new(),
+            rig_key: String::new(),
         }
     }
 }
 
-/// The text settings, read from the environment when the session opens.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Environment {
-    /// The rig id.
-    pub rig_id: String,
-    /// A Zenoh configuration file, if given.
-    pub zenoh_config: Option<PathBuf>,
-    /// This controller's key file, if given.
-    pub key: Option<PathBuf>,
-}
+impl Config {
+    /// The Zenoh configuration file, if one is given.
+    pub fn zenoh_config_file(&self) -> Option<PathBuf> {
+        (!self.zenoh_config.is_empty()).then(|| PathBuf::from(&self.zenoh_config))
+    }
 
-impl Environment {
-    /// The settings of [`ENV_RIG_ID`], [`ENV_ZENOH_CONFIG`] and [`ENV_KEY`]; an empty value
-    /// counts as unset.
-    pub fn read() -> Self {
-        let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
-        Self {
-            rig_id: var(ENV_RIG_ID)
-                .map(|v| v.to_string_lossy().into_owned())
-                .unwrap_or_else(|| DEFAULT_RIG_ID.to_string()),
-            zenoh_config: var(ENV_ZENOH_CONFIG).map(PathBuf::from),
-            key: var(ENV_KEY).map(PathBuf::from),
-        }
+    /// The key file, if one is given.
+    pub fn key_file(&self) -> Option<PathBuf> {
+        (!self.rig_key.is_empty()).then(|| PathBuf::from(&self.rig_key))
     }
 }

@@ -32,7 +32,13 @@ impl From<RigEvent> for RigFault {
             RigEvent::EStopped => RigFault::EStopped(text),
             RigEvent::ForeignCommand { .. } => RigFault::Foreign(text),
             RigEvent::Disarmed | RigEvent::WatchdogTripped { .. } => RigFault::Disarmed(text),
-            RigEvent::TokenGone(_) | RigEvent::Silent { .. } => RigFault::Lost(text),
+            // Their text names the loss ("rig X lost: …"); the fault's prefix says it once.
+            RigEvent::TokenGone(id) => {
+                RigFault::Lost(format!("rig {id}: its liveliness token is gone"))
+            }
+            RigEvent::Silent { id, silent_ms } => RigFault::Lost(format!(
+                "rig {id}: no telemetry and no status for {silent_ms} ms"
+            )),
             RigEvent::WhileFrozen { found, .. } => {
                 let inner = RigFault::from(*found);
                 inner.with_prefix("this process was frozen")
@@ -68,5 +74,35 @@ impl RigFault {
 impl From<RigFault> for FmuError {
     fn from(f: RigFault) -> Self {
         FmuError::Model(f.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each message names its fault once.
+    #[test]
+    fn a_lost_rig_is_named_lost_once() {
+        let gone = RigFault::from(RigEvent::TokenGone("kill".into())).to_string();
+        assert_eq!(gone, "rig lost: rig kill: its liveliness token is gone");
+        let silent = RigFault::from(RigEvent::Silent {
+            id: "r".into(),
+            silent_ms: 500,
+        })
+        .to_string();
+        assert_eq!(
+            silent,
+            "rig lost: rig r: no telemetry and no status for 500 ms"
+        );
+        let frozen = RigFault::from(RigEvent::WhileFrozen {
+            frozen_ms: 300,
+            found: Box::new(RigEvent::TokenGone("k".into())),
+        })
+        .to_string();
+        assert_eq!(frozen.matches("lost").count(), 1, "{frozen}");
+        assert!(RigFault::from(RigEvent::EStopped)
+            .to_string()
+            .starts_with("rig e-stopped: "));
     }
 }

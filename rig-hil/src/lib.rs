@@ -35,7 +35,52 @@ pub const LIB_NAME: &str = "batwing_rig_fmu";
 
 #[cfg(test)]
 mod tests {
+    use std::ffi::CString;
+
+    use batwing_fmi::fmi2::common::instantiate;
+    use batwing_fmi::fmi2::ffi::{fmi2CallbackFunctions, FMI2_CO_SIMULATION, FMI2_MODEL_EXCHANGE};
+    use batwing_fmi::fmi2::xml::guid;
+
     use crate::inputs::Inputs;
+    use crate::Sim;
+
+    /// Co-Simulation only: the description has no `<ModelExchange>`, and fmi2Instantiate
+    /// refuses a Model Exchange instance (so that no Model Exchange function reaches the
+    /// model); the three String parameters follow the numeric table with their starts.
+    #[test]
+    fn the_fmu_is_co_simulation_only_with_three_string_parameters() {
+        let md = crate::model_description();
+        assert!(md.contains("<CoSimulation modelIdentifier=\"BatWingRig\""));
+        assert!(!md.contains("<ModelExchange"), "{md}");
+        let n = crate::variables::variables().len();
+        for (k, (name, start)) in [("rig_id", "rig1"), ("zenoh_config", ""), ("rig_key", "")]
+            .into_iter()
+            .enumerate()
+        {
+            let head = format!(
+                "<ScalarVariable name=\"{name}\" valueReference=\"{}\"",
+                n + k
+            );
+            assert!(md.contains(&head), "{name}: {md}");
+            assert!(md.contains(&format!("<String start=\"{start}\"/>")));
+        }
+        assert!(crate::index_html().contains("(FMI 2.0, Co-Simulation)"));
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let g = CString::new(guid::<Sim>()).unwrap();
+        let me =
+            unsafe { instantiate::<Sim>(c"me".as_ptr(), FMI2_MODEL_EXCHANGE, g.as_ptr(), &cb, 0) };
+        assert!(me.is_null(), "Model Exchange refused");
+        let cs =
+            unsafe { instantiate::<Sim>(c"cs".as_ptr(), FMI2_CO_SIMULATION, g.as_ptr(), &cb, 0) };
+        assert!(!cs.is_null());
+        unsafe { batwing_fmi::fmi2::common::free_instance::<Sim>(cs) };
+    }
 
     /// The inputs start where BatWing.fmu's do (one source: its default command).
     #[test]

@@ -1,8 +1,8 @@
 //! The FMU's connection to one rig: the bridge's [`RigClient`] on a Zenoh session, the
 //! heartbeats from their own thread, the bridge's [`RigWatch`] over every sample and status,
 //! and the telemetry window a step interpolates in. Opening it arms the rig and spins it up
-//! to the first command; dropping it (fmi2FreeInstance) stops the motor, disarms the rig and
-//! closes the session.
+//! to the first command; shutting it down (fmi2Terminate, or dropping it at
+//! fmi2FreeInstance) stops the motor, disarms the rig and closes the session.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
@@ -18,7 +18,7 @@ use batwing_protocol::{RigInfo, RigState, RigStatus, Telemetry};
 use batwing_session::signing::KeyArgs;
 use batwing_session::{RigKeys, Role, ZenohArgs};
 
-use crate::config::{Config, Environment};
+use crate::config::Config;
 use crate::error::RigFault;
 use crate::inputs::Inputs;
 use crate::sample::Sample;
@@ -84,22 +84,24 @@ pub struct Link {
     pub gaps: u64,
     /// A fault seen, latched: every later step reports it again.
     fault: Option<RigFault>,
+    /// Whether [`Link::shut_down`] ran.
+    closed: bool,
 }
 
 impl Link {
     /// Opens the session, finds the rig, refuses a latched e-stop or a rig another
     /// controller owns, arms it and brings it to `inputs` (motor at its steepest accepted
     /// ramp, servo wave), waiting until the crank rate is within [`SPIN_UP_TOLERANCE`].
-    pub fn open(config: &Config, env: &Environment, inputs: &Inputs) -> Result<Self, RigFault> {
+    pub fn open(config: &Config, inputs: &Inputs) -> Result<Self, RigFault> {
         let zenoh = ZenohArgs {
-            zenoh_config: env.zenoh_config.clone(),
+            zenoh_config: config.zenoh_config_file(),
             ..ZenohArgs::loopback(config.rig_port)
         };
         let setup = |e: &dyn std::fmt::Display| RigFault::Setup(e.to_string());
         let session = zenoh.open(Role::Connect).map_err(|e| setup(&e))?;
-        let keys = RigKeys::new(&env.rig_id).map_err(|e| setup(&e))?;
+        let keys = RigKeys::new(&config.rig_id).map_err(|e| setup(&e))?;
         let key = KeyArgs {
-            key: env.key.clone(),
+            key: config.key_file(),
         }
         .signing_key()
         .map_err(|e| setup(&e))?;
@@ -125,6 +127,7 @@ impl Link {
             sent_frequency: None,
             gaps: 0,
             fault: None,
+            closed: false,
         };
         link.command(config, inputs)?;
         link.spin_up(inputs.frequency, timeout)?;
@@ -170,6 +173,11 @@ impl Link {
     fn check(&mut self) -> Result<(), RigFault> {
         if let Some(f) = &self.fault {
             return Err(f.clone());
+        }
+        if self.closed {
+            return Err(RigFault::Setup(
+                "the rig was disarmed and the session closed at fmi2Terminate; instantiate again to fly".into(),
+            ));
         }
         let r = self.look();
         if let Err(f) = &r {
@@ -271,8 +279,12 @@ impl Link {
     }
 
     /// Stops the motor, disarms the rig (when it is still this instance's) and waits up
-    /// to 1 s for the Disarmed status; stops the heartbeats and closes the session.
-    fn shut_down(&mut self) {
+    /// to 1 s for the Disarmed status; stops the heartbeats and closes the session. Once:
+    /// a second call does nothing.
+    pub fn shut_down(&mut self) {
+        if std::mem::replace(&mut self.closed, true) {
+            return;
+        }
         let me = self.client.owner();
         let ours = self
             .client

@@ -3,10 +3,13 @@
 //! times and inputs) but not restored.
 
 use batwing_fmi::model::SavedTimes;
+use batwing_fmi::variable::StringParam;
 use batwing_fmi::{Documentation, FmuError, Kind, Model, ModelInfo, Var};
+use batwing_session::RigKeys;
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
+use crate::error::RigFault;
 use crate::inputs::Inputs;
 use crate::sim::Sim;
 
@@ -53,9 +56,15 @@ impl Model for Sim {
     const INFO: ModelInfo = INFO;
     const STATES: &'static [&'static str] = &[];
     const DERIVATIVES: &'static [&'static str] = &[];
+    /// Co-Simulation only: in Model Exchange nothing would pace the rig.
+    const INTERFACES: &'static [Kind] = &[Kind::CoSimulation];
 
     fn variables() -> &'static [Var<Self>] {
         crate::variables::variables()
+    }
+
+    fn string_parameters() -> &'static [StringParam<Config>] {
+        &crate::variables::STRING_PARAMETERS
     }
 
     fn documentation() -> Documentation {
@@ -66,8 +75,10 @@ impl Model for Sim {
         Inputs::default()
     }
 
-    fn check_config(_config: &Config) -> Result<(), FmuError> {
-        Ok(())
+    fn check_config(config: &Config) -> Result<(), FmuError> {
+        RigKeys::new(&config.rig_id)
+            .map(drop)
+            .map_err(|e| RigFault::Setup(e.to_string()).into())
     }
 
     fn check_inputs(_inputs: &Inputs) -> Result<(), FmuError> {
@@ -116,6 +127,11 @@ impl Model for Sim {
     }
 
     fn completed_integrator_step(&mut self) {}
+
+    fn terminate(&mut self) -> Result<(), FmuError> {
+        Sim::terminate(self);
+        Ok(())
+    }
 
     fn last_successful_time(&self) -> f64 {
         self.last_successful_time

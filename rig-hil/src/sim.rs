@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use batwing_fmi::FmuError;
 
-use crate::config::{Config, Environment};
+use crate::config::Config;
 use crate::error::RigFault;
 use crate::inputs::Inputs;
 use crate::link::Link;
@@ -84,8 +84,7 @@ impl Sim {
     /// Opens the session, arms the rig, brings it to `inputs` and starts the FMU's clock
     /// at `time` on the newest sample.
     pub fn start(config: &Config, inputs: Inputs, time: f64) -> Result<(Self, String), FmuError> {
-        let env = Environment::read();
-        let mut link = Link::open(config, &env, &inputs)?;
+        let mut link = Link::open(config, &inputs)?;
         let rig_t0_ns = link.newest_rig_time_ns().unwrap_or(0);
         let measured = link.sample_at(rig_t0_ns, Instant::now())?;
         let mut sim = Self::preview(config, inputs, time);
@@ -94,7 +93,7 @@ impl Sim {
         sim.rig_wind_speed = link.info.wind_speed as f64;
         let message = format!(
             "rig {} armed at rig time {:.3} s, crank at {} Hz; wind {} m/s, passive fold {:.4} rad",
-            env.rig_id,
+            config.rig_id,
             measured.rig_time,
             inputs.frequency,
             link.info.wind_speed,
@@ -145,6 +144,20 @@ impl Sim {
                 self.fault = f.code();
                 Err(fault_error(f))
             }
+        }
+    }
+}
+
+impl Sim {
+    /// fmi2Terminate: stops the motor and disarms the rig, as fmi2FreeInstance would
+    /// ([`Link::shut_down`]); the later FreeInstance does not repeat it.
+    pub fn terminate(&mut self) {
+        if let Some(clock) = &self.clock {
+            clock
+                .link
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .shut_down();
         }
     }
 }

@@ -1,11 +1,12 @@
 //! BatWingRig.fmu's table of variables: BatWing.fmu's kinematic inputs, the rig's measured
 //! channels as outputs (BatWing.fmu's names where the quantity is the same), the link's
-//! settings as parameters. A variable's value reference is its position in [`variables`].
+//! settings as parameters; then the text settings as String parameters. A variable's value
+//! reference is its position in [`variables`]; the String parameters' follow.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::LazyLock;
 
-use batwing_fmi::variable::{table, Row, VarType};
+use batwing_fmi::variable::{table, Row, StringParam, VarType};
 
 use crate::config::Config;
 use crate::inputs::Inputs;
@@ -74,7 +75,7 @@ fn build() -> Vec<Variable> {
         output("rig_fold_amplitude", "The rig's passive fold amplitude Σ (from its status)", |s| s.rig_fold_amplitude).unit("rad"),
         output("rig_wind_speed", "The rig's tunnel wind speed (from its status)", |s| s.rig_wind_speed).unit("m/s"),
         // Parameters: the link.
-        R::param("rig_port", "TCP port on 127.0.0.1 where the rig listens (the loopback default; $BATWING_ZENOH_CONFIG replaces it)", |c| f64::from(c.rig_port), |c, v| c.rig_port = v as u16)
+        R::param("rig_port", "TCP port on 127.0.0.1 where the rig listens (the loopback default; a zenoh_config file replaces it)", |c| f64::from(c.rig_port), |c, v| c.rig_port = v as u16)
             .ty(i).min(1.0).max(65535.0),
         R::param("watchdog_period", "How long a step may wait past its end for the rig's telemetry before the rig is lost; heartbeats every quarter of it", |c| c.watchdog_period, |c, v| c.watchdog_period = v)
             .unit("s").min(0.01).max(10.0),
@@ -94,3 +95,37 @@ static VARIABLES: LazyLock<Vec<Variable>> = LazyLock::new(build);
 pub fn variables() -> &'static [Variable] {
     &VARIABLES
 }
+
+fn rig_id(c: &Config) -> &str {
+    &c.rig_id
+}
+
+fn zenoh_config(c: &Config) -> &str {
+    &c.zenoh_config
+}
+
+fn rig_key(c: &Config) -> &str {
+    &c.rig_key
+}
+
+/// The String parameters, value references after [`variables`].
+pub static STRING_PARAMETERS: [StringParam<Config>; 3] = [
+    StringParam {
+        name: "rig_id",
+        description: "The rig's id: its key expressions are batwing/rig/<id>/…",
+        get: rig_id,
+        set: |c, v| c.rig_id = v,
+    },
+    StringParam {
+        name: "zenoh_config",
+        description: "A Zenoh configuration file (JSON5) for the session; empty: the loopback default on 127.0.0.1:rig_port",
+        get: zenoh_config,
+        set: |c, v| c.zenoh_config = v,
+    },
+    StringParam {
+        name: "rig_key",
+        description: "This controller's signing key file (one key, mode 0600); empty: the user's default key, <config dir>/batwing/key",
+        get: rig_key,
+        set: |c, v| c.rig_key = v,
+    },
+];

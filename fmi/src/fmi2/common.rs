@@ -43,8 +43,15 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
+/// The interface types `M` provides, in words ("Co-Simulation and Model Exchange").
+pub fn interfaces_text<M: Model>() -> String {
+    let mut names: Vec<&str> = M::INTERFACES.iter().map(|k| k.name()).collect();
+    names.sort_unstable();
+    names.join(" and ")
+}
+
 /// fmi2Instantiate: NULL (with a message through the host's logger) for an unknown
-/// fmuType, a GUID of another FMU or an empty instance name.
+/// fmuType or one the model does not provide ([`Model::INTERFACES`]), a GUID of another FMU or an empty instance name.
 pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: c_int,
@@ -76,6 +83,13 @@ pub unsafe fn instantiate<M: Model>(
             FMI2_CO_SIMULATION => Kind::CoSimulation,
             other => return refuse(format!("unknown fmuType {other}")),
         };
+        if !M::INTERFACES.contains(&kind) {
+            return refuse(format!(
+                "fmuType {fmu_type} ({}): this FMU provides only {}",
+                kind.name(),
+                interfaces_text::<M>()
+            ));
+        }
         match unsafe { c_str(fmu_guid, "fmuGUID") } {
             Ok(g) if g == guid::<M>() => {}
             Ok(g) => {

@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use super::common::interfaces_text;
 use super::xml::guid;
 use crate::doc::{esc, html_refusals, html_variables};
 use crate::model::Model;
@@ -16,7 +17,8 @@ pub fn index_html<M: Model>() -> String {
     write!(s, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} FMU</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;font-size:90%}}</style></head><body>\n").unwrap();
     write!(
         s,
-        "<h1>{name} FMU (FMI 2.0, Co-Simulation and Model Exchange)</h1>\n<p>GUID {}</p>\n",
+        "<h1>{name} FMU (FMI 2.0, {})</h1>\n<p>GUID {}</p>\n",
+        interfaces_text::<M>(),
         guid::<M>()
     )
     .unwrap();

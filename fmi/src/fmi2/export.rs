@@ -152,17 +152,9 @@ macro_rules! export_fmi2 {
             c: $crate::fmi2::ffi::fmi2Component,
             vr: *const $crate::fmi2::ffi::fmi2ValueReference,
             nvr: usize,
-            _value: *mut $crate::fmi2::ffi::fmi2String,
+            value: *mut $crate::fmi2::ffi::fmi2String,
         ) -> $crate::fmi2::ffi::fmi2Status {
-            unsafe {
-                $crate::fmi2::values::no_strings::<$m>(
-                    c,
-                    "fmi2GetString",
-                    $crate::fmi2::calls::Func::GetValues,
-                    vr,
-                    nvr,
-                )
-            }
+            unsafe { $crate::fmi2::values::get_string::<$m>(c, vr, nvr, value) }
         }
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]
@@ -204,17 +196,9 @@ macro_rules! export_fmi2 {
             c: $crate::fmi2::ffi::fmi2Component,
             vr: *const $crate::fmi2::ffi::fmi2ValueReference,
             nvr: usize,
-            _value: *const $crate::fmi2::ffi::fmi2String,
+            value: *const $crate::fmi2::ffi::fmi2String,
         ) -> $crate::fmi2::ffi::fmi2Status {
-            unsafe {
-                $crate::fmi2::values::no_strings::<$m>(
-                    c,
-                    "fmi2SetString",
-                    $crate::fmi2::calls::Func::SetValues,
-                    vr,
-                    nvr,
-                )
-            }
+            unsafe { $crate::fmi2::values::set_string::<$m>(c, vr, nvr, value) }
         }
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc)]

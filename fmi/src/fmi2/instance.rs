@@ -3,7 +3,8 @@
 //! callbacks and the saved states it handed out; the C functions translate pointers into
 //! calls on it.
 
-use std::ffi::CStr;
+use std::ffi::{CStr, CString};
+use std::os::raw::c_char;
 
 use super::ffi::{fmi2String, FMI2_OK};
 use super::logger::Logger;
@@ -11,8 +12,8 @@ use super::mode::Mode;
 use super::snapshot::Snapshot;
 use crate::error::FmuError;
 use crate::fmu_state::{check_time, stop_tolerance};
-use crate::model::{by_vr, validate_config, Kind, Model, Var};
-use crate::variable::{Access, Causality, VarType};
+use crate::model::{by_vr, string_by_vr, validate_config, Kind, Model, Var};
+use crate::variable::{Access, Causality, StringParam, VarType};
 
 /// Identifies a live instance behind an `fmi2Component`.
 pub const INSTANCE_MAGIC: u64 = 0xBA7_3149_F3F2_0001;
@@ -45,6 +46,9 @@ pub struct Instance<M: Model> {
     started_cache: Option<Started<M>>,
     /// FMU states handed out by fmi2GetFMUstate and not yet freed.
     pub states: Vec<*mut Snapshot<M>>,
+    /// The texts the last fmi2GetString returned (the host's pointers stay valid until the
+    /// next fmi2GetString).
+    strings_out: Vec<CString>,
 }
 
 impl<M: Model> Instance<M> {
@@ -66,6 +70,7 @@ impl<M: Model> Instance<M> {
             started: false,
             started_cache: None,
             states: Vec::new(),
+            strings_out: Vec::new(),
         }
     }
 
@@ -159,10 +164,12 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2Terminate.
+    /// fmi2Terminate: the model's [`Model::terminate`], then the Terminated state (also
+    /// when the model reports a failure, which is returned).
     pub fn terminate(&mut self) -> Result<(), FmuError> {
+        let r = self.sim.terminate();
         self.go(Mode::Terminated);
-        Ok(())
+        r
     }
 
     #[inline]
@@ -174,6 +181,52 @@ impl<M: Model> Instance<M> {
                 kind: ty.name(),
             }),
         }
+    }
+
+    /// The String parameter with value reference `vr`, or the refusal naming it.
+    pub fn string_variable(&self, vr: u32) -> Result<&'static StringParam<M::Config>, FmuError> {
+        string_by_vr::<M>(vr).ok_or(FmuError::UnknownValueReference { vr, kind: "String" })
+    }
+
+    /// fmi2GetString: the values of String parameters `vrs`, as pointers to copies this
+    /// instance keeps until the next call (a value is text without NUL bytes: set through
+    /// C, it cannot hold one).
+    pub fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<*const c_char>, FmuError> {
+        let mut texts = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let p = self.string_variable(vr)?;
+            let text = (p.get)(&self.config);
+            texts.push(CString::new(text).map_err(|_| {
+                FmuError::Model(format!("String parameter {} holds a NUL byte", p.name))
+            })?);
+        }
+        self.strings_out = texts;
+        Ok(self.strings_out.iter().map(|c| c.as_ptr()).collect())
+    }
+
+    /// fmi2SetString: sets String parameters, each checked (its value reference) before any
+    /// is set; only before initialisation ends (variability fixed).
+    pub fn set_strings(&mut self, vrs: &[u32], values: Vec<String>) -> Result<(), FmuError> {
+        let mut checked = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let p = self.string_variable(vr)?;
+            if !matches!(self.mode, Mode::Instantiated | Mode::InitializationMode) {
+                return Err(FmuError::NotSettable {
+                    name: p.name,
+                    vr,
+                    when: "after initialisation (variability fixed)",
+                });
+            }
+            checked.push(p);
+        }
+        for (p, value) in checked.into_iter().zip(values) {
+            (p.set)(&mut self.config, value);
+            self.started = false;
+        }
+        if !self.started {
+            self.sim = M::preview(&self.config, self.inputs, self.start_time);
+        }
+        Ok(())
     }
 
     /// Reads variables of type `ty` (values as f64).

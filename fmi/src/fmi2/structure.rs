@@ -50,8 +50,8 @@ fn declared<M: Model>(v: &Var<M>) -> Option<Vec<Known>> {
     Some(list)
 }
 
-/// The knowns an initial unknown `v` depends on: every parameter (initialisation may read
-/// any of them), the inputs it depends on directly, and, when it is a state or depends on
+/// The knowns an initial unknown `v` depends on: every parameter, String parameters too
+/// (initialisation may read any of them), the inputs it depends on directly, and, when it is a state or depends on
 /// one, the inputs the states start from ([`Model::STATES_START_FROM_INPUTS`]). `None` when
 /// the table declares no dependencies at all.
 fn initial_dependencies<M: Model>(v: &Var<M>) -> Option<Vec<Known>> {
@@ -73,6 +73,8 @@ fn initial_dependencies<M: Model>(v: &Var<M>) -> Option<Vec<Known>> {
         })
         .map(|k| (k.index(), None))
         .collect();
+    // The String parameters (all initial exact) follow the table.
+    list.extend((0..M::string_parameters().len()).map(|k| (vars.len() + k + 1, None)));
     list.sort_unstable_by_key(|(i, _)| *i);
     Some(list)
 }

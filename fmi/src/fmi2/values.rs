@@ -1,7 +1,10 @@
 //! fmi2Get* and fmi2Set* of Real, Integer, Boolean and String variables, by value reference
 //! through the model's variable table. One prologue for all: [`get_as`] and [`set_as`]
-//! convert the C arrays and the values (an Integer or Boolean travels as f64 inside).
+//! convert the C arrays and the values (an Integer or Boolean travels as f64 inside);
+//! Strings go through the String parameters' own table.
 #![allow(clippy::missing_safety_doc)]
+
+use std::ffi::CStr;
 
 use super::calls::Func;
 use super::ffi::*;
@@ -53,24 +56,49 @@ pub unsafe fn set_as<M: Model, T: Copy>(
     })
 }
 
-/// fmi2GetString and fmi2SetString: the framework's models have no String variables, so
-/// any value reference is unknown.
-pub unsafe fn no_strings<M: Model>(
+/// fmi2GetString: the String parameters' values, as pointers that stay valid until the
+/// next fmi2GetString of the instance.
+pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
-    func: &'static str,
-    which: Func,
     vr: *const fmi2ValueReference,
     nvr: usize,
+    value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, func, which, |_inst| {
+    call::<M>(c, "fmi2GetString", Func::GetValues, |inst| {
         let vrs = slice(vr, nvr, "vr")?;
-        match vrs.first() {
-            None => Ok(Status::Ok),
-            Some(&v) => Err(FmuError::UnknownValueReference {
-                vr: v,
-                kind: "String",
-            }),
+        let out = slice_mut(value, nvr, "value")?;
+        let texts = inst.get_strings(vrs)?;
+        out.copy_from_slice(&texts);
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2SetString: every value reference must name a String parameter and every value be
+/// a non-NULL UTF-8 string, or nothing is set.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    call::<M>(c, "fmi2SetString", Func::SetValues, |inst| {
+        let vrs = slice(vr, nvr, "vr")?;
+        let ptrs = slice(value, nvr, "value")?;
+        let mut texts = Vec::with_capacity(nvr);
+        for (&v, &p) in vrs.iter().zip(ptrs) {
+            let name = inst.string_variable(v)?.name;
+            if p.is_null() {
+                return Err(FmuError::NullPointer(name));
+            }
+            // SAFETY: the host passes zero-terminated strings.
+            let text = unsafe { CStr::from_ptr(p) }.to_str().map_err(|e| {
+                FmuError::Model(format!(
+                    "the value of String parameter {name} (vr {v}) is not UTF-8 ({e})"
+                ))
+            })?;
+            texts.push(text.to_owned());
         }
+        ok(inst.set_strings(vrs, texts))
     })
 }
 

@@ -8,7 +8,7 @@ use std::sync::{Mutex, OnceLock};
 
 use super::structure::{self, Known, Unknown};
 use crate::log_categories::LOG_CATEGORIES;
-use crate::model::{by_name, start_value, Model, ModelInfo, Var};
+use crate::model::{by_name, start_value, Kind, Model, ModelInfo, Var};
 use crate::units::UNITS;
 use crate::variable::VarType;
 
@@ -25,10 +25,17 @@ pub fn real(v: f64) -> String {
     format!("{v:?}")
 }
 
-/// The interface types and what the framework provides of each.
-fn capabilities(w: &mut String, id: &str, directional: bool) {
-    writeln!(w, "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
-    writeln!(w, "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
+/// The interface types `M` provides ([`Model::INTERFACES`]) and what the framework
+/// provides of each.
+fn capabilities<M: Model>(w: &mut String) {
+    let id = M::INFO.identifier;
+    let directional = M::PROVIDES_DIRECTIONAL_DERIVATIVE;
+    if M::INTERFACES.contains(&Kind::ModelExchange) {
+        writeln!(w, "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
+    }
+    if M::INTERFACES.contains(&Kind::CoSimulation) {
+        writeln!(w, "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{directional}\"/>").unwrap();
+    }
 }
 
 /// UnitDefinitions: only the units the table uses.
@@ -124,7 +131,8 @@ fn type_attributes<M: Model>(w: &mut String, v: &Var<M>) {
     }
 }
 
-/// ModelVariables: one ScalarVariable per row of the table.
+/// ModelVariables: one ScalarVariable per row of the table, then one per String
+/// parameter.
 fn model_variables<M: Model>(w: &mut String) {
     writeln!(w, "  <ModelVariables>").unwrap();
     for v in M::variables() {
@@ -145,6 +153,19 @@ fn model_variables<M: Model>(w: &mut String) {
         write!(w, ">\n      <{}", v.ty.name()).unwrap();
         type_attributes::<M>(w, v);
         writeln!(w, "/>\n    </ScalarVariable>").unwrap();
+    }
+    let defaults = M::Config::default();
+    for (k, p) in M::string_parameters().iter().enumerate() {
+        let vr = M::variables().len() + k;
+        writeln!(
+            w,
+            "    <!-- {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\">\n      <String start=\"{}\"/>\n    </ScalarVariable>",
+            vr + 1,
+            esc(p.name),
+            esc(p.description),
+            esc((p.get)(&defaults)),
+        )
+        .unwrap();
     }
     writeln!(w, "  </ModelVariables>").unwrap();
 }
@@ -186,11 +207,7 @@ fn model_structure<M: Model>(w: &mut String) {
 /// Everything between the root element's start and end tags.
 fn body<M: Model>() -> String {
     let mut w = String::new();
-    capabilities(
-        &mut w,
-        M::INFO.identifier,
-        M::PROVIDES_DIRECTIONAL_DERIVATIVE,
-    );
+    capabilities::<M>(&mut w);
     unit_definitions::<M>(&mut w);
     log_categories_and_experiment(&mut w, &M::INFO);
     model_variables::<M>(&mut w);
