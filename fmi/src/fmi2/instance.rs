@@ -165,9 +165,11 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2Terminate: the model's [`Model::terminate`], then the Terminated state (also
-    /// when the model reports a failure, which is returned).
+    /// when the model reports a failure, which is returned). A terminated simulation is
+    /// not kept for a start after fmi2Reset: that start runs the model's start again.
     pub fn terminate(&mut self) -> Result<(), FmuError> {
         let r = self.sim.terminate();
+        self.started_cache = None;
         self.go(Mode::Terminated);
         r
     }
