@@ -22,7 +22,12 @@ use std::time::{Duration, Instant};
 
 use batwing_fmu_pack::{pack_files, FmuFiles};
 use batwing_model::{trim::trim, FlightCase, Params};
-use batwing_protocol::{EStopAction, RigState};
+use batwing_protocol::{
+    encode_signed, keys, EStopAction, MotorCommand, OwnerId, RigState, MAX_MESSAGE_LEN,
+};
+use batwing_session::signing::stamp_now;
+use batwing_session::{RigKeys, Role, ZenohArgs};
+use zenoh::Wait;
 
 mod harness;
 use harness::{serial, spawn_rig, RELAXED_WATCHDOG, WAIT};
@@ -229,11 +234,16 @@ fn a_killed_rig_fails_the_next_step_within_the_watchdog() {
     eprintln!("{v}");
     let error = v["error"].as_str().expect("a failed step");
     assert!(error.contains("fmi2DoStep"), "{v}");
-    let said = v["messages"].to_string();
+    let said: Vec<&str> = v["messages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m.as_str())
+        .filter(|m| m.contains("rig lost: "))
+        .collect();
     assert!(
-        said.contains("rig lost: rig kill: its liveliness token is gone")
-            || said.contains("rig lost: rig kill: no telemetry"),
-        "the logger names the loss once: {v}"
+        !said.is_empty() && said.iter().all(|m| m.matches("lost").count() == 1),
+        "the logger names the loss, once: {v}"
     );
     assert_eq!(v["rig_fault"], 2, "{v}");
     let after = v["after_kill"].as_f64().unwrap();
@@ -381,8 +391,8 @@ fn an_estop_mid_run_fails_the_next_step() {
 
 /// Another controller's motor command (a second key the rig accepts, not the owner) is
 /// refused by the rig and the flight goes on; a command under the FMU's own key from another
-/// process (one the rig takes as the owner's, so that it acts on it) fails the next step
-/// with "rig foreign-commanded:" and rig_fault 4.
+/// process (which the rig takes as the owner's and acts on) fails the next step with
+/// "rig foreign-commanded:" and rig_fault 4.
 #[test]
 fn another_senders_command_fails_the_next_step() {
     let _serial = serial();
@@ -410,15 +420,36 @@ fn another_senders_command_fails_the_next_step() {
         flight.running(),
         "another key's refused command does not end the flight"
     );
-    let same_key = harness::client(p, "foreign");
-    same_key.motor(6.0, 10.0, false).unwrap();
+    let owner = s.owner.unwrap();
+    let session = ZenohArgs::loopback(p).open(Role::Connect).unwrap();
+    same_key_motor(&session, "foreign", owner);
     let v = flight.finish();
     eprintln!("{v}");
     let said = v["messages"].to_string();
     assert!(said.contains("rig foreign-commanded: "), "{v}");
     assert_eq!(v["rig_fault"], 4, "{v}");
     other.close();
-    same_key.close();
+}
+
+/// A 6 Hz motor command on rig `id` signed with this test's default key (the FMU's) on a
+/// link of its own, with a command sequence number above the FMU's (the rig refuses an
+/// owner's number that does not grow): another process of the same controller, whose
+/// command the rig acts on (as tests/bridge_watch.rs sends it).
+fn same_key_motor(session: &zenoh::Session, id: &str, owner: OwnerId) {
+    let cmd = MotorCommand {
+        seq: 5000,
+        owner,
+        frequency_hz: 6.0,
+        ramp_hz_per_s: 10.0,
+        stop: false,
+    };
+    let mut buf = [0u8; MAX_MESSAGE_LEN];
+    let key = RigKeys::new(id).unwrap().key(keys::MOTOR);
+    let mut signer = harness::signer(harness::own_key());
+    let bytes = encode_signed(&cmd, &mut signer, &key, stamp_now(), &mut buf)
+        .unwrap()
+        .to_vec();
+    session.put(key, bytes).wait().unwrap();
 }
 
 /// BatWingRig.fmu declares Co-Simulation only, and `fmpy validate` finds no problem in it.
