@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Portability check of the shipped BatWing.fmu, BatWing3.fmu (FMI 3.0) and BatWingAutopilot.fmu, as a
+# Portability check of the shipped BatWing.fmu, BatWing3.fmu (FMI 3.0), BatWingAutopilot.fmu and BatWingRig.fmu, as a
 # fresh clone makes them:
 #  1. `batwing fmu build` builds the portable libraries itself (cargo zigbuild, glibc 2.17 floor),
 #     strips them and packs them; each FMU is at most 1.5 MB and its binary carries no debug info;
@@ -7,8 +7,9 @@
 #  3. in a Debian 11 root (glibc 2.31, `debootstrap --variant=minbase bullseye`), the dynamic
 #     loader finds every symbol version, and a small C host (built with zig cc for glibc 2.17)
 #     loads BatWing.fmu, resolves its 44 functions, trims and flies one wingbeat, with the same
-#     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so and
-#     BatWing3.so too;
+#     result as on this machine; the loader resolves every symbol of BatWingAutopilot.so,
+#     BatWing3.so and BatWingRig.so too (BatWingRig.fmu is also stripped, under the floor and
+#     `fmpy validate` clean; it is not flown here: it needs a rig);
 #  4. BatWing3.so exports the 75 FMI 3.0 functions and no FMI 2.0 one, and a C host of FMI 3.0
 #     (fmu/tests/portable/loader3.c) flies the same trimmed wingbeat with it in the Debian 11
 #     root as BatWing.so gives on this machine.
@@ -84,6 +85,25 @@ n2=$(objdump -T "$so3" | grep -c ' fmi2[A-Za-z0-9]*$' || true)
 [ "$n3" -eq 75 ] && [ "$n2" -eq 0 ] || fail "BatWing3.so exports $n3 fmi3 and $n2 fmi2 functions (want 75 and 0)"
 ok "BatWing3.fmu is $size3 bytes, stripped; highest GLIBC symbol version $highest3 (floor 2.17); 75 fmi3 exports, no fmi2"
 
+[ -f "$work/BatWingRig.fmu" ] || fail "batwing fmu build wrote no BatWingRig.fmu beside BatWing.fmu"
+rsize=$(stat -c %s "$work/BatWingRig.fmu")
+python3 - "$work" <<'PY'
+import sys, zipfile
+with zipfile.ZipFile(f"{sys.argv[1]}/BatWingRig.fmu") as z:
+    z.extract("binaries/linux64/BatWingRig.so", sys.argv[1])
+    assert "documentation/index.html" in z.namelist()
+PY
+rso="$work/binaries/linux64/BatWingRig.so"
+if readelf -S "$rso" | grep -q '\.debug_'; then fail "the packed rig binary carries debug info"; fi
+rhighest=$(objdump -T "$rso" | grep -o 'GLIBC_[0-9][0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+[ -n "$rhighest" ] || fail "no GLIBC symbol versions found in $rso"
+[ "$(printf '%s\n2.17\n' "$rhighest" | sort -V | tail -1)" = "2.17" ] \
+  || fail "the packed rig binary needs GLIBC_$rhighest, above the 2.17 floor"
+ok "BatWingRig.fmu is $rsize bytes, stripped; highest GLIBC symbol version $rhighest (floor 2.17)"
+rvalid=$(.venv/bin/fmpy validate "$work/BatWingRig.fmu" 2>&1 || true)
+echo "$rvalid" | grep -q "No problems found" || { echo "$rvalid"; fail "fmpy validate of BatWingRig.fmu"; }
+ok "fmpy validate finds no problem in BatWingRig.fmu"
+
 root=${BATWING_DEBIAN11_ROOT:-/var/cache/batwing/debian11-root}
 if [ ! -f "$root/.batwing-debian11" ]; then
   echo "fmu portable check: making the Debian 11 root $root (debootstrap, about two minutes)"
@@ -100,7 +120,7 @@ case "$glibc" in *2.31*) ;; *) fail "the Debian 11 root has $glibc, not glibc 2.
 .venv/bin/python -m ziglang cc -target x86_64-linux-gnu.2.17 -O2 -o "$work/loader3" fmu/tests/portable/loader3.c
 inside=/tmp/batwing-portable
 rm -rf "$root$inside" && mkdir -p "$root$inside"
-cp "$so" "$aso" "$so3" "$work/loader" "$work/loader3" "$root$inside/"
+cp "$so" "$aso" "$so3" "$rso" "$work/loader" "$work/loader3" "$root$inside/"
 # ld.so --list exits 0 even when a version is missing: read what it prints.
 list=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing.so" 2>&1 || true)
 if echo "$list" | grep -q "not found"; then echo "$list"; fail "missing symbols in the Debian 11 root"; fi
@@ -111,6 +131,9 @@ ok "ld.so of the Debian 11 root resolves every symbol of BatWingAutopilot.so"
 list3=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWing3.so" 2>&1 || true)
 if echo "$list3" | grep -q "not found"; then echo "$list3"; fail "missing symbols of BatWing3.so in the Debian 11 root"; fi
 ok "ld.so of the Debian 11 root resolves every symbol of BatWing3.so"
+rlist=$(chroot "$root" /lib64/ld-linux-x86-64.so.2 --list "$inside/BatWingRig.so" 2>&1 || true)
+if echo "$rlist" | grep -q "not found"; then echo "$rlist"; fail "missing symbols of BatWingRig.so in the Debian 11 root"; fi
+ok "ld.so of the Debian 11 root resolves every symbol of BatWingRig.so"
 
 args=$(python3 - "$work/modelDescription.xml" <<'PY'
 import sys, xml.etree.ElementTree as ET

@@ -17,7 +17,7 @@ pub struct FmuArgs {
 pub enum FmuCommand {
     /// Build the portable libraries (cargo zigbuild, glibc 2.17 floor, stripped; debug info
     /// in target/fmu/*.so.debug) and pack target/fmu/BatWing.fmu, target/fmu/BatWing3.fmu
-    /// (FMI 3.0) and target/fmu/BatWingAutopilot.fmu; with --native, also target/fmu/BatWingRig.fmu.
+    /// (FMI 3.0), target/fmu/BatWingAutopilot.fmu and target/fmu/BatWingRig.fmu.
     Build(BuildArgs),
     /// Write modelDescription.xml (to stdout, or to --out).
     Describe {
@@ -31,7 +31,7 @@ pub enum FmuCommand {
 #[derive(Debug, Clone, Args)]
 pub struct BuildArgs {
     /// Where to write BatWing.fmu (default: target/fmu/BatWing.fmu); BatWing3.fmu and
-    /// BatWingAutopilot.fmu (and with --native BatWingRig.fmu) go beside it.
+    /// BatWingAutopilot.fmu and BatWingRig.fmu go beside it.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Pack BatWing.fmu alone, with this built shared library, instead of building the
@@ -67,9 +67,10 @@ impl BuildArgs {
             ),
             (None, false) => {
                 let built = build_portable(&target_dir().join("fmu"))?;
-                // BatWingRig.fmu has no portable build yet: its library links Zenoh and
-                // iceoryx2, whose glibc 2.17 cross build has not been checked.
-                (built.batwing, Some((built.batwing3, built.autopilot, None)))
+                (
+                    built.batwing,
+                    Some((built.batwing3, built.autopilot, Some(built.rig))),
+                )
             }
         };
         let out = match (&self.out, self.native || self.lib.is_some()) {

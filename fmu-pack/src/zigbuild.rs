@@ -1,4 +1,4 @@
-//! The portable build of the libraries of BatWing.fmu, BatWing3.fmu and BatWingAutopilot.fmu: `cargo zigbuild` for the platform's target
+//! The portable build of the libraries of BatWing.fmu, BatWing3.fmu, BatWingAutopilot.fmu and BatWingRig.fmu: `cargo zigbuild` for the platform's target
 //! with its glibc floor (no system C toolchain needed), split by objcopy into a stripped
 //! library and its debug info.
 
@@ -10,7 +10,8 @@ use batwing_fmu::MODEL_IDENTIFIER;
 
 use crate::error::{io, PackageError};
 use crate::locate::{
-    autopilot_library_file_name, library3_file_name, library_file_name, target_dir, workspace_dir,
+    autopilot_library_file_name, library3_file_name, library_file_name, rig_library_file_name,
+    target_dir, workspace_dir,
 };
 
 /// Runs `cmd`, refusing a failure to start or a non-zero exit.
@@ -68,7 +69,7 @@ pub fn zig_toolchain() -> Result<PathBuf, PackageError> {
     Ok(bin)
 }
 
-/// The stripped portable libraries of both FMUs.
+/// The stripped portable libraries of the four FMUs.
 #[derive(Debug, Clone)]
 pub struct PortableLibraries {
     /// BatWing.so.
@@ -77,11 +78,13 @@ pub struct PortableLibraries {
     pub autopilot: PathBuf,
     /// BatWing3.so.
     pub batwing3: PathBuf,
+    /// BatWingRig.so.
+    pub rig: PathBuf,
 }
 
 /// Builds the shipped libraries: `cargo zigbuild --release --target
 /// x86_64-unknown-linux-gnu.2.17 -p batwing-fmu -p batwing-autopilot-fmu --lib`, then the
-/// same for `-p batwing-fmu3` alone (glibc
+/// same for `-p batwing-fmu3` alone and for `-p batwing-rig-fmu` alone (glibc
 /// 2.17 floor, no system toolchain needed), then splits each into the stripped
 /// `<identifier>.so` and its debug info `<identifier>.so.debug` (linked by a
 /// .gnu_debuglink) in `out_dir`.
@@ -98,9 +101,12 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
     eprintln!("fmu build: cargo zigbuild for {PORTABLE_TARGET} with glibc {GLIBC_FLOOR}");
     // BatWing3.so on its own: built with the FMI 2.0 FMU's crate in one invocation, it
     // would link that crate's FMI 2.0 exports too (features unify).
+    // BatWingRig.so on its own too: it links Zenoh and iceoryx2, whose features would
+    // otherwise reach the model libraries' build.
     for packages in [
         &[batwing_fmu::PACKAGE, batwing_autopilot::fmu::PACKAGE][..],
         &[batwing_fmu::arrays::PACKAGE_3][..],
+        &[batwing_rig_hil::PACKAGE][..],
     ] {
         let mut cmd = Command::new(&cargo);
         cmd.current_dir(workspace_dir())
@@ -126,6 +132,11 @@ pub fn build_portable(out_dir: &Path) -> Result<PortableLibraries, PackageError>
             &built.join(library3_file_name()),
             out_dir,
             batwing_fmu::arrays::MODEL_IDENTIFIER_3,
+        )?,
+        rig: split(
+            &built.join(rig_library_file_name()),
+            out_dir,
+            batwing_rig_hil::MODEL_IDENTIFIER,
         )?,
     })
 }
