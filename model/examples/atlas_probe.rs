@@ -1,6 +1,7 @@
 //! Prints the atlas of cases given as "U,ξ,Σdeg" arguments: branches, their ends, the
 //! minima, the trim and the cost. `--lattice P,f1/f2/..,o1/o2/..` sets the seed lattice
-//! (phases count, frequencies Hz, offsets deg) to measure how dense it must be.
+//! (phases count, frequencies Hz, offsets deg) to measure how dense it must be;
+//! `--level-only` drops the nose-up starts (`AtlasOptions::nose_up_starts`).
 
 use std::time::Instant;
 
@@ -28,6 +29,8 @@ fn main() {
                 pitch_offsets: list(parts[2]).iter().map(|d| d.to_radians()).collect(),
                 ..AtlasOptions::default()
             };
+        } else if a == "--level-only" {
+            opts.atlas.nose_up_starts.clear();
         } else if a == "--serial" {
             opts.parallel = false;
         } else {

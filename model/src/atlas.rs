@@ -2,12 +2,12 @@
 //! periodic orbits the starts reach, traced over the whole circle of Θ_p, with every
 //! minimum of f on it and whether each orbit is flyable.
 //!
-//! 1. **Starts.** A lattice of guesses (Θ_p, f, Θ_o) over the whole Θ_p circle
-//!    ([`AtlasOptions`]), plus any warm orbits, each solved by Newton at fixed Θ_p
-//!    ([`crate::shooting`]), in parallel.
-//! 2. **Merge.** Converged starts are taken in order of rising f; one that lies on a branch
-//!    already traced (within 0.03 of its polyline in the weighted (f, Θ_p) plane and 5 % in
-//!    every unknown) is a duplicate and is dropped.
+//! 1. **Starts.** A lattice of guesses (Θ_p, f, Θ_o) over the whole Θ_p circle with the
+//!    body level, plus any warm orbits, and a ring of nose-up starts ([`AtlasOptions`]),
+//!    each solved by Newton at fixed Θ_p ([`crate::shooting`]), in parallel.
+//! 2. **Merge.** Converged starts are taken in order of rising f, the nose-up ones after
+//!    all others; one that lies on a branch already traced (within 0.03 of its polyline in
+//!    the weighted (f, Θ_p) plane and 5 % in every unknown) is a duplicate and is dropped.
 //! 3. **Trace.** Each new start's family is followed by pseudo-arclength continuation
 //!    ([`crate::continuation`]) in both directions until it closes on itself, leaves the
 //!    physical box (f, Θ_o or the body state out of range), stalls, runs onto a branch
@@ -45,6 +45,11 @@ pub struct AtlasOptions {
     pub frequencies_hz: Vec<f64>,
     /// Start pitch offsets Θ_o, rad.
     pub pitch_offsets: Vec<f64>,
+    /// Starts with the body pitched nose-up, tried beside the lattice (whose nodes all
+    /// start at θ_b = 0): families flown with the body 20°–60° up are reached from the
+    /// level lattice only in a few narrow windows of Θ_p, from these over most of them.
+    #[serde(default)]
+    pub nose_up_starts: Vec<StartGuess>,
     /// Continuation steps allowed in each direction of a branch.
     pub max_steps: usize,
     /// Longest continuation step in the weighted (f/10 Hz, Θ_p) plane.
@@ -55,19 +60,33 @@ pub struct AtlasOptions {
 }
 
 impl Default for AtlasOptions {
-    /// The lattice measured to find every branch of the documented cases (docs/model.md):
-    /// 12 phases (π/6 apart) × f ∈ {7, 12, 20} Hz × Θ_o = π/18, flyable below
-    /// [`FLYABLE_BODY_PITCH_LIMIT`].
+    /// The starts measured to find every branch of the documented cases and of the speed
+    /// scan (docs/model.md): 12 phases (π/6 apart) × f ∈ {7, 12, 20} Hz × Θ_o = 10°, and the
+    /// [`nose_up_lattice`]; flyable below [`FLYABLE_BODY_PITCH_LIMIT`].
     fn default() -> Self {
         Self {
             phases: 12,
             frequencies_hz: vec![7.0, 12.0, 20.0],
             pitch_offsets: vec![10f64.to_radians()],
+            nose_up_starts: nose_up_lattice(),
             max_steps: 200,
             max_step: 0.2,
             max_body_pitch: FLYABLE_BODY_PITCH_LIMIT,
         }
     }
+}
+
+/// The default nose-up starts: 12 phases (π/6 apart) at f = 8 Hz, Θ_o = −20° and every
+/// node at θ_b = 30°.
+pub fn nose_up_lattice() -> Vec<StartGuess> {
+    (0..12)
+        .map(|i| StartGuess {
+            pitch_phase: TAU * f64::from(i) / 12.0,
+            pitch_offset: (-20f64).to_radians(),
+            frequency_hz: 8.0,
+            body_pitch: 30f64.to_radians(),
+        })
+        .collect()
 }
 
 impl AtlasOptions {
@@ -250,7 +269,7 @@ pub struct Atlas {
     pub case: FlightCase,
     /// The flyable limit on |θ_b| used, rad.
     pub max_body_pitch: f64,
-    /// Starts tried (lattice plus warm orbits).
+    /// Starts tried (lattice, nose-up starts and warm orbits).
     pub starts: usize,
     /// Starts whose Newton solve converged.
     pub starts_converged: usize,
@@ -408,7 +427,15 @@ pub fn atlas(
     let sh = Shooting::new(model, *case);
     let cont = Continuation::new(&sh, tolerances);
     let guesses = start_guesses(&sh, options, warm);
-    let starts = solve_starts(&sh, &guesses, tolerances, parallel);
+    let nose_up: Vec<(f64, DVector<f64>)> = options
+        .nose_up_starts
+        .iter()
+        .map(|s| (s.pitch_phase, sh.initial_unknowns(s)))
+        .collect();
+    // The nose-up starts come after the others: the branches the lattice reaches are
+    // traced from the lattice's starts alone, so the nose-up starts can only add families.
+    let mut starts = solve_starts(&sh, &guesses, tolerances, parallel);
+    starts.extend(solve_starts(&sh, &nose_up, tolerances, parallel));
     let starts_converged = starts.len();
     let after_starts = sh.wingbeats_integrated();
     let traces = trace_branches(&cont, options, starts);
@@ -431,7 +458,7 @@ pub fn atlas(
     Ok(Atlas {
         case: *case,
         max_body_pitch: options.max_body_pitch,
-        starts: guesses.len(),
+        starts: guesses.len() + nose_up.len(),
         starts_converged,
         branches,
         minima,
@@ -465,7 +492,7 @@ fn start_guesses(
     guesses
 }
 
-/// The converged starts by rising f (ties: rising wrapped Θ_p).
+/// The converged starts of `guesses` by rising f (ties: rising wrapped Θ_p).
 fn solve_starts(
     sh: &Shooting<'_>,
     guesses: &[(f64, DVector<f64>)],

@@ -293,3 +293,49 @@ fn the_atlas_steps_over_no_family_at_8_5_ms_twist_2_fold_45() {
         );
     }
 }
+
+#[test]
+fn the_trim_reaches_the_nose_up_family_at_6_5_and_6_75_ms_twist_2_fold_45() {
+    // Here a family flown with the body 17°–59° nose-up (Θp ≈ 67°, Θo ≈ −18°) holds a
+    // flyable minimum 1.6 % (6.5 m/s) and 3.6 % (6.75 m/s) below the level family's.
+    // Starts with the body level converge onto it only in narrow windows of Θp that the
+    // 12-phase lattice misses, and the trim kept the level family's minimum. The seeded
+    // check reaches it by one-way descents from its dense lattice's Θo = −10° starts at
+    // Θp 15°, 45° and 75° (at 6.5 m/s only 2 of its 432 starts do).
+    let model = model();
+    let opts = TrimOptions::default();
+    let column: Vec<_> = dense_starts()
+        .into_iter()
+        .filter(|s| {
+            let deg = s.pitch_phase.to_degrees();
+            [15.0, 45.0, 75.0].iter().any(|c| (deg - c).abs() < 1e-9)
+                && (s.pitch_offset.to_degrees() + 10.0).abs() < 1e-9
+        })
+        .collect();
+    assert_eq!(column.len(), 18);
+    for (u, level_family_hz) in [(6.5, 9.4918), (6.75, 9.6347)] {
+        let case = FlightCase::level(u, 2.0, 45f64.to_radians());
+        let seeded = seeded_minima(&model, &case, &opts, &column).unwrap();
+        let f_seeded = seeded
+            .iter()
+            .find(|m| m.flyable)
+            .expect("the seeded check finds a flyable minimum")
+            .orbit
+            .command
+            .frequency_hz;
+        assert!(
+            f_seeded < 0.99 * level_family_hz,
+            "{u} m/s: the seeded check's {f_seeded} Hz is not below the level family"
+        );
+        let t = trim_with(&model, &case, &opts, &[]).unwrap();
+        let o = t.orbit.expect("a trim");
+        let f = o.command.frequency_hz;
+        assert!(
+            (f - f_seeded).abs() <= 1e-6 * f_seeded,
+            "{u} m/s: trim {f} Hz (Θp {:.1}°) against the seeded check's lowest flyable \
+             minimum {f_seeded} Hz",
+            o.command.pitch_phase.to_degrees()
+        );
+        assert!(t.profile.unwrap().flyable(opts.atlas.max_body_pitch));
+    }
+}
