@@ -1,12 +1,14 @@
 //! Prints the atlas of cases given as "U,ξ,Σdeg" arguments: branches, their ends, the
 //! minima, the trim and the cost. `--lattice P,f1/f2/..,o1/o2/..` sets the seed lattice
 //! (phases count, frequencies Hz, offsets deg) to measure how dense it must be;
-//! `--level-only` drops the nose-up starts (`AtlasOptions::nose_up_starts`).
+//! `--level-only` drops the nose-up starts (`AtlasOptions::nose_up_starts`), and
+//! `--nose-up N,f,o,b` replaces them by N phases at f Hz, Θ_o o° and body pitch b°. The
+//! last line sums the wingbeats over the cases.
 
 use std::time::Instant;
 
 use batwing_model::atlas::{atlas, AtlasOptions};
-use batwing_model::orbit::FlightCase;
+use batwing_model::orbit::{FlightCase, StartGuess};
 use batwing_model::trim::{choose, TrimOptions};
 use batwing_model::{Params, WingBody};
 
@@ -31,6 +33,22 @@ fn main() {
             };
         } else if a == "--level-only" {
             opts.atlas.nose_up_starts.clear();
+        } else if a == "--nose-up" {
+            let v: Vec<f64> = args
+                .next()
+                .expect("nose-up spec")
+                .split(',')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            let n = v[0] as usize;
+            opts.atlas.nose_up_starts = (0..n)
+                .map(|i| StartGuess {
+                    pitch_phase: std::f64::consts::TAU * i as f64 / n as f64,
+                    frequency_hz: v[1],
+                    pitch_offset: v[2].to_radians(),
+                    body_pitch: v[3].to_radians(),
+                })
+                .collect();
         } else if a == "--serial" {
             opts.parallel = false;
         } else {
@@ -39,6 +57,7 @@ fn main() {
         }
     }
     let model = WingBody::new(Params::default());
+    let mut total = 0.0;
     for c in cases {
         let t0 = Instant::now();
         let a = atlas(
@@ -52,6 +71,7 @@ fn main() {
         .unwrap();
         let wall = t0.elapsed().as_secs_f64();
         let t = choose(&a);
+        total += a.wingbeats.total();
         println!(
             "case {} m/s xi {} fold {:.0}: starts {} conv {} branches {} minima {} wall {:.3} s wingbeats starts {:.0} tracing {:.0} profiles {:.0}",
             c.speed, c.twist_ratio, c.fold_amplitude.to_degrees(), a.starts, a.starts_converged,
@@ -93,4 +113,5 @@ fn main() {
             None => println!("  TRIM none: {:?}", t.stop_reason),
         }
     }
+    println!("total wingbeats {total:.0}");
 }
