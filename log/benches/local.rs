@@ -21,7 +21,7 @@
 //! valgrind); `BENCH_LOGGER` runs another `batwing-log`
 //! binary (an older build, to compare two versions in the same harness); `BENCH_SEQUENTIAL`
 //! runs the three paths one after the other instead of interleaving them; `BENCH_KEEP` keeps
-//! the recorded files; `BENCH_PUBLISHER=spin` runs the throughput run's earlier publisher (a
+//! the recorded files; `BENCH_PUBLISHER=spin` runs the throughput run's spinning publisher (a
 //! wake-up per sample, and paced as the latency runs are: sleep, then spin the last 200 µs of
 //! every ms) instead of one wake-up per 1 ms burst and sleeping only.
 
@@ -190,8 +190,8 @@ fn tick(next: &mut Instant, period: Duration) {
     }
 }
 
-/// The earlier sustained pacing (`BENCH_PACE=spin`): as [`pace`], but a missed slot is made
-/// up at once.
+/// The spinning publisher's pacing (`BENCH_PUBLISHER=spin`): as [`pace`], but a missed
+/// slot is made up at once.
 fn pace_catching_up(next: &mut Instant, period: Duration) {
     let late = *next + period;
     if pace(next, period) {
@@ -491,7 +491,7 @@ fn sustained(prefix: &str, dir: &std::path::Path, rp: &Republisher) {
     let args = std::env::var("BENCH_RATE_ARGS").unwrap_or_else(|_| "--encoding cdr".into());
     let load0 = loadavg();
     let logger = Logger::start(prefix, &file, &args);
-    // BENCH_PUBLISHER=spin: the earlier publisher (a wake-up per sample; sleep, then spin the
+    // BENCH_PUBLISHER=spin: the spinning publisher (a wake-up per sample; sleep, then spin the
     // last 200 µs of every ms), to measure what it cost.
     let spin = std::env::var("BENCH_PUBLISHER").is_ok_and(|v| v == "spin");
     let cpu0 = thread_cpu_ns();
