@@ -37,7 +37,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use batwing_local::{
-    leaf, now_ns, open_wake, subscriber, Header, IpcSingleThread as Ipc, LocalCommand, LocalStatus,
+    leaf, now_ns, open_wake, subscriber, Header, IpcSingleThread, LocalCommand, LocalStatus,
     LocalTelemetry, Names, EVENT_BUFFER, TELEMETRY_BUFFER, WAKE_TIMEOUT,
 };
 use iceoryx2::node::Node;
@@ -746,7 +746,7 @@ impl Handoff {
 /// receipt and wrapped by `wrap`; false once the writer has gone. Allocates nothing unless
 /// iceoryx2 reports an error (`what` names the stream then) or the batch pool grows.
 fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
-    sub: &Subscriber<Ipc, T, ()>,
+    sub: &Subscriber<IpcSingleThread, T, ()>,
     wrap: fn(T) -> Sample,
     what: &'static str,
     handoff: &mut Handoff,
@@ -770,23 +770,23 @@ fn drain<T: std::fmt::Debug + ZeroCopySend + Copy>(
 
 /// The logger's iceoryx2 ports: a subscriber per stream and the wake listener.
 struct Ports {
-    telemetry: Subscriber<Ipc, LocalTelemetry, ()>,
-    commands: Subscriber<Ipc, LocalCommand, ()>,
-    status: Subscriber<Ipc, LocalStatus, ()>,
-    wake: Listener<Ipc>,
+    telemetry: Subscriber<IpcSingleThread, LocalTelemetry, ()>,
+    commands: Subscriber<IpcSingleThread, LocalCommand, ()>,
+    status: Subscriber<IpcSingleThread, LocalStatus, ()>,
+    wake: Listener<IpcSingleThread>,
 }
 
 impl Ports {
     /// Subscribes to the three streams (telemetry with a `buffer`-sample buffer) and opens
     /// the wake listener.
-    fn open(node: &Node<Ipc>, names: &Names, buffer: usize) -> Result<Self, LogError> {
+    fn open(node: &Node<IpcSingleThread>, names: &Names, buffer: usize) -> Result<Self, LogError> {
         let iox = |what: &str, e: &dyn std::fmt::Debug| {
             LogError::Local(batwing_local::LocalError::Iox {
                 what: what.into(),
                 error: format!("{e:?}"),
             })
         };
-        let telemetry = batwing_local::open_stream::<Ipc, LocalTelemetry>(
+        let telemetry = batwing_local::open_stream::<IpcSingleThread, LocalTelemetry>(
             node,
             names,
             leaf::TELEMETRY,
@@ -798,8 +798,18 @@ impl Ports {
         .map_err(|e| iox("subscribing to telemetry", &e))?;
         Ok(Self {
             telemetry,
-            commands: subscriber::<Ipc, LocalCommand>(node, names, leaf::COMMANDS, EVENT_BUFFER)?,
-            status: subscriber::<Ipc, LocalStatus>(node, names, leaf::STATUS, EVENT_BUFFER)?,
+            commands: subscriber::<IpcSingleThread, LocalCommand>(
+                node,
+                names,
+                leaf::COMMANDS,
+                EVENT_BUFFER,
+            )?,
+            status: subscriber::<IpcSingleThread, LocalStatus>(
+                node,
+                names,
+                leaf::STATUS,
+                EVENT_BUFFER,
+            )?,
             wake: open_wake(node, names)?
                 .listener_builder()
                 .create()
@@ -859,7 +869,8 @@ impl Ports {
 pub fn record(opts: &RecordOptions, stop: &AtomicBool) -> Result<RecordSummary, LogError> {
     let names = Names::new(&opts.prefix, &opts.id);
     // The ports stay on this thread (the receiving thread), so they need no locks.
-    let node = batwing_local::node::<Ipc>(&format!("batwing-log-{}", std::process::id()))?;
+    let node =
+        batwing_local::node::<IpcSingleThread>(&format!("batwing-log-{}", std::process::id()))?;
     let buffer = opts.buffer.clamp(1, TELEMETRY_BUFFER);
     let ports = Ports::open(&node, &names, buffer)?;
 
