@@ -45,11 +45,31 @@ fn prefix(test: &str) -> String {
     format!("bwtest-{}-{test}", std::process::id())
 }
 
-fn dir(test: &str) -> PathBuf {
+/// A test's scratch directory under the system's temporary directory, made empty. It is
+/// removed when the test is done, and kept when the test fails, for a look at its files.
+struct TestDir(PathBuf);
+
+impl std::ops::Deref for TestDir {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TestDir {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn dir(test: &str) -> TestDir {
     let d = std::env::temp_dir().join(format!("batwing-local-{}-{test}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    TestDir(d)
 }
 
 struct Proc(Option<Child>);
@@ -412,7 +432,6 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
             "{png}"
         );
     }
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -537,7 +556,6 @@ fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_sta
     assert_eq!(l2["telemetry"]["gaps"], 0, "{l2}");
     assert_eq!(l2["telemetry"]["first_seq"].as_u64(), Some(t2[0].local_seq));
     assert_eq!(info_json(&second)["complete"], true);
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -601,7 +619,6 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
         "the file's /gaps: {info}"
     );
     assert_eq!(info["gaps"]["telemetry"][0], lt["gaps"], "{info}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -654,7 +671,6 @@ fn a_file_cut_short_is_read_with_a_clear_note() {
     let (t, _) = contents(&cut);
     assert_eq!(t.len() as u64, n);
     assert_contiguous(&t, "cut file");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -774,6 +790,8 @@ fn rust_mcap_stream(file: &Path) -> (u64, Option<String>) {
 /// What a logger killed at a rate left: the files, the recovered telemetry's sequence
 /// numbers (first, and how many), and the crash loss counted two ways.
 struct Killed {
+    /// The test's directory, which holds the two files.
+    _dir: TestDir,
     killed: PathBuf,
     recovered: PathBuf,
     /// Samples published more than the window before the kill.
@@ -907,6 +925,7 @@ fn kill_at_rate(test: &str, rate: u64, extra: &[&str]) -> Killed {
         accepted_older_lost.len(),
     );
     Killed {
+        _dir: d,
         killed,
         recovered,
         published_older,
