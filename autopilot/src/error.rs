@@ -28,7 +28,8 @@ pub enum DesignError {
         /// Its value.
         value: f64,
     },
-    /// The wingbeat map left the finite numbers while it was being differentiated.
+    /// The wingbeat map is not finite where it is differentiated (a perturbed wingbeat
+    /// diverges).
     #[error("the wingbeat map is not finite near the trim (a perturbed wingbeat diverged)")]
     NonFiniteMap,
     /// The Riccati iteration did not converge: the map is not stabilisable with these inputs.

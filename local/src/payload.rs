@@ -353,7 +353,8 @@ pub struct LocalStatus {
     pub dropped_unsigned: u32,
     /// Of those, commands signed with an unknown key or a tag that does not match.
     pub dropped_forged: u32,
-    /// Of those, signed commands whose stamp was not new (replays).
+    /// Of those, signed commands whose stamp is not above the last one taken on its (key, link) stream
+    /// (replays).
     pub dropped_replayed: u32,
     /// Sequence gaps on the rig's command keys.
     pub sequence_gaps: u32,
@@ -369,8 +370,8 @@ pub struct LocalStatus {
     pub has_rejection: u8,
     /// Kind code of the refused command.
     pub rejection_kind: u8,
-    /// Who sent the last refused command (the key id it was signed with, `OwnerId` bytes),
-    /// zeros when none.
+    /// The key id the last refused command is signed with (`OwnerId` bytes), zeros when
+    /// none.
     pub rejection_by: [u8; 16],
     /// 1 when the rig has an owner ([`LocalStatus::owner`]).
     pub has_owner: u8,
