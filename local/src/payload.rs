@@ -353,8 +353,8 @@ pub struct LocalStatus {
     pub dropped_unsigned: u32,
     /// Of those, commands signed with an unknown key or a tag that does not match.
     pub dropped_forged: u32,
-    /// Of those, signed commands whose stamp is not above the last one taken on its (key, link) stream
-    /// (replays).
+    /// Of those, signed commands whose stamp is not above the last one taken on their
+    /// (key, link) stream (replays).
     pub dropped_replayed: u32,
     /// Sequence gaps on the rig's command keys.
     pub sequence_gaps: u32,
