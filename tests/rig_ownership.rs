@@ -103,14 +103,20 @@ fn another_controllers_commands_are_refused_naming_the_owner() {
     assert_eq!(s.rejected, before + 4);
     assert_eq!(s.state, RigState::Running, "the flight went on");
     assert_eq!(s.owner, Some(owner.owner()));
-    // The owner's commands still go through.
-    owner.motor(7.0, 40.0, false).unwrap();
+    // The owner's commands still go through: its motor command is echoed, and the status
+    // the rig published when it handled it (at the echo's rig time or later; an older one
+    // may still be the owner's latest) shows the flight running and no refusal added.
+    let telemetry = owner.take_telemetry().unwrap();
+    let seq = owner.motor(7.0, 40.0, false).unwrap();
+    let echo = sample_where(&telemetry, WAIT, |t| {
+        t.flags & flags::COMMAND_ECHO != 0 && t.command_seq == seq
+    });
     let s = owner
-        .wait_status(WAIT, |s| {
-            s.accepted > s.rejected && s.state == RigState::Running
-        })
-        .unwrap();
-    assert_eq!(s.foreign, 4);
+        .wait_status(WAIT, |s| s.rig_time_ns >= echo.rig_time_ns)
+        .unwrap_or_else(|| panic!("no status after the echo: {:?}", owner.status()));
+    assert_eq!(s.state, RigState::Running, "{s:?}");
+    assert_eq!(s.rejected, before + 4, "{s:?}");
+    assert_eq!(s.foreign, 4, "{s:?}");
 }
 
 /// Another controller's heartbeats do not feed the watchdog of the owner's flight.
