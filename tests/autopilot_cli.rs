@@ -1,25 +1,18 @@
 //! `batwing autopilot design` and `batwing ssp build` as a user runs them: the design
 //! printed and written, a refused case, and an SSP built from the written design.
 
-use std::path::PathBuf;
 use std::process::Command;
+
+mod scratch;
+use scratch::TestDir;
 
 fn batwing() -> Command {
     Command::new(env!("CARGO_BIN_EXE_batwing"))
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "batwing-autopilot-cli-{}-{name}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[test]
 fn design_prints_gains_and_multipliers_and_writes_the_file() {
-    let dir = scratch("design");
+    let dir = TestDir::new("design");
     let out = dir.join("design.json");
     let run = batwing()
         .args([
@@ -72,12 +65,11 @@ fn design_prints_gains_and_multipliers_and_writes_the_file() {
     let err = String::from_utf8_lossy(&ssp.stderr);
     assert_eq!(ssp.status.code(), Some(1), "{err}");
     assert!(err.contains("batwing fmu build"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_case_the_model_refuses_exits_1_with_the_reason() {
-    let dir = scratch("refused");
+    let dir = TestDir::new("refused");
     let run = batwing()
         .args(["autopilot", "design", "--speed", "0", "--out"])
         .arg(dir.join("d.json"))
@@ -87,5 +79,4 @@ fn a_case_the_model_refuses_exits_1_with_the_reason() {
     assert_eq!(run.status.code(), Some(1), "{err}");
     assert!(err.contains("speed"), "{err}");
     assert!(!dir.join("d.json").exists());
-    std::fs::remove_dir_all(&dir).ok();
 }

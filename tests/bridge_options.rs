@@ -5,6 +5,7 @@
 //! computed here.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::{Output, Stdio};
 use std::sync::mpsc::Receiver;
 use std::time::Instant;
@@ -18,6 +19,9 @@ use batwing_session::{RigKeys, Role, ZenohArgs};
 
 mod harness;
 use harness::{serial, Proc, WAIT};
+
+mod scratch;
+use scratch::TestDir;
 
 /// The virtual rig's defaults (`rig sim --wind`, `--fold`).
 const WIND: f64 = 5.0;
@@ -85,9 +89,8 @@ fn trimmed(speed: f64, twist: f64) -> WingCommand {
     .expect("a trimmed orbit")
 }
 
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("batwing-options-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// Writes `text` to the file `name` in `dir`; returns its path.
+fn temp_file(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::File::create(&path)
         .unwrap()
@@ -118,7 +121,9 @@ fn a_plan_is_flown_step_by_step() {
     let ps = p.to_string();
     let _rig = spawn_rig("planned", &["--port", &ps]);
     let (_obs, telemetry) = observer(&ZenohArgs::loopback(p), "planned");
+    let dir = TestDir::new("options-plan");
     let plan = temp_file(
+        &dir,
         "plan.toml",
         "[[step]]\nat = 0.0\nspeed = 5.0\ntwist = 1.0\nfold = 45.0\n\n\
          [[step]]\nat = 5.0\nspeed = 5.0\ntwist = 3.0\nfold = 45.0\nramp = 20.0\n",
@@ -185,7 +190,9 @@ fn a_zenoh_config_file_carries_the_session() {
     let _serial = serial();
     let p = port(2);
     let endpoint = format!("tcp/127.0.0.1:{p}");
+    let dir = TestDir::new("options-config");
     let config = temp_file(
+        &dir,
         "zenoh.json5",
         &format!(
             "// rig and bridge on one machine, a non-default port\n{{\n  mode: \"peer\",\n  \
@@ -208,7 +215,12 @@ fn a_zenoh_config_file_carries_the_session() {
 /// A broken or missing configuration file is a refused value (exit 1) naming the file.
 #[test]
 fn a_broken_zenoh_config_file_is_a_clear_error() {
-    let broken = temp_file("broken.json5", "{ mode: \"peer\", connect: { endpoints: [ ");
+    let dir = TestDir::new("options-broken");
+    let broken = temp_file(
+        &dir,
+        "broken.json5",
+        "{ mode: \"peer\", connect: { endpoints: [ ",
+    );
     let missing = broken.with_file_name("missing.json5");
     for path in [&broken, &missing] {
         let out = bridge(

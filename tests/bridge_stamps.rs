@@ -6,11 +6,14 @@
 //! the first run's stamps is refused (every frame a replay); a run with the right clock and
 //! the first run's stamp file flies.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 mod harness;
 use harness::{serial, RELAXED_WATCHDOG};
+
+mod scratch;
+use scratch::TestDir;
 
 use batwing_protocol::RigStatus;
 
@@ -79,9 +82,7 @@ fn a_bridge_whose_wall_clock_stepped_back_signs_above_its_earlier_stamps() {
     );
     let _serial = serial();
     let p = port(1);
-    let dir: PathBuf = std::env::temp_dir().join(format!("batwing-stamps-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TestDir::new("stamps");
     let _rig = harness::spawn_rig(p, "stepped", &RELAXED_WATCHDOG);
     let obs = harness::client(p, "stepped");
 
@@ -141,5 +142,4 @@ fn a_bridge_whose_wall_clock_stepped_back_signs_above_its_earlier_stamps() {
         after > reserved,
         "the reservation moved on: {after} ≤ {reserved}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -11,6 +11,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod scratch;
+use scratch::TestDir;
+
 fn batwing() -> Command {
     Command::new(env!("CARGO_BIN_EXE_batwing"))
 }
@@ -21,14 +24,6 @@ fn run(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("batwing-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// The rows of a CSV file as maps from column name to text.
@@ -154,8 +149,7 @@ fn bad_input_is_refused_with_a_reason() {
 
 #[test]
 fn params_file_with_unknown_key_is_refused() {
-    let dir = std::env::temp_dir().join(format!("batwing-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TestDir::new("cli-params");
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "span = 0.36\nwingspan = 0.4\n").unwrap();
     let out = batwing()
@@ -176,7 +170,7 @@ fn params_file_with_unknown_key_is_refused() {
 
 #[test]
 fn sweep_writes_csv_and_maps() {
-    let dir = std::env::temp_dir().join(format!("batwing-sweep-{}", std::process::id()));
+    let dir = TestDir::new("sweep");
     let out = batwing()
         .args([
             "sweep",
@@ -242,7 +236,7 @@ fn usage_errors_exit_2() {
 
 #[test]
 fn negative_numbers_in_lists_are_values_and_refused() {
-    let dir = scratch("negative");
+    let dir = TestDir::new("negative");
     let never = dir.join("never");
     for (args, needle) in [
         (vec!["sweep", "--speeds", "-1,5"], "--speed -1"),
@@ -274,7 +268,7 @@ fn no_flyable_orbit_exits_3_and_still_reports() {
     let (code, v) = trim_json(&["--speed", "8", "--twist", "3", "--local"]);
     assert_eq!(code, Some(3), "{v}");
     assert_eq!(v["converged"], false);
-    let dir = scratch("wingbeat-fail");
+    let dir = TestDir::new("wingbeat-fail");
     let o = run(&[
         "wingbeat",
         "--speed",
@@ -300,7 +294,7 @@ fn no_flyable_orbit_exits_3_and_still_reports() {
 
 #[test]
 fn output_folders_are_checked_before_computing() {
-    let dir = scratch("out-check");
+    let dir = TestDir::new("out-check");
     let file = dir.join("a-file");
     std::fs::write(&file, "keep me").unwrap();
     let below = file.join("sub");
@@ -351,7 +345,7 @@ fn wingbeat_writes_the_trimmed_wingbeat() {
         t["pitch_phase_deg"].as_f64().unwrap().to_radians(),
         t["pitch_offset_deg"].as_f64().unwrap(),
     );
-    let dir = scratch("wingbeat");
+    let dir = TestDir::new("wingbeat");
     let o = run(&[
         "wingbeat",
         "--speed",
@@ -419,7 +413,7 @@ fn wingbeat_writes_the_trimmed_wingbeat() {
 
 #[test]
 fn paper_on_a_small_grid_writes_figures_and_true_verdicts() {
-    let dir = scratch("paper");
+    let dir = TestDir::new("paper");
     let o = run(&[
         "paper",
         "--speeds",
@@ -580,7 +574,7 @@ fn unflyable_orbits_are_named_and_left_out() {
     let grid = [
         "--speeds", "12", "--twist", "2,2.5", "--fold", "0,30,60", "--local",
     ];
-    let dir = scratch("unflyable");
+    let dir = TestDir::new("unflyable");
     let mut a = vec!["sweep"];
     a.extend(grid);
     a.extend(["--out", dir.to_str().unwrap()]);
@@ -599,7 +593,7 @@ fn unflyable_orbits_are_named_and_left_out() {
         stderr(&o)
     );
 
-    let pdir = scratch("unflyable-paper");
+    let pdir = TestDir::new("unflyable-paper");
     let mut a = vec!["paper"];
     a.extend(grid);
     a.extend(["--out", pdir.to_str().unwrap()]);

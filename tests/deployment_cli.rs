@@ -1,18 +1,14 @@
 //! `batwing certs` and `batwing router` at the command line: what they write, what they
 //! refuse and how they say it. Their use across hosts is tests/netns.rs.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
+
+mod scratch;
+use scratch::TestDir;
 
 const EXE: &str = env!("CARGO_BIN_EXE_batwing");
 const ROLES: [&str; 5] = ["router", "rig", "bridge", "operator", "observer"];
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("batwing-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn run(dir: &Path, args: &[&str]) -> Output {
     Command::new(EXE)
@@ -39,7 +35,7 @@ fn files(dir: &Path) -> Vec<String> {
 #[test]
 fn certs_writes_a_ca_and_a_pair_per_role_and_never_overwrites_without_force() {
     use std::os::unix::fs::PermissionsExt;
-    let d = tempdir("certs");
+    let d = TestDir::new("certs");
     let o = run(&d, &["certs", "--out", "out", "--router-san", "10.1.2.3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = d.join("out");
@@ -91,12 +87,11 @@ fn certs_writes_a_ca_and_a_pair_per_role_and_never_overwrites_without_force() {
     let o = run(&d, &["certs", "--out", "zero", "--days", "0"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(!d.join("zero").exists());
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
 fn router_names_a_missing_certificate_and_refuses_a_client_config() {
-    let d = tempdir("router-cfg");
+    let d = TestDir::new("router-cfg");
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
     // No certs/ beside the config: the router says which file, relative to where.
     let o = run(
@@ -126,7 +121,6 @@ fn router_names_a_missing_certificate_and_refuses_a_client_config() {
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("mode \"client\""), "{}", stderr(&o));
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -214,7 +208,7 @@ fn spawn_until(dir: &Path, args: &[&str], ready: &str) -> Proc {
 #[test]
 fn loopback_router_shows_observers_the_bridges_commands() {
     use std::process::Stdio;
-    let d = tempdir("loopback-router");
+    let d = TestDir::new("loopback-router");
     let port = 23_000 + (std::process::id() % 2000) as u16 * 2;
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/loopback-client.json5");
     let text = std::fs::read_to_string(shipped).unwrap();
@@ -290,7 +284,6 @@ fn loopback_router_shows_observers_the_bridges_commands() {
             "the observer saw no {ty} through the loopback router"
         );
     }
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// What a certificate of `batwing certs` must say, parsed with x509-parser: `Err` names the
@@ -389,7 +382,7 @@ fn check_cert(
 /// the `--router-san` given. A router certificate without those names fails the check.
 #[test]
 fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
-    let d = tempdir("certs-parsed");
+    let d = TestDir::new("certs-parsed");
     let args = ["certs", "--out", "out", "--days", "30"];
     let o = run(
         &d,
@@ -519,7 +512,7 @@ fn connect(config: zenoh::Config) -> Result<usize, String> {
 
 #[test]
 fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
-    let d = tempdir("mtls-loopback");
+    let d = TestDir::new("mtls-loopback");
     let port = 25_000 + (std::process::id() % 2000) as u16 * 2;
     assert!(run(&d, &["certs", "--out", "certs"]).status.success());
     assert!(run(&d, &["certs", "--out", "other"]).status.success());
@@ -556,5 +549,4 @@ fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
         connect(operator_config(&certs, Some(&certs), "localhost", port + 1)).is_err(),
         "the client accepted a router certificate that does not name localhost"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }

@@ -21,6 +21,9 @@ use batwing_log::read::scan;
 use batwing_log::schema::{CommandJson, TelemetryJson};
 use serde_json::Value;
 
+mod scratch;
+use scratch::TestDir;
+
 const EXE: &str = env!("CARGO_BIN_EXE_batwing");
 
 /// `batwing log ...`.
@@ -43,33 +46,6 @@ fn port(test: u16) -> u16 {
 
 fn prefix(test: &str) -> String {
     format!("bwtest-{}-{test}", std::process::id())
-}
-
-/// A test's scratch directory under the system's temporary directory, made empty. It is
-/// removed when the test is done, and kept when the test fails, for a look at its files.
-struct TestDir(PathBuf);
-
-impl std::ops::Deref for TestDir {
-    type Target = Path;
-
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TestDir {
-    fn drop(&mut self) {
-        if !std::thread::panicking() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
-fn dir(test: &str) -> TestDir {
-    let d = std::env::temp_dir().join(format!("batwing-local-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    TestDir(d)
 }
 
 struct Proc(Option<Child>);
@@ -304,7 +280,12 @@ fn assert_batwing_channels(py: &Value) {
 #[test]
 fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
     let _s = serial();
-    let (p, id, pre, d) = (port(1), "logged", prefix("gapless"), dir("gapless"));
+    let (p, id, pre, d) = (
+        port(1),
+        "logged",
+        prefix("gapless"),
+        TestDir::new("local-gapless"),
+    );
     let file = d.join("run.mcap");
     let _rig = spawn_rig(p, id);
     let log = logger(&file, id, &pre, &[]);
@@ -437,7 +418,12 @@ fn ten_seconds_at_1khz_recorded_without_a_gap_and_read_by_python_mcap() {
 #[test]
 fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_starts() {
     let _s = serial();
-    let (p, id, pre, d) = (port(2), "relog", prefix("restart"), dir("restart"));
+    let (p, id, pre, d) = (
+        port(2),
+        "relog",
+        prefix("restart"),
+        TestDir::new("local-restart"),
+    );
     let (first, second) = (d.join("first.mcap"), d.join("second.mcap"));
     let _rig = spawn_rig(p, id);
     let mut a = logger(&first, id, &pre, &[]);
@@ -561,7 +547,12 @@ fn a_killed_logger_leaves_a_readable_file_and_a_restarted_one_joins_where_it_sta
 #[test]
 fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() {
     let _s = serial();
-    let (p, id, pre, d) = (port(3), "slowlog", prefix("slow"), dir("slow"));
+    let (p, id, pre, d) = (
+        port(3),
+        "slowlog",
+        prefix("slow"),
+        TestDir::new("local-slow"),
+    );
     let file = d.join("slow.mcap");
     let _rig = spawn_rig(p, id);
     // A writer that takes 3 ms per sample against 1 kHz, behind a 64-sample queue and a
@@ -623,7 +614,7 @@ fn a_logger_that_cannot_keep_up_records_its_gaps_and_the_bridge_is_not_slowed() 
 
 #[test]
 fn a_file_cut_short_is_read_with_a_clear_note() {
-    let (pre, d) = (prefix("cut"), dir("cut"));
+    let (pre, d) = (prefix("cut"), TestDir::new("local-cut"));
     let file = d.join("full.mcap");
     let log = logger(&file, "cut", &pre, &["--flush-ms", "20"]);
     let rp = local::Republisher::new(Names::new(&pre, "cut")).unwrap();
@@ -835,7 +826,7 @@ fn chunk_handoffs(log: &Path) -> Vec<(u64, u64)> {
 /// missing only if it is on `/gaps` (the logger never received it); the caller says which
 /// count must be 0.
 fn kill_at_rate(test: &str, rate: u64, extra: &[&str]) -> Killed {
-    let (pre, d) = (prefix(test), dir(test));
+    let (pre, d) = (prefix(test), TestDir::new(&format!("local-{test}")));
     let (killed, recovered) = (d.join("killed.mcap"), d.join("recovered.mcap"));
     let debug_log = d.join("logger.log");
     let rp = local::Republisher::new(Names::new(&pre, "crash")).unwrap();
@@ -1079,7 +1070,7 @@ fn assert_same(a: &Value, b: &Value, at: &str) {
 #[test]
 fn cdr_messages_decode_in_python_to_what_the_json_logger_wrote() {
     let _s = serial();
-    let (pre, d) = (prefix("cdr"), dir("cdr"));
+    let (pre, d) = (prefix("cdr"), TestDir::new("local-cdr"));
     let (cdr, json) = (d.join("cdr.mcap"), d.join("json.mcap"));
     let rp = local::Republisher::new(Names::new(&pre, "enc")).unwrap();
     let a = logger(&cdr, "enc", &pre, &["--encoding", "cdr"]);

@@ -26,6 +26,9 @@ use serde_json::Value;
 mod harness;
 use harness::{serial, Proc, RELAXED_WATCHDOG};
 
+mod scratch;
+use scratch::TestDir;
+
 /// This file's loopback ports.
 fn port(test: u16) -> u16 {
     harness::port(20_000, test)
@@ -169,9 +172,7 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
     let p = port(1);
     let id = "playback";
     let prefix = format!("bwplay-{}", std::process::id());
-    let dir = std::env::temp_dir().join(format!("batwing-playback-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TestDir::new("playback");
     let fmu = fmu(&dir);
     let run = dir.join("run.mcap");
 
@@ -425,5 +426,4 @@ fn a_logged_flight_plays_back_through_the_fmu_with_its_exact_inputs() {
         rel(rig_thrust, model_thrust) < 0.30,
         "thrust {rig_thrust} vs {model_thrust}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -24,6 +24,8 @@
 )]
 
 mod common;
+mod scratch;
+use scratch::TestDir;
 
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
@@ -196,15 +198,6 @@ impl Drop for Net {
             let _ = Command::new("ip").args(["netns", "del", ns]).status();
             let _ = std::fs::remove_dir_all(Self::hosts_dir(ns));
         }
-    }
-}
-
-/// A folder removed on drop.
-struct TempDir(PathBuf);
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
     }
 }
 
@@ -527,10 +520,9 @@ fn rig_router_bridge_observer_across_namespaces() {
     let signed_script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/signed_put.py");
 
     let net = Net::new();
-    let dir = TempDir(std::env::temp_dir().join(format!("batwing-netns-{}", std::process::id())));
-    let _ = std::fs::remove_dir_all(&dir.0);
-    deployment(&dir.0);
-    let d = dir.0.as_path();
+    let dir = TestDir::new("netns");
+    deployment(&dir);
+    let d = dir.path();
     let (owner_id, second_id) = signing_keys(d);
     let example = common::write_doc_example(d);
 

@@ -10,6 +10,9 @@ use std::time::{Duration, Instant};
 
 use batwing_rig_sim::physics::RigParams;
 
+mod scratch;
+use scratch::TestDir;
+
 const EXE: &str = env!("CARGO_BIN_EXE_batwing");
 
 struct Proc(Child);
@@ -37,8 +40,7 @@ fn listening_sockets(pid: u32) -> Vec<String> {
 #[test]
 fn python_example_counts_and_decodes_the_rigs_telemetry() {
     let py = common::python();
-    let dir = std::env::temp_dir().join(format!("batwing-pyclient-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TestDir::new("pyclient");
     let script = common::write_doc_example(&dir);
 
     let port = 21_000 + (std::process::id() % 2000) as u16 * 2;
@@ -108,5 +110,4 @@ fn python_example_counts_and_decodes_the_rigs_telemetry() {
     );
     assert_eq!(last["flags"], 0, "{s}");
     assert_eq!(last["command_seq"], 0, "{s}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

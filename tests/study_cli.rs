@@ -4,8 +4,10 @@
 //! refused before any computing.
 
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::process::{Command, Output};
+
+mod scratch;
+use scratch::TestDir;
 
 fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_batwing"))
@@ -16,14 +18,6 @@ fn run(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("batwing-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// The rows of setups.csv (its one quoted field holds commas) as maps.
@@ -63,7 +57,7 @@ fn trim_cot(extra: &[&str]) -> f64 {
     reason = "the test reads as one scenario from start to end"
 )]
 fn study_shoulder_trims_grades_and_reports_every_setup() {
-    let dir = scratch("study");
+    let dir = TestDir::new("study");
     let o = run(&[
         "study",
         "shoulder",
@@ -155,7 +149,7 @@ fn study_shoulder_trims_grades_and_reports_every_setup() {
 
 #[test]
 fn bad_setups_are_refused_before_computing() {
-    let dir = scratch("study-bad");
+    let dir = TestDir::new("study-bad");
     for (args, says) in [
         (vec!["--wing-mass", "40"], "wing_mass"),
         (vec!["--dx", "1,x"], "--dx"),

@@ -3,6 +3,9 @@
 
 use std::process::Command;
 
+mod scratch;
+use scratch::TestDir;
+
 fn batwing() -> Command {
     Command::new(env!("CARGO_BIN_EXE_batwing"))
 }
@@ -107,7 +110,7 @@ fn a_case_without_a_flyable_minimum_exits_3_and_says_so() {
 
 #[test]
 fn atlas_writes_its_csv_json_and_plot() {
-    let dir = std::env::temp_dir().join(format!("batwing-atlas-{}", std::process::id()));
+    let dir = TestDir::new("atlas");
     let out = batwing()
         .args([
             "atlas", "--speed", "8", "--twist", "2", "--fold", "0", "--out",
@@ -138,5 +141,4 @@ fn atlas_writes_its_csv_json_and_plot() {
     assert!(v["atlas"]["branches"].as_array().unwrap().len() >= 2);
     let png = std::fs::read(dir.join("atlas.png")).unwrap();
     assert_eq!(&png[..4], b"\x89PNG");
-    std::fs::remove_dir_all(&dir).ok();
 }
