@@ -9,6 +9,9 @@ use scratch::TestDir;
 
 const EXE: &str = env!("CARGO_BIN_EXE_batwing");
 const ROLES: [&str; 5] = ["router", "rig", "bridge", "operator", "observer"];
+/// The router's two links, both mutual TLS: QUIC (what the shipped clients dial) and TLS
+/// over TCP.
+const LINKS: [&str; 2] = ["quic", "tls"];
 
 fn run(dir: &Path, args: &[&str]) -> Output {
     Command::new(EXE)
@@ -124,7 +127,7 @@ fn router_names_a_missing_certificate_and_refuses_a_client_config() {
 }
 
 #[test]
-fn every_shipped_config_loads_and_each_client_is_a_tls_client_of_its_own_role() {
+fn every_shipped_config_loads_and_each_client_is_a_mutual_tls_client_of_its_own_role() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
     let get =
         |c: &zenoh::Config, key: &str| c.get_json(key).unwrap_or_else(|e| panic!("{key}: {e}"));
@@ -136,7 +139,10 @@ fn every_shipped_config_loads_and_each_client_is_a_tls_client_of_its_own_role() 
         "\"deny\""
     );
     assert_eq!(get(&router, "transport/link/tls/enable_mtls"), "true");
-    assert_eq!(get(&router, "listen/endpoints"), "[\"tls/0.0.0.0:7447\"]");
+    assert_eq!(
+        get(&router, "listen/endpoints"),
+        "[\"quic/0.0.0.0:7447\",\"tls/0.0.0.0:7447\"]"
+    );
     for role in ["rig", "bridge", "operator", "observer"] {
         let path = dir.join(format!("{role}.json5"));
         let c =
@@ -144,7 +150,7 @@ fn every_shipped_config_loads_and_each_client_is_a_tls_client_of_its_own_role() 
         assert_eq!(get(&c, "mode"), "\"client\"", "{role}");
         assert_eq!(
             get(&c, "connect/endpoints"),
-            "[\"tls/batwing-router:7447\"]",
+            "[\"quic/batwing-router:7447\"]",
             "{role}"
         );
         assert_eq!(get(&c, "listen/endpoints"), "[]", "{role}");
@@ -443,9 +449,16 @@ fn certs_output_has_the_sans_issuer_key_usages_and_validity_of_each_role() {
     assert!(check_cert(&foreign, "bridge", &[], &ca).is_err());
 }
 
-/// A client's Zenoh configuration: the shipped operator's, dialling `tls/{host}:{port}`, with
-/// the CA of `ca_dir` and, when given, the operator certificate of `cert_dir`.
-fn operator_config(ca_dir: &Path, cert_dir: Option<&Path>, host: &str, port: u16) -> zenoh::Config {
+/// A client's Zenoh configuration: the shipped operator's, dialling `{link}/{host}:{port}`
+/// (`link` "quic" or "tls"), with the CA of `ca_dir` and, when given, the operator
+/// certificate of `cert_dir`.
+fn operator_config(
+    link: &str,
+    ca_dir: &Path,
+    cert_dir: Option<&Path>,
+    host: &str,
+    port: u16,
+) -> zenoh::Config {
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/operator.json5");
     let mut c = zenoh::Config::from_file(shipped).unwrap();
     let json = |p: &Path| serde_json::to_string(&p.display().to_string()).unwrap();
@@ -456,7 +469,7 @@ fn operator_config(ca_dir: &Path, cert_dir: Option<&Path>, host: &str, port: u16
     set(
         &mut c,
         "connect/endpoints",
-        &format!("[\"tls/{host}:{port}\"]"),
+        &format!("[\"{link}/{host}:{port}\"]"),
     );
     set(&mut c, "connect/timeout_ms", "3000");
     set(
@@ -486,13 +499,16 @@ fn operator_config(ca_dir: &Path, cert_dir: Option<&Path>, host: &str, port: u16
     c
 }
 
-/// `batwing router` with the shipped router configuration on `tls/127.0.0.1:port`, its
-/// certificates from `dir/certs`.
+/// `batwing router` with the shipped router configuration on `quic/127.0.0.1:port` (UDP)
+/// and `tls/127.0.0.1:port` (TCP), its certificates from `dir/certs`.
 fn tls_router(dir: &Path, port: u16) -> Proc {
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/router.json5");
-    let text = std::fs::read_to_string(shipped).unwrap();
-    assert!(text.contains("tls/0.0.0.0:7447"));
-    let text = text.replace("tls/0.0.0.0:7447", &format!("tls/127.0.0.1:{port}"));
+    let mut text = std::fs::read_to_string(shipped).unwrap();
+    for link in LINKS {
+        let shipped = format!("{link}/0.0.0.0:7447");
+        assert!(text.contains(&shipped), "{shipped}");
+        text = text.replace(&shipped, &format!("{link}/127.0.0.1:{port}"));
+    }
     std::fs::write(dir.join("router.json5"), text).unwrap();
     spawn_until(
         dir,
@@ -519,20 +535,26 @@ fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
     let (ca, other) = (d.join("certs"), d.join("other"));
     let _router = tls_router(&d, port);
 
-    // The CA's operator, by the router's DNS name and by its IP address (both SANs).
-    for host in ["localhost", "127.0.0.1"] {
-        let seen = connect(operator_config(&ca, Some(&ca), host, port));
-        assert_eq!(seen, Ok(1), "a client of the router's CA, dialling {host}");
+    for link in LINKS {
+        // The CA's operator, by the router's DNS name and by its IP address (both SANs).
+        for host in ["localhost", "127.0.0.1"] {
+            let seen = connect(operator_config(link, &ca, Some(&ca), host, port));
+            assert_eq!(
+                seen,
+                Ok(1),
+                "a client of the router's CA, dialling {link}/{host}"
+            );
+        }
+        // No client certificate, or one of another CA: the handshake fails, no session.
+        assert!(
+            connect(operator_config(link, &ca, None, "localhost", port)).is_err(),
+            "a client without a certificate was admitted over {link}"
+        );
+        assert!(
+            connect(operator_config(link, &ca, Some(&other), "localhost", port)).is_err(),
+            "a client certificate of another CA was admitted over {link}"
+        );
     }
-    // No client certificate, or one of another CA: the handshake fails, no session.
-    assert!(
-        connect(operator_config(&ca, None, "localhost", port)).is_err(),
-        "a client without a certificate was admitted"
-    );
-    assert!(
-        connect(operator_config(&ca, Some(&other), "localhost", port)).is_err(),
-        "a client certificate of another CA was admitted"
-    );
 
     // A router whose certificate does not name the host the client dials is refused by the
     // client (verify_name_on_connect), though its CA is the client's.
@@ -545,8 +567,17 @@ fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
     assert!(made.status.success(), "{}", stderr(&made));
     let _named_router = tls_router(&named, port + 1);
     let certs = named.join("certs");
-    assert!(
-        connect(operator_config(&certs, Some(&certs), "localhost", port + 1)).is_err(),
-        "the client accepted a router certificate that does not name localhost"
-    );
+    for link in LINKS {
+        assert!(
+            connect(operator_config(
+                link,
+                &certs,
+                Some(&certs),
+                "localhost",
+                port + 1
+            ))
+            .is_err(),
+            "the {link} client accepted a router certificate that does not name localhost"
+        );
+    }
 }

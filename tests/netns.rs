@@ -11,9 +11,10 @@
 //! key owns it: `bridge run` with its key refuses to start, its own signed commands are
 //! refused naming the owner (and name it as the sender), and its frames that copy the
 //! owner's id are dropped as forged, while the first flight goes on to a normal end; a
-//! client without a certificate, with a certificate from another CA, or over plain TCP
-//! cannot connect (so cannot publish); an observer's and an operator's puts on the command
-//! keys are refused by the router while the bridge role's identical puts reach the rig;
+//! client without a certificate or with a certificate from another CA (over QUIC, which the
+//! shipped clients dial, and over TLS) or over plain TCP cannot connect (so cannot publish);
+//! an observer's and an operator's puts on the command keys are refused by the router while
+//! the bridge role's identical puts reach the rig;
 //! the operator's e-stop and its release work.
 //!
 //! Needs root (`ip netns`). Not root: the test fails, unless BATWING_SKIP_NETNS=1.
@@ -450,26 +451,28 @@ fn deployment(dir: &Path) {
              transport: {{ link: {{ tls: {{ {tls} }} }} }} }}"
         )
     };
-    // TLS, trusts the router, shows no certificate.
-    std::fs::write(
-        dir.join("no-cert.json5"),
-        client(
-            "tls/batwing-router:7447",
-            "root_ca_certificate: \"certs/ca-cert.pem\"",
-        ),
-    )
-    .unwrap();
-    // A "bridge" certificate signed by another CA.
-    std::fs::write(
-        dir.join("rogue-bridge.json5"),
-        client(
-            "tls/batwing-router:7447",
-            "root_ca_certificate: \"certs/ca-cert.pem\", enable_mtls: true, \
-             connect_certificate: \"rogue/bridge-cert.pem\", \
-             connect_private_key: \"rogue/bridge-key.pem\"",
-        ),
-    )
-    .unwrap();
+    for link in ["quic", "tls"] {
+        // Trusts the router, shows no certificate.
+        std::fs::write(
+            dir.join(format!("no-cert-{link}.json5")),
+            client(
+                &format!("{link}/batwing-router:7447"),
+                "root_ca_certificate: \"certs/ca-cert.pem\"",
+            ),
+        )
+        .unwrap();
+        // A "bridge" certificate signed by another CA.
+        std::fs::write(
+            dir.join(format!("rogue-bridge-{link}.json5")),
+            client(
+                &format!("{link}/batwing-router:7447"),
+                "root_ca_certificate: \"certs/ca-cert.pem\", enable_mtls: true, \
+                 connect_certificate: \"rogue/bridge-cert.pem\", \
+                 connect_private_key: \"rogue/bridge-key.pem\"",
+            ),
+        )
+        .unwrap();
+    }
     // Plain TCP to the TLS port.
     std::fs::write(
         dir.join("plain-tcp.json5"),
@@ -783,25 +786,32 @@ fn rig_router_bridge_observer_across_namespaces() {
         "{py_summary}"
     );
 
-    // Outsiders: no certificate, another CA's certificate, plain TCP. None connects, so
-    // none e-stops the rig (the observer must see no e-stop before the operator's).
-    let outsiders: Vec<_> = ["no-cert.json5", "rogue-bridge.json5", "plain-tcp.json5"]
-        .into_iter()
-        .map(|cfg| {
-            let c = net
-                .command(
-                    "outsider",
-                    exe,
-                    &["bridge", "estop", "--zenoh-config", cfg],
-                    d,
-                )
-                .stdout(Stdio::piped())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap();
-            (cfg, c)
-        })
-        .collect();
+    // Outsiders: no certificate or another CA's certificate (over QUIC and over TLS), plain
+    // TCP. None connects, so none e-stops the rig (the observer must see no e-stop before
+    // the operator's).
+    let outsiders: Vec<_> = [
+        "no-cert-quic.json5",
+        "rogue-bridge-quic.json5",
+        "no-cert-tls.json5",
+        "rogue-bridge-tls.json5",
+        "plain-tcp.json5",
+    ]
+    .into_iter()
+    .map(|cfg| {
+        let c = net
+            .command(
+                "outsider",
+                exe,
+                &["bridge", "estop", "--zenoh-config", cfg],
+                d,
+            )
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        (cfg, c)
+    })
+    .collect();
     // An observer and an operator try the command keys; the bridge role's identical puts
     // are the control that shows such puts do reach the rig when the router passes them.
     let command_keys = [
@@ -810,6 +820,9 @@ fn rig_router_bridge_observer_across_namespaces() {
         "batwing/rig/rig1/arm",
         "batwing/rig/rig1/heartbeat",
     ];
+    // Each waits until its keys match the rig's subscribers before it puts (a new session
+    // may not know them yet, and a put routed to no subscriber is lost), so that what stops
+    // the observer's and the operator's puts is the router's access control.
     let puts = |role: &str, cfg: &str, count: u32, keys: &[&str]| {
         let mut args = vec![
             put_script.to_str().unwrap().to_string(),

@@ -44,7 +44,8 @@ pub struct CertsArgs {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Subject alternative name of the router's certificate: a host name or IP address that
-    /// clients put in their `tls/HOST:PORT` endpoint (repeatable; replaces the defaults).
+    /// clients put in their `quic/HOST:PORT` or `tls/HOST:PORT` endpoint (repeatable;
+    /// replaces the defaults).
     #[arg(long = "router-san", value_name = "NAME", default_values_t = DEFAULT_ROUTER_SANS.map(String::from))]
     pub router_san: Vec<String>,
     /// Validity of every certificate, days from now.

@@ -25,6 +25,8 @@ VERSION = 4
 EPOCH_2015 = 1420070400
 # This script's link id: its own stamp sequence, apart from the bridge's (0) and estop's (1).
 LINK = 9
+# How long to wait for the rig's command subscribers to be known to the session, s.
+MATCH_TIMEOUT_S = 10
 
 
 def read_key(path):
@@ -90,6 +92,22 @@ def main():
     session = zenoh.open(zenoh.Config.from_file(config))
     sent = 0
     try:
+        # One publisher per key, with the bridge's command QoS (never dropped under
+        # congestion). A new client session may not know the rig's subscribers yet, and a
+        # put it routes to no subscriber is lost: wait until each key has a match.
+        publishers = {
+            suffix: session.declare_publisher(
+                f"{base}/{suffix}",
+                congestion_control=zenoh.CongestionControl.BLOCK,
+                priority=zenoh.Priority.REAL_TIME, express=True)
+            for suffix in ("arm", "cmd/motor", "heartbeat")
+        }
+        deadline = time.monotonic() + MATCH_TIMEOUT_S
+        for suffix, publisher in publishers.items():
+            while not publisher.matching_status.matching:
+                if time.monotonic() > deadline:
+                    sys.exit(f"no subscriber of {base}/{suffix} within {MATCH_TIMEOUT_S} s")
+                time.sleep(0.01)
         for seq in range(1, int(rounds) + 1):
             head = varint(seq) + owner
             frames = [
@@ -100,10 +118,7 @@ def main():
             ]
             for suffix, message in frames:
                 key = f"{base}/{suffix}"
-                # The bridge's command QoS: never dropped under congestion.
-                session.put(key, signer.frame(key, message),
-                            congestion_control=zenoh.CongestionControl.BLOCK,
-                            priority=zenoh.Priority.REAL_TIME, express=True)
+                publishers[suffix].put(signer.frame(key, message))
                 sent += 1
                 time.sleep(0.02)
         # Let the puts leave before the session closes.

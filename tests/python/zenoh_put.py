@@ -4,19 +4,31 @@ to command the rig (the router must refuse it) and for the bridge role's control
 router must pass them: the rig counts them as dropped payloads).
 
     python zenoh_put.py CONFIG COUNT KEY [KEY ...]
+
+It first waits (up to 10 s, else it fails) until every KEY has a matching subscriber that
+the session knows of: a new client session may not know the rig's yet, and a put routed to
+no subscriber is lost before it reaches the router whose access control is under test.
 """
 import sys
 import time
 
 import zenoh
 
+MATCH_TIMEOUT_S = 10
+
 config, count, keys = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 session = zenoh.open(zenoh.Config.from_file(config))
 try:
-    for key in keys:
+    publishers = [session.declare_publisher(key) for key in keys]
+    deadline = time.monotonic() + MATCH_TIMEOUT_S
+    for key, publisher in zip(keys, publishers):
+        while not publisher.matching_status.matching:
+            if time.monotonic() > deadline:
+                sys.exit(f"no subscriber of {key} within {MATCH_TIMEOUT_S} s")
+            time.sleep(0.01)
+    for publisher in publishers:
         for _ in range(count):
-            session.put(key, b"not a batwing payload")
-    # Let the puts leave before the session closes.
+            publisher.put(b"not a batwing payload")
     time.sleep(0.5)
 finally:
     session.close()
