@@ -3,7 +3,9 @@ for 1 s from the trimmed start, the same outputs on the same schedule, the array
 
 Usage: python fmu3_check.py BatWing3.fmu BatWing.fmu   (exit status 0 = all checks passed)
 """
+import atexit
 import math
+import shutil
 import sys
 
 import numpy as np
@@ -64,6 +66,8 @@ for fmi_type in ["CoSimulation", "ModelExchange"]:
 # The arrays through FMPy's FMI 3.0 API: one array per blade element, consistent with the
 # scalar segments at 1/4 and 3/4 semispan and with the stations of the geometry.
 d = extract(fmu3)
+# The unpacked FMU goes when the script ends, however it ends.
+atexit.register(shutil.rmtree, d, True)
 vr = {v.name: v.valueReference for v in md3.modelVariables}
 s = FMU3Slave(guid=md3.guid, unzipDirectory=d, modelIdentifier=md3.coSimulation.modelIdentifier,
               instanceName="arrays")

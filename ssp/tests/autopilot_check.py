@@ -1,7 +1,9 @@
 """BatWingAutopilot.fmu through FMPy's C calls: refusals of bad values (fmi2Error, never a
 crash), and one wingbeat start acted on in Co-Simulation and in Model Exchange."""
 
+import atexit
 import math
+import shutil
 import sys
 
 from fmpy import extract, read_model_description
@@ -11,6 +13,8 @@ path = sys.argv[1]
 md = read_model_description(path)
 vr = {v.name: v.valueReference for v in md.modelVariables}
 where = extract(path)
+# The unpacked FMU goes when the script ends, however it ends.
+atexit.register(shutil.rmtree, where, True)
 
 
 def refused(call, what):
