@@ -29,6 +29,7 @@ try:
     for publisher in publishers:
         for _ in range(count):
             publisher.put(b"not a batwing payload")
+    # Let the puts leave before the session closes.
     time.sleep(0.5)
 finally:
     session.close()
