@@ -20,13 +20,13 @@ import zlib
 
 import zenoh
 
+from matching import wait_for_subscribers
+
 VERSION = 4
 # The stamp's epoch: 2015-01-01 00:00 UTC, in Unix seconds; the unit is 10 us.
 EPOCH_2015 = 1420070400
 # This script's link id: its own stamp sequence, apart from the bridge's (0) and estop's (1).
 LINK = 9
-# How long to wait for the rig's command subscribers to be known to the session, s.
-MATCH_TIMEOUT_S = 10
 
 
 def read_key(path):
@@ -93,8 +93,7 @@ def main():
     sent = 0
     try:
         # One publisher per key, with the bridge's command QoS (never dropped under
-        # congestion). A new client session may not know the rig's subscribers yet, and a
-        # put it routes to no subscriber is lost: wait until each key has a match.
+        # congestion), each waited on until the rig's subscriber is known to the session.
         publishers = {
             suffix: session.declare_publisher(
                 f"{base}/{suffix}",
@@ -102,12 +101,7 @@ def main():
                 priority=zenoh.Priority.REAL_TIME, express=True)
             for suffix in ("arm", "cmd/motor", "heartbeat")
         }
-        deadline = time.monotonic() + MATCH_TIMEOUT_S
-        for suffix, publisher in publishers.items():
-            while not publisher.matching_status.matching:
-                if time.monotonic() > deadline:
-                    sys.exit(f"no subscriber of {base}/{suffix} within {MATCH_TIMEOUT_S} s")
-                time.sleep(0.01)
+        wait_for_subscribers(publishers.values())
         for seq in range(1, int(rounds) + 1):
             head = varint(seq) + owner
             frames = [

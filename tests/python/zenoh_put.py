@@ -5,27 +5,22 @@ router must pass them: the rig counts them as dropped payloads).
 
     python zenoh_put.py CONFIG COUNT KEY [KEY ...]
 
-It first waits (up to 10 s, else it fails) until every KEY has a matching subscriber that
-the session knows of: a new client session may not know the rig's yet, and a put routed to
-no subscriber is lost before it reaches the router whose access control is under test.
+It first waits until every KEY has a matching subscriber that the session knows of
+(matching.py): otherwise a put could be lost before it reaches the router whose access
+control is under test.
 """
 import sys
 import time
 
 import zenoh
 
-MATCH_TIMEOUT_S = 10
+from matching import wait_for_subscribers
 
 config, count, keys = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 session = zenoh.open(zenoh.Config.from_file(config))
 try:
     publishers = [session.declare_publisher(key) for key in keys]
-    deadline = time.monotonic() + MATCH_TIMEOUT_S
-    for key, publisher in zip(keys, publishers):
-        while not publisher.matching_status.matching:
-            if time.monotonic() > deadline:
-                sys.exit(f"no subscriber of {key} within {MATCH_TIMEOUT_S} s")
-            time.sleep(0.01)
+    wait_for_subscribers(publishers)
     for publisher in publishers:
         for _ in range(count):
             publisher.put(b"not a batwing payload")
