@@ -501,7 +501,7 @@ fn operator_config(
 
 /// `batwing router` with the shipped router configuration on `quic/127.0.0.1:port` (UDP)
 /// and `tls/127.0.0.1:port` (TCP), its certificates from `dir/certs`.
-fn tls_router(dir: &Path, port: u16) -> Proc {
+fn mtls_router(dir: &Path, port: u16) -> Proc {
     let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/router.json5");
     let mut text = std::fs::read_to_string(shipped).unwrap();
     for link in LINKS {
@@ -533,7 +533,7 @@ fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
     assert!(run(&d, &["certs", "--out", "certs"]).status.success());
     assert!(run(&d, &["certs", "--out", "other"]).status.success());
     let (ca, other) = (d.join("certs"), d.join("other"));
-    let _router = tls_router(&d, port);
+    let _router = mtls_router(&d, port);
 
     for link in LINKS {
         // The CA's operator, by the router's DNS name and by its IP address (both SANs).
@@ -565,7 +565,7 @@ fn mtls_on_loopback_admits_the_cas_clients_and_refuses_the_rest() {
         &["certs", "--out", "certs", "--router-san", "batwing-router"],
     );
     assert!(made.status.success(), "{}", stderr(&made));
-    let _named_router = tls_router(&named, port + 1);
+    let _named_router = mtls_router(&named, port + 1);
     let certs = named.join("certs");
     for link in LINKS {
         assert!(
